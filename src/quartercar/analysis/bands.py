@@ -1,0 +1,193 @@
+"""Analytic stationary band statistics (``SPEC.md`` sections 9 and 11).
+
+For a stable linear system driven by white road velocity of one-sided PSD
+``G_w`` [m^2/s^2/Hz], the band-limited RMS of an output is
+
+.. math:: X_{[f_1, f_2]} = \\sqrt{G_w \\int_{f_1}^{f_2} |H(j 2 \\pi f)|^2 df}.
+
+The integral is evaluated in closed form (:func:`band_integral`): with the
+modal expansion ``H(s) = d + sum_i r_i / (s - l_i)``, every term of ``|H|^2`` is a
+partial fraction whose antiderivative is a complex logarithm,
+
+.. math:: \\int \\frac{d\\omega}{j\\omega - l} = -j \\log(j\\omega - l),
+
+continuous on the real axis because ``Re(j omega - l) = -Re l > 0``. The result is
+exact up to rounding (tests: agreement with adaptive quadrature to 1e-9 and with
+the Lyapunov variance over 0-inf); it costs one eigen-decomposition. When the
+eigenvectors are ill-conditioned (near-defective poles) it falls back to
+adaptive quadrature split at the modal frequencies.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.integrate
+import scipy.linalg
+
+from ..errors import InputError
+from ..road import RoadRoughness
+from ..statespace import LinearSystem
+
+__all__ = ["BANDS", "BAND_INDICATORS", "BandStatistics", "band_integral", "total_variance",
+           "analytic_band_statistics", "check_stable"]
+
+#: The frequency bands of the evaluation framework [Hz].
+BANDS: dict[str, tuple[float, float]] = {"0-20": (0.0, 20.0), "20-50": (20.0, 50.0), "50-500": (50.0, 500.0)}
+
+#: Indicators evaluated per band.
+BAND_INDICATORS: dict[str, tuple[str, ...]] = {"0-20": ("body_acc", "susp_defl", "tire_load"),
+                                               "20-50": ("body_acc",), "50-500": ("body_acc",)}
+
+#: Eigenvector condition number above which the closed form gives way to quadrature.
+_MAX_CONDITION = 1e8
+
+
+def check_stable(system: LinearSystem) -> None:
+    """Raise :class:`InputError` naming the unstable poles when ``system`` is not asymptotically stable."""
+    poles = system.poles
+    bad = poles[poles.real >= 0]
+    if bad.size:
+        listed = ", ".join(f"{p.real:.4g}{p.imag:+.4g}j" for p in bad)
+        raise InputError(f"system '{system.name}' is not stable (poles with Re >= 0: {listed} rad/s); "
+                         "stationary statistics do not exist")
+
+
+def _modal_integral(A, B, C, D, w1, w2):
+    lam, V = np.linalg.eig(A)
+    if np.linalg.cond(V) > _MAX_CONDITION:
+        return None
+    residue = (C @ V) * np.linalg.solve(V, B.astype(complex))[None, :]
+    F = -1j * (np.log(1j * w2 - lam) - np.log(1j * w1 - lam))
+    pair = (F[:, None] + F.conj()[None, :]) / (lam[:, None] + lam.conj()[None, :])
+    cross = np.einsum("pi,ik,pk->p", residue, pair, residue.conj()).real
+    return D**2 * (w2 - w1) + 2.0 * D * (residue @ F).real - cross
+
+
+def _quadrature_integral(A, B, C, D, w1, w2):
+    n = A.shape[0]
+    breaks = np.abs(np.linalg.eigvals(A))
+    breaks = np.sort(breaks[(breaks > w1) & (breaks < w2)])
+
+    def h2(w, i):
+        x = np.linalg.solve(1j * w * np.eye(n) - A, B.astype(complex))
+        return abs(C[i] @ x + D[i]) ** 2
+
+    out = np.empty(C.shape[0])
+    edges = np.concatenate([[w1], breaks, [w2]])
+    for i in range(C.shape[0]):
+        out[i] = sum(scipy.integrate.quad(h2, a, b, args=(i,), epsabs=0.0, epsrel=1e-11, limit=400)[0]
+                     for a, b in zip(edges[:-1], edges[1:]))
+    return out
+
+
+def band_integral(system: LinearSystem, f_low: float, f_high: float, method: str = "exact") -> np.ndarray:
+    """``int_{f_low}^{f_high} |H(j 2 pi f)|^2 df`` for every output of ``system``.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        Stable; input road velocity.
+    f_low, f_high : float
+        Band edges [Hz], ``0 <= f_low < f_high < inf``.
+    method : {"exact", "quadrature"}
+        Closed form (falls back to quadrature for ill-conditioned eigenvectors) or
+        adaptive quadrature (``scipy.integrate.quad``, relative tolerance 1e-11).
+
+    Returns
+    -------
+    ndarray, shape (p,)
+        [output unit^2 / (m/s)^2 * Hz]; multiply by ``G_w`` for the band variance.
+    """
+    if not (0 <= f_low < f_high < np.inf):
+        raise InputError(f"band edges need 0 <= f_low < f_high < inf, got {f_low}, {f_high} Hz")
+    if method not in ("exact", "quadrature"):
+        raise InputError(f"method must be 'exact' or 'quadrature', got {method!r}")
+    check_stable(system)
+    args = (system.A, system.B, system.C, system.D, 2 * np.pi * f_low, 2 * np.pi * f_high)
+    value = _modal_integral(*args) if method == "exact" else None
+    if value is None:
+        value = _quadrature_integral(*args)
+    return np.maximum(value, 0.0) / (2 * np.pi)
+
+
+def total_variance(system: LinearSystem, velocity_psd: float) -> np.ndarray:
+    """Variance over 0-inf of every output for white road velocity ``G_w`` [m^2/s^2/Hz].
+
+    Lyapunov: ``A P + P A' + (G_w / 2) B B' = 0``, variance ``C P C'``; infinite for
+    an output with feedthrough (``D != 0``).
+    """
+    check_stable(system)
+    P = scipy.linalg.solve_continuous_lyapunov(system.A, -0.5 * velocity_psd * np.outer(system.B, system.B))
+    var = np.einsum("pi,ij,pj->p", system.C, P, system.C)
+    return np.where(system.D != 0, np.inf, var)
+
+
+@dataclass(frozen=True)
+class BandStatistics:
+    """Band-limited RMS values and the RMS force of one controlled or passive system.
+
+    Attributes
+    ----------
+    bands : dict
+        ``{"0-20": {"body_acc": [m/s^2], "susp_defl": [m], "tire_load": [N]}, "20-50": {...}, "50-500": {...}}``
+    force_rms : float
+        RMS actuator force [N] over 0-inf (0 for the passive system).
+    settings : dict
+        How it was computed (system, road, method).
+    """
+
+    bands: dict
+    force_rms: float
+    settings: dict = field(default_factory=dict)
+
+    def value(self, band: str, output: str) -> float:
+        return self.bands[band][output]
+
+    def indicators(self) -> dict[str, float]:
+        """Flat ``{"body_acc 0-20": value, ...}`` in the order of :data:`BAND_INDICATORS`."""
+        return {f"{out} {band}": self.bands[band][out] for band, outs in BAND_INDICATORS.items() for out in outs
+                if band in self.bands and out in self.bands[band]}
+
+    def to_dict(self) -> dict:
+        return {"bands": {b: dict(v) for b, v in self.bands.items()}, "force_rms": self.force_rms,
+                "settings": dict(self.settings)}
+
+
+def analytic_band_statistics(system: LinearSystem, road: RoadRoughness,
+                             indicators: dict[str, tuple[str, ...]] | None = None,
+                             bands: dict[str, tuple[float, float]] | None = None) -> BandStatistics:
+    """Analytic band RMS values of ``system`` on a random road (``SPEC.md`` section 9).
+
+    Parameters
+    ----------
+    system : LinearSystem
+        Open or closed loop with outputs including those in ``indicators`` and ``force``.
+    road : RoadRoughness
+    indicators : dict, optional
+        Band name -> outputs; default :data:`BAND_INDICATORS`.
+    bands : dict, optional
+        Band name -> (f_low, f_high) [Hz]; default :data:`BANDS`.
+
+    Examples
+    --------
+    >>> from quartercar import build_model
+    >>> from quartercar.road import RoadRoughness
+    >>> stats = analytic_band_statistics(build_model("lfm").open_loop(), RoadRoughness.from_class("C", 20.0))
+    >>> round(stats.value("0-20", "body_acc"), 4)
+    0.6999
+    """
+    indicators = indicators or BAND_INDICATORS
+    bands = bands or BANDS
+    out = {}
+    for band, names in indicators.items():
+        if band not in bands:
+            raise InputError(f"band '{band}' has no edges; known: {', '.join(bands)}")
+        sub = system.select(list(names))
+        values = np.sqrt(road.velocity_psd * band_integral(sub, *bands[band]))
+        out[band] = {name: float(v) for name, v in zip(names, values)}
+    force_rms = 0.0
+    if "force" in system.output_names:
+        force_rms = float(np.sqrt(total_variance(system.select("force"), road.velocity_psd)[0]))
+    return BandStatistics(out, force_rms, {"system": system.name, "method": "analytic", "road": road.to_dict()})

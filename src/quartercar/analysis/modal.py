@@ -1,0 +1,192 @@
+"""Complex modal analysis (``SPEC.md`` section 10).
+
+For each complex pole pair ``l`` of the system matrix: damped natural frequency
+``|Im l| / 2 pi`` [Hz], undamped ``|l| / 2 pi`` [Hz], damping ratio ``-Re l / |l|``,
+the mode shape over the displacement degrees of freedom and a label: the
+degree of freedom with the largest share of the mode's kinetic energy
+``m_i |phi_i|^2`` (body, wheel, ring, ...). Real poles (the massless top-mount
+node gives one, the actuator another) are listed separately.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ..statespace import LinearSystem, Model
+
+__all__ = ["Mode", "RealPole", "ModalResult", "modal_analysis", "modal_deviation"]
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One oscillatory mode (a complex pole pair).
+
+    Attributes
+    ----------
+    label : str
+        Dominant degree of freedom (by kinetic energy share).
+    damped_frequency_hz, natural_frequency_hz : float
+        [Hz]
+    damping_ratio : float
+        [-]
+    pole : complex
+        The pole with positive imaginary part [rad/s].
+    shape : dict
+        Node -> complex displacement amplitude, normalised to the largest = 1 (phase 0).
+    energy_share : dict
+        Node -> share of the kinetic energy ``m |phi|^2`` (sums to 1 over nodes with mass).
+    """
+
+    label: str
+    damped_frequency_hz: float
+    natural_frequency_hz: float
+    damping_ratio: float
+    pole: complex
+    shape: dict
+    energy_share: dict
+
+    def to_dict(self) -> dict:
+        return {"label": self.label, "damped_frequency_hz": self.damped_frequency_hz,
+                "natural_frequency_hz": self.natural_frequency_hz, "damping_ratio": self.damping_ratio,
+                "pole_real": self.pole.real, "pole_imag": self.pole.imag,
+                "shape": {k: {"magnitude": abs(v), "phase_deg": float(np.degrees(np.angle(v)))}
+                          for k, v in self.shape.items()},
+                "energy_share": dict(self.energy_share)}
+
+
+@dataclass(frozen=True)
+class RealPole:
+    """A real pole ``l`` [rad/s]: corner frequency ``|l| / 2 pi`` [Hz], time constant ``-1/l`` [s]."""
+
+    pole: float
+    corner_frequency_hz: float
+    time_constant_s: float
+    label: str
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """The modes and real poles of one system, sorted by frequency."""
+
+    model: str
+    modes: tuple[Mode, ...]
+    real_poles: tuple[RealPole, ...]
+
+    def mode(self, label: str) -> Mode:
+        """The lowest-frequency mode with the given label."""
+        for mode in self.modes:
+            if mode.label == label:
+                return mode
+        raise KeyError(f"no '{label}' mode in {self.model}; labels: {[m.label for m in self.modes]}")
+
+    def to_dict(self) -> dict:
+        return {"model": self.model, "modes": [m.to_dict() for m in self.modes],
+                "real_poles": [p.to_dict() for p in self.real_poles]}
+
+    def to_frame(self):
+        """One row per mode and real pole (``kind`` column), as a :class:`pandas.DataFrame`."""
+        import pandas as pd
+
+        rows = [{"model": self.model, "kind": "mode", "label": m.label,
+                 "damped_frequency_hz": m.damped_frequency_hz, "natural_frequency_hz": m.natural_frequency_hz,
+                 "damping_ratio": m.damping_ratio} for m in self.modes]
+        rows += [{"model": self.model, "kind": "real pole", "label": p.label,
+                  "damped_frequency_hz": 0.0, "natural_frequency_hz": p.corner_frequency_hz,
+                  "damping_ratio": 1.0} for p in self.real_poles]
+        return pd.DataFrame(rows)
+
+
+def _dominant(vector: np.ndarray, system: LinearSystem, by_energy: bool) -> tuple[str, dict, dict]:
+    """Label, normalised shape and kinetic-energy share of an eigenvector.
+
+    Modes are labelled by kinetic energy ``m |phi|^2``. A massless node has no
+    kinetic energy, so a real pole is given to a massless node when that node's
+    displacement is more than twice every massive node's (its own first-order mode).
+    """
+    index = {name: i for i, name in enumerate(system.state_names)}
+    amplitudes = {dof.node: vector[index[dof.state]] for dof in system.dofs}
+    energy = {dof.node: dof.mass * abs(amplitudes[dof.node]) ** 2 for dof in system.dofs if dof.mass > 0}
+    total = sum(energy.values())
+    labels = {dof.node: dof.label for dof in system.dofs}
+    if not amplitudes:
+        return "state", {}, {}
+    node = max(energy, key=energy.get) if total > 0 else max(amplitudes, key=lambda k: abs(amplitudes[k]))
+    if not by_energy:
+        largest = max(amplitudes, key=lambda k: abs(amplitudes[k]))
+        runner_up = max((abs(v) for k, v in amplitudes.items() if k in energy), default=0.0)
+        if largest not in energy and abs(amplitudes[largest]) > 2.0 * runner_up:
+            node = largest
+    ref = max(amplitudes.values(), key=abs)
+    shape = {k: complex(v / ref) if ref != 0 else 0j for k, v in amplitudes.items()}
+    share = {k: float(e / total) if total > 0 else 0.0 for k, e in energy.items()}
+    label = labels[node]
+    # A pole dominated by a non-mechanical state (actuator) has tiny displacements.
+    disp = np.array([abs(a) for a in amplitudes.values()])
+    if np.linalg.norm(disp) < 1e-9 * np.linalg.norm(vector):
+        label = system.state_names[int(np.argmax(np.abs(vector)))]
+    return label, shape, share
+
+
+def modal_analysis(system: Model | LinearSystem) -> ModalResult:
+    """Complex modal analysis of a model (passive) or a closed loop.
+
+    Parameters
+    ----------
+    system : Model or LinearSystem
+        A :class:`Model` is analysed passive (``u = 0``).
+
+    Returns
+    -------
+    ModalResult
+
+    Examples
+    --------
+    >>> from quartercar import build_model
+    >>> result = modal_analysis(build_model("lfm"))
+    >>> [m.label for m in result.modes]
+    ['body', 'wheel']
+    >>> round(result.mode("body").damped_frequency_hz, 3)
+    1.216
+    """
+    if isinstance(system, Model):
+        system = system.open_loop()
+    values, vectors = np.linalg.eig(system.A)
+    modes, real = [], []
+    scale = np.max(np.abs(values)) if values.size else 1.0
+    for value, vector in zip(values, vectors.T):
+        is_real = abs(value.imag) <= 1e-9 * scale
+        label, shape, share = _dominant(vector, system, by_energy=not is_real)
+        if is_real:
+            lam = float(value.real)
+            real.append(RealPole(lam, abs(lam) / (2 * np.pi), -1.0 / lam if lam != 0 else np.inf, label))
+        elif value.imag > 0:
+            modes.append(Mode(label, float(value.imag / (2 * np.pi)), float(abs(value) / (2 * np.pi)),
+                              float(-value.real / abs(value)), complex(value), shape, share))
+    modes.sort(key=lambda m: m.natural_frequency_hz)
+    real.sort(key=lambda p: -p.pole)
+    return ModalResult(system.name, tuple(modes), tuple(real))
+
+
+def modal_deviation(reference: ModalResult, other: ModalResult,
+                    labels: tuple[str, ...] = ("body", "wheel")) -> dict[str, dict[str, float]]:
+    """Relative deviation of the labelled modes of ``other`` from ``reference``.
+
+    Returns
+    -------
+    dict
+        ``{label: {"reference_hz", "model_hz", "deviation", "damping_ratio_reference",
+        "damping_ratio_model"}}`` with the damped frequencies and
+        ``deviation = (f_model - f_reference) / f_reference`` [-].
+    """
+    out = {}
+    for label in labels:
+        ref, mod = reference.mode(label), other.mode(label)
+        out[label] = {"reference_hz": ref.damped_frequency_hz, "model_hz": mod.damped_frequency_hz,
+                      "deviation": (mod.damped_frequency_hz - ref.damped_frequency_hz) / ref.damped_frequency_hz,
+                      "damping_ratio_reference": ref.damping_ratio, "damping_ratio_model": mod.damping_ratio}
+    return out

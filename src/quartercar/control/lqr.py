@@ -1,0 +1,175 @@
+"""LQR with the published "unified objective" (``SPEC.md`` section 7).
+
+.. math:: J = \\int a_s^2 + \\rho_1 d_{susp}^2 + \\rho_2 d_{tire}^2 + \\rho_3 v_s^2 + \\rho_4 v_{hub}^2 \\, dt
+
+Every term is a model output ``z_i = c_i x + d_i u``; because the body acceleration
+feels the force directly (``d_i = 1/m_s``), the cost has a cross term:
+``Q = sum w_i c_i' c_i``, ``N = sum w_i c_i' d_i``, ``R = sum w_i d_i^2``. The gain is
+``K = R^-1 (B' P + N')`` with ``P`` the stabilising solution of the continuous
+algebraic Riccati equation ``A'P + PA - (PB + N) R^-1 (B'P + N') + Q = 0``. The road
+velocity is an unknown disturbance (zero in the design).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import InputError, check_finite_number
+from ..statespace import Model, StateFeedback, closed_loop
+
+__all__ = ["LqrWeights", "DEFAULT_WEIGHTS", "unified_objective", "lqr_gain", "LqrDesign", "design_lqr"]
+
+
+@dataclass(frozen=True)
+class LqrWeights:
+    """Weights of the unified objective (body acceleration has weight 1).
+
+    Attributes
+    ----------
+    susp_defl, tire_defl, body_vel, hub_vel : float
+        ``rho_1 .. rho_4`` [(m/s^2)^2 per output unit^2]; defaults ``(40, 100, 40, 16)``.
+    command_weight : float
+        Extra penalty on ``u^2`` [(m/s^2)^2 / N^2]; 0 by default, needed only when
+        ``u`` does not reach the body acceleration directly (a design model with actuator state).
+    """
+
+    susp_defl: float = 40.0
+    tire_defl: float = 100.0
+    body_vel: float = 40.0
+    hub_vel: float = 16.0
+    command_weight: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("susp_defl", "tire_defl", "body_vel", "hub_vel", "command_weight"):
+            check_finite_number(getattr(self, name), f"LQR weight {name}", minimum=0.0)
+
+    @classmethod
+    def from_sequence(cls, rho: Sequence[float]) -> "LqrWeights":
+        """From ``(rho_1, rho_2, rho_3, rho_4)``."""
+        rho = list(rho)
+        if len(rho) != 4:
+            raise InputError(f"LQR weights need 4 values (rho1..rho4 for susp_defl, tire_defl, body_vel, "
+                             f"hub_vel), got {len(rho)}: {rho}")
+        return cls(*rho)
+
+    def output_weights(self) -> dict[str, float]:
+        return {"body_acc": 1.0, "susp_defl": self.susp_defl, "tire_defl": self.tire_defl,
+                "body_vel": self.body_vel, "hub_vel": self.hub_vel}
+
+    def as_tuple(self) -> tuple[float, float, float, float]:
+        return (self.susp_defl, self.tire_defl, self.body_vel, self.hub_vel)
+
+
+DEFAULT_WEIGHTS = LqrWeights()
+
+
+def unified_objective(model: Model, weights: LqrWeights = DEFAULT_WEIGHTS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(Q, R, N)`` of the unified objective on ``model``'s states and input.
+
+    Returns
+    -------
+    Q : ndarray, shape (n, n)
+    R : ndarray, shape (1, 1)
+    N : ndarray, shape (n, 1)
+    """
+    n = model.n_states
+    Q, N, R = np.zeros((n, n)), np.zeros((n, 1)), np.array([[weights.command_weight]])
+    for name, w in weights.output_weights().items():
+        c, d_u, _ = model.output(name)
+        Q += w * np.outer(c, c)
+        N[:, 0] += w * c * d_u
+        R[0, 0] += w * d_u * d_u
+    return Q, R, N
+
+
+def lqr_gain(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray,
+             N: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Continuous LQR with cross term: ``K = R^-1 (B' P + N')``.
+
+    Parameters
+    ----------
+    A : (n, n), B : (n, m), Q : (n, n), R : (m, m), N : (n, m), optional
+
+    Returns
+    -------
+    K : ndarray, shape (m, n)
+    P : ndarray, shape (n, n)
+
+    Examples
+    --------
+    Scalar ``x' = x + u`` with ``J = int x^2 + u^2``: ``K = 1 + sqrt(2)``.
+
+    >>> K, P = lqr_gain(np.array([[1.0]]), np.array([[1.0]]), np.array([[1.0]]), np.array([[1.0]]))
+    >>> round(float(K[0, 0]), 6)
+    2.414214
+    """
+    B = np.atleast_2d(B).reshape(A.shape[0], -1)
+    N = np.zeros_like(B) if N is None else np.asarray(N).reshape(B.shape)
+    if np.any(np.linalg.eigvalsh(np.atleast_2d(R)) <= 0):
+        raise InputError("the control weight R is not positive: the force does not appear in the cost; "
+                         "give LqrWeights(command_weight=...) > 0")
+    try:
+        P = scipy.linalg.solve_continuous_are(A, B, Q, R, s=N)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise InputError(f"the Riccati equation has no stabilising solution ({exc}); "
+                         "check that the model is stabilisable and the weights detectable") from None
+    K = np.linalg.solve(R, B.T @ P + N.T)
+    return K, P
+
+
+@dataclass(frozen=True)
+class LqrDesign:
+    """An LQR design: the feedback law and what produced it.
+
+    Attributes
+    ----------
+    feedback : StateFeedback
+        ``u = -K x``, gains [N/m] on displacements, [N s/m] on velocities, [-] on force states.
+    riccati : ndarray
+        ``P``.
+    weights : LqrWeights
+    model : str
+    closed_loop_poles : ndarray
+        [rad/s]
+    """
+
+    feedback: StateFeedback
+    riccati: np.ndarray
+    weights: LqrWeights
+    model: str
+    closed_loop_poles: np.ndarray = field(repr=False)
+
+    @property
+    def gain(self) -> np.ndarray:
+        return self.feedback.gain
+
+    def to_dict(self) -> dict:
+        return {"model": self.model, "weights": list(self.weights.as_tuple()), "gain": self.feedback.to_dict(),
+                "closed_loop_poles": [{"real": float(p.real), "imag": float(p.imag)} for p in self.closed_loop_poles]}
+
+    def to_frame(self):
+        """Gains by state as a one-column :class:`pandas.DataFrame`."""
+        import pandas as pd
+
+        return pd.DataFrame({self.model: self.feedback.to_dict()})
+
+
+def design_lqr(model: Model, weights: LqrWeights = DEFAULT_WEIGHTS) -> LqrDesign:
+    """Continuous LQR of the unified objective on ``model`` (ideal actuator or with actuator state).
+
+    Examples
+    --------
+    >>> from quartercar import build_model
+    >>> design = design_lqr(build_model("lfm"))
+    >>> bool(np.all(design.closed_loop_poles.real < 0))
+    True
+    """
+    Q, R, N = unified_objective(model, weights)
+    K, P = lqr_gain(model.A, model.B_u[:, None], Q, R, N)
+    feedback = StateFeedback(K[0], model.state_names)
+    poles = closed_loop(model, feedback).poles
+    return LqrDesign(feedback, P, weights, model.name, poles)

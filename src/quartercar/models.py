@@ -1,0 +1,189 @@
+"""The reference quarter-vehicle models (``SPEC.md`` section 3), built with the network assembler.
+
+* ``"lfm"``: body - suspension (k_s || c_s || actuator) - unsprung mass - tire - road.
+* ``"hfm-rt"``: the unsprung mass split into hub and rigid ring: body - suspension - hub -
+  sidewall (k_b || c_b) - ring - contact (k_ct) - road.
+* ``"hfm-rb"``: HFM-RT with the strut attached to the body through a Kelvin-Voigt top-mount
+  bushing (k_sb || c_sb) and the node ``top_mount`` (z_0): body - bushing - z_0 -
+  strut (k_sr || c_sr || actuator) - hub - sidewall - ring - contact - road.
+* ``"hfm-rb-dual-path"``: the other common top-mount design: the suspension spring k_s goes
+  straight to the body, the damper c_s and the actuator through the bushing.
+
+Variants without equations: ``tire_damping`` > 0 adds a damper parallel to the tire
+(LFM) or contact (HFM) spring; ``top_mount_mass`` > 0 gives the node ``z_0`` a mass.
+Every model provides the outputs of ``SPEC.md`` section 4 by name.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from .errors import unknown_name_error
+from .network import ROAD, Actuator, Network, Node, OutputRow, kelvin_voigt, spring, damper
+from .parameters import ParameterSet, resolve_parameters
+from .statespace import Model
+
+__all__ = ["MODEL_NAMES", "build_model", "lfm", "hfm_rt", "hfm_rb", "hfm_rb_dual_path",
+           "network_for", "top_mount_dynamic_stiffness"]
+
+
+def _lfm_network(p: ParameterSet) -> Network:
+    return Network(
+        [Node("body", p.sprung_mass, "body"), Node("hub", p.unsprung_mass, "wheel")],
+        [kelvin_voigt("suspension", "body", "hub", p.suspension_stiffness, p.suspension_damping),
+         kelvin_voigt("tire", "hub", ROAD, p.tire_stiffness, p.tire_damping)],
+        Actuator("body", "hub"),
+    )
+
+
+def _tire_ring(p: ParameterSet) -> tuple[list[Node], list]:
+    nodes = [Node("hub", p.hub_mass, "wheel"), Node("ring", p.ring_mass, "ring")]
+    links = [kelvin_voigt("sidewall", "hub", "ring", p.sidewall_stiffness, p.sidewall_damping),
+             kelvin_voigt("contact", "ring", ROAD, p.contact_stiffness, p.tire_damping)]
+    return nodes, links
+
+
+def _hfm_rt_network(p: ParameterSet) -> Network:
+    tire_nodes, tire_links = _tire_ring(p)
+    return Network(
+        [Node("body", p.sprung_mass, "body"), *tire_nodes],
+        [kelvin_voigt("suspension", "body", "hub", p.suspension_stiffness, p.suspension_damping), *tire_links],
+        Actuator("body", "hub"),
+    )
+
+
+def _hfm_rb_network(p: ParameterSet) -> Network:
+    tire_nodes, tire_links = _tire_ring(p)
+    return Network(
+        [Node("body", p.sprung_mass, "body"), Node("top_mount", p.top_mount_mass, "top-mount"), *tire_nodes],
+        [kelvin_voigt("bushing", "body", "top_mount", p.bushing_stiffness, p.bushing_damping),
+         kelvin_voigt("strut", "top_mount", "hub", p.strut_stiffness, p.strut_damping), *tire_links],
+        Actuator("top_mount", "hub"),
+    )
+
+
+def _hfm_rb_dual_path_network(p: ParameterSet) -> Network:
+    tire_nodes, tire_links = _tire_ring(p)
+    return Network(
+        [Node("body", p.sprung_mass, "body"), Node("top_mount", p.top_mount_mass, "top-mount"), *tire_nodes],
+        [spring("spring", "body", "hub", p.suspension_stiffness),
+         kelvin_voigt("bushing", "body", "top_mount", p.bushing_stiffness, p.bushing_damping),
+         damper("damper", "top_mount", "hub", p.suspension_damping), *tire_links],
+        Actuator("top_mount", "hub"),
+    )
+
+
+_NETWORKS: dict[str, Callable[[ParameterSet], Network]] = {
+    "lfm": _lfm_network,
+    "hfm-rt": _hfm_rt_network,
+    "hfm-rb": _hfm_rb_network,
+    "hfm-rb-dual-path": _hfm_rb_dual_path_network,
+}
+#: Names accepted by :func:`build_model`.
+MODEL_NAMES = tuple(_NETWORKS)
+
+
+def network_for(name: str, parameters: ParameterSet) -> Network:
+    """The :class:`~quartercar.network.Network` of a reference model."""
+    if name not in _NETWORKS:
+        raise unknown_name_error("model", name, MODEL_NAMES)
+    return _NETWORKS[name](parameters)
+
+
+def _standard_outputs(net: Network, p: ParameterSet) -> dict[str, OutputRow]:
+    node_names = [n.name for n in net.nodes]
+    strut_top = "top_mount" if "top_mount" in node_names else "body"
+    tire_load = OutputRow(np.zeros(len(net.state_names)))
+    for link in net.road_links():
+        tire_load = tire_load - net.link_force(link)  # compression positive
+    outputs = {
+        "body_acc": net.acceleration("body"),
+        "body_vel": net.velocity("body"),
+        "hub_vel": net.velocity("hub"),
+        "susp_defl": net.deflection(strut_top, "hub"),
+        "tire_defl": tire_load * (1.0 / p.tire_stiffness),
+        "tire_load": tire_load,
+        "hub_acc": net.acceleration("hub"),
+        "wheel_acc": net.acceleration("hub"),
+    }
+    if "ring" in node_names:
+        outputs["ring_acc"] = net.acceleration("ring")
+    outputs["force"] = net.actuator_force()
+    return outputs
+
+
+def build_model(name: str, parameters: ParameterSet | str = "c-class") -> Model:
+    """Build a reference model by name from a parameter set.
+
+    Parameters
+    ----------
+    name : {"lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path"}
+    parameters : ParameterSet or str
+        A set, a built-in name or a TOML path.
+
+    Returns
+    -------
+    Model
+        With outputs ``body_acc`` [m/s^2], ``body_vel``, ``hub_vel`` [m/s], ``susp_defl``
+        [m] (sensed: ``z_0 - z_hub`` when there is a top mount), ``tire_defl`` [m]
+        (dynamic tire load / k_t), ``tire_load`` [N] (compression positive),
+        ``hub_acc`` = ``wheel_acc`` [m/s^2], ``ring_acc`` [m/s^2] (HFM) and ``force`` [N].
+
+    Examples
+    --------
+    >>> model = build_model("hfm-rb")
+    >>> model.state_names
+    ('body_rel_disp', 'top_mount_rel_disp', 'hub_rel_disp', 'ring_rel_disp', 'body_vel', 'hub_vel', 'ring_vel')
+    """
+    p = resolve_parameters(parameters)
+    net = network_for(name, p)
+    return net.model(_standard_outputs(net, p), name=name,
+                     notes={"parameters": p.name, "tire_stiffness": p.tire_stiffness})
+
+
+def lfm(parameters: ParameterSet | str = "c-class") -> Model:
+    """The 2-mass low-frequency model (see :func:`build_model`)."""
+    return build_model("lfm", parameters)
+
+
+def hfm_rt(parameters: ParameterSet | str = "c-class") -> Model:
+    """The rigid-ring tire model (see :func:`build_model`)."""
+    return build_model("hfm-rt", parameters)
+
+
+def hfm_rb(parameters: ParameterSet | str = "c-class") -> Model:
+    """The rigid-ring tire + top-mount bushing model (see :func:`build_model`)."""
+    return build_model("hfm-rb", parameters)
+
+
+def hfm_rb_dual_path(parameters: ParameterSet | str = "c-class") -> Model:
+    """HFM-RB with a dual-path top mount (see :func:`build_model`)."""
+    return build_model("hfm-rb-dual-path", parameters)
+
+
+def top_mount_dynamic_stiffness(parameters: ParameterSet, frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
+    """Dynamic stiffness [N/m] of the strut-plus-bushing path against the LFM suspension.
+
+    Two Kelvin-Voigt elements in series are not a Kelvin-Voigt element. Their
+    dynamic stiffness ``Z = 1 / (1/(k_sr + j w c_sr) + 1/(k_sb + j w c_sb))`` equals
+    ``k_s`` at ``w = 0`` and tends to ``j w c_s`` as ``w -> inf`` when the series
+    identities hold; in between, the equivalent stiffness ``Re Z`` and damping
+    ``Im Z / w`` depend on frequency.
+
+    Returns
+    -------
+    dict
+        ``"series"``: Z of HFM-RB; ``"suspension"``: ``k_s + j w c_s`` (LFM, HFM-RT);
+        ``"equivalent_stiffness"`` [N/m] and ``"equivalent_damping"`` [N s/m] of the series path.
+    """
+    p = parameters
+    omega = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
+    strut = p.strut_stiffness + 1j * omega * p.strut_damping
+    bushing = p.bushing_stiffness + 1j * omega * p.bushing_damping
+    series = 1.0 / (1.0 / strut + 1.0 / bushing)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        damping = np.where(omega > 0, series.imag / np.where(omega > 0, omega, 1.0), np.nan)
+    return {"series": series, "suspension": p.suspension_stiffness + 1j * omega * p.suspension_damping,
+            "equivalent_stiffness": series.real, "equivalent_damping": damping}

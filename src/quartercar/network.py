@@ -1,0 +1,328 @@
+"""The generic lumped-network assembler: nodes, springs, dampers, the road, one actuator.
+
+A :class:`Network` is a list of :class:`Node` (with mass, or massless) and
+:class:`Link` (a spring, a damper or both in parallel: Kelvin-Voigt) between two
+nodes or between a node and the road, plus one :class:`Actuator`. It assembles
+the state-space equations in the convention of ``SPEC.md`` section 2 and
+provides output rows (displacement, velocity, acceleration, deflection, link
+force) from which a :class:`~quartercar.statespace.Model` is made.
+
+Notes
+-----
+With ``y`` the node displacements relative to the road (``y_i = z_i - z_r``),
+``v`` the absolute node velocities and ``w = dz_r/dt``, the force balance is
+
+.. math:: M \\dot v = -K y - C_d v + c_r w + b u
+
+where ``K`` and ``C_d`` are the stiffness and damping matrices of the network
+(a link to the road adds to the diagonal only), ``c_r`` the damping to the road
+and ``b`` the actuator's force distribution (+1 upper node, -1 lower node). The
+road displacement cancels because ``K 1`` equals the stiffness to the road.
+Massless nodes have ``M_mm = 0``: their velocities follow from
+``C_mm v_m = -K_m y - C_ma v_a + c_{r,m} w + b_m u`` (``C_mm`` must be invertible:
+every massless node needs a damper), which makes ``y_m`` a first-order state.
+Finally ``\\dot y = v - 1 w``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable, Mapping
+
+import numpy as np
+
+from .errors import InputError, check_finite_number, unknown_name_error
+from .statespace import DegreeOfFreedom, Model
+
+__all__ = ["ROAD", "Node", "Link", "Actuator", "OutputRow", "Network", "spring", "damper", "kelvin_voigt"]
+
+#: Name of the road: the lower end of the links that touch it.
+ROAD = "road"
+
+
+@dataclass(frozen=True)
+class Node:
+    """A point of the network.
+
+    Parameters
+    ----------
+    name : str
+        Unique name (not ``"road"``).
+    mass : float
+        [kg]; 0 makes a massless connection point (one displacement state).
+    label : str, optional
+        Name of the modes this node dominates (e.g. ``"wheel"`` for the hub);
+        defaults to ``name``.
+    """
+
+    name: str
+    mass: float = 0.0
+    label: str | None = None
+
+    @property
+    def mode_label(self) -> str:
+        return self.label or self.name
+
+
+@dataclass(frozen=True)
+class Link:
+    """A spring [N/m] and a damper [N s/m] in parallel between ``upper`` and ``lower``."""
+
+    name: str
+    upper: str
+    lower: str
+    stiffness: float = 0.0
+    damping: float = 0.0
+
+
+def spring(name: str, upper: str, lower: str, stiffness: float) -> Link:
+    """A linear spring [N/m]."""
+    return Link(name, upper, lower, stiffness=stiffness)
+
+
+def damper(name: str, upper: str, lower: str, damping: float) -> Link:
+    """A linear viscous damper [N s/m]."""
+    return Link(name, upper, lower, damping=damping)
+
+
+def kelvin_voigt(name: str, upper: str, lower: str, stiffness: float, damping: float) -> Link:
+    """A Kelvin-Voigt element: spring [N/m] parallel to damper [N s/m]."""
+    return Link(name, upper, lower, stiffness=stiffness, damping=damping)
+
+
+@dataclass(frozen=True)
+class Actuator:
+    """A force generator between two nodes: ``+u`` on ``upper``, ``-u`` on ``lower``."""
+
+    upper: str
+    lower: str
+
+
+@dataclass(frozen=True)
+class OutputRow:
+    """An output ``y = c x + d_u u + d_w w`` of a network's states and inputs."""
+
+    c: np.ndarray
+    d_u: float = 0.0
+    d_w: float = 0.0
+
+    def __add__(self, other: "OutputRow") -> "OutputRow":
+        return OutputRow(self.c + other.c, self.d_u + other.d_u, self.d_w + other.d_w)
+
+    def __sub__(self, other: "OutputRow") -> "OutputRow":
+        return self + other * -1.0
+
+    def __mul__(self, factor: float) -> "OutputRow":
+        return OutputRow(self.c * factor, self.d_u * factor, self.d_w * factor)
+
+    __rmul__ = __mul__
+
+
+class Network:
+    """A lumped mass-spring-damper network with one actuator, assembled to state space.
+
+    Parameters
+    ----------
+    nodes : iterable of Node
+    links : iterable of Link
+        Each between two nodes, or a node (``upper``) and :data:`ROAD` (``lower``).
+    actuator : Actuator, optional
+        Without one, the model's ``B_u`` is zero.
+
+    Raises
+    ------
+    InputError
+        For duplicate or unknown names, negative values, a network not attached
+        to the road, or a massless node without a damper.
+
+    Examples
+    --------
+    A mass on a spring and damper to the road (1-DOF):
+
+    >>> net = Network([Node("body", 100.0)], [kelvin_voigt("mount", "body", ROAD, 1e4, 100.0)])
+    >>> net.state_names
+    ('body_rel_disp', 'body_vel')
+    >>> net.A
+    array([[   0.,    1.],
+           [-100.,   -1.]])
+    """
+
+    def __init__(self, nodes: Iterable[Node], links: Iterable[Link], actuator: Actuator | None = None):
+        self.nodes = tuple(nodes)
+        self.links = tuple(links)
+        self.actuator = actuator
+        self._validate()
+        self._assemble()
+
+    # -- validation ---------------------------------------------------------------------------
+    def _validate(self) -> None:
+        names = [n.name for n in self.nodes]
+        if not names:
+            raise InputError("a network needs at least one node")
+        if len(set(names)) != len(names):
+            raise InputError(f"node names must be unique, got {names}")
+        if ROAD in names:
+            raise InputError(f"'{ROAD}' is reserved for the road and cannot name a node")
+        for node in self.nodes:
+            check_finite_number(node.mass, "mass", minimum=0.0, where=f"node '{node.name}'")
+        link_names = [k.name for k in self.links]
+        if len(set(link_names)) != len(link_names):
+            raise InputError(f"link names must be unique, got {link_names}")
+        for link in self.links:
+            for end in (link.upper, link.lower):
+                if end not in names and end != ROAD:
+                    raise unknown_name_error("node", end, names + [ROAD], f"link '{link.name}'")
+            if link.upper == link.lower:
+                raise InputError(f"link '{link.name}' connects node '{link.upper}' to itself")
+            if link.upper == ROAD:
+                raise InputError(f"link '{link.name}': put the road at the lower end")
+            check_finite_number(link.stiffness, "stiffness", minimum=0.0, where=f"link '{link.name}'")
+            check_finite_number(link.damping, "damping", minimum=0.0, where=f"link '{link.name}'")
+            if link.stiffness == 0 and link.damping == 0:
+                raise InputError(f"link '{link.name}' has neither stiffness nor damping")
+        if not any(link.lower == ROAD for link in self.links):
+            raise InputError("the network is not attached to the road: no link has lower = 'road'")
+        if self.actuator is not None:
+            for end in (self.actuator.upper, self.actuator.lower):
+                if end not in names and end != ROAD:
+                    raise unknown_name_error("node", end, names + [ROAD], "the actuator")
+
+    # -- assembly -----------------------------------------------------------------------------
+    def _assemble(self) -> None:
+        index = {n.name: i for i, n in enumerate(self.nodes)}
+        n = len(self.nodes)
+        K = np.zeros((n, n))
+        Cd = np.zeros((n, n))
+        c_road = np.zeros(n)
+        for link in self.links:
+            i = index[link.upper]
+            j = index.get(link.lower)
+            for matrix, value in ((K, link.stiffness), (Cd, link.damping)):
+                matrix[i, i] += value
+                if j is not None:
+                    matrix[j, j] += value
+                    matrix[i, j] -= value
+                    matrix[j, i] -= value
+            if j is None:
+                c_road[i] += link.damping
+        b = np.zeros(n)
+        if self.actuator is not None:
+            for end, sign in ((self.actuator.upper, 1.0), (self.actuator.lower, -1.0)):
+                if end != ROAD:
+                    b[index[end]] += sign
+        masses = np.array([node.mass for node in self.nodes])
+        heavy = np.flatnonzero(masses > 0)
+        light = np.flatnonzero(masses == 0)
+        if heavy.size == 0:
+            raise InputError("a network needs at least one node with mass")
+        n_x = n + heavy.size
+        # Velocities of all nodes as rows over (x, u, w): heavy nodes are states.
+        vel_x = np.zeros((n, n_x))
+        vel_u = np.zeros(n)
+        vel_w = np.zeros(n)
+        vel_x[heavy, n + np.arange(heavy.size)] = 1.0
+        if light.size:
+            c_ll = Cd[np.ix_(light, light)]
+            if np.linalg.matrix_rank(c_ll) < light.size:
+                undamped = [self.nodes[i].name for i in light if Cd[i, i] == 0]
+                raise InputError("every massless node needs a damper attached (its velocity follows from "
+                                 f"the damper forces); check node(s) {undamped or [self.nodes[i].name for i in light]}")
+            rhs_x = np.zeros((light.size, n_x))
+            rhs_x[:, :n] = -K[light]
+            rhs_x[:, n:] = -Cd[np.ix_(light, heavy)]
+            solve = np.linalg.solve
+            vel_x[light] = solve(c_ll, rhs_x)
+            vel_u[light] = solve(c_ll, b[light])
+            vel_w[light] = solve(c_ll, c_road[light])
+        A = np.zeros((n_x, n_x))
+        B_u = np.zeros(n_x)
+        B_w = np.zeros(n_x)
+        A[:n] = vel_x
+        B_u[:n] = vel_u
+        B_w[:n] = vel_w - 1.0
+        inv_m = 1.0 / masses[heavy]
+        A[n:, :n] = -K[heavy] * inv_m[:, None]
+        A[n:] -= (Cd[heavy] @ vel_x) * inv_m[:, None]
+        B_u[n:] = (b[heavy] - Cd[heavy] @ vel_u) * inv_m
+        B_w[n:] = (c_road[heavy] - Cd[heavy] @ vel_w) * inv_m
+        self.A, self.B_u, self.B_w = A, B_u, B_w
+        self.stiffness_matrix, self.damping_matrix, self.masses = K, Cd, masses
+        self._index, self._heavy, self._vel = index, list(heavy), (vel_x, vel_u, vel_w)
+        self.state_names = tuple([f"{node.name}_rel_disp" for node in self.nodes]
+                                 + [f"{self.nodes[i].name}_vel" for i in heavy])
+
+    # -- output rows --------------------------------------------------------------------------
+    def _node(self, name: str) -> int:
+        if name not in self._index:
+            raise unknown_name_error("node", name, self._index)
+        return self._index[name]
+
+    def displacement(self, node: str) -> OutputRow:
+        """Displacement of ``node`` relative to the road [m]."""
+        c = np.zeros(len(self.state_names))
+        c[self._node(node)] = 1.0
+        return OutputRow(c)
+
+    def velocity(self, node: str) -> OutputRow:
+        """Absolute velocity of ``node`` [m/s] (the road: ``w``)."""
+        if node == ROAD:
+            return OutputRow(np.zeros(len(self.state_names)), 0.0, 1.0)
+        i = self._node(node)
+        vel_x, vel_u, vel_w = self._vel
+        return OutputRow(vel_x[i].copy(), float(vel_u[i]), float(vel_w[i]))
+
+    def acceleration(self, node: str) -> OutputRow:
+        """Absolute acceleration of a node with mass [m/s^2] (a row of ``A``, ``B_u``, ``B_w``)."""
+        i = self._node(node)
+        if self.masses[i] == 0:
+            raise InputError(f"node '{node}' is massless: its acceleration is not a finite output")
+        row = len(self.nodes) + self._heavy.index(i)
+        return OutputRow(self.A[row].copy(), float(self.B_u[row]), float(self.B_w[row]))
+
+    def deflection(self, upper: str, lower: str) -> OutputRow:
+        """Extension ``z_upper - z_lower`` [m] (positive when the two nodes move apart)."""
+        row = self.displacement(upper)
+        return row - self.displacement(lower) if lower != ROAD else row
+
+    def link_force(self, name: str) -> OutputRow:
+        """Force in a link [N], positive in tension (``k (z_u - z_l) + c (v_u - v_l)``)."""
+        links = {k.name: k for k in self.links}
+        if name not in links:
+            raise unknown_name_error("link", name, links)
+        link = links[name]
+        return (self.deflection(link.upper, link.lower) * link.stiffness
+                + (self.velocity(link.upper) - self.velocity(link.lower)) * link.damping)
+
+    def actuator_force(self) -> OutputRow:
+        """The actuator force [N] (equal to the input ``u``)."""
+        return OutputRow(np.zeros(len(self.state_names)), 1.0, 0.0)
+
+    def road_links(self) -> list[str]:
+        """Names of the links attached to the road."""
+        return [k.name for k in self.links if k.lower == ROAD]
+
+    # -- results ------------------------------------------------------------------------------
+    def dofs(self) -> tuple[DegreeOfFreedom, ...]:
+        """The displacement degrees of freedom with node, mode label and mass."""
+        return tuple(DegreeOfFreedom(node.name, node.mode_label, node.mass, f"{node.name}_rel_disp")
+                     for node in self.nodes)
+
+    def model(self, outputs: Mapping[str, OutputRow], name: str = "", notes: dict | None = None) -> Model:
+        """Assemble a :class:`Model` with the given named outputs."""
+        names = tuple(outputs)
+        rows = list(outputs.values())
+        return Model(
+            A=self.A.copy(), B_u=self.B_u.copy(), B_w=self.B_w.copy(),
+            C=np.array([r.c for r in rows]).reshape(len(rows), -1),
+            D_u=np.array([r.d_u for r in rows]), D_w=np.array([r.d_w for r in rows]),
+            state_names=self.state_names, output_names=names, dofs=self.dofs(), name=name,
+            notes=dict(notes or {}),
+        )
+
+    def static_displacement(self, gravity: float = 9.81) -> dict[str, float]:
+        """Static displacement of every node under its own weight [m] (negative: down).
+
+        Solves ``K y = -m g`` (massless nodes carry no weight).
+        """
+        y = np.linalg.solve(self.stiffness_matrix, -self.masses * gravity)
+        return {node.name: float(v) for node, v in zip(self.nodes, y)}
