@@ -62,6 +62,11 @@ _POSITIVE = ("sprung_mass", "unsprung_mass", "hub_mass", "ring_mass", "suspensio
 _OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0}
 
 
+def _check_value(key: str, value: object, where: str) -> float:
+    """Masses and stiffnesses > 0, damping and optional masses >= 0, all finite numbers."""
+    return check_finite_number(value, key, where=where, strictly_positive=key in _POSITIVE, minimum=0.0)
+
+
 @dataclass(frozen=True)
 class Provenance:
     """Where a parameter set comes from.
@@ -111,8 +116,7 @@ class ParameterSet:
 
     def __post_init__(self) -> None:
         for key in SYMBOLS:
-            check_finite_number(getattr(self, key), key, where=f"parameter set '{self.name}'",
-                                strictly_positive=key in _POSITIVE, minimum=0.0)
+            _check_value(key, getattr(self, key), f"parameter set '{self.name}'")
 
     # -- construction ---------------------------------------------------------------------
     @classmethod
@@ -131,7 +135,7 @@ class ParameterSet:
         if missing:
             raise InputError(f"{where} is missing {', '.join(missing)} (or give base = \"c-class\" "
                              "to take the missing values from a built-in set)")
-        clean = {k: check_finite_number(v, k, where=where) for k, v in values.items()}
+        clean = {k: _check_value(k, v, where) for k, v in values.items()}
         result = cls(**clean, name=name, provenance=provenance or Provenance())
         result.check_identities()
         return result
@@ -147,7 +151,7 @@ class ParameterSet:
                 raise unknown_name_error("parameter", key, SYMBOLS, f"overrides of '{self.name}'")
         values.update(changes)
         notes = self.provenance.notes
-        changed = ", ".join(f"{k}={v:g}" for k, v in changes.items())
+        changed = ", ".join(f"{k}={v}" for k, v in changes.items())
         prov = Provenance(source=self.provenance.source, assumed=self.provenance.assumed,
                           notes=(notes + "; " if notes else "") + f"overridden: {changed}")
         return ParameterSet.from_mapping(values, name=f"{self.name} (modified)", provenance=prov)
@@ -390,5 +394,6 @@ def resolve_parameters(spec: str | Path | Mapping[str, Any] | ParameterSet, wher
         return get_parameter_set(text)
     if text.endswith(".toml") or Path(text).exists():
         return load_parameters(text)
-    raise unknown_name_error("parameter set", text, BUILT_IN, where or "--parameters (or give a .toml path)")
+    error = unknown_name_error("parameter set", text, BUILT_IN, where)
+    raise InputError(f"{error}; or give the path of a parameter .toml file")
 

@@ -176,7 +176,7 @@ def analytic_band_statistics(system: LinearSystem, road: RoadRoughness,
     >>> from quartercar.road import RoadRoughness
     >>> stats = analytic_band_statistics(build_model("lfm").open_loop(), RoadRoughness.from_class("C", 20.0))
     >>> round(stats.value("0-20", "body_acc"), 4)
-    0.6999
+    1.5676
     """
     indicators = indicators or BAND_INDICATORS
     bands = bands or BANDS

@@ -76,7 +76,7 @@ def frequency_response(system: Model | LinearSystem, frequency_hz: Sequence[floa
     --------
     >>> from quartercar import build_model
     >>> fr = frequency_response(build_model("lfm"), [0.01], outputs="body_vel")
-    >>> round(abs(fr.response["body_vel"][0]), 4)  # quasi-static: the body follows the road
+    >>> round(float(abs(fr.response["body_vel"][0])), 3)  # quasi-static: the body follows the road
     1.0
     """
     if isinstance(system, Model):

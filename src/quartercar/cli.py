@@ -1,0 +1,287 @@
+"""The ``quartercar`` command line: it parses, calls the library and prints; nothing else.
+
+Exit codes: 0 success, 2 bad usage or bad input (a message, never a traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from pathlib import Path
+from typing import Sequence
+
+from .errors import InputError, ParameterWarning, unknown_name_error
+
+__all__ = ["main", "build_parser"]
+
+_OUTPUTS_HELP = "body_acc, body_vel, hub_vel, susp_defl, tire_defl, tire_load, hub_acc, wheel_acc, ring_acc, force"
+
+
+def _model_names(text: str, allow_many: bool) -> list[str]:
+    from .models import MODEL_NAMES
+
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names or (len(names) > 1 and not allow_many):
+        raise InputError(f"--model needs {'one or more comma-separated' if allow_many else 'one'} of "
+                         f"{', '.join(MODEL_NAMES)}, got '{text}'")
+    for name in names:
+        if name not in MODEL_NAMES:
+            raise unknown_name_error("model", name, MODEL_NAMES, "--model")
+    return names
+
+
+def _weights(text: str):
+    from .control.lqr import LqrWeights
+
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise InputError(f"--weights needs 4 comma-separated numbers (rho1..rho4), got '{text}'") from None
+    return LqrWeights.from_sequence(values)
+
+
+def _system(model_name: str, args):
+    """The (open or closed) loop that the flags describe, and its label."""
+    from .actuators import with_actuator
+    from .control.lqr import design_lqr
+    from .models import build_model
+    from .parameters import resolve_parameters
+    from .statespace import closed_loop
+
+    parameters = resolve_parameters(args.parameters, "--parameters")
+    model = build_model(model_name, parameters)
+    plant = with_actuator(model, getattr(args, "actuator", "ideal"), getattr(args, "actuator_bandwidth", 300.0))
+    if args.controller == "passive":
+        return plant.open_loop(), f"P-{model_name}"
+    design = design_lqr(model, _weights(args.weights))
+    suffix = "-AD1" if plant is not model else ""
+    return closed_loop(plant, design.feedback), f"A-{model_name}{suffix}"
+
+
+def _print_frame(frame, fmt: str) -> None:
+    if fmt == "csv":
+        sys.stdout.write(frame.to_csv(float_format="%.10g"))
+    else:
+        print(frame.to_string(float_format=lambda x: f"{x:.6g}"))
+
+
+def _print_json(data) -> None:
+    from .report.output import to_jsonable
+
+    print(json.dumps(to_jsonable(data), indent=2))
+
+
+def _refuse_existing(path: Path, overwrite: bool) -> None:
+    if path.exists() and not overwrite:
+        raise InputError(f"'{path}' exists; pass --overwrite to replace it")
+
+
+# -- commands -------------------------------------------------------------------------------------
+def _cmd_modal(args) -> None:
+    from .analysis.modal import modal_analysis
+
+    system, label = _system(_model_names(args.model, False)[0], args)
+    result = modal_analysis(system)
+    if args.format == "json":
+        _print_json({"model": label, "modes": [m.to_dict() for m in result.modes],
+                     "real_poles": [p.to_dict() for p in result.real_poles]})
+    else:
+        _print_frame(result.to_frame().drop(columns="model"), args.format)
+
+
+def _cmd_bode(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .analysis.frequency import frequency_response, log_frequency_grid
+    from .plotting import bode_plot
+
+    out = Path(args.out)
+    if out.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise InputError(f"--out must end in .png, .svg or .pdf, got '{out}'")
+    _refuse_existing(out, args.overwrite)
+    grid = log_frequency_grid(args.f_min, args.f_max)
+    responses = []
+    for name in _model_names(args.model, True):
+        system, label = _system(name, args)
+        if args.output not in system.output_names:
+            raise unknown_name_error("output", args.output, system.output_names, f"model '{name}'")
+        responses.append(frequency_response(system, grid, outputs=args.output, name=label))
+    axes = bode_plot(responses, args.output)
+    axes[0].figure.savefig(out, dpi=130)
+    plt.close(axes[0].figure)
+    print(out)
+
+
+def _cmd_lqr(args) -> None:
+    import pandas as pd
+
+    from .control.lqr import design_lqr
+    from .models import build_model
+    from .parameters import resolve_parameters
+
+    parameters = resolve_parameters(args.parameters, "--parameters")
+    designs = [design_lqr(build_model(name, parameters), _weights(args.weights))
+               for name in _model_names(args.model, True)]
+    if args.format == "json":
+        _print_json({"weights": list(designs[0].weights.as_tuple()), "designs": [d.to_dict() for d in designs]})
+    else:
+        _print_frame(pd.concat([d.to_frame() for d in designs], axis=1), args.format)
+
+
+def _cmd_bands(args) -> None:
+    import pandas as pd
+
+    from .analysis.bands import analytic_band_statistics
+    from .road import RoadRoughness
+
+    if args.method == "time":
+        raise InputError("--method time needs the simulation engine, which this version does not have yet; "
+                         "use --method analytic")
+    road = RoadRoughness.from_settings(args.road_class if args.gd_n0 is None else None, args.gd_n0, args.speed)
+    system, label = _system(_model_names(args.model, False)[0], args)
+    stats = analytic_band_statistics(system, road)
+    settings = {"model": args.model, "system": label, "parameters": str(args.parameters),
+                "controller": args.controller, "actuator": args.actuator, "method": "analytic",
+                "road": road.to_dict()}
+    if args.controller == "lqr":
+        settings["lqr_weights"] = list(_weights(args.weights).as_tuple())
+    if args.format == "json":
+        _print_json({"bands": stats.bands, "force_rms": stats.force_rms, "settings": settings})
+    else:
+        frame = pd.DataFrame({"value": stats.indicators()})
+        frame.loc["force_rms (0-inf)"] = stats.force_rms
+        _print_frame(frame, args.format)
+
+
+def _cmd_study(args) -> None:
+    from .control.lqr import LqrWeights
+    from .report import write_study
+    from .road import RoadRoughness
+    from .studies import run_published_study
+
+    road = RoadRoughness.from_settings(args.road_class if args.gd_n0 is None else None, args.gd_n0, args.speed)
+    result = run_published_study(args.parameters, road, LqrWeights.from_sequence(_weights(args.weights).as_tuple()),
+                                 args.actuator_bandwidth)
+    index = write_study(result, args.out, overwrite=args.overwrite, command=" ".join(["quartercar", *sys.argv[1:]]))
+    print(f"study written to {index.parent} (open {index})")
+
+
+# -- parser ---------------------------------------------------------------------------------------
+def _add_parameters(p) -> None:
+    p.add_argument("--parameters", default="c-class", metavar="NAME|FILE",
+                   help="built-in parameter set (c-class, test-vehicle-front) or a parameter TOML file "
+                        "(default: c-class)")
+
+
+def _add_controller(p) -> None:
+    p.add_argument("--controller", choices=("passive", "lqr"), default="passive",
+                   help="passive, or LQR with the unified objective (default: passive)")
+    p.add_argument("--weights", default="40,100,40,16", metavar="R1,R2,R3,R4",
+                   help="LQR weights rho1..rho4 on susp_defl, tire_defl, body_vel, hub_vel (default: 40,100,40,16)")
+    p.add_argument("--actuator", choices=("ideal", "first-order"), default="ideal",
+                   help="ideal actuator or first-order lag w_a/(s+w_a) (default: ideal)")
+    p.add_argument("--actuator-bandwidth", type=float, default=300.0, metavar="RAD_S",
+                   help="first-order actuator bandwidth w_a [rad/s] (default: 300)")
+
+
+def _add_road(p) -> None:
+    p.add_argument("--road-class", default="C", metavar="A-H", help="ISO 8608 road class (default: C)")
+    p.add_argument("--gd-n0", type=float, default=None, metavar="M3",
+                   help="road displacement PSD G_d(n0) at n0 = 0.1 cycles/m [m^3]; overrides --road-class")
+    p.add_argument("--speed", type=float, default=20.0, metavar="M_S", help="vehicle speed [m/s] (default: 20)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``quartercar`` command."""
+    from . import __version__
+
+    parser = argparse.ArgumentParser(prog="quartercar", description=(
+        "Full-band (0-500 Hz) quarter-vehicle analysis of electronically controlled suspensions: "
+        "LFM, HFM-RT (rigid-ring tire) and HFM-RB (+ top-mount bushing) models, modes, frequency "
+        "responses, LQR and frequency-banded metrics (0-20, 20-50, 50-500 Hz)."))
+    parser.add_argument("--version", action="version", version=f"quartercar {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    p = sub.add_parser("modal", help="complex modal analysis: modes, damping, real poles",
+                       description="Complex modal analysis of a model (passive, or closed loop with --controller lqr).")
+    p.add_argument("--model", required=True, help="lfm, hfm-rt, hfm-rb or hfm-rb-dual-path")
+    _add_parameters(p)
+    _add_controller(p)
+    p.add_argument("--format", choices=("table", "json", "csv"), default="table")
+    p.set_defaults(run=_cmd_modal)
+
+    p = sub.add_parser("bode", help="Bode plot from road velocity to an output",
+                       description="Bode plot of one output per road velocity for one or more models.")
+    p.add_argument("--model", default="lfm,hfm-rt,hfm-rb", help="comma-separated models (default: lfm,hfm-rt,hfm-rb)")
+    p.add_argument("--output", default="body_acc", help=f"output name ({_OUTPUTS_HELP}); default body_acc")
+    _add_parameters(p)
+    _add_controller(p)
+    p.add_argument("--f-min", type=float, default=0.1, help="lowest frequency [Hz] (default: 0.1)")
+    p.add_argument("--f-max", type=float, default=500.0, help="highest frequency [Hz] (default: 500)")
+    p.add_argument("--out", required=True, metavar="FILE", help="figure file (.png, .svg or .pdf)")
+    p.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    p.set_defaults(run=_cmd_bode)
+
+    p = sub.add_parser("lqr", help="LQR gains of the unified objective",
+                       description="Continuous LQR gains (u = -K x) of the unified objective, by state name.")
+    p.add_argument("--model", required=True, help="one or more comma-separated models")
+    _add_parameters(p)
+    p.add_argument("--weights", default="40,100,40,16", metavar="R1,R2,R3,R4",
+                   help="rho1..rho4 on susp_defl, tire_defl, body_vel, hub_vel (default: 40,100,40,16)")
+    p.add_argument("--format", choices=("table", "json", "csv"), default="table")
+    p.set_defaults(run=_cmd_lqr)
+
+    p = sub.add_parser("bands", help="frequency-banded RMS metrics on an ISO 8608 road",
+                       description="Band RMS values (0-20 Hz: body_acc, susp_defl, tire_load; 20-50 and "
+                                   "50-500 Hz: body_acc) and RMS force, in SI units.")
+    p.add_argument("--model", required=True, help="lfm, hfm-rt, hfm-rb or hfm-rb-dual-path")
+    _add_parameters(p)
+    _add_controller(p)
+    _add_road(p)
+    p.add_argument("--method", choices=("analytic", "time"), default="analytic",
+                   help="exact analytic integrals (default) or time-domain simulation")
+    p.add_argument("--format", choices=("table", "json", "csv"), default="table")
+    p.set_defaults(run=_cmd_bands)
+
+    p = sub.add_parser("study", help="the published full-band study, written as a report",
+                       description="Run the published study and write tables (CSV/JSON), figures (PNG/SVG) "
+                                   "and index.html to an output folder.")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--overwrite", action="store_true",
+                   help="write into a non-empty folder that quartercar did not write")
+    _add_parameters(p)
+    _add_road(p)
+    p.add_argument("--weights", default="40,100,40,16", metavar="R1,R2,R3,R4", help="LQR weights rho1..rho4")
+    p.add_argument("--actuator-bandwidth", type=float, default=300.0, metavar="RAD_S",
+                   help="bandwidth of the AD1 first-order actuator [rad/s] (default: 300)")
+    p.set_defaults(run=_cmd_study)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    code = 0
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ParameterWarning)
+        try:
+            args.run(args)
+        except InputError as exc:
+            error, code = f"quartercar {args.command}: error: {exc}", 2
+        except BrokenPipeError:  # e.g. piped into head
+            return 0
+    for warning in caught:
+        print(f"quartercar {args.command}: warning: {warning.message}", file=sys.stderr)
+    if code:
+        print(error, file=sys.stderr)
+    return code
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

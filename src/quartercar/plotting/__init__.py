@@ -1,0 +1,6 @@
+"""Figures for reports. Each function draws a result on given axes (or new ones) and returns the axes;
+matplotlib is imported here only, so the numerical library runs without it."""
+
+from .figures import BAND_COLOURS, bode_plot, radar_chart, shade_bands
+
+__all__ = ["BAND_COLOURS", "bode_plot", "radar_chart", "shade_bands"]

@@ -1,0 +1,94 @@
+"""Bode plots, band shading and radar charts."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from ..analysis.bands import BANDS
+from ..analysis.frequency import FrequencyResponse
+from ..metrics import Comparison
+
+__all__ = ["BAND_COLOURS", "shade_bands", "bode_plot", "radar_chart"]
+
+#: Background colours of the evaluation bands.
+BAND_COLOURS = {"0-20": "#e8f1fa", "20-50": "#fdf1e1", "50-500": "#eef7ea"}
+
+_UNITS = {"body_acc": "(m/s^2)/(m/s)", "hub_acc": "(m/s^2)/(m/s)", "wheel_acc": "(m/s^2)/(m/s)",
+          "ring_acc": "(m/s^2)/(m/s)", "susp_defl": "m/(m/s)", "tire_defl": "m/(m/s)",
+          "tire_load": "N/(m/s)", "body_vel": "-", "hub_vel": "-", "force": "N/(m/s)"}
+
+
+def shade_bands(ax, bands=BANDS, label: bool = True) -> None:
+    """Shade the evaluation bands on an axis with frequency [Hz] on x."""
+    low = ax.get_xlim()[0]
+    for name, (f1, f2) in bands.items():
+        ax.axvspan(max(f1, low), f2, color=BAND_COLOURS.get(name, "#f2f2f2"), zorder=0, lw=0)
+        if label:
+            ax.text(np.sqrt(max(f1, low) * f2) if ax.get_xscale() == "log" else (f1 + f2) / 2, 0.98,
+                    f"{name} Hz", transform=ax.get_xaxis_transform(), ha="center", va="top", fontsize=8,
+                    color="#555555")
+
+
+def bode_plot(responses: Sequence[FrequencyResponse], output: str = "body_acc", axes=None, title: str | None = None):
+    """Magnitude and phase of ``output`` per response against frequency, bands shaded.
+
+    Parameters
+    ----------
+    responses : sequence of FrequencyResponse
+    output : str
+        Output name present in every response.
+    axes : (ax_magnitude, ax_phase), optional
+
+    Returns
+    -------
+    tuple of matplotlib Axes
+    """
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        fig, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 6), constrained_layout=True,
+                                 gridspec_kw={"height_ratios": [2, 1]})
+    ax_mag, ax_phase = axes
+    for response in responses:
+        f = response.frequency_hz
+        ax_mag.loglog(f, response.magnitude(output), label=response.system, lw=1.4)
+        ax_phase.semilogx(f, response.phase_deg(output), lw=1.2)
+    for ax in axes:
+        ax.set_xlim(responses[0].frequency_hz[0], responses[0].frequency_hz[-1])
+        shade_bands(ax, label=ax is ax_mag)
+        ax.grid(True, which="both", color="#cccccc", lw=0.4)
+    ax_mag.set_ylabel(f"|{output} / road velocity| [{_UNITS.get(output, '-')}]")
+    ax_phase.set_ylabel("phase [deg]")
+    ax_phase.set_xlabel("frequency [Hz]")
+    ax_mag.legend(loc="lower left", fontsize=8)
+    ax_mag.set_title(title or f"Frequency response: {output} per road velocity")
+    return axes
+
+
+def radar_chart(comparison: Comparison, ax=None, title: str | None = None):
+    """Radar chart of the indicators of each variant, normalised to the first variant (= 1).
+
+    Returns
+    -------
+    matplotlib Axes (polar)
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig = plt.figure(figsize=(6, 6), constrained_layout=True)
+        ax = fig.add_subplot(projection="polar")
+    n = len(comparison.indicators)
+    angles = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    closed = np.append(angles, angles[0])
+    ratio = comparison.values / comparison.values[0]
+    for name, row in zip(comparison.variants, ratio):
+        ax.plot(closed, np.append(row, row[0]), lw=1.5, label=name)
+        ax.fill(closed, np.append(row, row[0]), alpha=0.08)
+    ax.set_xticks(angles)
+    ax.set_xticklabels([i.replace(" ", "\n") + " Hz" for i in comparison.indicators], fontsize=8)
+    ax.set_ylim(0, max(1.1, float(np.nanmax(ratio)) * 1.1))
+    ax.set_title(title or f"Band indicators relative to {comparison.variants[0]}", fontsize=10)
+    ax.legend(loc="upper right", bbox_to_anchor=(1.25, 1.1), fontsize=8)
+    return ax

@@ -1,0 +1,96 @@
+"""LQR with cross term: scalar closed form, Riccati residual, value-function identity, optimality."""
+
+import numpy as np
+import pytest
+import scipy.linalg
+from hypothesis import given, settings, strategies as st
+
+from quartercar import InputError, build_model, closed_loop
+from quartercar.actuators import with_first_order_lag
+from quartercar.control import DEFAULT_WEIGHTS, LqrWeights, design_lqr, lqr_gain, unified_objective
+
+
+@settings(max_examples=60, deadline=None)
+@given(a=st.floats(-5, 5), b=st.floats(0.1, 5), q=st.floats(0.1, 10), r=st.floats(0.1, 10), n=st.floats(-0.9, 0.9))
+def test_scalar_lqr_with_cross_term_closed_form(a, b, q, r, n):
+    """x' = a x + b u, J = int q x^2 + 2 n x u + r u^2: b^2 P^2 + 2 (n b - a r) P + n^2 - q r = 0."""
+    n = n * np.sqrt(q * r)  # keep the cost positive definite
+    K, P = lqr_gain(np.array([[a]]), np.array([[b]]), np.array([[q]]), np.array([[r]]), np.array([[n]]))
+    beta = a * r - n * b
+    p_exact = (beta + np.sqrt(beta**2 - b**2 * (n**2 - q * r))) / b**2
+    assert P[0, 0] == pytest.approx(p_exact, rel=1e-8)
+    assert K[0, 0] == pytest.approx((b * p_exact + n) / r, rel=1e-8)
+    assert a - b * K[0, 0] < 0
+
+
+def test_unified_objective_terms(c_class):
+    model = build_model("lfm")
+    Q, R, N = unified_objective(model)
+    assert R[0, 0] == pytest.approx(1 / c_class.sprung_mass**2)  # only body_acc feels u directly
+    c_acc, d_acc, _ = model.output("body_acc")
+    np.testing.assert_allclose(N[:, 0], c_acc * d_acc, rtol=1e-14)
+    assert np.all(np.linalg.eigvalsh(Q) > -1e-6 * np.abs(Q).max())
+
+
+@pytest.mark.parametrize("name", ["lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path"])
+def test_riccati_residual_and_value_function(name):
+    model = build_model(name)
+    design = design_lqr(model)
+    Q, R, N = unified_objective(model)
+    A, B, P, K = model.A, model.B_u[:, None], design.riccati, design.gain[None, :]
+    residual = A.T @ P + P @ A - (P @ B + N) @ np.linalg.solve(R, B.T @ P + N.T) + Q
+    assert np.abs(residual).max() < 1e-8 * np.abs(Q).max() + 1e-9 * np.abs(A.T @ P).max()
+    assert np.all(design.closed_loop_poles.real < 0)
+    # Value function: the closed-loop cost from x0 is x0' P x0 (Lyapunov equation of the cost rows).
+    Acl = A - B @ K
+    Qcl = Q - N @ K - K.T @ N.T + K.T @ R @ K
+    X = scipy.linalg.solve_continuous_lyapunov(Acl.T, -Qcl)
+    np.testing.assert_allclose(X, P, rtol=1e-6, atol=1e-8 * np.abs(P).max())
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.lists(st.floats(-1, 1), min_size=4, max_size=4))
+def test_any_perturbed_gain_costs_more(direction):
+    """Optimality: J(K) = trace of the cost Lyapunov solution is minimal at the LQR gain."""
+    model = build_model("lfm")
+    design = design_lqr(model)
+    Q, R, N = unified_objective(model)
+    B = model.B_u[:, None]
+
+    def cost(K):
+        Acl = model.A - B @ K
+        if np.any(np.linalg.eigvals(Acl).real >= 0):
+            return np.inf
+        Qcl = Q - N @ K - K.T @ N.T + K.T @ R @ K
+        return np.trace(scipy.linalg.solve_continuous_lyapunov(Acl.T, -Qcl))
+
+    K0 = design.gain[None, :]
+    delta = np.array(direction)[None, :] * 0.05 * np.abs(K0)
+    assert cost(K0 + delta) >= cost(K0) * (1 - 1e-9)
+
+
+def test_weights_validation():
+    assert LqrWeights.from_sequence([40, 100, 40, 16]) == DEFAULT_WEIGHTS
+    with pytest.raises(InputError, match="4 values"):
+        LqrWeights.from_sequence([1, 2, 3])
+    with pytest.raises(InputError, match="hub_vel must be >= 0"):
+        LqrWeights(hub_vel=-1.0)
+
+
+def test_design_with_actuator_state_needs_a_command_weight():
+    model = with_first_order_lag(build_model("hfm-rb"))
+    with pytest.raises(InputError, match="command_weight"):
+        design_lqr(model)
+    design = design_lqr(model, LqrWeights(command_weight=1e-8))
+    assert "actuator_force" in design.feedback.state_names
+    assert closed_loop(model, design.feedback).is_stable()
+
+
+def test_emulated_gain_pads_the_actuator_state():
+    model = build_model("hfm-rb")
+    design = design_lqr(model)
+    lagged = with_first_order_lag(model)
+    row = design.feedback.aligned(lagged.state_names)
+    assert row[-1] == 0.0 and np.array_equal(row[:-1], design.gain)
+    with pytest.raises(InputError, match="does not have"):
+        design_lqr(lagged, LqrWeights(command_weight=1e-8)).feedback.aligned(model.state_names)

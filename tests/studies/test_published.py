@@ -1,0 +1,74 @@
+"""The published study: contents, numbers equal to the library's, and output-folder safety."""
+
+import json
+
+import numpy as np
+import pytest
+
+from quartercar import InputError, build_model, closed_loop
+from quartercar.analysis import analytic_band_statistics
+from quartercar.cli import main
+from quartercar.control import design_lqr
+from quartercar.report import write_study
+from quartercar.road import RoadRoughness
+from quartercar.studies import run_published_study
+
+
+@pytest.fixture(scope="module")
+def study():
+    return run_published_study()
+
+
+def test_variants_and_comparisons(study):
+    assert study.passive.variants == ("P-LFM", "P-HFM-RT", "P-HFM-RB")
+    assert study.active.variants == ("A-LFM", "A-HFM-RT", "A-HFM-RB", "A-HFM-RB-AD1")
+    assert study.passive.indicators == ("body_acc 0-20", "susp_defl 0-20", "tire_load 0-20",
+                                        "body_acc 20-50", "body_acc 50-500")
+    # the rigid ring raises the 50-500 Hz body acceleration (ring resonance at ~95 Hz)
+    assert study.passive.changes[0, -1] > 1.0
+
+
+def test_numbers_equal_direct_computation(study):
+    road = RoadRoughness.from_class("C", 20.0)
+    model = build_model("hfm-rt")
+    stats = analytic_band_statistics(closed_loop(model, design_lqr(model).feedback), road)
+    row = study.active.variants.index("A-HFM-RT")
+    assert study.active.values[row, 0] == pytest.approx(stats.bands["0-20"]["body_acc"], rel=1e-14)
+
+
+def test_cli_study_writes_report(tmp_path, study):
+    out = tmp_path / "results"
+    assert main(["study", "--out", str(out)]) == 0
+    for name in ("index.html", "study.json", "modal.csv", "modal_deviation.csv", "lqr_gains.csv",
+                 "bands_passive_analytic.csv", "bands_active_analytic.csv", "bode_passive.png", "bode_passive.svg",
+                 "radar_passive.png", "radar_active.png", "parameters.toml", "quartercar-manifest.json"):
+        assert (out / name).is_file(), name
+    data = json.loads((out / "study.json").read_text())
+    np.testing.assert_allclose(
+        [data["bands_passive_analytic"]["values"]["P-HFM-RB"][i] for i in study.passive.indicators],
+        study.passive.values[2], rtol=1e-12)
+    page = (out / "index.html").read_text()
+    for title in ("Complex modal analysis", "Frequency response", "LQR gains", "Passive comparison",
+                  "LQR comparison", "Settings and provenance"):
+        assert title in page
+    assert page.count("data:image/png;base64,") == 4
+    assert main(["study", "--out", str(out)]) == 0  # a quartercar folder may be rewritten
+
+
+def test_refuses_a_foreign_folder(tmp_path, study, capsys):
+    (tmp_path / "thesis.tex").write_text("precious")
+    with pytest.raises(InputError, match="not empty"):
+        write_study(study, tmp_path)
+    assert main(["study", "--out", str(tmp_path)]) == 2
+    assert "--overwrite" in capsys.readouterr().err
+    assert (tmp_path / "thesis.tex").read_text() == "precious"
+    assert main(["study", "--out", str(tmp_path), "--overwrite"]) == 0
+    assert (tmp_path / "thesis.tex").read_text() == "precious"
+
+
+def test_study_with_other_vehicle_and_road(tmp_path):
+    assert main(["study", "--out", str(tmp_path / "tv"), "--parameters", "test-vehicle-front", "--gd-n0", "1e-4",
+                 "--speed", "8.33"]) == 0
+    data = json.loads((tmp_path / "tv" / "study.json").read_text())
+    assert data["parameters"]["name"] == "test-vehicle-front"
+    assert data["settings"]["road"]["gd_n0_m3"] == pytest.approx(1e-4)

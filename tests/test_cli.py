@@ -1,0 +1,136 @@
+"""The command line: JSON shapes, round trips with the library, errors without tracebacks."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from quartercar import build_model, closed_loop
+from quartercar.analysis import analytic_band_statistics, modal_analysis
+from quartercar.cli import main
+from quartercar.control import design_lqr
+from quartercar.road import RoadRoughness
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("model", ["lfm", "hfm-rt", "hfm-rb"])
+@pytest.mark.parametrize("parameters", ["c-class", "test-vehicle-front"])
+def test_modal_json_matches_library(capsys, model, parameters):
+    code, out, _ = run(capsys, "modal", "--model", model, "--parameters", parameters, "--format", "json")
+    assert code == 0
+    data = json.loads(out)
+    assert set(data) == {"model", "modes", "real_poles"}
+    expected = modal_analysis(build_model(model, parameters))
+    assert [m["label"] for m in data["modes"]] == [m.label for m in expected.modes]
+    for got, want in zip(data["modes"], expected.modes):
+        assert {"label", "damped_frequency_hz", "natural_frequency_hz", "damping_ratio"} <= set(got)
+        assert got["damped_frequency_hz"] == pytest.approx(want.damped_frequency_hz, rel=1e-12)
+
+
+def test_modal_table_and_csv(capsys):
+    code, out, _ = run(capsys, "modal", "--model", "hfm-rb")
+    assert code == 0 and "ring" in out and "top-mount" in out
+    code, out, _ = run(capsys, "modal", "--model", "lfm", "--format", "csv")
+    assert out.splitlines()[0].startswith(",kind,label,damped_frequency_hz")
+
+
+def test_bands_json_shape_and_values(capsys):
+    code, out, _ = run(capsys, "bands", "--model", "hfm-rb", "--controller", "lqr", "--actuator", "first-order",
+                       "--road-class", "D", "--speed", "25", "--format", "json")
+    assert code == 0
+    data = json.loads(out)
+    assert set(data) == {"bands", "force_rms", "settings"}
+    assert set(data["bands"]) == {"0-20", "20-50", "50-500"}
+    assert set(data["bands"]["0-20"]) == {"body_acc", "susp_defl", "tire_load"}
+    assert set(data["bands"]["50-500"]) == {"body_acc"}
+    from quartercar.actuators import with_first_order_lag
+
+    model = build_model("hfm-rb")
+    stats = analytic_band_statistics(closed_loop(with_first_order_lag(model), design_lqr(model).feedback),
+                                     RoadRoughness.from_class("D", 25.0))
+    assert data["bands"]["50-500"]["body_acc"] == pytest.approx(stats.bands["50-500"]["body_acc"], rel=1e-12)
+    assert data["force_rms"] == pytest.approx(stats.force_rms, rel=1e-12)
+    assert data["settings"]["road"]["gd_n0_m3"] == pytest.approx(1024e-6)
+
+
+def test_bands_gd_n0_and_table(capsys):
+    code, out, _ = run(capsys, "bands", "--model", "lfm", "--gd-n0", "2.56e-4")
+    assert code == 0 and "body_acc 50-500" in out
+
+
+def test_lqr_json(capsys):
+    code, out, _ = run(capsys, "lqr", "--model", "hfm-rb", "--weights", "40,100,40,16", "--format", "json")
+    data = json.loads(out)
+    gains = data["designs"][0]["gain"]
+    assert code == 0 and set(gains) == set(build_model("hfm-rb").state_names)
+    assert gains["body_vel"] == pytest.approx(design_lqr(build_model("hfm-rb")).feedback.to_dict()["body_vel"])
+
+
+def test_bode_writes_and_refuses_to_overwrite(capsys, tmp_path):
+    target = tmp_path / "bode.png"
+    code, out, _ = run(capsys, "bode", "--model", "lfm,hfm-rt,hfm-rb", "--out", str(target))
+    assert code == 0 and target.stat().st_size > 10_000
+    code, _, err = run(capsys, "bode", "--model", "lfm", "--out", str(target))
+    assert code == 2 and "exists" in err
+    code, _, _ = run(capsys, "bode", "--model", "lfm", "--controller", "lqr", "--out", str(target), "--overwrite")
+    assert code == 0
+    svg = tmp_path / "b.svg"
+    assert run(capsys, "bode", "--model", "hfm-rb", "--output", "ring_acc", "--out", str(svg))[0] == 0
+    assert svg.read_text().startswith("<?xml")
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["modal", "--model", "hfm_rb"], "did you mean 'hfm-rb'"),
+    (["modal", "--model", "lfm,hfm-rt"], "needs one"),
+    (["bands", "--model", "lfm", "--parameters", "c-clas"], "did you mean 'c-class'"),
+    (["bands", "--model", "lfm", "--parameters", "missing.toml"], "does not exist"),
+    (["bands", "--model", "lfm", "--road-class", "Z"], "ISO 8608 road class 'Z'"),
+    (["bands", "--model", "lfm", "--speed", "-3"], "must be > 0"),
+    (["bands", "--model", "lfm", "--method", "time"], "simulation engine"),
+    (["bands", "--model", "lfm", "--controller", "lqr", "--weights", "1,2"], "4 values"),
+    (["bands", "--model", "lfm", "--controller", "lqr", "--weights", "a,b,c,d"], "4 comma-separated numbers"),
+    (["bode", "--model", "lfm", "--output", "ring_acc", "--out", "x.png"], "unknown output 'ring_acc'"),
+    (["bode", "--model", "lfm", "--out", "x.jpg"], ".png, .svg or .pdf"),
+    (["modal", "--model", "lfm", "--actuator", "first-order", "--actuator-bandwidth", "-1"], "must be > 0"),
+])
+def test_user_errors_exit_2_with_a_message(capsys, argv, message):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and message in err and "Traceback" not in err and out == ""
+
+
+def test_bad_parameter_file(capsys, tmp_path):
+    path = tmp_path / "car.toml"
+    path.write_text("base = 'c-class'\n[parameters]\nbushing_stifness = 5e5\n")
+    code, _, err = run(capsys, "modal", "--model", "hfm-rb", "--parameters", str(path))
+    assert code == 2 and "did you mean 'bushing_stiffness'" in err and str(path) in err
+
+
+def test_identity_warning_is_printed_not_raised(capsys, tmp_path):
+    path = tmp_path / "soft.toml"
+    path.write_text("base = 'c-class'\n[parameters]\nbushing_stiffness = 2e5\n")
+    code, out, err = run(capsys, "bands", "--model", "hfm-rb", "--parameters", str(path), "--format", "json")
+    assert code == 0 and json.loads(out)["bands"]
+    assert "warning: parameter set" in err and "does not hold" in err
+
+
+@pytest.mark.parametrize("argv", [["modal"], ["frobnicate"], ["bands", "--model", "lfm", "--format", "xml"], []])
+def test_bad_usage_exits_2(argv):
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+
+
+def test_entry_point_help():
+    result = subprocess.run([sys.executable, "-m", "quartercar.cli", "--help"], capture_output=True, text=True)
+    assert result.returncode == 0
+    for command in ("modal", "bode", "lqr", "bands", "study"):
+        assert command in result.stdout
+    for command in ("modal", "bode", "lqr", "bands", "study"):
+        sub = subprocess.run([sys.executable, "-m", "quartercar.cli", command, "--help"], capture_output=True, text=True)
+        assert sub.returncode == 0 and "usage: quartercar" in sub.stdout
