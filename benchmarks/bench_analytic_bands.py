@@ -18,7 +18,7 @@ import numpy as np
 from quartercar import build_model, closed_loop
 from quartercar.actuators import with_first_order_lag
 from quartercar.analysis import BANDS, analytic_band_statistics, band_integral, frequency_response
-from quartercar.analysis.bands import BAND_INDICATORS
+from quartercar.evaluation import BAND_INDICATORS
 from quartercar.control import design_lqr
 from quartercar.road import RoadRoughness
 

@@ -1,4 +1,5 @@
-"""What the signals and statistics mean: comparisons between model variants (``SPEC.md`` section 9).
+"""What the signals and statistics mean (``SPEC.md`` section 9): band statistics of recorded
+signals, and comparisons between model variants.
 
 For variants ``X_0, X_1, ..., X_m`` of one indicator (e.g. LFM, HFM-RT, HFM-RB), the
 change each modelling step adds, relative to the first variant, is
@@ -15,8 +16,9 @@ from typing import Mapping
 import numpy as np
 
 from .errors import InputError
+from .evaluation import BAND_INDICATORS, BANDS, BandStatistics
 
-__all__ = ["Comparison", "compare_variants"]
+__all__ = ["Comparison", "compare_variants", "time_domain_statistics"]
 
 
 @dataclass(frozen=True)
@@ -86,3 +88,59 @@ def compare_variants(values: Mapping[str, Mapping[str, float]]) -> Comparison:
     total = np.sum(np.abs(changes), axis=0)
     contributions = np.divide(changes, total, out=np.zeros_like(changes), where=total > 0) * 100.0
     return Comparison(variants, indicators, table, changes, contributions)
+
+
+# -- time-domain band statistics ---------------------------------------------------------------------
+def time_domain_statistics(result, segment_s: float | None = None, method: str = "welch",
+                           indicators: Mapping[str, tuple[str, ...]] | None = None,
+                           bands: Mapping[str, tuple[float, float]] | None = None) -> BandStatistics:
+    """Band RMS values, effort and the ISO 2631-1 weighted RMS of a simulation after its transient.
+
+    Parameters
+    ----------
+    result : SimulationResult
+    segment_s : float, optional
+        Welch segment [s]; default :data:`quartercar.spectra.DEFAULT_SEGMENT_S`.
+    method : {"welch", "filter"}
+        Band RMS as the integral of the Welch PSD over the band, or as the RMS after an
+        ideal zero-phase (FFT) band-pass: two independent estimates of the same quantity.
+
+    Returns
+    -------
+    BandStatistics
+        ``extra`` holds ``J_u`` = ``int u^2 dt`` [N^2 s], ``force_peak`` [N],
+        ``body_acc_wk_rms`` [m/s^2] (W_k-weighted, from the Welch PSD) and the record length.
+    """
+    from .spectra import DEFAULT_SEGMENT_S, band_power, band_rms_filtered, welch_psd, wk_weighting
+
+    if method not in ("welch", "filter"):
+        raise InputError(f"method must be 'welch' or 'filter', got {method!r}")
+    indicators = indicators or BAND_INDICATORS
+    bands = bands or BANDS
+    segment_s = segment_s or DEFAULT_SEGMENT_S
+    fs = result.sample_rate_hz
+    names = sorted({n for outs in indicators.values() for n in outs} | ({"body_acc"} & set(result.signals)))
+    missing = [n for n in names if n not in result.signals]
+    if missing:
+        raise InputError(f"the simulation did not record {missing}; record them with outputs=[...]")
+    steady = {n: result.steady(n) for n in names}
+    spectrum = welch_psd(steady, fs, segment_s)
+    values = {}
+    for band, outs in indicators.items():
+        f1, f2 = bands[band]
+        if f2 > fs / 2:
+            raise InputError(f"band {band} Hz reaches above the Nyquist frequency {fs / 2:g} Hz of the record")
+        if method == "welch":
+            values[band] = {o: float(np.sqrt(band_power(spectrum.frequency_hz, spectrum.psd[o], f1, f2))) for o in outs}
+        else:
+            values[band] = {o: band_rms_filtered(steady[o], fs, f1, f2) for o in outs}
+    extra = {"record_s": steady[names[0]].size / fs, "segment_s": segment_s, "method": method}
+    if "body_acc" in steady:
+        weighted = spectrum.psd["body_acc"] * wk_weighting(spectrum.frequency_hz) ** 2
+        extra["body_acc_wk_rms"] = float(np.sqrt(band_power(spectrum.frequency_hz, weighted, 0.0, fs / 2)))
+    force_rms = 0.0
+    if "force" in result.signals:
+        u = result.steady("force")
+        force_rms = float(np.sqrt(np.mean(u**2)))
+        extra.update({"J_u": float(np.sum(u**2) / fs), "force_peak": float(np.max(np.abs(u)))})
+    return BandStatistics(values, force_rms, {**result.settings, "method": f"time ({method})"}, extra)

@@ -96,7 +96,7 @@ def test_statistics_scale_with_road_level():
         for out, v in values.items():
             assert d.bands[band][out] == pytest.approx(2 * v, rel=1e-12)
     assert d.force_rms == pytest.approx(2 * c.force_rms, rel=1e-12)
-    assert set(c.to_dict()) == {"bands", "force_rms", "settings"}
+    assert {"bands", "force_rms", "settings", "body_acc_wk_rms"} <= set(c.to_dict())
 
 
 def test_iso8608_levels():

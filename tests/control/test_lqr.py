@@ -94,3 +94,27 @@ def test_emulated_gain_pads_the_actuator_state():
     assert row[-1] == 0.0 and np.array_equal(row[:-1], design.gain)
     with pytest.raises(InputError, match="does not have"):
         design_lqr(lagged, LqrWeights(command_weight=1e-8)).feedback.aligned(model.state_names)
+
+
+def test_discrete_lqr_tends_to_continuous():
+    """dlqr on the ZOH plant with the exactly sampled cost -> continuous gain as T -> 0 (first order in T)."""
+    from quartercar.control import design_discrete_lqr
+
+    model = build_model("lfm")
+    continuous = design_lqr(model).gain
+    errors = [np.abs(design_discrete_lqr(model, T).gain / continuous - 1).max() for T in (1e-3, 1e-4, 1e-5)]
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[2] < 2e-3
+    assert errors[1] / errors[2] == pytest.approx(10, rel=0.3)
+
+
+def test_sampled_cost_closed_form():
+    """Van Loan on a scalar: x' = a x + b u held; int_0^T q x^2 dt with x(t) = e^{at} x0 is q x0^2 (e^{2aT}-1)/(2a)."""
+    from quartercar.control.lqr import discretize_cost
+
+    a, b, q, T = -2.0, 1.0, 3.0, 0.1
+    phi, gamma, q_d, r_d, n_d = discretize_cost(np.array([[a]]), np.array([[b]]), np.array([[q]]),
+                                                np.array([[0.0]]), np.array([[0.0]]), T)
+    assert phi[0, 0] == pytest.approx(np.exp(a * T))
+    assert gamma[0, 0] == pytest.approx(b * (np.exp(a * T) - 1) / a)
+    assert q_d[0, 0] == pytest.approx(q * (np.exp(2 * a * T) - 1) / (2 * a), rel=1e-12)

@@ -2,8 +2,10 @@
 
 from .modal import ModalResult, Mode, RealPole, modal_analysis, modal_deviation
 from .frequency import FrequencyResponse, frequency_response, log_frequency_grid
-from .bands import BANDS, BandStatistics, band_integral, analytic_band_statistics
+from ..evaluation import BANDS, BAND_INDICATORS, BandStatistics
+from .bands import analytic_band_statistics, band_integral, total_variance
 
 __all__ = ["ModalResult", "Mode", "RealPole", "modal_analysis", "modal_deviation", "FrequencyResponse",
-           "frequency_response", "log_frequency_grid", "BANDS", "BandStatistics", "band_integral",
+           "frequency_response", "log_frequency_grid", "BANDS", "BAND_INDICATORS", "BandStatistics", "band_integral",
+           "total_variance",
            "analytic_band_statistics"]

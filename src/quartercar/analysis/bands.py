@@ -20,25 +20,17 @@ adaptive quadrature split at the modal frequencies.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 import scipy.integrate
 import scipy.linalg
 
 from ..errors import InputError
+from ..evaluation import BAND_INDICATORS, BANDS, BandStatistics
 from ..road import RoadRoughness
 from ..statespace import LinearSystem
 
-__all__ = ["BANDS", "BAND_INDICATORS", "BandStatistics", "band_integral", "total_variance",
-           "analytic_band_statistics", "check_stable"]
-
-#: The frequency bands of the evaluation framework [Hz].
-BANDS: dict[str, tuple[float, float]] = {"0-20": (0.0, 20.0), "20-50": (20.0, 50.0), "50-500": (50.0, 500.0)}
-
-#: Indicators evaluated per band.
-BAND_INDICATORS: dict[str, tuple[str, ...]] = {"0-20": ("body_acc", "susp_defl", "tire_load"),
-                                               "20-50": ("body_acc",), "50-500": ("body_acc",)}
+__all__ = ["band_integral", "total_variance", "analytic_band_statistics", "check_stable", "wk_weighted",
+           "with_road_shape"]
 
 #: Eigenvector condition number above which the closed form gives way to quadrature.
 _MAX_CONDITION = 1e8
@@ -124,37 +116,6 @@ def total_variance(system: LinearSystem, velocity_psd: float) -> np.ndarray:
     return np.where(system.D != 0, np.inf, var)
 
 
-@dataclass(frozen=True)
-class BandStatistics:
-    """Band-limited RMS values and the RMS force of one controlled or passive system.
-
-    Attributes
-    ----------
-    bands : dict
-        ``{"0-20": {"body_acc": [m/s^2], "susp_defl": [m], "tire_load": [N]}, "20-50": {...}, "50-500": {...}}``
-    force_rms : float
-        RMS actuator force [N] over 0-inf (0 for the passive system).
-    settings : dict
-        How it was computed (system, road, method).
-    """
-
-    bands: dict
-    force_rms: float
-    settings: dict = field(default_factory=dict)
-
-    def value(self, band: str, output: str) -> float:
-        return self.bands[band][output]
-
-    def indicators(self) -> dict[str, float]:
-        """Flat ``{"body_acc 0-20": value, ...}`` in the order of :data:`BAND_INDICATORS`."""
-        return {f"{out} {band}": self.bands[band][out] for band, outs in BAND_INDICATORS.items() for out in outs
-                if band in self.bands and out in self.bands[band]}
-
-    def to_dict(self) -> dict:
-        return {"bands": {b: dict(v) for b, v in self.bands.items()}, "force_rms": self.force_rms,
-                "settings": dict(self.settings)}
-
-
 def analytic_band_statistics(system: LinearSystem, road: RoadRoughness,
                              indicators: dict[str, tuple[str, ...]] | None = None,
                              bands: dict[str, tuple[float, float]] | None = None) -> BandStatistics:
@@ -165,6 +126,8 @@ def analytic_band_statistics(system: LinearSystem, road: RoadRoughness,
     system : LinearSystem
         Open or closed loop with outputs including those in ``indicators`` and ``force``.
     road : RoadRoughness
+        Level and speed; with ``n_min > 0`` the road velocity is high-passed at ``n_min v``
+        exactly as :func:`quartercar.road.white_velocity_road` synthesises it.
     indicators : dict, optional
         Band name -> outputs; default :data:`BAND_INDICATORS`.
     bands : dict, optional
@@ -176,10 +139,11 @@ def analytic_band_statistics(system: LinearSystem, road: RoadRoughness,
     >>> from quartercar.road import RoadRoughness
     >>> stats = analytic_band_statistics(build_model("lfm").open_loop(), RoadRoughness.from_class("C", 20.0))
     >>> round(stats.value("0-20", "body_acc"), 4)
-    1.5676
+    1.5619
     """
     indicators = indicators or BAND_INDICATORS
     bands = bands or BANDS
+    system = with_road_shape(system, road)
     out = {}
     for band, names in indicators.items():
         if band not in bands:
@@ -190,4 +154,46 @@ def analytic_band_statistics(system: LinearSystem, road: RoadRoughness,
     force_rms = 0.0
     if "force" in system.output_names:
         force_rms = float(np.sqrt(total_variance(system.select("force"), road.velocity_psd)[0]))
-    return BandStatistics(out, force_rms, {"system": system.name, "method": "analytic", "road": road.to_dict()})
+    extra = {}
+    if "body_acc" in system.output_names:
+        extra["body_acc_wk_rms"] = float(np.sqrt(total_variance(wk_weighted(system.select("body_acc")),
+                                                                road.velocity_psd)[0]))
+    return BandStatistics(out, force_rms, {"system": system.name, "method": "analytic", "road": road.to_dict()},
+                          extra)
+
+
+def with_road_shape(system: LinearSystem, road: RoadRoughness) -> LinearSystem:
+    """``system`` driven through the road's first-order high-pass ``s / (s + w_0)``, ``w_0 = 2 pi n_min v``.
+
+    The input of the result is white road velocity of level ``G_w``; unchanged when ``n_min = 0``.
+    """
+    w0 = road.cutoff_rad_s
+    if w0 == 0:
+        return system
+    n = system.A.shape[0]
+    # filter state xf' = -w0 xf + w; shaped velocity = w - w0 xf
+    A = np.block([[system.A, -w0 * system.B[:, None]], [np.zeros((1, n)), np.array([[-w0]])]])
+    B = np.concatenate([system.B, [1.0]])
+    C = np.column_stack([system.C, -w0 * system.D])
+    return LinearSystem(A, B, C, system.D.copy(), system.state_names + ("road_high_pass",), system.output_names,
+                        system.dofs, system.name)
+
+
+def wk_weighted(system: LinearSystem) -> LinearSystem:
+    """``system`` (one output) followed by the ISO 2631-1 ``W_k`` filter, as one system.
+
+    Its total variance is the exact ``W_k``-weighted RMS^2 of the output.
+    """
+    from ..spectra import wk_state_space
+
+    if len(system.output_names) != 1:
+        raise InputError("wk_weighted needs a single-output system")
+    aw, bw, cw, dw = wk_state_space()
+    n, m = system.A.shape[0], aw.shape[0]
+    c, d = system.C[0], system.D[0]
+    A = np.block([[system.A, np.zeros((n, m))], [bw @ c[None, :], aw]])
+    B = np.concatenate([system.B, bw[:, 0] * d])
+    C = np.concatenate([dw[0, 0] * c, cw[0]])[None, :]
+    names = system.state_names + tuple(f"wk_{i}" for i in range(m))
+    return LinearSystem(A, B, C, np.array([dw[0, 0] * d]), names, (f"{system.output_names[0]}_wk",),
+                        system.dofs, system.name)

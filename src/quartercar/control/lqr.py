@@ -21,7 +21,8 @@ import scipy.linalg
 from ..errors import InputError, check_finite_number
 from ..statespace import Model, StateFeedback, closed_loop
 
-__all__ = ["LqrWeights", "DEFAULT_WEIGHTS", "unified_objective", "lqr_gain", "LqrDesign", "design_lqr"]
+__all__ = ["LqrWeights", "DEFAULT_WEIGHTS", "unified_objective", "lqr_gain", "LqrDesign", "design_lqr",
+           "discretize_cost", "design_discrete_lqr"]
 
 
 @dataclass(frozen=True)
@@ -173,3 +174,50 @@ def design_lqr(model: Model, weights: LqrWeights = DEFAULT_WEIGHTS) -> LqrDesign
     feedback = StateFeedback(K[0], model.state_names)
     poles = closed_loop(model, feedback).poles
     return LqrDesign(feedback, P, weights, model.name, poles)
+
+
+def discretize_cost(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, N: np.ndarray,
+                    period_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """ZOH plant and exact sampled cost over one period (Van Loan).
+
+    With ``u`` held over ``[0, T)``, ``int_0^T [x; u]' [[Q, N], [N', R]] [x; u] dt =
+    [x_0; u]' [[Q_d, N_d], [N_d', R_d]] [x_0; u]``.
+
+    Returns
+    -------
+    Phi, Gamma, Q_d, R_d, N_d
+    """
+    n, m = A.shape[0], B.shape[1]
+    a_aug = np.zeros((n + m, n + m))
+    a_aug[:n, :n], a_aug[:n, n:] = A, B
+    q_aug = np.block([[Q, N], [N.T, R]])
+    size = n + m
+    van_loan = np.zeros((2 * size, 2 * size))
+    van_loan[:size, :size] = -a_aug.T
+    van_loan[:size, size:] = q_aug
+    van_loan[size:, size:] = a_aug
+    e = scipy.linalg.expm(van_loan * period_s)
+    phi_aug = e[size:, size:]
+    cost = phi_aug.T @ e[:size, size:]
+    cost = 0.5 * (cost + cost.T)
+    return phi_aug[:n, :n], phi_aug[:n, n:], cost[:n, :n], cost[n:, n:], cost[:n, n:]
+
+
+def design_discrete_lqr(model: Model, period_s: float, weights: LqrWeights = DEFAULT_WEIGHTS) -> LqrDesign:
+    """Discrete LQR at the control period: ``dlqr`` on the ZOH plant with the exactly sampled cost.
+
+    ``u_k = -K x_k`` held over each period minimises the same continuous objective as
+    :func:`design_lqr` among held commands. As ``period_s -> 0`` the gain tends to the
+    continuous one (tested).
+    """
+    check_finite_number(period_s, "control period [s]", strictly_positive=True)
+    Q, R, N = unified_objective(model, weights)
+    phi, gamma, q_d, r_d, n_d = discretize_cost(model.A, model.B_u[:, None], Q, R, N, period_s)
+    try:
+        P = scipy.linalg.solve_discrete_are(phi, gamma, q_d, r_d, s=n_d)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise InputError(f"the discrete Riccati equation has no stabilising solution ({exc})") from None
+    K = np.linalg.solve(r_d + gamma.T @ P @ gamma, gamma.T @ P @ phi + n_d.T)
+    feedback = StateFeedback(K[0], model.state_names)
+    poles = np.log(np.linalg.eigvals(phi - gamma @ K).astype(complex)) / period_s
+    return LqrDesign(feedback, P, weights, f"{model.name} (discrete, T = {period_s:g} s)", poles)

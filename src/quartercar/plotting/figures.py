@@ -6,7 +6,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..analysis.bands import BANDS
+from ..evaluation import BANDS
 from ..analysis.frequency import FrequencyResponse
 from ..metrics import Comparison
 

@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 
 from .. import __version__
 from ..actuators import DEFAULT_BANDWIDTH_RAD_S, with_first_order_lag
-from ..analysis.bands import BandStatistics, analytic_band_statistics
+from ..analysis.bands import analytic_band_statistics
+from ..evaluation import BandStatistics
 from ..analysis.frequency import FrequencyResponse, frequency_response
 from ..analysis.modal import ModalResult, modal_analysis, modal_deviation
 from ..control.lqr import DEFAULT_WEIGHTS, LqrDesign, LqrWeights, design_lqr

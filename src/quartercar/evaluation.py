@@ -1,0 +1,50 @@
+"""The frequency-banded evaluation framework (``SPEC.md`` section 9): bands, indicators and the
+container of their values, shared by the analytic and the time-domain methods."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+__all__ = ["BANDS", "BAND_INDICATORS", "BandStatistics"]
+
+#: The frequency bands of the evaluation framework [Hz].
+BANDS: dict[str, tuple[float, float]] = {"0-20": (0.0, 20.0), "20-50": (20.0, 50.0), "50-500": (50.0, 500.0)}
+
+#: Indicators evaluated per band: B1 ride comfort and road holding, B2 vibration-acoustic
+#: transition, B3 in-cabin structure-borne noise.
+BAND_INDICATORS: dict[str, tuple[str, ...]] = {"0-20": ("body_acc", "susp_defl", "tire_load"),
+                                               "20-50": ("body_acc",), "50-500": ("body_acc",)}
+
+
+@dataclass(frozen=True)
+class BandStatistics:
+    """Band-limited RMS values and effort figures of one passive or controlled run.
+
+    Attributes
+    ----------
+    bands : dict
+        ``{"0-20": {"body_acc": [m/s^2], "susp_defl": [m], "tire_load": [N]}, "20-50": {...}, "50-500": {...}}``
+    force_rms : float
+        RMS actuator force [N] (analytic: over 0-inf; time domain: of the record after the transient).
+    settings : dict
+        How it was computed.
+    extra : dict
+        Further figures: ``J_u`` [N^2 s], ``force_peak`` [N], ``body_acc_wk_rms`` [m/s^2], ...
+    """
+
+    bands: dict
+    force_rms: float
+    settings: dict = field(default_factory=dict)
+    extra: dict = field(default_factory=dict)
+
+    def value(self, band: str, output: str) -> float:
+        return self.bands[band][output]
+
+    def indicators(self) -> dict[str, float]:
+        """Flat ``{"body_acc 0-20": value, ...}`` in the order of :data:`BAND_INDICATORS`."""
+        return {f"{out} {band}": self.bands[band][out] for band, outs in BAND_INDICATORS.items() for out in outs
+                if band in self.bands and out in self.bands[band]}
+
+    def to_dict(self) -> dict:
+        return {"bands": {b: dict(v) for b, v in self.bands.items()}, "force_rms": self.force_rms,
+                **self.extra, "settings": dict(self.settings)}

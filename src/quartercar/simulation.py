@@ -1,0 +1,489 @@
+"""The sampled-data engine (``SPEC.md`` section 8): continuous plant, digital controller.
+
+The plant ``x' = A x + B_u u + B_w w`` (with the actuator state when the model has one)
+is discretised exactly at the plant step ``h`` with zero-order-held inputs (matrix
+exponential). The road velocity is held per plant step. At ``t_k = k T`` (``T = 1/f_c = N h``)
+the controller samples the state and returns a command, applied ``tau = D h`` later and held
+until the next command takes over.
+
+Notes
+-----
+With ``D = q N + r`` (``0 <= r < N``), the command active during period ``k`` is
+``u_{k-q-1}`` for its first ``r`` plant steps and ``u_{k-q}`` for the rest. The engine steps
+only at the control rate with the exact lifted maps
+
+.. math:: x_{k+1} = \\Phi^N x_k + g_{old} u_{k-q-1} + g_{new} u_{k-q} + G_w w_{[k]},
+
+where ``w_[k]`` are the ``N`` road samples of the period, and recovers every plant-rate output
+``y_{kN+i} = C x_{kN+i} + D_u u + D_w w`` afterwards with one matrix product per chunk of
+periods (the per-period output maps are precomputed). Nothing is approximated: the result
+equals stepping ``x_{j+1} = Phi x_j + Gamma_u u_j + Gamma_w w_j`` at every plant step (tested),
+in far fewer operations. Linear controllers (``linear_gain``) run the control-rate recursion
+compiled with numba; others are called once per control period from Python.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+import scipy.linalg
+
+from .errors import InputError, check_finite_number, unknown_name_error
+from .road import RoadInput
+from .statespace import Model
+
+__all__ = ["LoopSettings", "ActuatorLimits", "SimulationResult", "discretize", "LiftedPlant", "simulate_loop",
+           "DEFAULT_OUTPUTS"]
+
+#: Signals recorded by default at the plant rate.
+DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force")
+_REL = 1e-9  # tolerance for "a whole multiple of the plant step"
+
+
+def _whole_steps(value_s: float, step_s: float, what: str, allow_zero: bool) -> int:
+    ratio = value_s / step_s
+    steps = int(round(ratio))
+    if abs(ratio - steps) > _REL * max(1.0, ratio) or (steps == 0 and not allow_zero):
+        low, high = max(math.floor(ratio), 0 if allow_zero else 1), max(math.ceil(ratio), 1)
+        raise InputError(f"{what} = {value_s:.6g} s is not a whole multiple of the plant step {step_s:g} s; "
+                         f"nearest valid: {low * step_s:.6g} s ({low} steps) or {high * step_s:.6g} s ({high} steps)")
+    return steps
+
+
+@dataclass(frozen=True)
+class LoopSettings:
+    """Timing of the sampled-data loop.
+
+    Parameters
+    ----------
+    control_rate_hz : float
+        Controller rate ``f_c`` [Hz]; ``1/f_c`` must be a whole multiple of ``plant_step_s``.
+    delay_s : float
+        Delay ``tau`` [s] from sampling to applying a command; a whole multiple of ``plant_step_s``.
+    plant_step_s : float
+        Plant step ``h`` [s].
+
+    Examples
+    --------
+    >>> LoopSettings(1000.0).steps_per_period
+    10
+    >>> LoopSettings(3000.0)
+    Traceback (most recent call last):
+    ...
+    quartercar.errors.InputError: control period 1/f_c = 0.000333333 s is not a whole multiple of the plant step 0.0001 s; nearest valid: 0.0003 s (3 steps) or 0.0004 s (4 steps), i.e. control rates 3333.33 Hz or 2500 Hz
+    """
+
+    control_rate_hz: float = 1000.0
+    delay_s: float = 0.0
+    plant_step_s: float = 1e-4
+
+    def __post_init__(self) -> None:
+        check_finite_number(self.control_rate_hz, "control_rate_hz", strictly_positive=True)
+        check_finite_number(self.delay_s, "delay_s", minimum=0.0)
+        check_finite_number(self.plant_step_s, "plant_step_s", strictly_positive=True)
+        try:
+            _whole_steps(1.0 / self.control_rate_hz, self.plant_step_s, "control period 1/f_c", False)
+        except InputError as exc:
+            ratio = 1.0 / (self.control_rate_hz * self.plant_step_s)
+            low, high = max(math.floor(ratio), 1), max(math.ceil(ratio), 1)
+            raise InputError(f"{exc}, i.e. control rates {1 / (low * self.plant_step_s):g} Hz or "
+                             f"{1 / (high * self.plant_step_s):g} Hz") from None
+        _whole_steps(self.delay_s, self.plant_step_s, "delay tau", True)
+
+    @property
+    def steps_per_period(self) -> int:
+        """``N = 1 / (f_c h)``."""
+        return int(round(1.0 / (self.control_rate_hz * self.plant_step_s)))
+
+    @property
+    def delay_steps(self) -> int:
+        """``D = tau / h``."""
+        return int(round(self.delay_s / self.plant_step_s))
+
+    @property
+    def control_period_s(self) -> float:
+        return self.steps_per_period * self.plant_step_s
+
+
+@dataclass(frozen=True)
+class ActuatorLimits:
+    """Limits applied to each command at its control update.
+
+    Parameters
+    ----------
+    force_limit_n : float, optional
+        ``|u| <= F_max`` [N].
+    rate_limit_n_per_s : float, optional
+        ``|u_k - u_{k-1}| <= rate T`` [N/s].
+    """
+
+    force_limit_n: float | None = None
+    rate_limit_n_per_s: float | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("force_limit_n", "rate_limit_n_per_s"):
+            if getattr(self, name) is not None:
+                check_finite_number(getattr(self, name), name, strictly_positive=True)
+
+    def apply(self, command: float, previous: float, period_s: float) -> float:
+        if self.rate_limit_n_per_s is not None:
+            step = self.rate_limit_n_per_s * period_s
+            command = min(max(command, previous - step), previous + step)
+        if self.force_limit_n is not None:
+            command = min(max(command, -self.force_limit_n), self.force_limit_n)
+        return command
+
+    @property
+    def active(self) -> bool:
+        return self.force_limit_n is not None or self.rate_limit_n_per_s is not None
+
+
+def discretize(A: np.ndarray, B: np.ndarray, step_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact zero-order-hold discretisation: ``Phi = e^{A h}``, ``Gamma = int_0^h e^{A s} ds B``.
+
+    Uses one matrix exponential of ``[[A, B], [0, 0]] h`` (valid for singular ``A``).
+    """
+    n, m = A.shape[0], B.shape[1]
+    block = np.zeros((n + m, n + m))
+    block[:n, :n] = A
+    block[:n, n:] = B
+    e = scipy.linalg.expm(block * step_s)
+    return e[:n, :n], e[:n, n:]
+
+
+class LiftedPlant:
+    """The exact maps over one control period, for states and for plant-rate outputs.
+
+    Parameters
+    ----------
+    plant : Model
+    loop : LoopSettings
+    outputs : sequence of str
+        Outputs to reconstruct at the plant rate.
+    """
+
+    def __init__(self, plant: Model, loop: LoopSettings, outputs: Sequence[str]):
+        n, N = plant.n_states, loop.steps_per_period
+        r = loop.delay_steps % N
+        idx = []
+        for name in outputs:
+            if name not in plant.output_names:
+                raise unknown_name_error("output", name, plant.output_names, f"model '{plant.name}'")
+            idx.append(plant.output_names.index(name))
+        C, D_u, D_w = plant.C[idx], plant.D_u[idx], plant.D_w[idx]
+        phi, gamma = discretize(plant.A, np.column_stack([plant.B_u, plant.B_w]), loop.plant_step_s)
+        self.phi_step, self.gamma_u_step, self.gamma_w_step = phi, gamma[:, 0], gamma[:, 1]
+        powers = [np.eye(n)]
+        for _ in range(N):
+            powers.append(powers[-1] @ phi)
+        P = np.array([p @ self.gamma_u_step for p in powers[:N]])  # P[m] = Phi^m Gamma_u
+        Q = np.array([p @ self.gamma_w_step for p in powers[:N]])
+        self.phi_period = powers[N]
+        self.g_old = P[N - 1 - np.arange(r)].sum(axis=0) if r else np.zeros(n)
+        self.g_new = P[N - 1 - np.arange(r, N)].sum(axis=0)
+        self.g_road = Q[::-1].T.copy()  # column l: Phi^(N-1-l) Gamma_w
+        p = len(idx)
+        out_state = np.empty((N, p, n))
+        out_old = np.zeros((N, p))
+        out_new = np.zeros((N, p))
+        out_road = np.zeros((N, p, N))
+        for i in range(N):
+            out_state[i] = C @ powers[i]
+            for l in range(i):
+                effect = C @ P[i - 1 - l]
+                if l < r:
+                    out_old[i] += effect
+                else:
+                    out_new[i] += effect
+                out_road[i, :, l] = C @ Q[i - 1 - l]
+            out_road[i, :, i] = D_w
+            if i < r:
+                out_old[i] += D_u
+            else:
+                out_new[i] += D_u
+        self.out_state = out_state.reshape(N * p, n)
+        self.out_old, self.out_new = out_old.reshape(N * p), out_new.reshape(N * p)
+        self.out_road = out_road.reshape(N * p, N)
+        self.outputs = tuple(outputs)
+        self.n_states, self.steps, self.delay_periods, self.delay_remainder = n, N, loop.delay_steps // N, r
+
+    def closed_loop_matrix(self, gain: np.ndarray) -> np.ndarray:
+        """Control-rate transition of ``[x_k, u_{k-1}, ..., u_{k-q-1}]`` under ``u_k = -K x_k``."""
+        n, q = self.n_states, self.delay_periods
+        m = n + q + 1
+        M = np.zeros((m, m))
+        M[:n, :n] = self.phi_period
+        M[:n, n + q] += self.g_old  # u_{k-q-1}
+        if q == 0:
+            M[:n, :n] -= np.outer(self.g_new, gain)
+        else:
+            M[:n, n + q - 1] += self.g_new  # u_{k-q}
+        M[n, :n] = -gain  # history shifts: newest first
+        for j in range(1, q + 1):
+            M[n + j, n + j - 1] = 1.0
+        return M
+
+
+def _recursion_python(lifted, road_force, controller, limits, period_s, progress):
+    K = road_force.shape[0]
+    n, q = lifted.n_states, lifted.delay_periods
+    X = np.empty((K, n))
+    U = np.zeros(K)
+    x = np.zeros(n)
+    previous = 0.0
+    bar = _progress_bar(K, progress)
+    limit = 1e12
+    for k in range(K):
+        X[k] = x
+        u = float(controller.command(k * period_s, x.copy()))
+        if not math.isfinite(u):
+            raise InputError(f"the controller returned {u!r} at t = {k * period_s:.6g} s")
+        u = limits.apply(u, previous, period_s)
+        U[k] = previous = u
+        u_old = U[k - q - 1] if k - q - 1 >= 0 else 0.0
+        u_new = U[k - q] if k - q >= 0 else 0.0
+        x = lifted.phi_period @ x + lifted.g_old * u_old + lifted.g_new * u_new + road_force[k]
+        if k % 1000 == 999:
+            if not np.all(np.abs(x) < limit):
+                raise InputError(f"the closed loop diverged: state magnitude {np.abs(x).max():.3g} at "
+                                 f"t = {(k + 1) * period_s:.6g} s")
+            if bar is not None:
+                bar.update(1000)
+    if bar is not None:
+        bar.close()
+    return X, U
+
+
+def _progress_bar(total, progress):
+    if progress is None:
+        progress = sys.stderr.isatty()
+    if not progress or total < 20_000:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="period", desc="simulating", file=sys.stderr, leave=False)
+
+
+_COMPILED = None
+
+
+def _compiled_recursion():
+    """The control-rate recursion of a linear state-feedback loop, compiled once (numba, cached)."""
+    global _COMPILED
+    if _COMPILED is None:
+        from numba import njit
+
+        @njit(cache=True)
+        def recursion(phi, g_old, g_new, road_force, gain, q, force_limit, rate_step):
+            K, n = road_force.shape
+            X = np.empty((K, n))
+            U = np.zeros(K)
+            x = np.zeros(n)
+            x_new = np.empty(n)
+            previous = 0.0
+            for k in range(K):
+                u = 0.0
+                for i in range(n):
+                    X[k, i] = x[i]
+                    u -= gain[i] * x[i]
+                if rate_step > 0:
+                    u = min(max(u, previous - rate_step), previous + rate_step)
+                if force_limit > 0:
+                    u = min(max(u, -force_limit), force_limit)
+                U[k] = u
+                previous = u
+                u_old = U[k - q - 1] if k - q - 1 >= 0 else 0.0
+                u_new = U[k - q] if k - q >= 0 else 0.0
+                for i in range(n):
+                    acc = g_old[i] * u_old + g_new[i] * u_new + road_force[k, i]
+                    for j in range(n):
+                        acc += phi[i, j] * x[j]
+                    x_new[i] = acc
+                for i in range(n):
+                    x[i] = x_new[i]
+            return X, U
+
+        _COMPILED = recursion
+    return _COMPILED
+
+
+@dataclass
+class SimulationResult:
+    """Signals of one run, recorded at the plant rate.
+
+    Attributes
+    ----------
+    signals : dict
+        Output name -> array [SI units] at ``sample_rate_hz``.
+    sample_rate_hz : float
+    commands : ndarray
+        Command computed at each control instant [N].
+    control_rate_hz : float
+    transient_s : float
+        Start-up time to discard before metrics [s].
+    settings : dict
+        Everything needed to repeat the run.
+    """
+
+    signals: dict
+    sample_rate_hz: float
+    commands: np.ndarray
+    control_rate_hz: float
+    transient_s: float = 2.0
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def n_samples(self) -> int:
+        return len(next(iter(self.signals.values())))
+
+    @property
+    def time(self) -> np.ndarray:
+        """Sample times [s] (made on request; not stored)."""
+        return np.arange(self.n_samples) / self.sample_rate_hz
+
+    def steady(self, name: str) -> np.ndarray:
+        """The named signal after the transient."""
+        start = int(round(self.transient_s * self.sample_rate_hz))
+        if start >= self.n_samples:
+            raise InputError(f"the transient ({self.transient_s:g} s) is as long as the record "
+                             f"({self.n_samples / self.sample_rate_hz:g} s)")
+        return self.signals[name][start:]
+
+    def decimate(self, rate_hz: float, anti_alias: bool = True) -> "SimulationResult":
+        """Resample to ``rate_hz`` (an integer divisor of the sample rate).
+
+        With ``anti_alias`` a zero-phase FIR low-pass (``scipy.signal.decimate``, Hamming
+        window, order 20 per stage, stages of at most 10) removes what would alias; it is flat
+        in the pass band (a Chebyshev IIR would ripple by 0.1 dB, 1 % on band RMS). Without,
+        every q-th sample is kept (aliasing included, as a plain sampler would).
+        """
+        from scipy.signal import decimate
+
+        factor = self.sample_rate_hz / rate_hz
+        q = int(round(factor))
+        if q < 1 or abs(factor - q) > 1e-9 * factor:
+            raise InputError(f"analysis rate {rate_hz:g} Hz must divide the sample rate {self.sample_rate_hz:g} Hz "
+                             f"by a whole number")
+        signals = {}
+        for name, x in self.signals.items():
+            if q == 1:
+                signals[name] = x.copy()
+            elif anti_alias:
+                y = x
+                remaining = q
+                while remaining > 1:  # scipy recommends stages of at most 13
+                    stage = next(s for s in (10, 8, 5, 4, 3, 2, remaining) if remaining % s == 0)
+                    y = decimate(y, stage, ftype="fir", zero_phase=True)
+                    remaining //= stage
+                signals[name] = y
+            else:
+                signals[name] = x[::q].copy()
+        return SimulationResult(signals, self.sample_rate_hz / q, self.commands, self.control_rate_hz,
+                                self.transient_s, {**self.settings, "decimated_to_hz": self.sample_rate_hz / q,
+                                                   "anti_alias": anti_alias})
+
+    def to_frame(self):
+        """Signals as a :class:`pandas.DataFrame` indexed by time [s]."""
+        import pandas as pd
+
+        return pd.DataFrame(self.signals, index=pd.Index(self.time, name="time_s"))
+
+    def metrics(self, **options):
+        """Band RMS values and effort (:func:`quartercar.metrics.time_domain_statistics`)."""
+        from .metrics import time_domain_statistics
+
+        return time_domain_statistics(self, **options)
+
+
+def simulate_loop(plant: Model, controller, road: RoadInput, loop: LoopSettings,
+                  outputs: Sequence[str] = DEFAULT_OUTPUTS, limits: ActuatorLimits | None = None,
+                  transient_s: float = 2.0, progress: bool | None = False,
+                  settings: dict | None = None) -> SimulationResult:
+    """Run the sampled-data loop over the whole road record.
+
+    Parameters
+    ----------
+    plant : Model
+        The continuous plant (with the actuator state when it has one).
+    controller : Controller
+        See :mod:`quartercar.control.base`.
+    road : RoadInput
+        Held road velocity; its step must equal ``loop.plant_step_s``.
+    loop : LoopSettings
+    outputs : sequence of str
+        Outputs recorded at the plant rate.
+    limits : ActuatorLimits, optional
+    transient_s : float
+        Kept with the result for the metrics [s].
+    progress : bool or None
+        Progress bar on stderr (None: only when stderr is a terminal; Python controllers only).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    InputError
+        For a road with non-finite values or another step, an unstable linear closed loop
+        (with its discrete poles), or a diverging nonlinear one.
+    """
+    limits = limits or ActuatorLimits()
+    if abs(road.step_s - loop.plant_step_s) > _REL * loop.plant_step_s:
+        raise InputError(f"the road is sampled at {road.step_s:g} s but the plant step is {loop.plant_step_s:g} s")
+    w = np.asarray(road.velocity, dtype=float)
+    bad = np.flatnonzero(~np.isfinite(w))
+    if bad.size:
+        raise InputError(f"the road velocity is not finite at sample {bad[0]} (t = {bad[0] * road.step_s:.6g} s)")
+    for name in ("reset", "command"):
+        if not callable(getattr(controller, name, None)):
+            raise InputError(f"the controller {controller!r} has no {name}() method; see quartercar.control.base")
+    lifted = LiftedPlant(plant, loop, outputs)
+    N = lifted.steps
+    n_samples = w.size
+    K = -(-n_samples // N)
+    padded = np.zeros(K * N)
+    padded[:n_samples] = w
+    segments = padded.reshape(K, N)
+    road_force = segments @ lifted.g_road.T
+    period = loop.control_period_s
+    controller.reset(plant, period)
+    gain = controller.linear_gain() if callable(getattr(controller, "linear_gain", None)) else None
+    if gain is not None:
+        gain = np.asarray(gain, dtype=float)
+        rho = np.max(np.abs(np.linalg.eigvals(lifted.closed_loop_matrix(gain))))
+        if rho >= 1.0 and not limits.active:
+            z = np.linalg.eigvals(lifted.closed_loop_matrix(gain))
+            worst = z[np.argmax(np.abs(z))]
+            raise InputError(
+                f"the closed loop is unstable at {loop.control_rate_hz:g} Hz with delay {loop.delay_s:g} s: "
+                f"discrete pole {worst.real:.4f}{worst.imag:+.4f}j has |z| = {abs(worst):.4f} >= 1 "
+                f"(growth x{abs(worst) ** (1 / period):.3g} per second); raise the control rate, reduce the delay "
+                "or the gains")
+        X, U = _compiled_recursion()(lifted.phi_period, lifted.g_old, lifted.g_new, road_force, gain,
+                                     lifted.delay_periods, limits.force_limit_n or 0.0,
+                                     (limits.rate_limit_n_per_s or 0.0) * period)
+        if not np.all(np.isfinite(X)) or np.abs(X).max() > 1e12:
+            raise InputError("the closed loop diverged (saturated loop with unstable linear part)")
+    else:
+        X, U = _recursion_python(lifted, road_force, controller, limits, period, progress)
+    q = lifted.delay_periods
+    u_new = np.concatenate([np.zeros(q), U[:K - q]]) if q else U
+    u_old = np.concatenate([np.zeros(q + 1), U[:K - q - 1]])
+    # Per output: a (K, N) block = [x_k, u_old, u_new] @ maps + road segments @ maps, contiguous
+    # in time, so each signal is one matrix product and no copy.
+    sampled = np.column_stack([X, u_old, u_new])
+    p = len(lifted.outputs)
+    state_maps = np.column_stack([lifted.out_state, lifted.out_old, lifted.out_new]).reshape(N, p, -1)
+    road_maps = lifted.out_road.reshape(N, p, N)
+    signals = {}
+    for j, name in enumerate(lifted.outputs):
+        block = sampled @ state_maps[:, j, :].T
+        block += segments @ road_maps[:, j, :].T
+        signals[name] = block.reshape(-1)[:n_samples]
+    return SimulationResult(signals, 1.0 / loop.plant_step_s, U, loop.control_rate_hz, transient_s,
+                            dict(settings or {}))

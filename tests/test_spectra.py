@@ -1,0 +1,71 @@
+"""PSD estimation, band integration, the zero-phase band-pass, peaks and ISO 2631-1 W_k."""
+
+import numpy as np
+import pytest
+import scipy.signal
+from hypothesis import given, settings, strategies as st
+
+from quartercar import InputError
+from quartercar.spectra import band_power, band_rms_filtered, find_peaks, welch_psd, wk_weighting
+
+FS = 1000.0
+
+
+def test_welch_equals_scipy(rng):
+    x = rng.standard_normal((2, 50_000))
+    spectrum = welch_psd({"a": x[0], "b": x[1]}, FS, segment_s=4.0)
+    f, p = scipy.signal.welch(x, fs=FS, window="hann", nperseg=4096, noverlap=2048, detrend="constant")
+    np.testing.assert_allclose(spectrum.frequency_hz, f)
+    np.testing.assert_allclose(spectrum.psd["a"], p[0], rtol=1e-12)
+    np.testing.assert_allclose(spectrum.psd["b"], p[1], rtol=1e-12)
+    assert spectrum.segment_s == pytest.approx(4.096)
+
+
+@settings(max_examples=8, deadline=None)
+@given(amplitude=st.floats(0.01, 10), frequency=st.floats(25.0, 45.0), phase=st.floats(0, 6.28))
+def test_sine_band_rms_is_amplitude_over_root_two(amplitude, frequency, phase):
+    t = np.arange(100_000) / FS
+    x = amplitude * np.sin(2 * np.pi * frequency * t + phase)
+    spectrum = welch_psd({"x": x}, FS, segment_s=8.0)
+    # Hann leakage spreads the line over +-2 bins (0.25 Hz): entirely inside 20-50 Hz
+    assert np.sqrt(band_power(spectrum.frequency_hz, spectrum.psd["x"], 20, 50)) == pytest.approx(
+        amplitude / np.sqrt(2), rel=1e-3)
+    assert band_rms_filtered(x, FS, 20, 50) == pytest.approx(amplitude / np.sqrt(2), rel=1e-3)
+    # A record that does not hold whole periods leaks through the rectangular (brick-wall) filter
+    # with sidelobes falling as 1 / (pi k): up to ~1 % of the amplitude lands 6 Hz away.
+    assert band_rms_filtered(x, FS, 0, 20) < 0.02 * amplitude
+
+
+def test_white_noise_parseval_and_band_additivity(rng):
+    x = rng.standard_normal(400_000) * 0.7
+    spectrum = welch_psd({"x": x}, FS)
+    f, p = spectrum.frequency_hz, spectrum.psd["x"]
+    total = band_power(f, p, 0, FS / 2)
+    assert total == pytest.approx(np.var(x), rel=0.02)
+    parts = band_power(f, p, 0, 20) + band_power(f, p, 20, 50) + band_power(f, p, 50, 500)
+    assert parts == pytest.approx(total, rel=1e-12)
+    assert band_power(f, p, 20.03, 20.03) == 0.0
+
+
+def test_peaks():
+    t = np.arange(100_000) / FS
+    x = np.sin(2 * np.pi * 94.6 * t) + 0.3 * np.sin(2 * np.pi * 200 * t) + 0.01 * np.random.default_rng(1).standard_normal(t.size)
+    peaks = find_peaks(welch_psd({"x": x}, FS, 4.0), "x", f_min=20)
+    assert [p["frequency_hz"] for p in peaks] == [pytest.approx(94.6, abs=0.25), pytest.approx(200.0, abs=0.25)]
+
+
+def test_wk_matches_iso_2631_table():
+    """ISO 2631-1:1997 Table 3, W_k x 1000 at the one-third-octave frequencies."""
+    table = {0.5: 418, 1.0: 482, 2.0: 531, 4.0: 967, 5.0: 1039, 6.3: 1054, 8.0: 1036, 10.0: 988, 12.5: 902,
+             16.0: 768, 20.0: 636, 31.5: 405, 63.0: 186, 80.0: 132}
+    f = np.array(list(table))
+    expected = np.array(list(table.values())) / 1000
+    # the table is rounded to 3 digits and uses nominal band frequencies
+    np.testing.assert_allclose(wk_weighting(f), expected, rtol=6e-3)
+
+
+def test_errors(rng):
+    with pytest.raises(InputError, match="NaN or inf"):
+        welch_psd({"x": np.r_[rng.standard_normal(100), np.nan]}, FS)
+    with pytest.raises(InputError, match="too short"):
+        welch_psd({"x": np.zeros(8)}, FS)
