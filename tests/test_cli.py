@@ -45,7 +45,7 @@ def test_bands_json_shape_and_values(capsys):
                        "--road-class", "D", "--speed", "25", "--format", "json")
     assert code == 0
     data = json.loads(out)
-    assert set(data) == {"bands", "force_rms", "settings"}
+    assert set(data) == {"bands", "force_rms", "body_acc_wk_rms", "settings"}
     assert set(data["bands"]) == {"0-20", "20-50", "50-500"}
     assert set(data["bands"]["0-20"]) == {"body_acc", "susp_defl", "tire_load"}
     assert set(data["bands"]["50-500"]) == {"body_acc"}
@@ -92,7 +92,6 @@ def test_bode_writes_and_refuses_to_overwrite(capsys, tmp_path):
     (["bands", "--model", "lfm", "--parameters", "missing.toml"], "does not exist"),
     (["bands", "--model", "lfm", "--road-class", "Z"], "ISO 8608 road class 'Z'"),
     (["bands", "--model", "lfm", "--speed", "-3"], "must be > 0"),
-    (["bands", "--model", "lfm", "--method", "time"], "simulation engine"),
     (["bands", "--model", "lfm", "--controller", "lqr", "--weights", "1,2"], "4 values"),
     (["bands", "--model", "lfm", "--controller", "lqr", "--weights", "a,b,c,d"], "4 comma-separated numbers"),
     (["bode", "--model", "lfm", "--output", "ring_acc", "--out", "x.png"], "unknown output 'ring_acc'"),
@@ -131,6 +130,53 @@ def test_entry_point_help():
     assert result.returncode == 0
     for command in ("modal", "bode", "lqr", "bands", "study"):
         assert command in result.stdout
-    for command in ("modal", "bode", "lqr", "bands", "study"):
+    for command in ("modal", "bode", "lqr", "bands", "simulate", "study"):
         sub = subprocess.run([sys.executable, "-m", "quartercar.cli", command, "--help"], capture_output=True, text=True)
         assert sub.returncode == 0 and "usage: quartercar" in sub.stdout
+
+
+def test_bands_time_has_the_analytic_shape(capsys):
+    argv = ["bands", "--model", "hfm-rb", "--controller", "lqr", "--actuator", "first-order", "--format", "json"]
+    code, out, _ = run(capsys, *argv)
+    analytic = json.loads(out)
+    code, out, err = run(capsys, *argv, "--method", "time", "--duration", "30", "--control-rate", "1000", "--seed", "3")
+    assert code == 0, err
+    timed = json.loads(out)
+    assert set(timed["bands"]) == set(analytic["bands"])
+    for band, values in timed["bands"].items():
+        assert set(values) == set(analytic["bands"][band])
+    assert {"J_u", "force_peak", "force_rms"} <= set(timed)
+    assert timed["settings"]["seed"] == 3 and timed["settings"]["method"] == "time"
+    # 28 s of record: the 0-20 Hz body acceleration within ~10 % of the continuous-loop value
+    assert timed["bands"]["0-20"]["body_acc"] == pytest.approx(analytic["bands"]["0-20"]["body_acc"], rel=0.1)
+
+
+def test_bands_time_errors(capsys):
+    code, _, err = run(capsys, "bands", "--model", "lfm", "--method", "time", "--control-rate", "3000")
+    assert code == 2 and "nearest valid" in err
+    code, _, err = run(capsys, "bands", "--model", "lfm", "--method", "time", "--duration", "1")
+    assert code == 2 and "transient" in err
+
+
+def test_simulate_writes_outputs(capsys, tmp_path):
+    scenario = tmp_path / "case.toml"
+    scenario.write_text('[model]\nname = "hfm-rb"\n[controller]\nkind = "lqr"\n[actuator]\nkind = "first-order"\n'
+                        '[run]\nduration_s = 6\nseed = 2\n')
+    out = tmp_path / "run"
+    code, stdout, err = run(capsys, "simulate", str(scenario), "--out", str(out))
+    assert code == 0, err
+    import numpy as np
+
+    data = np.load(out / "signals.npz")
+    assert set(data.files) == {"time_s", "body_acc", "susp_defl", "tire_load", "force"} and data["force"].size == 60_000
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert {"bands", "force_rms", "J_u", "force_peak", "settings"} <= set(metrics)
+    assert metrics["settings"]["run"]["seed"] == 2
+    assert (out / "psd_body_acc.png").is_file() and (out / "psd.csv").is_file()
+
+
+def test_simulate_bad_scenario(capsys, tmp_path):
+    scenario = tmp_path / "case.toml"
+    scenario.write_text('[loop]\ncontrol_rate_hz = 3000\n')
+    code, _, err = run(capsys, "simulate", str(scenario), "--out", str(tmp_path / "o"))
+    assert code == 2 and "case.toml" in err and "nearest valid" in err and not (tmp_path / "o").exists()

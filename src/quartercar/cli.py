@@ -133,42 +133,103 @@ def _cmd_lqr(args) -> None:
         _print_frame(pd.concat([d.to_frame() for d in designs], axis=1), args.format)
 
 
+def _road(args):
+    from .road import RoadRoughness
+
+    return RoadRoughness.from_settings(args.road_class if args.gd_n0 is None else None, args.gd_n0, args.speed,
+                                       args.n_min)
+
+
+def _check_loop(rate_hz: float, delay_s: float = 0.0) -> None:
+    from .simulation import LoopSettings
+
+    LoopSettings(rate_hz, delay_s)
+
+
 def _cmd_bands(args) -> None:
     import pandas as pd
 
     from .analysis.bands import analytic_band_statistics
-    from .road import RoadRoughness
 
-    if args.method == "time":
-        raise InputError("--method time needs the simulation engine, which this version does not have yet; "
-                         "use --method analytic")
-    road = RoadRoughness.from_settings(args.road_class if args.gd_n0 is None else None, args.gd_n0, args.speed)
-    system, label = _system(_model_names(args.model, False)[0], args)
-    stats = analytic_band_statistics(system, road)
-    settings = {"model": args.model, "system": label, "parameters": str(args.parameters),
-                "controller": args.controller, "actuator": args.actuator, "method": "analytic",
-                "road": road.to_dict()}
+    road = _road(args)
+    settings = {"model": args.model, "parameters": str(args.parameters), "controller": args.controller,
+                "actuator": args.actuator, "method": args.method, "road": road.to_dict()}
     if args.controller == "lqr":
         settings["lqr_weights"] = list(_weights(args.weights).as_tuple())
+    if args.method == "analytic":
+        system, label = _system(_model_names(args.model, False)[0], args)
+        stats = analytic_band_statistics(system, road)
+    else:
+        from .scenario import load_scenario, simulate
+
+        scenario = load_scenario({
+            "model": {"name": _model_names(args.model, False)[0], "parameters": args.parameters},
+            "road": {"class": args.road_class if args.gd_n0 is None else None, "gd_n0": args.gd_n0,
+                     "speed_mps": args.speed, "n_min": args.n_min},
+            "actuator": {"kind": args.actuator, "bandwidth_rad_s": args.actuator_bandwidth},
+            "controller": {"kind": args.controller, "weights": list(_weights(args.weights).as_tuple())},
+            "loop": {"control_rate_hz": args.control_rate, "delay_s": args.delay},
+            "run": {"duration_s": args.duration, "transient_s": args.transient, "seed": args.seed},
+        })
+        stats = simulate(scenario, progress=None).metrics()
+        settings.update({"control_rate_hz": args.control_rate, "delay_s": args.delay, "duration_s": args.duration,
+                         "transient_s": args.transient, "seed": args.seed, "welch_segment_s": stats.extra["segment_s"]})
+    extra = {k: v for k, v in stats.extra.items() if k in ("J_u", "force_peak", "body_acc_wk_rms")}
     if args.format == "json":
-        _print_json({"bands": stats.bands, "force_rms": stats.force_rms, "settings": settings})
+        _print_json({"bands": stats.bands, "force_rms": stats.force_rms, **extra, "settings": settings})
     else:
         frame = pd.DataFrame({"value": stats.indicators()})
-        frame.loc["force_rms (0-inf)"] = stats.force_rms
+        frame.loc["force_rms"] = stats.force_rms
+        for key, value in extra.items():
+            frame.loc[key] = value
         _print_frame(frame, args.format)
 
 
+def _cmd_simulate(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from .plotting import psd_band_panels
+    from .report.output import OutputDirectory
+    from .scenario import load_scenario, simulate
+    from .spectra import welch_psd
+
+    scenario = load_scenario(args.scenario)
+    out = OutputDirectory(args.out, overwrite=args.overwrite, command=" ".join(["quartercar", *sys.argv[1:]]))
+    result = simulate(scenario, progress=None)
+    stats = result.metrics()
+    np.savez(out.file("signals.npz"), time_s=result.time, **result.signals)
+    out.write_json("metrics.json", {"bands": stats.bands, "force_rms": stats.force_rms,
+                                    **{k: v for k, v in stats.extra.items()}, "settings": scenario.to_dict()})
+    spectrum = welch_psd({n: result.steady(n) for n in result.signals}, result.sample_rate_hz)
+    out.write_csv("psd.csv", spectrum.to_frame())
+    if "body_acc" in result.signals:
+        fig, axes = plt.subplots(1, 3, figsize=(12, 4), constrained_layout=True)
+        psd_band_panels({scenario.data["model"]["name"]: spectrum}, "body_acc", axes=axes,
+                        title=f"Body acceleration PSD: {scenario.source}")
+        out.save_figure("psd_body_acc", fig)
+    out.finish()
+    print(f"simulated {result.n_samples / result.sample_rate_hz:g} s; results in {out.path}")
+
+
 def _cmd_study(args) -> None:
-    from .control.lqr import LqrWeights
     from .report import write_study
     from .road import RoadRoughness
     from .studies import run_published_study
+    from .studies.published import StudySettings
 
-    road = RoadRoughness.from_settings(args.road_class if args.gd_n0 is None else None, args.gd_n0, args.speed)
-    result = run_published_study(args.parameters, road, LqrWeights.from_sequence(_weights(args.weights).as_tuple()),
-                                 args.actuator_bandwidth)
+    road = RoadRoughness.from_settings(args.road_class if args.gd_n0 is None else None, args.gd_n0, args.speed,
+                                       args.n_min)
+    settings = StudySettings(road=road, weights=_weights(args.weights),
+                             actuator_bandwidth_rad_s=args.actuator_bandwidth, control_rate_hz=args.control_rate,
+                             duration_s=args.duration, seed=args.seed, time_domain=not args.analytic_only)
+    _check_loop(args.control_rate)
+    result = run_published_study(args.parameters, settings)
     index = write_study(result, args.out, overwrite=args.overwrite, command=" ".join(["quartercar", *sys.argv[1:]]))
-    print(f"study written to {index.parent} (open {index})")
+    print(f"study written to {index.parent} in {result.runtime_s:.1f} s (open {index})")
 
 
 # -- parser ---------------------------------------------------------------------------------------
@@ -194,6 +255,17 @@ def _add_road(p) -> None:
     p.add_argument("--gd-n0", type=float, default=None, metavar="M3",
                    help="road displacement PSD G_d(n0) at n0 = 0.1 cycles/m [m^3]; overrides --road-class")
     p.add_argument("--speed", type=float, default=20.0, metavar="M_S", help="vehicle speed [m/s] (default: 20)")
+    p.add_argument("--n-min", type=float, default=0.011, metavar="CYC_M",
+                   help="road low-frequency cut-off [cycles/m], first-order high-pass on the road velocity; "
+                        "0 for white velocity (default: 0.011)")
+
+
+def _add_run(p, duration: float) -> None:
+    p.add_argument("--control-rate", type=float, default=1000.0, metavar="HZ",
+                   help="controller rate f_c [Hz]; 1/f_c a whole multiple of the 0.1 ms plant step (default: 1000)")
+    p.add_argument("--duration", type=float, default=duration, metavar="S",
+                   help=f"simulated time [s] (default: {duration:g})")
+    p.add_argument("--seed", type=int, default=1, help="road seed (default: 1)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -244,9 +316,23 @@ def build_parser() -> argparse.ArgumentParser:
     _add_controller(p)
     _add_road(p)
     p.add_argument("--method", choices=("analytic", "time"), default="analytic",
-                   help="exact analytic integrals (default) or time-domain simulation")
+                   help="exact analytic integrals of the continuous loop (default) or a simulation of the "
+                        "sampled-data loop")
+    _add_run(p, 200.0)
+    p.add_argument("--delay", type=float, default=0.0, metavar="S", help="control delay tau [s] (default: 0)")
+    p.add_argument("--transient", type=float, default=2.0, metavar="S",
+                   help="start-up time discarded before metrics [s] (default: 2)")
     p.add_argument("--format", choices=("table", "json", "csv"), default="table")
     p.set_defaults(run=_cmd_bands)
+
+    p = sub.add_parser("simulate", help="run a scenario file through the sampled-data loop",
+                       description="Simulate a scenario TOML file and write signals.npz, metrics.json, psd.csv "
+                                   "and a PSD figure to an output folder.")
+    p.add_argument("scenario", metavar="SCENARIO.toml", help="scenario file (see quartercar.scenario)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--overwrite", action="store_true",
+                   help="write into a non-empty folder that quartercar did not write")
+    p.set_defaults(run=_cmd_simulate)
 
     p = sub.add_parser("study", help="the published full-band study, written as a report",
                        description="Run the published study and write tables (CSV/JSON), figures (PNG/SVG) "
@@ -259,6 +345,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--weights", default="40,100,40,16", metavar="R1,R2,R3,R4", help="LQR weights rho1..rho4")
     p.add_argument("--actuator-bandwidth", type=float, default=300.0, metavar="RAD_S",
                    help="bandwidth of the AD1 first-order actuator [rad/s] (default: 300)")
+    _add_run(p, 100.0)
+    p.add_argument("--analytic-only", action="store_true", help="skip the time-domain simulations")
     p.set_defaults(run=_cmd_study)
     return parser
 

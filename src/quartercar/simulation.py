@@ -446,9 +446,11 @@ def simulate_loop(plant: Model, controller, road: RoadInput, loop: LoopSettings,
     N = lifted.steps
     n_samples = w.size
     K = -(-n_samples // N)
-    padded = np.zeros(K * N)
-    padded[:n_samples] = w
-    segments = padded.reshape(K, N)
+    if K * N == n_samples:
+        segments = w.reshape(K, N)  # a view: no copy of the road
+    else:
+        segments = np.zeros((K, N))
+        segments.reshape(-1)[:n_samples] = w
     road_force = segments @ lifted.g_road.T
     period = loop.control_period_s
     controller.reset(plant, period)
@@ -471,19 +473,24 @@ def simulate_loop(plant: Model, controller, road: RoadInput, loop: LoopSettings,
             raise InputError("the closed loop diverged (saturated loop with unstable linear part)")
     else:
         X, U = _recursion_python(lifted, road_force, controller, limits, period, progress)
+    del road_force  # control-rate data no longer needed: keep the peak memory near the outputs
     q = lifted.delay_periods
     u_new = np.concatenate([np.zeros(q), U[:K - q]]) if q else U
     u_old = np.concatenate([np.zeros(q + 1), U[:K - q - 1]])
     # Per output: a (K, N) block = [x_k, u_old, u_new] @ maps + road segments @ maps, contiguous
     # in time, so each signal is one matrix product and no copy.
     sampled = np.column_stack([X, u_old, u_new])
+    del X
     p = len(lifted.outputs)
     state_maps = np.column_stack([lifted.out_state, lifted.out_old, lifted.out_new]).reshape(N, p, -1)
     road_maps = lifted.out_road.reshape(N, p, N)
     signals = {}
+    rows = max(1, (1 << 16) // N)  # chunk of periods for the road term: small temporaries
     for j, name in enumerate(lifted.outputs):
-        block = sampled @ state_maps[:, j, :].T
-        block += segments @ road_maps[:, j, :].T
+        block = sampled @ state_maps[:, j, :].T  # this allocation is the output signal itself
+        road_map = road_maps[:, j, :].T
+        for a in range(0, K, rows):
+            block[a:a + rows] += segments[a:a + rows] @ road_map
         signals[name] = block.reshape(-1)[:n_samples]
     return SimulationResult(signals, 1.0 / loop.plant_step_s, U, loop.control_rate_hz, transient_s,
                             dict(settings or {}))

@@ -12,11 +12,12 @@ from quartercar.control import design_lqr
 from quartercar.report import write_study
 from quartercar.road import RoadRoughness
 from quartercar.studies import run_published_study
+from quartercar.studies.published import StudySettings
 
 
 @pytest.fixture(scope="module")
 def study():
-    return run_published_study()
+    return run_published_study(settings=StudySettings(duration_s=20.0))
 
 
 def test_variants_and_comparisons(study):
@@ -26,6 +27,17 @@ def test_variants_and_comparisons(study):
                                         "body_acc 20-50", "body_acc 50-500")
     # the rigid ring raises the 50-500 Hz body acceleration (ring resonance at ~95 Hz)
     assert study.passive.changes[0, -1] > 1.0
+
+
+def test_time_domain_agrees_with_analytic_where_the_loop_is_continuous_enough(study):
+    """Consistency only (18 s records scatter by up to ~12 % per sigma for susp_defl, whose statistical
+    bandwidth is ~1 Hz; the tight agreement is tested in tests/test_simulation.py with tolerances derived
+    from the record length). The 1 kHz sampled LQR with ideal actuator adds 50-500 Hz content that the
+    continuous analytic loop lacks."""
+    for i, name in enumerate(study.passive.variants):
+        np.testing.assert_allclose(study.passive_time.values[i], study.passive.values[i], rtol=0.4)
+    row = study.active.variants.index("A-HFM-RB")
+    assert study.active_time.values[row, -1] > 1.2 * study.active.values[row, -1]
 
 
 def test_numbers_equal_direct_computation(study):
@@ -38,10 +50,12 @@ def test_numbers_equal_direct_computation(study):
 
 def test_cli_study_writes_report(tmp_path, study):
     out = tmp_path / "results"
-    assert main(["study", "--out", str(out)]) == 0
+    assert main(["study", "--out", str(out), "--duration", "20"]) == 0
     for name in ("index.html", "study.json", "modal.csv", "modal_deviation.csv", "lqr_gains.csv",
-                 "bands_passive_analytic.csv", "bands_active_analytic.csv", "bode_passive.png", "bode_passive.svg",
-                 "radar_passive.png", "radar_active.png", "parameters.toml", "quartercar-manifest.json"):
+                 "bands_passive_analytic.csv", "bands_active_analytic.csv", "bands_passive_time.csv",
+                 "bands_active_time.csv", "control_effort.csv", "bode_passive.png", "bode_passive.svg",
+                 "radar_passive_analytic.png", "radar_active_time.png", "psd_passive.png", "psd_active.svg",
+                 "force_history.png", "parameters.toml", "quartercar-manifest.json"):
         assert (out / name).is_file(), name
     data = json.loads((out / "study.json").read_text())
     np.testing.assert_allclose(
@@ -49,26 +63,26 @@ def test_cli_study_writes_report(tmp_path, study):
         study.passive.values[2], rtol=1e-12)
     page = (out / "index.html").read_text()
     for title in ("Complex modal analysis", "Frequency response", "LQR gains", "Passive comparison",
-                  "LQR comparison", "Settings and provenance"):
+                  "Active (LQR) comparison", "Control effort", "Settings and provenance"):
         assert title in page
-    assert page.count("data:image/png;base64,") == 4
-    assert main(["study", "--out", str(out)]) == 0  # a quartercar folder may be rewritten
+    assert page.count("data:image/png;base64,") == 9
+    assert main(["study", "--out", str(out), "--analytic-only"]) == 0  # a quartercar folder may be rewritten
 
 
 def test_refuses_a_foreign_folder(tmp_path, study, capsys):
     (tmp_path / "thesis.tex").write_text("precious")
     with pytest.raises(InputError, match="not empty"):
         write_study(study, tmp_path)
-    assert main(["study", "--out", str(tmp_path)]) == 2
+    assert main(["study", "--out", str(tmp_path), "--analytic-only"]) == 2
     assert "--overwrite" in capsys.readouterr().err
     assert (tmp_path / "thesis.tex").read_text() == "precious"
-    assert main(["study", "--out", str(tmp_path), "--overwrite"]) == 0
+    assert main(["study", "--out", str(tmp_path), "--overwrite", "--analytic-only"]) == 0
     assert (tmp_path / "thesis.tex").read_text() == "precious"
 
 
 def test_study_with_other_vehicle_and_road(tmp_path):
     assert main(["study", "--out", str(tmp_path / "tv"), "--parameters", "test-vehicle-front", "--gd-n0", "1e-4",
-                 "--speed", "8.33"]) == 0
+                 "--speed", "8.33", "--analytic-only"]) == 0
     data = json.loads((tmp_path / "tv" / "study.json").read_text())
     assert data["parameters"]["name"] == "test-vehicle-front"
     assert data["settings"]["road"]["gd_n0_m3"] == pytest.approx(1e-4)

@@ -30,7 +30,7 @@ from ..road import RoadRoughness
 from ..statespace import LinearSystem
 
 __all__ = ["band_integral", "total_variance", "analytic_band_statistics", "check_stable", "wk_weighted",
-           "with_road_shape"]
+           "with_road_shape", "analytic_psd"]
 
 #: Eigenvector condition number above which the closed form gives way to quadrature.
 _MAX_CONDITION = 1e8
@@ -197,3 +197,13 @@ def wk_weighted(system: LinearSystem) -> LinearSystem:
     names = system.state_names + tuple(f"wk_{i}" for i in range(m))
     return LinearSystem(A, B, C, np.array([dw[0, 0] * d]), names, (f"{system.output_names[0]}_wk",),
                         system.dofs, system.name)
+
+
+def analytic_psd(system: LinearSystem, road: RoadRoughness, frequency_hz: np.ndarray,
+                 outputs: list[str] | None = None) -> dict[str, np.ndarray]:
+    """One-sided PSD ``G_w |H(j 2 pi f)|^2`` of each output on the road (with its high-pass) [unit^2/Hz]."""
+    from .frequency import frequency_response
+
+    shaped = with_road_shape(system, road)
+    response = frequency_response(shaped, frequency_hz, outputs=outputs)
+    return {name: road.velocity_psd * np.abs(h) ** 2 for name, h in response.response.items()}

@@ -92,3 +92,68 @@ def radar_chart(comparison: Comparison, ax=None, title: str | None = None):
     ax.set_title(title or f"Band indicators relative to {comparison.variants[0]}", fontsize=10)
     ax.legend(loc="upper right", bbox_to_anchor=(1.25, 1.1), fontsize=8)
     return ax
+
+
+def psd_band_panels(spectra: dict, output: str = "body_acc", analytic: dict | None = None, axes=None,
+                    title: str | None = None, bands=BANDS):
+    """PSD of ``output`` per variant in one panel per band (0-20, 20-50, 50-500 Hz).
+
+    Parameters
+    ----------
+    spectra : dict
+        Variant -> :class:`~quartercar.spectra.Spectrum` (time domain, solid lines).
+    analytic : dict, optional
+        Variant -> (frequency_hz, psd) of the analytic PSD (dashed, same colour).
+    axes : sequence of 3 Axes, optional
+
+    Returns
+    -------
+    list of matplotlib Axes
+    """
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        fig, axes = plt.subplots(1, len(bands), figsize=(12, 4), constrained_layout=True)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, (band, (f1, f2)) in zip(axes, bands.items()):
+        for i, (name, spectrum) in enumerate(spectra.items()):
+            f = spectrum.frequency_hz
+            sel = (f >= f1) & (f <= f2) & (f > 0)
+            colour = colours[i % len(colours)]
+            ax.semilogy(f[sel], spectrum.psd[output][sel], color=colour, lw=1.0, label=name)
+            if analytic and name in analytic:
+                fa, pa = analytic[name]
+                sel_a = (fa >= f1) & (fa <= f2)
+                ax.semilogy(fa[sel_a], pa[sel_a], color=colour, lw=1.0, ls="--")
+        ax.set_xlim(max(f1, 0.0), f2)
+        ax.set_facecolor(BAND_COLOURS.get(band, "white"))
+        ax.set_title(f"{band} Hz", fontsize=10)
+        ax.set_xlabel("frequency [Hz]")
+        ax.grid(True, which="both", color="#cccccc", lw=0.4)
+    axes[0].set_ylabel(f"PSD of {output} [{_PSD_UNITS.get(output, 'unit^2/Hz')}]")
+    axes[0].legend(fontsize=8)
+    if analytic:
+        axes[-1].text(0.98, 0.98, "solid: simulation\ndashed: analytic", transform=axes[-1].transAxes,
+                      ha="right", va="top", fontsize=8)
+    axes[0].figure.suptitle(title or f"Power spectral density of {output}")
+    return list(axes)
+
+
+_PSD_UNITS = {"body_acc": "(m/s^2)^2/Hz", "susp_defl": "m^2/Hz", "tire_load": "N^2/Hz", "force": "N^2/Hz",
+              "hub_acc": "(m/s^2)^2/Hz", "wheel_acc": "(m/s^2)^2/Hz", "ring_acc": "(m/s^2)^2/Hz"}
+
+
+def time_history_plot(histories: dict, output: str = "force", ax=None, title: str | None = None, unit: str = "N"):
+    """Time histories ``{variant: (time_s, values)}`` of one signal on one axis."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(9, 3.5), constrained_layout=True)
+    for name, (t, y) in histories.items():
+        ax.plot(t, y, lw=0.9, label=name, drawstyle="steps-post" if output == "force" else "default")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(f"{output} [{unit}]")
+    ax.grid(True, color="#cccccc", lw=0.4)
+    ax.legend(fontsize=8)
+    ax.set_title(title or f"{output} time history")
+    return ax

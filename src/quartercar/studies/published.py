@@ -1,33 +1,81 @@
-"""The published study (``SPEC.md`` section 14): what can be computed without time.
+"""The published study (``SPEC.md`` section 14).
 
-Modal tables with deviations, Bode responses, LQR gains, and the analytic band
-comparisons of the passive (P-LFM, P-HFM-RT, P-HFM-RB) and LQR-controlled
-(A-LFM, A-HFM-RT, A-HFM-RB, A-HFM-RB-AD1) variants with ``dX`` and ``C_i``.
+Modal tables with deviations, Bode responses, LQR gains, and the band comparisons of the
+passive (P-LFM, P-HFM-RT, P-HFM-RB) and LQR-controlled (A-LFM, A-HFM-RT, A-HFM-RB,
+A-HFM-RB-AD1) variants with ``dX`` and ``C_i``, each both analytic (continuous loop, exact)
+and time domain (the sampled-data loop at the control rate on one shared seeded road), with
+body-acceleration spectra and the actuator force history.
 """
 
 from __future__ import annotations
 
 import platform
 import time
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
 
 from .. import __version__
 from ..actuators import DEFAULT_BANDWIDTH_RAD_S, with_first_order_lag
-from ..analysis.bands import analytic_band_statistics
-from ..evaluation import BandStatistics
+from ..analysis.bands import analytic_band_statistics, analytic_psd
 from ..analysis.frequency import FrequencyResponse, frequency_response
 from ..analysis.modal import ModalResult, modal_analysis, modal_deviation
+from ..control.base import PassiveController, StateFeedbackController
 from ..control.lqr import DEFAULT_WEIGHTS, LqrDesign, LqrWeights, design_lqr
+from ..evaluation import BandStatistics
 from ..metrics import Comparison, compare_variants
 from ..models import build_model
 from ..parameters import ParameterSet, resolve_parameters
-from ..road import RoadRoughness
+from ..road import RoadRoughness, white_velocity_road
+from ..simulation import LoopSettings, simulate_loop
+from ..spectra import Spectrum, welch_psd
 from ..statespace import closed_loop
 
-__all__ = ["StudyResult", "run_published_study", "REFERENCE_MODELS"]
+__all__ = ["StudySettings", "StudyResult", "run_published_study", "REFERENCE_MODELS"]
 
 REFERENCE_MODELS = ("lfm", "hfm-rt", "hfm-rb")
 _LABEL = {"lfm": "LFM", "hfm-rt": "HFM-RT", "hfm-rb": "HFM-RB"}
+PASSIVE = tuple(f"P-{_LABEL[n]}" for n in REFERENCE_MODELS)
+ACTIVE = tuple(f"A-{_LABEL[n]}" for n in REFERENCE_MODELS) + ("A-HFM-RB-AD1",)
+
+
+@dataclass(frozen=True)
+class StudySettings:
+    """Everything that defines a study run (written into the report).
+
+    Attributes
+    ----------
+    road : RoadRoughness
+        Default ISO 8608 class C at 20 m/s, ``n_min`` = 0.011 cycles/m.
+    weights : LqrWeights
+    actuator_bandwidth_rad_s : float
+        Of the AD1 first-order actuator [rad/s].
+    control_rate_hz, delay_s, plant_step_s : float
+        The sampled-data loop.
+    duration_s, transient_s : float
+        Record and discarded start-up [s].
+    seed : int
+        Of the road (one road for all variants).
+    time_domain : bool
+        False: analytic results only.
+    """
+
+    road: RoadRoughness = field(default_factory=lambda: RoadRoughness.from_class("C", 20.0))
+    weights: LqrWeights = DEFAULT_WEIGHTS
+    actuator_bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S
+    control_rate_hz: float = 1000.0
+    delay_s: float = 0.0
+    plant_step_s: float = 1e-4
+    duration_s: float = 100.0
+    transient_s: float = 2.0
+    seed: int = 1
+    time_domain: bool = True
+
+    def to_dict(self) -> dict:
+        data = asdict(self)
+        data["road"] = self.road.to_dict()
+        data["weights"] = list(self.weights.as_tuple())
+        return data
 
 
 @dataclass
@@ -35,77 +83,98 @@ class StudyResult:
     """Everything the published study computes; the report only reads it."""
 
     parameters: ParameterSet
-    road: RoadRoughness
-    weights: LqrWeights
-    actuator_bandwidth_rad_s: float
+    settings: StudySettings
     modal: dict[str, ModalResult]
     modal_deviation: dict[str, dict]
     bode: list[FrequencyResponse]
     bode_active: list[FrequencyResponse]
     lqr: dict[str, LqrDesign]
+    analytic: dict[str, BandStatistics]
     passive: Comparison
     active: Comparison
-    statistics: dict[str, BandStatistics]
-    settings: dict = field(default_factory=dict)
+    time_domain: dict[str, BandStatistics] = field(default_factory=dict)
+    passive_time: Comparison | None = None
+    active_time: Comparison | None = None
+    spectra: dict[str, Spectrum] = field(default_factory=dict)
+    analytic_spectra: dict[str, tuple] = field(default_factory=dict)
+    force_window: dict[str, tuple] = field(default_factory=dict)
     runtime_s: float = 0.0
+    environment: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
-        return {
-            "settings": self.settings,
+        data = {
+            "settings": self.settings.to_dict(), "environment": self.environment,
             "parameters": self.parameters.to_dict(),
             "modal": {k: v.to_dict() for k, v in self.modal.items()},
             "modal_deviation": self.modal_deviation,
             "lqr": {k: v.to_dict() for k, v in self.lqr.items()},
             "bands_passive_analytic": self.passive.to_dict(),
             "bands_active_analytic": self.active.to_dict(),
-            "statistics": {k: v.to_dict() for k, v in self.statistics.items()},
+            "statistics_analytic": {k: v.to_dict() for k, v in self.analytic.items()},
             "runtime_s": self.runtime_s,
         }
+        if self.time_domain:
+            data["bands_passive_time"] = self.passive_time.to_dict()
+            data["bands_active_time"] = self.active_time.to_dict()
+            data["statistics_time"] = {k: v.to_dict() for k, v in self.time_domain.items()}
+        return data
 
 
-def run_published_study(parameters: ParameterSet | str = "c-class", road: RoadRoughness | None = None,
-                        weights: LqrWeights = DEFAULT_WEIGHTS,
-                        actuator_bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S) -> StudyResult:
-    """Run the analytic part of the published study.
+def run_published_study(parameters: ParameterSet | str = "c-class",
+                        settings: StudySettings | None = None) -> StudyResult:
+    """Run the published study for one vehicle.
 
     Parameters
     ----------
     parameters : ParameterSet or str
         Default the C-class set.
-    road : RoadRoughness, optional
-        Default ISO 8608 class C at 20 m/s.
-    weights : LqrWeights
-    actuator_bandwidth_rad_s : float
-        Of the first-order actuator in the AD1 variant [rad/s].
+    settings : StudySettings, optional
     """
     start = time.perf_counter()
+    s = settings or StudySettings()
     p = resolve_parameters(parameters)
-    road = road or RoadRoughness.from_class("C", 20.0)
     models = {name: build_model(name, p) for name in REFERENCE_MODELS}
     modal = {name: modal_analysis(m) for name, m in models.items()}
     deviation = {name: modal_deviation(modal["lfm"], modal[name]) for name in REFERENCE_MODELS[1:]}
-    lqr = {name: design_lqr(m, weights) for name, m in models.items()}
+    lqr = {name: design_lqr(m, s.weights) for name, m in models.items()}
 
-    loops = {f"P-{_LABEL[n]}": models[n].open_loop() for n in REFERENCE_MODELS}
-    loops.update({f"A-{_LABEL[n]}": closed_loop(models[n], lqr[n].feedback) for n in REFERENCE_MODELS})
-    with_lag = with_first_order_lag(models["hfm-rb"], actuator_bandwidth_rad_s)
-    loops["A-HFM-RB-AD1"] = closed_loop(with_lag, lqr["hfm-rb"].feedback)
-    statistics = {name: analytic_band_statistics(system, road) for name, system in loops.items()}
+    # variant -> (plant, state feedback or None)
+    variants = {f"P-{_LABEL[n]}": (models[n], None) for n in REFERENCE_MODELS}
+    variants.update({f"A-{_LABEL[n]}": (models[n], lqr[n].feedback) for n in REFERENCE_MODELS})
+    variants["A-HFM-RB-AD1"] = (with_first_order_lag(models["hfm-rb"], s.actuator_bandwidth_rad_s),
+                                lqr["hfm-rb"].feedback)
+    loops = {name: closed_loop(plant, fb) for name, (plant, fb) in variants.items()}
+    analytic = {name: analytic_band_statistics(system, s.road) for name, system in loops.items()}
 
-    def comparison(names):
+    def comparison(statistics, names):
         return compare_variants({n: statistics[n].indicators() for n in names})
 
-    passive = comparison([f"P-{_LABEL[n]}" for n in REFERENCE_MODELS])
-    active = comparison([f"A-{_LABEL[n]}" for n in REFERENCE_MODELS] + ["A-HFM-RB-AD1"])
-    bode = [frequency_response(loops[f"P-{_LABEL[n]}"], outputs="body_acc", name=f"P-{_LABEL[n]}")
-            for n in REFERENCE_MODELS]
-    bode_active = [frequency_response(loops[n], outputs="body_acc", name=n)
-                   for n in list(loops) if n.startswith("A-")]
-    settings = {
-        "quartercar_version": __version__, "python": platform.python_version(),
-        "parameters": p.name, "road": road.to_dict(), "lqr_weights": list(weights.as_tuple()),
-        "actuator_bandwidth_rad_s": actuator_bandwidth_rad_s, "method": "analytic (exact band integrals)",
-        "lqr_design": "continuous, on the model without actuator dynamics (emulation)",
-    }
-    return StudyResult(p, road, weights, actuator_bandwidth_rad_s, modal, deviation, bode, bode_active, lqr,
-                       passive, active, statistics, settings, time.perf_counter() - start)
+    bode = [frequency_response(loops[n], outputs="body_acc", name=n) for n in PASSIVE]
+    bode_active = [frequency_response(loops[n], outputs="body_acc", name=n) for n in ACTIVE]
+    result = StudyResult(p, s, modal, deviation, bode, bode_active, lqr, analytic,
+                         comparison(analytic, PASSIVE), comparison(analytic, ACTIVE))
+    if s.time_domain:
+        _time_domain(result, variants, loops)
+    result.runtime_s = time.perf_counter() - start
+    result.environment = {"quartercar": __version__, "python": platform.python_version(), "numpy": np.__version__,
+                          "runtime_s": result.runtime_s}
+    return result
+
+
+def _time_domain(result: StudyResult, variants: dict, loops: dict) -> None:
+    s = result.settings
+    loop = LoopSettings(s.control_rate_hz, s.delay_s, s.plant_step_s)
+    road = white_velocity_road(s.road, int(round(s.duration_s / s.plant_step_s)), s.plant_step_s, s.seed)
+    grid = np.linspace(0.05, 500.0, 5000)
+    window = (s.transient_s + 1.0, s.transient_s + 1.1)
+    for name, (plant, feedback) in variants.items():
+        controller = PassiveController() if feedback is None else StateFeedbackController(feedback)
+        run = simulate_loop(plant, controller, road, loop, transient_s=s.transient_s)
+        result.time_domain[name] = run.metrics()
+        result.spectra[name] = welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz)
+        result.analytic_spectra[name] = (grid, analytic_psd(loops[name], s.road, grid, ["body_acc"])["body_acc"])
+        if feedback is not None:
+            i0, i1 = (int(round(t * run.sample_rate_hz)) for t in window)
+            result.force_window[name] = (np.arange(i0, i1) / run.sample_rate_hz, run.signals["force"][i0:i1].copy())
+    result.passive_time = compare_variants({n: result.time_domain[n].indicators() for n in PASSIVE})
+    result.active_time = compare_variants({n: result.time_domain[n].indicators() for n in ACTIVE})

@@ -1,0 +1,116 @@
+"""Speed of the sampled-data engine and of the time-domain band metrics (one run, ratios).
+
+Case: 100 s of HFM-RB with the 300/(s+300) actuator and LQR at 1 kHz (1 000 000 plant steps of
+0.1 ms), recording body_acc, susp_defl, tire_load and force at 10 kHz.
+
+Baselines, measured in the same run on the same exact discrete matrices:
+* a straightforward per-step Python loop (x = Phi x + Gamma_u u + Gamma_w w, outputs every step);
+* scipy.signal.dlsim on the open loop (passive: dlsim cannot close a sampled loop).
+
+Also: band metrics of the 1 000 000-sample record against scipy.signal.welch + band sums,
+and the peak memory of a run against the size of its requested outputs.
+
+Run: python benchmarks/bench_engine.py [--quick]
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+import tracemalloc
+
+import numpy as np
+import scipy.signal
+
+from quartercar import build_model
+from quartercar.actuators import with_first_order_lag
+from quartercar.control import PassiveController, StateFeedbackController, design_lqr
+from quartercar.metrics import time_domain_statistics
+from quartercar.road import RoadRoughness, white_velocity_road
+from quartercar.simulation import LoopSettings, discretize, simulate_loop
+
+OUTPUTS = ["body_acc", "susp_defl", "tire_load", "force"]
+
+
+def best_of(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def per_step_loop(plant, gain, w, N):
+    phi, gamma = discretize(plant.A, np.column_stack([plant.B_u, plant.B_w]), 1e-4)
+    gu, gw = gamma[:, 0], gamma[:, 1]
+    idx = [plant.output_names.index(o) for o in OUTPUTS]
+    C, Du, Dw = plant.C[idx], plant.D_u[idx], plant.D_w[idx]
+    x = np.zeros(plant.n_states)
+    y = np.empty((len(idx), w.size))
+    u = 0.0
+    for j in range(w.size):
+        if j % N == 0:
+            u = -gain @ x
+        y[:, j] = C @ x + Du * u + Dw * w[j]
+        x = phi @ x + gu * u + gw * w[j]
+    return y
+
+
+def main(quick: bool = False):
+    duration = 10.0 if quick else 100.0
+    n = int(duration / 1e-4)
+    model = build_model("hfm-rb")
+    plant = with_first_order_lag(model)
+    design = design_lqr(model)
+    road = white_velocity_road(RoadRoughness.from_class("C", 20.0), n, 1e-4, seed=1)
+    loop = LoopSettings(1000.0)
+    controller = StateFeedbackController(design.feedback)
+    simulate_loop(plant, controller, road, loop, OUTPUTS)  # compile (cached on disk afterwards)
+
+    t_engine = best_of(lambda: simulate_loop(plant, controller, road, loop, OUTPUTS), 5)
+    t_passive = best_of(lambda: simulate_loop(plant, PassiveController(), road, loop, OUTPUTS), 5)
+    gain = design.feedback.aligned(plant.state_names)
+    t_loop = best_of(lambda: per_step_loop(plant, gain, road.velocity, loop.steps_per_period), 1)
+    phi, gamma = discretize(plant.A, plant.B_w[:, None], 1e-4)
+    idx = [plant.output_names.index(o) for o in OUTPUTS]
+    dsys = (phi, gamma, plant.C[idx], plant.D_w[idx][:, None], 1e-4)
+    t_dlsim = best_of(lambda: scipy.signal.dlsim(dsys, road.velocity), 1)
+
+    reference = per_step_loop(plant, gain, road.velocity[:20_000], loop.steps_per_period)
+    check = simulate_loop(plant, controller, type(road)(road.velocity[:20_000], 1e-4, {}), loop, OUTPUTS)
+    err = max(np.abs(check.signals[o] - reference[i]).max() / np.abs(reference[i]).max() for i, o in enumerate(OUTPUTS))
+
+    result = simulate_loop(plant, controller, road, loop, OUTPUTS)
+    t_metrics = best_of(lambda: time_domain_statistics(result), 5)
+
+    def scipy_metrics():
+        steady = {o: result.steady(o) for o in ("body_acc", "susp_defl", "tire_load")}
+        data = np.vstack(list(steady.values()))
+        f, p = scipy.signal.welch(data, fs=1e4, nperseg=min(2**17, 2 ** int(np.log2(data.shape[1] / 4))))
+        return [np.sum(p[:, (f >= a) & (f <= b)], axis=1) for a, b in ((0, 20), (20, 50), (50, 500))]
+
+    t_scipy_metrics = best_of(scipy_metrics, 3)
+
+    tracemalloc.start()
+    simulate_loop(plant, controller, road, loop, OUTPUTS)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    output_bytes = len(OUTPUTS) * n * 8
+
+    print(f"case: {duration:g} s HFM-RB + actuator lag, LQR at 1 kHz, {n} plant steps, 4 outputs at 10 kHz")
+    print(f"engine (LQR, compiled)        {t_engine * 1e3:9.1f} ms")
+    print(f"engine (passive)              {t_passive * 1e3:9.1f} ms")
+    print(f"per-step Python loop          {t_loop * 1e3:9.1f} ms   ratio {t_loop / t_engine:7.0f}x")
+    print(f"scipy.signal.dlsim (open loop){t_dlsim * 1e3:9.1f} ms   ratio {t_dlsim / t_engine:7.1f}x (vs LQR engine), "
+          f"{t_dlsim / t_passive:.1f}x (vs passive engine)")
+    print(f"engine vs per-step loop: max relative difference {err:.1e} (first 2 s)")
+    print(f"band metrics of {result.steady('body_acc').size} samples x 3 signals: {t_metrics * 1e3:.1f} ms "
+          f"({t_metrics / 3 * 1e3:.1f} ms per signal); scipy.signal.welch baseline {t_scipy_metrics * 1e3:.1f} ms "
+          f"(ratio {t_scipy_metrics / t_metrics:.1f}x)")
+    print(f"peak memory of a run {peak / 2**20:.0f} MiB for {output_bytes / 2**20:.0f} MiB of requested outputs "
+          f"(+ road input {n * 8 / 2**20:.0f} MiB held by the caller)")
+
+
+if __name__ == "__main__":
+    main("--quick" in sys.argv)
