@@ -99,3 +99,10 @@ def test_bad_files(tmp_path):
     bad.write_text("[loop]\ncontrol_rate_hz = 'fast'\n")
     with pytest.raises(InputError, match=r"bad.toml.*control_rate_hz .* must be a number"):
         load_scenario(bad)
+
+
+def test_shipped_example_is_valid():
+    from pathlib import Path
+
+    scenario = load_scenario(Path(__file__).parents[1] / "examples" / "hfm_rb_lqr.toml")
+    assert scenario.data["controller"]["kind"] == "lqr" and scenario.duration_s == 100
