@@ -74,7 +74,7 @@ def test_event_and_gd_n0_roads():
     ({"road": {"speed_mps": -2}}, r"\[road\] speed_mps .* must be > 0"),
     ({"road": {"method": "profile"}}, "needs profile"),
     ({"actuator": {"kind": "hydraulic"}}, r"\[actuator\] kind 'hydraulic'"),
-    ({"controller": {"kind": "lqr", "weights": [1, 2]}}, "needs 4 values"),
+    ({"controller": {"kind": "lqr", "weights": [1, 2]}}, "list of 4 values"),
     ({"controller": {"design": "discret"}}, "did you mean .discrete."),
     ({"loop": {"control_rate_hz": 3000}}, r"\[loop\] control period .* nearest valid"),
     ({"loop": {"delay_s": 1.5e-4}}, r"\[loop\] delay tau"),

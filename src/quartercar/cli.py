@@ -16,6 +16,8 @@ from .errors import InputError, ParameterWarning, unknown_name_error
 
 __all__ = ["main", "build_parser"]
 
+CONTROLLERS = ("passive", "lqr", "mpc", "skyhook", "groundhook", "hybrid")
+_LTI = ("passive", "lqr")
 _OUTPUTS_HELP = "body_acc, body_vel, hub_vel, susp_defl, tire_defl, tire_load, hub_acc, wheel_acc, ring_acc, force"
 
 
@@ -43,13 +45,16 @@ def _weights(text: str):
 
 
 def _system(model_name: str, args):
-    """The (open or closed) loop that the flags describe, and its label."""
+    """The (open or closed) loop that the flags describe, and its label (LTI controllers only)."""
     from .actuators import with_actuator
     from .control.lqr import design_lqr
     from .models import build_model
     from .parameters import resolve_parameters
     from .statespace import closed_loop
 
+    if args.controller not in _LTI:
+        raise InputError(f"--controller {args.controller} is not a linear time-invariant loop: it has no "
+                         "analytic frequency response or modes; use 'quartercar bands --method time'")
     parameters = resolve_parameters(args.parameters, "--parameters")
     model = build_model(model_name, parameters)
     plant = with_actuator(model, getattr(args, "actuator", "ideal"), getattr(args, "actuator_bandwidth", 300.0))
@@ -167,14 +172,15 @@ def _cmd_bands(args) -> None:
             "road": {"class": args.road_class if args.gd_n0 is None else None, "gd_n0": args.gd_n0,
                      "speed_mps": args.speed, "n_min": args.n_min},
             "actuator": {"kind": args.actuator, "bandwidth_rad_s": args.actuator_bandwidth},
-            "controller": {"kind": args.controller, "weights": list(_weights(args.weights).as_tuple())},
+            "controller": {"kind": args.controller, "weights": list(_weights(args.weights).as_tuple()),
+                           "force_limit_n": args.force_limit},
             "loop": {"control_rate_hz": args.control_rate, "delay_s": args.delay},
             "run": {"duration_s": args.duration, "transient_s": args.transient, "seed": args.seed},
         })
         stats = simulate(scenario, progress=None).metrics()
         settings.update({"control_rate_hz": args.control_rate, "delay_s": args.delay, "duration_s": args.duration,
                          "transient_s": args.transient, "seed": args.seed, "welch_segment_s": stats.extra["segment_s"]})
-    extra = {k: v for k, v in stats.extra.items() if k in ("J_u", "force_peak", "body_acc_wk_rms")}
+    extra = {k: v for k, v in stats.extra.items() if k in ("J_u", "force_peak", "body_acc_wk_rms", "damper_force_rms")}
     if args.format == "json":
         _print_json({"bands": stats.bands, "force_rms": stats.force_rms, **extra, "settings": settings})
     else:
@@ -225,7 +231,8 @@ def _cmd_study(args) -> None:
                                        args.n_min)
     settings = StudySettings(road=road, weights=_weights(args.weights),
                              actuator_bandwidth_rad_s=args.actuator_bandwidth, control_rate_hz=args.control_rate,
-                             duration_s=args.duration, seed=args.seed, time_domain=not args.analytic_only)
+                             duration_s=args.duration, seed=args.seed, force_limit_n=args.force_limit,
+                             time_domain=not args.analytic_only)
     _check_loop(args.control_rate)
     result = run_published_study(args.parameters, settings)
     index = write_study(result, args.out, overwrite=args.overwrite, command=" ".join(["quartercar", *sys.argv[1:]]))
@@ -240,8 +247,11 @@ def _add_parameters(p) -> None:
 
 
 def _add_controller(p) -> None:
-    p.add_argument("--controller", choices=("passive", "lqr"), default="passive",
-                   help="passive, or LQR with the unified objective (default: passive)")
+    p.add_argument("--controller", choices=CONTROLLERS, default="passive",
+                   help="passive, LQR of the unified objective, MPC (OSQP), or a semi-active damper law "
+                        "(skyhook, groundhook, hybrid); MPC and semi-active need --method time (default: passive)")
+    p.add_argument("--force-limit", type=float, default=1500.0, metavar="N",
+                   help="MPC force bound |u| <= F_max [N] (default: 1500)")
     p.add_argument("--weights", default="40,100,40,16", metavar="R1,R2,R3,R4",
                    help="LQR weights rho1..rho4 on susp_defl, tire_defl, body_vel, hub_vel (default: 40,100,40,16)")
     p.add_argument("--actuator", choices=("ideal", "first-order"), default="ideal",
@@ -346,6 +356,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--actuator-bandwidth", type=float, default=300.0, metavar="RAD_S",
                    help="bandwidth of the AD1 first-order actuator [rad/s] (default: 300)")
     _add_run(p, 100.0)
+    p.add_argument("--force-limit", type=float, default=1500.0, metavar="N",
+                   help="force bound of the MPC in the controller comparison [N] (default: 1500)")
     p.add_argument("--analytic-only", action="store_true", help="skip the time-domain simulations")
     p.set_defaults(run=_cmd_study)
     return parser

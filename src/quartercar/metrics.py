@@ -143,4 +143,7 @@ def time_domain_statistics(result, segment_s: float | None = None, method: str =
         u = result.steady("force")
         force_rms = float(np.sqrt(np.mean(u**2)))
         extra.update({"J_u": float(np.sum(u**2) / fs), "force_peak": float(np.max(np.abs(u)))})
+    if "damper_force" in result.signals:
+        f = result.steady("damper_force")
+        extra.update({"damper_force_rms": float(np.sqrt(np.mean(f**2))), "damper_force_peak": float(np.max(np.abs(f)))})
     return BandStatistics(values, force_rms, {**result.settings, "method": f"time ({method})"}, extra)

@@ -25,14 +25,14 @@ from .network import ROAD, Actuator, Network, Node, OutputRow, kelvin_voigt, spr
 from .parameters import ParameterSet, resolve_parameters
 from .statespace import Model
 
-__all__ = ["MODEL_NAMES", "build_model", "lfm", "hfm_rt", "hfm_rb", "hfm_rb_dual_path",
+__all__ = ["MODEL_NAMES", "DAMPERS", "build_model", "lfm", "hfm_rt", "hfm_rb", "hfm_rb_dual_path",
            "network_for", "top_mount_dynamic_stiffness"]
 
 
-def _lfm_network(p: ParameterSet) -> Network:
+def _lfm_network(p: ParameterSet, damping: float) -> Network:
     return Network(
         [Node("body", p.sprung_mass, "body"), Node("hub", p.unsprung_mass, "wheel")],
-        [kelvin_voigt("suspension", "body", "hub", p.suspension_stiffness, p.suspension_damping),
+        [kelvin_voigt("suspension", "body", "hub", p.suspension_stiffness, damping),
          kelvin_voigt("tire", "hub", ROAD, p.tire_stiffness, p.tire_damping)],
         Actuator("body", "hub"),
     )
@@ -45,37 +45,37 @@ def _tire_ring(p: ParameterSet) -> tuple[list[Node], list]:
     return nodes, links
 
 
-def _hfm_rt_network(p: ParameterSet) -> Network:
+def _hfm_rt_network(p: ParameterSet, damping: float) -> Network:
     tire_nodes, tire_links = _tire_ring(p)
     return Network(
         [Node("body", p.sprung_mass, "body"), *tire_nodes],
-        [kelvin_voigt("suspension", "body", "hub", p.suspension_stiffness, p.suspension_damping), *tire_links],
+        [kelvin_voigt("suspension", "body", "hub", p.suspension_stiffness, damping), *tire_links],
         Actuator("body", "hub"),
     )
 
 
-def _hfm_rb_network(p: ParameterSet) -> Network:
+def _hfm_rb_network(p: ParameterSet, damping: float) -> Network:
     tire_nodes, tire_links = _tire_ring(p)
     return Network(
         [Node("body", p.sprung_mass, "body"), Node("top_mount", p.top_mount_mass, "top-mount"), *tire_nodes],
         [kelvin_voigt("bushing", "body", "top_mount", p.bushing_stiffness, p.bushing_damping),
-         kelvin_voigt("strut", "top_mount", "hub", p.strut_stiffness, p.strut_damping), *tire_links],
+         kelvin_voigt("strut", "top_mount", "hub", p.strut_stiffness, damping), *tire_links],
         Actuator("top_mount", "hub"),
     )
 
 
-def _hfm_rb_dual_path_network(p: ParameterSet) -> Network:
+def _hfm_rb_dual_path_network(p: ParameterSet, damping: float) -> Network:
     tire_nodes, tire_links = _tire_ring(p)
     return Network(
         [Node("body", p.sprung_mass, "body"), Node("top_mount", p.top_mount_mass, "top-mount"), *tire_nodes],
         [spring("spring", "body", "hub", p.suspension_stiffness),
          kelvin_voigt("bushing", "body", "top_mount", p.bushing_stiffness, p.bushing_damping),
-         damper("damper", "top_mount", "hub", p.suspension_damping), *tire_links],
+         damper("damper", "top_mount", "hub", damping), *tire_links],
         Actuator("top_mount", "hub"),
     )
 
 
-_NETWORKS: dict[str, Callable[[ParameterSet], Network]] = {
+_NETWORKS: dict[str, Callable[[ParameterSet, float], Network]] = {
     "lfm": _lfm_network,
     "hfm-rt": _hfm_rt_network,
     "hfm-rb": _hfm_rb_network,
@@ -84,15 +84,24 @@ _NETWORKS: dict[str, Callable[[ParameterSet], Network]] = {
 #: Names accepted by :func:`build_model`.
 MODEL_NAMES = tuple(_NETWORKS)
 
+#: The (controllable) damper of each model: (link name, parameter that sets it). A semi-active
+#: damper replaces exactly this element.
+DAMPERS = {"lfm": ("suspension", "suspension_damping"), "hfm-rt": ("suspension", "suspension_damping"),
+           "hfm-rb": ("strut", "strut_damping"), "hfm-rb-dual-path": ("damper", "suspension_damping")}
 
-def network_for(name: str, parameters: ParameterSet) -> Network:
-    """The :class:`~quartercar.network.Network` of a reference model."""
+
+def network_for(name: str, parameters: ParameterSet, damper_damping: float | None = None) -> Network:
+    """The :class:`~quartercar.network.Network` of a reference model.
+
+    ``damper_damping`` [N s/m] replaces the coefficient of the model's damper (:data:`DAMPERS`).
+    """
     if name not in _NETWORKS:
         raise unknown_name_error("model", name, MODEL_NAMES)
-    return _NETWORKS[name](parameters)
+    damping = getattr(parameters, DAMPERS[name][1]) if damper_damping is None else damper_damping
+    return _NETWORKS[name](parameters, damping)
 
 
-def _standard_outputs(net: Network, p: ParameterSet) -> dict[str, OutputRow]:
+def _standard_outputs(net: Network, p: ParameterSet, damper_link: str) -> dict[str, OutputRow]:
     node_names = [n.name for n in net.nodes]
     strut_top = "top_mount" if "top_mount" in node_names else "body"
     tire_load = OutputRow(np.zeros(len(net.state_names)))
@@ -111,10 +120,13 @@ def _standard_outputs(net: Network, p: ParameterSet) -> dict[str, OutputRow]:
     if "ring" in node_names:
         outputs["ring_acc"] = net.acceleration("ring")
     outputs["force"] = net.actuator_force()
+    link = next(k for k in net.links if k.name == damper_link)
+    outputs["damper_vel"] = net.velocity(link.upper) - net.velocity(link.lower)
+    outputs["damper_force"] = outputs["damper_vel"] * link.damping
     return outputs
 
 
-def build_model(name: str, parameters: ParameterSet | str = "c-class") -> Model:
+def build_model(name: str, parameters: ParameterSet | str = "c-class", damper_damping: float | None = None) -> Model:
     """Build a reference model by name from a parameter set.
 
     Parameters
@@ -122,6 +134,9 @@ def build_model(name: str, parameters: ParameterSet | str = "c-class") -> Model:
     name : {"lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path"}
     parameters : ParameterSet or str
         A set, a built-in name or a TOML path.
+    damper_damping : float, optional
+        Coefficient [N s/m] of the model's damper (:data:`DAMPERS`), e.g. one level of a
+        semi-active damper; default the parameter set's value.
 
     Returns
     -------
@@ -129,7 +144,9 @@ def build_model(name: str, parameters: ParameterSet | str = "c-class") -> Model:
         With outputs ``body_acc`` [m/s^2], ``body_vel``, ``hub_vel`` [m/s], ``susp_defl``
         [m] (sensed: ``z_0 - z_hub`` when there is a top mount), ``tire_defl`` [m]
         (dynamic tire load / k_t), ``tire_load`` [N] (compression positive),
-        ``hub_acc`` = ``wheel_acc`` [m/s^2], ``ring_acc`` [m/s^2] (HFM) and ``force`` [N].
+        ``hub_acc`` = ``wheel_acc`` [m/s^2], ``ring_acc`` [m/s^2] (HFM), ``force`` [N] (actuator),
+        ``damper_vel`` [m/s] (extension rate of the damper) and ``damper_force`` [N] (its
+        tension, ``c x damper_vel``: dissipative, ``damper_force x damper_vel >= 0``).
 
     Examples
     --------
@@ -138,8 +155,8 @@ def build_model(name: str, parameters: ParameterSet | str = "c-class") -> Model:
     ('body_rel_disp', 'top_mount_rel_disp', 'hub_rel_disp', 'ring_rel_disp', 'body_vel', 'hub_vel', 'ring_vel')
     """
     p = resolve_parameters(parameters)
-    net = network_for(name, p)
-    return net.model(_standard_outputs(net, p), name=name,
+    net = network_for(name, p, damper_damping)
+    return net.model(_standard_outputs(net, p, DAMPERS[name][0]), name=name,
                      notes={"parameters": p.name, "tire_stiffness": p.tire_stiffness})
 
 

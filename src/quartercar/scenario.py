@@ -15,9 +15,12 @@ A scenario file::
     kind = "first-order"         # or "ideal"
     bandwidth_rad_s = 300.0
     [controller]
-    kind = "lqr"                 # or "passive"
+    kind = "lqr"                 # passive | lqr | mpc | skyhook | groundhook | hybrid | python
     weights = [40, 100, 40, 16]
-    design = "continuous"        # or "discrete"
+    design = "continuous"        # or "discrete" (lqr)
+    # mpc: horizon = 20, force_limit_n = 1500, preview_s = 0, fallback = "lqr" | "hold"
+    # skyhook/groundhook/hybrid: c_sky, c_ground, c_min, c_max [N s/m], levels, alpha (hybrid)
+    # python: path = "my_controllers.py:make_pd", options = { gain = 1500.0 }
     [loop]
     control_rate_hz = 1000
     delay_s = 0.0
@@ -47,7 +50,8 @@ from .models import MODEL_NAMES, build_model
 from .parameters import ParameterSet, resolve_parameters
 from .road import (DEFAULT_N_MIN, EVENT_KINDS, RoadInput, RoadRoughness, event_road, load_profile_csv,
                    synthesize_road)
-from .simulation import DEFAULT_OUTPUTS, ActuatorLimits, LoopSettings, SimulationResult, simulate_loop
+from .simulation import (DEFAULT_OUTPUTS, ActuatorLimits, LoopSettings, SimulationResult, simulate_loop,
+                         simulate_switched_loop)
 from .statespace import Model
 
 if sys.version_info >= (3, 11):
@@ -55,9 +59,11 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-__all__ = ["Scenario", "load_scenario", "simulate", "DEFAULTS", "CONTROLLER_KINDS"]
+__all__ = ["Scenario", "load_scenario", "simulate", "load_user_controller", "DEFAULTS", "CONTROLLER_KINDS"]
 
-CONTROLLER_KINDS = ("passive", "lqr")
+CONTROLLER_KINDS = ("passive", "lqr", "mpc", "skyhook", "groundhook", "hybrid", "python")
+SEMI_ACTIVE = ("skyhook", "groundhook", "hybrid")
+SEMI_ACTIVE_OUTPUTS = ["body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel"]
 ROAD_METHODS = ("white-velocity", "harmonic", "event", "profile")
 
 #: Every table and key a scenario may have, with its default.
@@ -69,9 +75,15 @@ DEFAULTS: dict[str, dict[str, Any]] = {
     "actuator": {"kind": "ideal", "bandwidth_rad_s": DEFAULT_BANDWIDTH_RAD_S, "force_limit_n": None,
                  "rate_limit_n_per_s": None},
     "controller": {"kind": "passive", "weights": [40.0, 100.0, 40.0, 16.0], "design": "continuous",
-                   "command_weight": 0.0, "include_actuator": False},
+                   "command_weight": 0.0, "include_actuator": False,
+                   # mpc
+                   "horizon": 20, "force_limit_n": 1500.0, "preview_s": 0.0, "fallback": "lqr",
+                   # skyhook | groundhook | hybrid
+                   "c_sky": 3000.0, "c_ground": 1500.0, "c_min": 300.0, "c_max": 4000.0, "levels": 16, "alpha": 0.5,
+                   # python: "module:factory" or "file.py:factory", called with the options table
+                   "path": None, "options": {}},
     "loop": {"control_rate_hz": 1000.0, "delay_s": 0.0, "plant_step_s": 1e-4},
-    "run": {"duration_s": 100.0, "transient_s": 2.0, "seed": 1, "outputs": list(DEFAULT_OUTPUTS)},
+    "run": {"duration_s": 100.0, "transient_s": 2.0, "seed": 1, "outputs": None},
 }
 
 
@@ -157,14 +169,34 @@ class Scenario:
     def controller(self):
         """A fresh controller object for this scenario."""
         ctl = self.data["controller"]
-        if ctl["kind"] == "passive":
+        kind = ctl["kind"]
+        if kind == "passive":
             return PassiveController()
-        model = self.design_model()
-        if ctl["design"] == "discrete":
-            design = design_discrete_lqr(model, self.loop.control_period_s, self.weights)
-        else:
-            design = design_lqr(model, self.weights)
-        return StateFeedbackController(design.feedback, name=f"lqr-{ctl['design']}")
+        if kind == "lqr":
+            model = self.design_model()
+            if ctl["design"] == "discrete":
+                design = design_discrete_lqr(model, self.loop.control_period_s, self.weights)
+            else:
+                design = design_lqr(model, self.weights)
+            return StateFeedbackController(design.feedback, name=f"lqr-{ctl['design']}")
+        if kind == "mpc":
+            from .control.mpc import MpcController
+
+            return MpcController(self.weights, ctl["horizon"], ctl["force_limit_n"], ctl["preview_s"], ctl["fallback"])
+        if kind in SEMI_ACTIVE:
+            from .control.semiactive import SemiActiveDamperController
+
+            return SemiActiveDamperController(kind, ctl["c_sky"], ctl["c_ground"], ctl["c_min"], ctl["c_max"],
+                                              ctl["levels"], ctl["alpha"])
+        return load_user_controller(ctl["path"], ctl["options"], self.source)
+
+    @property
+    def outputs(self) -> list[str]:
+        """Recorded outputs: as given, else the defaults for the controller kind."""
+        given = self.data["run"]["outputs"]
+        if given is not None:
+            return list(given)
+        return list(SEMI_ACTIVE_OUTPUTS if self.data["controller"]["kind"] in SEMI_ACTIVE else DEFAULT_OUTPUTS)
 
     def road(self) -> RoadInput:
         """The road velocity record (seeded: the same every call)."""
@@ -242,16 +274,14 @@ def load_scenario(source: str | Path | Mapping[str, Any]) -> Scenario:
     _choice(ctl["kind"], CONTROLLER_KINDS, "controller", "kind", where)
     _choice(ctl["design"], ("continuous", "discrete"), "controller", "design", where)
     weights_value = ctl["weights"]
-    if not isinstance(weights_value, list):
-        raise InputError(f"{where}: [controller] weights must be a list of 4 numbers, got {weights_value!r}")
-    weights = LqrWeights(*[_number(w, "controller", "weights", where, positive=False) for w in weights_value[:4]],
+    if not isinstance(weights_value, list) or len(weights_value) != 4:
+        raise InputError(f"{where}: [controller] weights needs a list of 4 values (rho1..rho4), got {weights_value!r}")
+    weights = LqrWeights(*[_number(w, "controller", "weights", where, positive=False) for w in weights_value],
                          command_weight=_number(ctl["command_weight"], "controller", "command_weight", where,
-                                                positive=False)) if len(weights_value) == 4 else None
-    if weights is None:
-        raise InputError(f"{where}: [controller] weights needs 4 values (rho1..rho4), got {len(weights_value)}")
+                                                positive=False))
     if not isinstance(ctl["include_actuator"], bool):
         raise InputError(f"{where}: [controller] include_actuator must be true or false")
-
+    _validate_controller_options(ctl, act, where)
     lp = d["loop"]
     try:
         loop = LoopSettings(_number(lp["control_rate_hz"], "loop", "control_rate_hz", where),
@@ -269,6 +299,8 @@ def load_scenario(source: str | Path | Mapping[str, Any]) -> Scenario:
         raise InputError(f"{where}: [run] seed must be a non-negative integer, got {run['seed']!r}")
     outputs = run["outputs"]
     model_outputs = build_model(d["model"]["name"], parameters).output_names
+    if outputs is None:
+        outputs = SEMI_ACTIVE_OUTPUTS if ctl["kind"] in SEMI_ACTIVE else list(DEFAULT_OUTPUTS)
     if not isinstance(outputs, list) or not outputs:
         raise InputError(f"{where}: [run] outputs must be a non-empty list of output names")
     for name in outputs:
@@ -290,8 +322,78 @@ def simulate(scenario: Scenario | str | Path | Mapping[str, Any], progress: bool
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    plant = scenario.plant()
-    return simulate_loop(plant, scenario.controller(), scenario.road(), scenario.loop,
-                         outputs=scenario.data["run"]["outputs"], limits=scenario.limits,
-                         transient_s=float(scenario.data["run"]["transient_s"]), progress=progress,
-                         settings=scenario.to_dict())
+    controller = scenario.controller()
+    common = dict(outputs=scenario.outputs, transient_s=float(scenario.data["run"]["transient_s"]),
+                  progress=progress, settings=scenario.to_dict())
+    if scenario.data["controller"]["kind"] in SEMI_ACTIVE:
+        plants = controller.plants(scenario.data["model"]["name"], scenario.parameters)
+        return simulate_switched_loop(plants, controller, scenario.road(), scenario.loop, **common)
+    return simulate_loop(scenario.plant(), controller, scenario.road(), scenario.loop, limits=scenario.limits,
+                         **common)
+
+
+def _validate_controller_options(ctl: dict, act: dict, where: str) -> None:
+    kind = ctl["kind"]
+    if kind == "mpc":
+        if isinstance(ctl["horizon"], bool) or not isinstance(ctl["horizon"], int) or ctl["horizon"] < 1:
+            raise InputError(f"{where}: [controller] horizon must be a whole number >= 1, got {ctl['horizon']!r}")
+        _number(ctl["force_limit_n"], "controller", "force_limit_n", where)
+        _number(ctl["preview_s"], "controller", "preview_s", where, positive=False)
+        _choice(ctl["fallback"], ("lqr", "hold"), "controller", "fallback", where)
+    if kind in SEMI_ACTIVE:
+        for key in ("c_sky", "c_ground", "c_min", "c_max", "alpha"):
+            _number(ctl[key], "controller", key, where, positive=False)
+        if ctl["c_max"] < ctl["c_min"]:
+            raise InputError(f"{where}: [controller] c_max = {ctl['c_max']:g} must be >= c_min = {ctl['c_min']:g}")
+        if isinstance(ctl["levels"], bool) or not isinstance(ctl["levels"], int) or ctl["levels"] < 1:
+            raise InputError(f"{where}: [controller] levels must be a whole number >= 1, got {ctl['levels']!r}")
+        if act["kind"] != "ideal":
+            raise InputError(f"{where}: a semi-active damper ({kind}) has no force actuator; "
+                             "remove [actuator] or set kind = \"ideal\"")
+    if kind == "python":
+        if not isinstance(ctl["path"], str) or ":" not in ctl["path"]:
+            raise InputError(f"{where}: [controller] kind = \"python\" needs path = \"module:factory\" "
+                             f"(or \"file.py:factory\"), got {ctl['path']!r}")
+        if not isinstance(ctl["options"], Mapping):
+            raise InputError(f"{where}: [controller] options must be a table of keyword arguments")
+
+
+def load_user_controller(path: str, options: Mapping[str, Any] | None = None, source: str = "dict"):
+    """Import ``module:factory`` (or ``file.py:factory``) and call ``factory(**options)``.
+
+    A relative file is looked up next to the scenario file. The result must have ``reset`` and
+    ``command`` (see :mod:`quartercar.control.base`).
+    """
+    import importlib
+    import importlib.util
+
+    module_name, _, factory_name = str(path).partition(":")
+    base = Path(source).parent if source not in ("dict", "scenario") else Path.cwd()
+    try:
+        if module_name.endswith(".py"):
+            file = Path(module_name) if Path(module_name).is_absolute() else base / module_name
+            if not file.is_file():
+                raise InputError(f"controller file '{file}' does not exist")
+            spec = importlib.util.spec_from_file_location(file.stem, file)
+            module = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(module)
+        else:
+            sys.path.insert(0, str(base))
+            try:
+                module = importlib.import_module(module_name)
+            finally:
+                sys.path.remove(str(base))
+    except ImportError as exc:
+        raise InputError(f"cannot import controller module '{module_name}': {exc}") from None
+    factory = getattr(module, factory_name, None)
+    if not callable(factory):
+        names = [n for n in dir(module) if callable(getattr(module, n)) and not n.startswith("_")]
+        raise unknown_name_error(f"factory in '{module_name}'", factory_name, names)
+    try:
+        controller = factory(**dict(options or {}))
+    except TypeError as exc:
+        raise InputError(f"{path}: the factory does not accept the options {dict(options or {})}: {exc}") from None
+    for method in ("reset", "command"):
+        if not callable(getattr(controller, method, None)):
+            raise InputError(f"{path} returned {controller!r}, which has no {method}() method")
+    return controller

@@ -37,7 +37,7 @@ from .road import RoadInput
 from .statespace import Model
 
 __all__ = ["LoopSettings", "ActuatorLimits", "SimulationResult", "discretize", "LiftedPlant", "simulate_loop",
-           "DEFAULT_OUTPUTS"]
+           "simulate_switched_loop", "DEFAULT_OUTPUTS"]
 
 #: Signals recorded by default at the plant rate.
 DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force")
@@ -399,6 +399,116 @@ class SimulationResult:
         return time_domain_statistics(self, **options)
 
 
+def _segments(w: np.ndarray, N: int) -> np.ndarray:
+    """The road as (periods, N): a view when the record holds whole periods, else zero-padded."""
+    K = -(-w.size // N)
+    if K * N == w.size:
+        return w.reshape(K, N)
+    segments = np.zeros((K, N))
+    segments.reshape(-1)[: w.size] = w
+    return segments
+
+
+def _reconstruct(lifted: list, active: np.ndarray, X, u_old, u_new, segments, n_samples) -> dict:
+    """Every plant-rate output from the control-rate states (one matrix product per output and map).
+
+    ``active[k]`` is the index of the lifted map (plant) in force during period ``k``.
+    """
+    K, N = segments.shape
+    sampled = np.column_stack([X, u_old, u_new])
+    rows = max(1, (1 << 16) // N)  # chunk of periods for the road term: small temporaries
+    outputs = lifted[0].outputs
+    p = len(outputs)
+    signals = {}
+    for j, name in enumerate(outputs):
+        block = np.empty((K, N))  # this allocation is the output signal itself
+        for index, maps in enumerate(lifted):
+            periods = np.flatnonzero(active == index) if len(lifted) > 1 else slice(None)
+            state_map = np.column_stack([maps.out_state, maps.out_old, maps.out_new]).reshape(N, p, -1)[:, j, :].T
+            road_map = maps.out_road.reshape(N, p, N)[:, j, :].T
+            if len(lifted) == 1:
+                block[:] = sampled @ state_map
+                for a in range(0, K, rows):
+                    block[a:a + rows] += segments[a:a + rows] @ road_map
+            elif periods.size:
+                block[periods] = sampled[periods] @ state_map + segments[periods] @ road_map
+        signals[name] = block.reshape(-1)[:n_samples]
+    return signals
+
+
+def _check_road(road: RoadInput, loop: LoopSettings) -> np.ndarray:
+    if abs(road.step_s - loop.plant_step_s) > _REL * loop.plant_step_s:
+        raise InputError(f"the road is sampled at {road.step_s:g} s but the plant step is {loop.plant_step_s:g} s")
+    w = np.asarray(road.velocity, dtype=float)
+    bad = np.flatnonzero(~np.isfinite(w))
+    if bad.size:
+        raise InputError(f"the road velocity is not finite at sample {bad[0]} (t = {bad[0] * road.step_s:.6g} s)")
+    return w
+
+
+def simulate_switched_loop(plants: Sequence[Model], controller, road: RoadInput, loop: LoopSettings,
+                           outputs: Sequence[str] = ("body_acc", "susp_defl", "tire_load", "damper_force"),
+                           transient_s: float = 2.0, progress: bool | None = False,
+                           settings: dict | None = None) -> SimulationResult:
+    """The sampled-data loop for a controller that switches between linear plants (semi-active dampers).
+
+    Parameters
+    ----------
+    plants : sequence of Model
+        One plant per level, all with the same states (e.g. one per damper coefficient).
+    controller
+        ``reset(plants, control_period_s)`` and ``command(time_s, state) -> int`` (the level for the
+        next period, held; the state is continuous across switches); optional ``initial_level``,
+        in force until the first choice takes effect.
+    road, loop, outputs, transient_s, progress, settings
+        As in :func:`simulate_loop`. The delay must be a whole number of control periods.
+
+    Returns
+    -------
+    SimulationResult
+        ``commands`` holds the level index chosen at each control instant.
+    """
+    w = _check_road(road, loop)
+    if loop.delay_steps % loop.steps_per_period:
+        raise InputError(f"a switched (semi-active) loop needs a delay of whole control periods; got "
+                         f"{loop.delay_s:g} s with a period of {loop.control_period_s:g} s")
+    names = plants[0].state_names
+    for plant in plants[1:]:
+        if plant.state_names != names:
+            raise InputError("all plants of a switched loop need the same states")
+    lifted = [LiftedPlant(plant, loop, outputs) for plant in plants]
+    N = lifted[0].steps
+    segments = _segments(w, N)
+    K = segments.shape[0]
+    period = loop.control_period_s
+    q = loop.delay_steps // N
+    controller.reset(list(plants), period)
+    initial = int(getattr(controller, "initial_level", 0))  # in force until the first choice arrives
+    X = np.empty((K, len(names)))
+    levels = np.zeros(K, dtype=int)
+    active = np.zeros(K, dtype=int)
+    x = np.zeros(len(names))
+    bar = _progress_bar(K, progress)
+    for k in range(K):
+        X[k] = x
+        level = int(controller.command(k * period, x.copy()))
+        if not 0 <= level < len(plants):
+            raise InputError(f"the controller chose level {level} at t = {k * period:.6g} s; "
+                             f"there are {len(plants)} plants")
+        levels[k] = level
+        active[k] = levels[k - q] if k >= q else initial  # a choice takes effect q periods later
+        maps = lifted[active[k]]
+        x = maps.phi_period @ x + maps.g_road @ segments[k]
+        if bar is not None and k % 1000 == 999:
+            bar.update(1000)
+    if bar is not None:
+        bar.close()
+    zeros = np.zeros(K)
+    signals = _reconstruct(lifted, active, X, zeros, zeros, segments, w.size)
+    return SimulationResult(signals, 1.0 / loop.plant_step_s, levels.astype(float), loop.control_rate_hz,
+                            transient_s, dict(settings or {}))
+
+
 def simulate_loop(plant: Model, controller, road: RoadInput, loop: LoopSettings,
                   outputs: Sequence[str] = DEFAULT_OUTPUTS, limits: ActuatorLimits | None = None,
                   transient_s: float = 2.0, progress: bool | None = False,
@@ -433,27 +543,20 @@ def simulate_loop(plant: Model, controller, road: RoadInput, loop: LoopSettings,
         (with its discrete poles), or a diverging nonlinear one.
     """
     limits = limits or ActuatorLimits()
-    if abs(road.step_s - loop.plant_step_s) > _REL * loop.plant_step_s:
-        raise InputError(f"the road is sampled at {road.step_s:g} s but the plant step is {loop.plant_step_s:g} s")
-    w = np.asarray(road.velocity, dtype=float)
-    bad = np.flatnonzero(~np.isfinite(w))
-    if bad.size:
-        raise InputError(f"the road velocity is not finite at sample {bad[0]} (t = {bad[0] * road.step_s:.6g} s)")
+    w = _check_road(road, loop)
     for name in ("reset", "command"):
         if not callable(getattr(controller, name, None)):
             raise InputError(f"the controller {controller!r} has no {name}() method; see quartercar.control.base")
     lifted = LiftedPlant(plant, loop, outputs)
     N = lifted.steps
     n_samples = w.size
-    K = -(-n_samples // N)
-    if K * N == n_samples:
-        segments = w.reshape(K, N)  # a view: no copy of the road
-    else:
-        segments = np.zeros((K, N))
-        segments.reshape(-1)[:n_samples] = w
+    segments = _segments(w, N)
+    K = segments.shape[0]
     road_force = segments @ lifted.g_road.T
     period = loop.control_period_s
     controller.reset(plant, period)
+    if callable(getattr(controller, "set_road", None)):
+        controller.set_road(road, loop.plant_step_s)  # controllers with road preview
     gain = controller.linear_gain() if callable(getattr(controller, "linear_gain", None)) else None
     if gain is not None:
         gain = np.asarray(gain, dtype=float)
@@ -477,20 +580,6 @@ def simulate_loop(plant: Model, controller, road: RoadInput, loop: LoopSettings,
     q = lifted.delay_periods
     u_new = np.concatenate([np.zeros(q), U[:K - q]]) if q else U
     u_old = np.concatenate([np.zeros(q + 1), U[:K - q - 1]])
-    # Per output: a (K, N) block = [x_k, u_old, u_new] @ maps + road segments @ maps, contiguous
-    # in time, so each signal is one matrix product and no copy.
-    sampled = np.column_stack([X, u_old, u_new])
-    del X
-    p = len(lifted.outputs)
-    state_maps = np.column_stack([lifted.out_state, lifted.out_old, lifted.out_new]).reshape(N, p, -1)
-    road_maps = lifted.out_road.reshape(N, p, N)
-    signals = {}
-    rows = max(1, (1 << 16) // N)  # chunk of periods for the road term: small temporaries
-    for j, name in enumerate(lifted.outputs):
-        block = sampled @ state_maps[:, j, :].T  # this allocation is the output signal itself
-        road_map = road_maps[:, j, :].T
-        for a in range(0, K, rows):
-            block[a:a + rows] += segments[a:a + rows] @ road_map
-        signals[name] = block.reshape(-1)[:n_samples]
+    signals = _reconstruct([lifted], np.zeros(K, dtype=int), X, u_old, u_new, segments, n_samples)
     return SimulationResult(signals, 1.0 / loop.plant_step_s, U, loop.control_rate_hz, transient_s,
                             dict(settings or {}))

@@ -127,6 +127,24 @@ def write_study(result: StudyResult, out: str | Path, overwrite: bool = False, c
                                                             "commands; AD1 through the 300/(s+300) lag)")
         report.add(title, body)
 
+    if result.controllers:
+        rows = {}
+        for name, stats in result.controllers.items():
+            rows[name] = {**stats.indicators(), "force_rms_N": stats.force_rms,
+                          "force_peak_N": stats.extra.get("force_peak", 0.0), "J_u_N2s": stats.extra.get("J_u", 0.0)}
+        frame = pd.DataFrame(rows).T
+        out_dir.write_csv("controllers_hfm_rb_ad1.csv", frame)
+        m = result.mpc_solves
+        solves = (f"MPC: horizon {s.mpc_horizon}, |u| <= {s.force_limit_n:g} N; {m['qp_solves']} QP solves and "
+                  f"{m['shortcut_periods']} periods whose unconstrained optimum met the bound (exact, no solve "
+                  f"needed); {m['failures']} solver failures.")
+        if m["qp_solves"]:
+            solves += (f" Solve time p50 {m['solve_time_p50_s'] * 1e6:.0f} us, p99 {m['solve_time_p99_s'] * 1e6:.0f} us, "
+                       f"max {m['solve_time_max_s'] * 1e6:.0f} us against the {m['control_period_s'] * 1e3:g} ms period.")
+        report.add("LQR vs MPC vs passive on HFM-RB with actuator lag",
+                   _p("Time domain, same road; passive = P-HFM-RB, LQR = A-HFM-RB-AD1 (continuous design, emulated), "
+                      "MPC on the ZOH model with the actuator state.") + _table(frame) + _p(solves))
+
     save_parameters(result.parameters, out_dir.file("parameters.toml"), overwrite=True)
     out_dir.write_json("study.json", result.to_dict())
     provenance = result.parameters.provenance

@@ -22,6 +22,7 @@ from ..analysis.frequency import FrequencyResponse, frequency_response
 from ..analysis.modal import ModalResult, modal_analysis, modal_deviation
 from ..control.base import PassiveController, StateFeedbackController
 from ..control.lqr import DEFAULT_WEIGHTS, LqrDesign, LqrWeights, design_lqr
+from ..control.mpc import MpcController
 from ..evaluation import BandStatistics
 from ..metrics import Comparison, compare_variants
 from ..models import build_model
@@ -56,6 +57,8 @@ class StudySettings:
         Record and discarded start-up [s].
     seed : int
         Of the road (one road for all variants).
+    mpc_horizon, force_limit_n
+        The MPC of the controller comparison (horizon [periods], bound [N]).
     time_domain : bool
         False: analytic results only.
     """
@@ -69,6 +72,8 @@ class StudySettings:
     duration_s: float = 100.0
     transient_s: float = 2.0
     seed: int = 1
+    mpc_horizon: int = 20
+    force_limit_n: float = 1500.0
     time_domain: bool = True
 
     def to_dict(self) -> dict:
@@ -98,6 +103,8 @@ class StudyResult:
     spectra: dict[str, Spectrum] = field(default_factory=dict)
     analytic_spectra: dict[str, tuple] = field(default_factory=dict)
     force_window: dict[str, tuple] = field(default_factory=dict)
+    controllers: dict[str, BandStatistics] = field(default_factory=dict)
+    mpc_solves: dict = field(default_factory=dict)
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
 
@@ -117,6 +124,8 @@ class StudyResult:
             data["bands_passive_time"] = self.passive_time.to_dict()
             data["bands_active_time"] = self.active_time.to_dict()
             data["statistics_time"] = {k: v.to_dict() for k, v in self.time_domain.items()}
+            data["controllers_hfm_rb_ad1"] = {k: v.to_dict() for k, v in self.controllers.items()}
+            data["mpc_solves"] = self.mpc_solves
         return data
 
 
@@ -178,3 +187,10 @@ def _time_domain(result: StudyResult, variants: dict, loops: dict) -> None:
             result.force_window[name] = (np.arange(i0, i1) / run.sample_rate_hz, run.signals["force"][i0:i1].copy())
     result.passive_time = compare_variants({n: result.time_domain[n].indicators() for n in PASSIVE})
     result.active_time = compare_variants({n: result.time_domain[n].indicators() for n in ACTIVE})
+    # LQR vs MPC vs passive on HFM-RB with the actuator lag (SPEC section 14)
+    plant = variants["A-HFM-RB-AD1"][0]
+    mpc = MpcController(s.weights, horizon=s.mpc_horizon, force_limit_n=s.force_limit_n)
+    run = simulate_loop(plant, mpc, road, loop, transient_s=s.transient_s)
+    result.controllers = {"passive": result.time_domain["P-HFM-RB"], "LQR": result.time_domain["A-HFM-RB-AD1"],
+                          "MPC": run.metrics()}
+    result.mpc_solves = mpc.stats.summary(loop.control_period_s)
