@@ -221,22 +221,73 @@ def _cmd_simulate(args) -> None:
     print(f"simulated {result.n_samples / result.sample_rate_hz:g} s; results in {out.path}")
 
 
+def _executor(workers: int | None):
+    """A process pool for ``workers`` > 1 (default: every core), or None to run in this process."""
+    from contextlib import nullcontext
+
+    from .execution import available_cores, local_executor
+
+    count = workers or available_cores()
+    return local_executor(count) if count > 1 else nullcontext(None)
+
+
+def _rates(text: str) -> tuple:
+    try:
+        rates = tuple(float(r) for r in text.split(","))
+    except ValueError:
+        raise InputError(f"--rates needs comma-separated rates in Hz, got '{text}'") from None
+    return rates
+
+
+def _control_rate_settings(args, road, quick: bool = False):
+    from .studies.control_rate import ControlRateSettings
+
+    delays = tuple(d.strip() for d in args.delays.split(","))
+    actuators = tuple(a.strip() for a in args.actuators.split(","))
+    for a in actuators:
+        if a not in ("ideal", "first-order"):
+            raise unknown_name_error("actuator", a, ("ideal", "first-order"), "--actuators")
+    return ControlRateSettings(model=getattr(args, "model", "hfm-rb"), actuators=actuators, rates_hz=_rates(args.rates), delays=delays,
+                               road=road, weights=_weights(args.weights), actuator_bandwidth_rad_s=args.actuator_bandwidth,
+                               duration_s=args.rate_duration if not quick else min(args.rate_duration, 12.0),
+                               seed=args.seed)
+
+
 def _cmd_study(args) -> None:
     from .report import write_study
-    from .road import RoadRoughness
     from .studies import run_published_study
     from .studies.published import StudySettings
 
-    road = RoadRoughness.from_settings(args.road_class if args.gd_n0 is None else None, args.gd_n0, args.speed,
-                                       args.n_min)
+    road = _road(args)
+    duration = min(args.duration, 12.0) if args.quick else args.duration
     settings = StudySettings(road=road, weights=_weights(args.weights),
                              actuator_bandwidth_rad_s=args.actuator_bandwidth, control_rate_hz=args.control_rate,
-                             duration_s=args.duration, seed=args.seed, force_limit_n=args.force_limit,
+                             duration_s=duration, seed=args.seed, force_limit_n=args.force_limit,
                              time_domain=not args.analytic_only)
     _check_loop(args.control_rate)
-    result = run_published_study(args.parameters, settings)
-    index = write_study(result, args.out, overwrite=args.overwrite, command=" ".join(["quartercar", *sys.argv[1:]]))
-    print(f"study written to {index.parent} in {result.runtime_s:.1f} s (open {index})")
+    if args.quick:
+        args.rates, args.delays, args.actuators = "100,1000", "0", "ideal,first-order"
+    rate_settings = None if args.analytic_only else _control_rate_settings(args, road, args.quick)
+    with _executor(args.workers) as executor:
+        result = run_published_study(args.parameters, settings, rate_settings, executor, progress=None)
+    report = write_study(result, args.out, overwrite=args.overwrite, command=" ".join(["quartercar", *sys.argv[1:]]),
+                         validation_link=args.validation)
+    print(f"study written to {report.parent} in {result.runtime_s:.1f} s (open {report})")
+
+
+def _cmd_control_rate(args) -> None:
+    from .report.control_rate import write_control_rate
+    from .studies.control_rate import run_control_rate_study
+
+    settings = _control_rate_settings(args, _road(args))
+    if args.actuator != "both":
+        settings = type(settings)(**{**settings.__dict__, "actuators": (args.actuator,)})
+    with _executor(args.workers) as executor:
+        result = run_control_rate_study(args.parameters, settings, executor, progress=None)
+    report = write_control_rate(result, args.out, overwrite=args.overwrite,
+                                command=" ".join(["quartercar", *sys.argv[1:]]))
+    good = [f"{r['rate_hz']:g}" for r in result.recommendation if r["recommended"]]
+    print(f"control-rate study written to {report.parent}; recommended rates [Hz]: {', '.join(good) or 'none'}")
 
 
 # -- parser ---------------------------------------------------------------------------------------
@@ -268,6 +319,20 @@ def _add_road(p) -> None:
     p.add_argument("--n-min", type=float, default=0.011, metavar="CYC_M",
                    help="road low-frequency cut-off [cycles/m], first-order high-pass on the road velocity; "
                         "0 for white velocity (default: 0.011)")
+
+
+def _add_rate_study(p, with_model: bool) -> None:
+    if with_model:
+        p.add_argument("--model", default="hfm-rb", help="model (default: hfm-rb)")
+    p.add_argument("--rates", default="100,200,250,500,1000,2000", metavar="HZ,HZ,...",
+                   help="control rates of the control-rate study [Hz] (default: 100,200,250,500,1000,2000)")
+    p.add_argument("--delays", default="0,period", metavar="D,D,...",
+                   help="delays: 0, period (one control period) or seconds (default: 0,period)")
+    p.add_argument("--actuators", default="ideal,first-order", help=argparse.SUPPRESS)
+    p.add_argument("--rate-duration", type=float, default=60.0, metavar="S",
+                   help="record per control-rate case [s] (default: 60)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="processes for independent runs (default: every core; 1: none)")
 
 
 def _add_run(p, duration: float) -> None:
@@ -358,8 +423,30 @@ def build_parser() -> argparse.ArgumentParser:
     _add_run(p, 100.0)
     p.add_argument("--force-limit", type=float, default=1500.0, metavar="N",
                    help="force bound of the MPC in the controller comparison [N] (default: 1500)")
+    _add_rate_study(p, with_model=False)
+    p.add_argument("--quick", action="store_true",
+                   help="short records (12 s) and two control rates (100, 1000 Hz): a smoke test in seconds")
     p.add_argument("--analytic-only", action="store_true", help="skip the time-domain simulations")
+    p.add_argument("--validation", metavar="PATH", default=None,
+                   help="link a validation report (quartercar validate) from the study")
     p.set_defaults(run=_cmd_study)
+
+    p = sub.add_parser("control-rate", help="modulation lines of the sampled loop against control rate",
+                       description="Simulate LQR at several control rates (and delays), detect the PSD peaks above "
+                                   "20 Hz, match them to the predicted lines |k f_c +- f_m| and recommend rates.")
+    _add_parameters(p)
+    _add_rate_study(p, with_model=True)
+    p.add_argument("--actuator", choices=("ideal", "first-order", "both"), default="both",
+                   help="actuator of the loop (default: both)")
+    _add_road(p)
+    p.add_argument("--seed", type=int, default=1, help="road seed (default: 1)")
+    p.add_argument("--weights", default="40,100,40,16", metavar="R1,R2,R3,R4", help="LQR weights rho1..rho4")
+    p.add_argument("--actuator-bandwidth", type=float, default=300.0, metavar="RAD_S",
+                   help="first-order actuator bandwidth [rad/s] (default: 300)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--overwrite", action="store_true",
+                   help="write into a non-empty folder that quartercar did not write")
+    p.set_defaults(run=_cmd_control_rate)
     return parser
 
 

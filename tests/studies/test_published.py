@@ -50,8 +50,9 @@ def test_numbers_equal_direct_computation(study):
 
 def test_cli_study_writes_report(tmp_path, study):
     out = tmp_path / "results"
-    assert main(["study", "--out", str(out), "--duration", "20"]) == 0
-    for name in ("index.html", "study.json", "modal.csv", "modal_deviation.csv", "lqr_gains.csv",
+    assert main(["study", "--out", str(out), "--duration", "20", "--rates", "250", "--delays", "0",
+                 "--rate-duration", "6", "--workers", "1"]) == 0
+    for name in ("report.html", "report.md", "index.html", "study.json", "modal.csv", "modal_deviation.csv", "lqr_gains.csv",
                  "bands_passive_analytic.csv", "bands_active_analytic.csv", "bands_passive_time.csv",
                  "bands_active_time.csv", "control_effort.csv", "bode_passive.png", "bode_passive.svg",
                  "radar_passive_analytic.png", "radar_active_time.png", "psd_passive.png", "psd_active.svg",
@@ -61,11 +62,11 @@ def test_cli_study_writes_report(tmp_path, study):
     np.testing.assert_allclose(
         [data["bands_passive_analytic"]["values"]["P-HFM-RB"][i] for i in study.passive.indicators],
         study.passive.values[2], rtol=1e-12)
-    page = (out / "index.html").read_text()
+    page = (out / "report.html").read_text()
     for title in ("Complex modal analysis", "Frequency response", "LQR gains", "Passive comparison",
-                  "Active (LQR) comparison", "Control effort", "Settings and provenance"):
+                  "Active (LQR) comparison", "Control effort", "Control-rate study", "Settings and provenance"):
         assert title in page
-    assert page.count("data:image/png;base64,") == 9
+    assert page.count("data:image/png;base64,") == 12  # 9 + control-rate PSDs (2 actuators) + metrics
     assert main(["study", "--out", str(out), "--analytic-only"]) == 0  # a quartercar folder may be rewritten
 
 

@@ -10,7 +10,8 @@ from ..evaluation import BANDS
 from ..analysis.frequency import FrequencyResponse
 from ..metrics import Comparison
 
-__all__ = ["BAND_COLOURS", "shade_bands", "bode_plot", "radar_chart"]
+__all__ = ["BAND_COLOURS", "thin_spectrum", "shade_bands", "bode_plot", "radar_chart", "psd_band_panels",
+           "time_history_plot", "control_rate_psd_plot", "metrics_vs_rate_plot"]
 
 #: Background colours of the evaluation bands.
 BAND_COLOURS = {"0-20": "#e8f1fa", "20-50": "#fdf1e1", "50-500": "#eef7ea"}
@@ -18,6 +19,32 @@ BAND_COLOURS = {"0-20": "#e8f1fa", "20-50": "#fdf1e1", "50-500": "#eef7ea"}
 _UNITS = {"body_acc": "(m/s^2)/(m/s)", "hub_acc": "(m/s^2)/(m/s)", "wheel_acc": "(m/s^2)/(m/s)",
           "ring_acc": "(m/s^2)/(m/s)", "susp_defl": "m/(m/s)", "tire_defl": "m/(m/s)",
           "tire_load": "N/(m/s)", "body_vel": "-", "hub_vel": "-", "force": "N/(m/s)"}
+
+
+def thin_spectrum(f: np.ndarray, p: np.ndarray, points: int = 1200, log: bool = True):
+    """At most ``points`` points of a PSD for drawing, keeping each bin's maximum (peaks stay visible).
+
+    A figure cannot show 60 000 points per line; drawing them costs seconds per figure.
+    """
+    if f.size <= points:
+        return f, p
+    lo = f[f > 0][0] if log else f[0]
+    edges = np.geomspace(lo, f[-1], points + 1) if log else np.linspace(lo, f[-1], points + 1)
+    index = np.clip(np.searchsorted(edges, f, side="right") - 1, 0, points - 1)
+    keep = np.zeros(f.size, dtype=bool)
+    order = np.lexsort((-p, index))  # per bin, the largest value first
+    first = np.ones(order.size, dtype=bool)
+    first[1:] = index[order][1:] != index[order][:-1]
+    keep[order[first]] = True
+    return f[keep], p[keep]
+
+
+def _light_grid(ax) -> None:
+    """Major grid lines only: minor log ticks over many decades cost seconds per figure to lay out."""
+    from matplotlib.ticker import NullLocator
+
+    ax.yaxis.set_minor_locator(NullLocator())
+    ax.grid(True, which="major", color="#cccccc", lw=0.5)
 
 
 def shade_bands(ax, bands=BANDS, label: bool = True) -> None:
@@ -58,7 +85,7 @@ def bode_plot(responses: Sequence[FrequencyResponse], output: str = "body_acc", 
     for ax in axes:
         ax.set_xlim(responses[0].frequency_hz[0], responses[0].frequency_hz[-1])
         shade_bands(ax, label=ax is ax_mag)
-        ax.grid(True, which="both", color="#cccccc", lw=0.4)
+        _light_grid(ax)
     ax_mag.set_ylabel(f"|{output} / road velocity| [{_UNITS.get(output, '-')}]")
     ax_phase.set_ylabel("phase [deg]")
     ax_phase.set_xlabel("frequency [Hz]")
@@ -120,7 +147,8 @@ def psd_band_panels(spectra: dict, output: str = "body_acc", analytic: dict | No
             f = spectrum.frequency_hz
             sel = (f >= f1) & (f <= f2) & (f > 0)
             colour = colours[i % len(colours)]
-            ax.semilogy(f[sel], spectrum.psd[output][sel], color=colour, lw=1.0, label=name)
+            ax.semilogy(*thin_spectrum(f[sel], spectrum.psd[output][sel], 800, log=False), color=colour, lw=1.0,
+                        label=name)
             if analytic and name in analytic:
                 fa, pa = analytic[name]
                 sel_a = (fa >= f1) & (fa <= f2)
@@ -129,7 +157,7 @@ def psd_band_panels(spectra: dict, output: str = "body_acc", analytic: dict | No
         ax.set_facecolor(BAND_COLOURS.get(band, "white"))
         ax.set_title(f"{band} Hz", fontsize=10)
         ax.set_xlabel("frequency [Hz]")
-        ax.grid(True, which="both", color="#cccccc", lw=0.4)
+        _light_grid(ax)
     axes[0].set_ylabel(f"PSD of {output} [{_PSD_UNITS.get(output, 'unit^2/Hz')}]")
     axes[0].legend(fontsize=8)
     if analytic:
@@ -157,3 +185,72 @@ def time_history_plot(histories: dict, output: str = "force", ax=None, title: st
     ax.legend(fontsize=8)
     ax.set_title(title or f"{output} time history")
     return ax
+
+
+_MODE_COLOURS = {"body": "#1f77b4", "wheel": "#2ca02c", "ring": "#d62728", "top-mount": "#9467bd"}
+
+
+def control_rate_psd_plot(cases: list, f_max_hz: float = 500.0, axes=None, title: str | None = None):
+    """Body-acceleration PSD per control rate with the predicted lines ``|k f_c +- f_m|`` marked.
+
+    Parameters
+    ----------
+    cases : list of RateCase
+        One panel each (same actuator and delay, several rates).
+
+    Returns
+    -------
+    list of matplotlib Axes
+    """
+    import matplotlib.pyplot as plt
+
+    n = len(cases)
+    cols = min(3, n)
+    rows = -(-n // cols)
+    if axes is None:
+        fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), constrained_layout=True, squeeze=False)
+        axes = list(axes.ravel())
+    for ax, case in zip(axes, cases):
+        f, p = case.spectrum.frequency_hz, case.spectrum.psd["body_acc"]
+        sel = (f > 0) & (f <= f_max_hz)
+        ax.semilogy(*thin_spectrum(f[sel], p[sel], 1000, log=False), color="#333333", lw=0.9)
+        ax.set_xlim(0, f_max_hz)
+        shade_bands(ax, label=False)
+        for line in case.lines:
+            if line["k"] >= 1:
+                ax.axvline(line["frequency_hz"], color=_MODE_COLOURS.get(line["mode"], "grey"), ls=":", lw=0.9)
+        for m in case.matches:
+            ax.plot(m["frequency_hz"], m["psd"], "o", ms=5, mfc=_MODE_COLOURS.get(m["mode"], "white") if m["matched"]
+                    else "white", mec="black", mew=0.7)
+        ax.set_title(f"f_c = {case.rate_hz:g} Hz, delay {case.delay_s * 1e3:g} ms", fontsize=9)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel("PSD body_acc [(m/s^2)^2/Hz]", fontsize=8)
+        _light_grid(ax)
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    handles = [plt.Line2D([], [], color=c, ls=":", label=f"|k f_c +- f_{m}|") for m, c in _MODE_COLOURS.items()
+               if any(line["mode"] == m for case in cases for line in case.lines)]
+    handles.append(plt.Line2D([], [], marker="o", ls="", mfc="white", mec="black", label="detected peak (filled: matched)"))
+    axes[0].legend(handles=handles, fontsize=7, loc="upper right")
+    axes[0].figure.suptitle(title or "Body acceleration PSD per control rate, predicted modulation lines dotted")
+    return axes[:n]
+
+
+def metrics_vs_rate_plot(frame, indicators=("body_acc 20-50", "body_acc 50-500"), axes=None, title: str | None = None):
+    """Band indicators against control rate, one line per actuator and delay (``frame``: the study's table)."""
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        fig, axes = plt.subplots(1, len(indicators), figsize=(5 * len(indicators), 3.8), constrained_layout=True,
+                                 squeeze=False)
+        axes = list(axes.ravel())
+    for ax, indicator in zip(axes, indicators):
+        for (actuator, delay), group in frame.groupby(["actuator", "delay"], sort=False):
+            group = group.sort_values("rate_hz")
+            ax.semilogx(group["rate_hz"], group[indicator], "o-", ms=4, label=f"{actuator}, delay {delay}")
+        ax.set_xlabel("control rate f_c [Hz]")
+        ax.set_ylabel(f"RMS {indicator} Hz [m/s^2]")
+        ax.grid(True, which="both", color="#dddddd", lw=0.4)
+        ax.legend(fontsize=8)
+    axes[0].figure.suptitle(title or "Band metrics against control rate")
+    return axes

@@ -24,6 +24,7 @@ from ..control.base import PassiveController, StateFeedbackController
 from ..control.lqr import DEFAULT_WEIGHTS, LqrDesign, LqrWeights, design_lqr
 from ..control.mpc import MpcController
 from ..evaluation import BandStatistics
+from ..execution import map_cases
 from ..metrics import Comparison, compare_variants
 from ..models import build_model
 from ..parameters import ParameterSet, resolve_parameters
@@ -105,6 +106,7 @@ class StudyResult:
     force_window: dict[str, tuple] = field(default_factory=dict)
     controllers: dict[str, BandStatistics] = field(default_factory=dict)
     mpc_solves: dict = field(default_factory=dict)
+    control_rate: object = None
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
 
@@ -126,11 +128,13 @@ class StudyResult:
             data["statistics_time"] = {k: v.to_dict() for k, v in self.time_domain.items()}
             data["controllers_hfm_rb_ad1"] = {k: v.to_dict() for k, v in self.controllers.items()}
             data["mpc_solves"] = self.mpc_solves
+        if self.control_rate is not None:
+            data["control_rate"] = self.control_rate.to_dict()
         return data
 
 
-def run_published_study(parameters: ParameterSet | str = "c-class",
-                        settings: StudySettings | None = None) -> StudyResult:
+def run_published_study(parameters: ParameterSet | str = "c-class", settings: StudySettings | None = None,
+                        control_rate=None, executor=None, progress: bool | None = False) -> StudyResult:
     """Run the published study for one vehicle.
 
     Parameters
@@ -138,6 +142,8 @@ def run_published_study(parameters: ParameterSet | str = "c-class",
     parameters : ParameterSet or str
         Default the C-class set.
     settings : StudySettings, optional
+    control_rate : ControlRateSettings, optional
+        Also run the control-rate study with these settings (its cases go to ``executor``).
     """
     start = time.perf_counter()
     s = settings or StudySettings()
@@ -163,34 +169,53 @@ def run_published_study(parameters: ParameterSet | str = "c-class",
     result = StudyResult(p, s, modal, deviation, bode, bode_active, lqr, analytic,
                          comparison(analytic, PASSIVE), comparison(analytic, ACTIVE))
     if s.time_domain:
-        _time_domain(result, variants, loops)
+        _time_domain(result, variants, loops, executor, progress)
+    if control_rate is not None:
+        from .control_rate import run_control_rate_study
+
+        result.control_rate = run_control_rate_study(p, control_rate, executor, progress)
     result.runtime_s = time.perf_counter() - start
     result.environment = {"quartercar": __version__, "python": platform.python_version(), "numpy": np.__version__,
                           "runtime_s": result.runtime_s}
     return result
 
 
-def _time_domain(result: StudyResult, variants: dict, loops: dict) -> None:
-    s = result.settings
+def _simulate_variant(case: tuple) -> dict:
+    """One time-domain run of the study (top level, picklable: runs in a worker process)."""
+    name, plant, law, s = case
     loop = LoopSettings(s.control_rate_hz, s.delay_s, s.plant_step_s)
     road = white_velocity_road(s.road, int(round(s.duration_s / s.plant_step_s)), s.plant_step_s, s.seed)
+    if law == "mpc":
+        controller = MpcController(s.weights, horizon=s.mpc_horizon, force_limit_n=s.force_limit_n)
+    elif law is None:
+        controller = PassiveController()
+    else:
+        controller = StateFeedbackController(law)
+    run = simulate_loop(plant, controller, road, loop, transient_s=s.transient_s)
+    out = {"statistics": run.metrics(),
+           "spectrum": welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz)}
+    if law is not None:
+        i0, i1 = (int(round(t * run.sample_rate_hz)) for t in (s.transient_s + 1.0, s.transient_s + 1.1))
+        out["force_window"] = (np.arange(i0, i1) / run.sample_rate_hz, run.signals["force"][i0:i1].copy())
+    if law == "mpc":
+        out["mpc_solves"] = controller.stats.summary(loop.control_period_s)
+    return out
+
+
+def _time_domain(result: StudyResult, variants: dict, loops: dict, executor, progress) -> None:
+    s = result.settings
+    cases = [(name, plant, feedback, s) for name, (plant, feedback) in variants.items()]
+    cases.append(("MPC", variants["A-HFM-RB-AD1"][0], "mpc", s))  # LQR vs MPC vs passive (SPEC section 14)
+    runs = dict(zip([c[0] for c in cases], map_cases(_simulate_variant, cases, executor, progress, "study runs")))
     grid = np.linspace(0.05, 500.0, 5000)
-    window = (s.transient_s + 1.0, s.transient_s + 1.1)
-    for name, (plant, feedback) in variants.items():
-        controller = PassiveController() if feedback is None else StateFeedbackController(feedback)
-        run = simulate_loop(plant, controller, road, loop, transient_s=s.transient_s)
-        result.time_domain[name] = run.metrics()
-        result.spectra[name] = welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz)
+    for name in variants:
+        result.time_domain[name] = runs[name]["statistics"]
+        result.spectra[name] = runs[name]["spectrum"]
         result.analytic_spectra[name] = (grid, analytic_psd(loops[name], s.road, grid, ["body_acc"])["body_acc"])
-        if feedback is not None:
-            i0, i1 = (int(round(t * run.sample_rate_hz)) for t in window)
-            result.force_window[name] = (np.arange(i0, i1) / run.sample_rate_hz, run.signals["force"][i0:i1].copy())
+        if "force_window" in runs[name]:
+            result.force_window[name] = runs[name]["force_window"]
     result.passive_time = compare_variants({n: result.time_domain[n].indicators() for n in PASSIVE})
     result.active_time = compare_variants({n: result.time_domain[n].indicators() for n in ACTIVE})
-    # LQR vs MPC vs passive on HFM-RB with the actuator lag (SPEC section 14)
-    plant = variants["A-HFM-RB-AD1"][0]
-    mpc = MpcController(s.weights, horizon=s.mpc_horizon, force_limit_n=s.force_limit_n)
-    run = simulate_loop(plant, mpc, road, loop, transient_s=s.transient_s)
     result.controllers = {"passive": result.time_domain["P-HFM-RB"], "LQR": result.time_domain["A-HFM-RB-AD1"],
-                          "MPC": run.metrics()}
-    result.mpc_solves = mpc.stats.summary(loop.control_period_s)
+                          "MPC": runs["MPC"]["statistics"]}
+    result.mpc_solves = runs["MPC"]["mpc_solves"]

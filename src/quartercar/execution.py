@@ -1,0 +1,65 @@
+"""Running independent cases on every core: a thin layer over :mod:`concurrent.futures`.
+
+Studies and sweeps describe each case as a picklable argument of a top-level function; this module
+maps the function over the cases with any :class:`concurrent.futures.Executor` (a local process
+pool by default, a ``dask.distributed`` client's executor on a cluster) and shows progress.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import sys
+from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from typing import Callable, Iterable
+
+__all__ = ["local_executor", "map_cases", "available_cores"]
+
+
+def available_cores() -> int:
+    """Cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def local_executor(workers: int | None = None) -> ProcessPoolExecutor:
+    """A process pool of ``workers`` (default: every core), started with ``spawn``.
+
+    ``spawn`` (not ``fork``) because the parent may hold threads (BLAS, numba) that a fork would
+    copy mid-flight; each worker imports quartercar once and then runs many cases.
+    """
+    return ProcessPoolExecutor(max_workers=workers or available_cores(), mp_context=multiprocessing.get_context("spawn"))
+
+
+def map_cases(function: Callable, cases: Iterable, executor: Executor | None = None, progress: bool | None = False,
+              description: str = "cases") -> list:
+    """``[function(case) for case in cases]``, in order, on ``executor`` (None: in this process).
+
+    Parameters
+    ----------
+    progress : bool or None
+        A progress bar with ETA on stderr (None: only when stderr is a terminal).
+    """
+    cases = list(cases)
+    bar = None
+    if progress or (progress is None and sys.stderr.isatty()):
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(cases), desc=description, unit="case", file=sys.stderr)
+    results = [None] * len(cases)
+    if executor is None:
+        for i, case in enumerate(cases):
+            results[i] = function(case)
+            if bar is not None:
+                bar.update(1)
+    else:
+        futures = {executor.submit(function, case): i for i, case in enumerate(cases)}
+        for future in as_completed(futures):
+            results[futures[future]] = future.result()
+            if bar is not None:
+                bar.update(1)
+    if bar is not None:
+        bar.close()
+    return results

@@ -1,0 +1,73 @@
+"""The control-rate study in a report (its own command, and a section of the published study)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..studies.control_rate import ControlRateResult
+from .document import Document
+from .output import OutputDirectory
+
+__all__ = ["add_control_rate", "write_control_rate"]
+
+
+def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "control_rate") -> None:
+    """Sections: PSD per rate with predicted lines, detected-vs-predicted table, metrics vs rate, recommendation."""
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    from ..plotting import control_rate_psd_plot, metrics_vs_rate_plot
+
+    s = result.settings
+    doc.section("Control-rate study")
+    modes = ", ".join(f"{k} {v['frequency_hz']:.2f} Hz (zeta {v['damping_ratio']:.3f})" for k, v in result.modes.items())
+    doc.paragraph(f"{s.model.upper()} with LQR (continuous design, emulated) at each control rate on the same road "
+                  f"({s.road.label}, {s.road.speed_mps:g} m/s, {s.duration_s:g} s, seed {s.seed}). Structural modes "
+                  f"(passive): {modes}. A sampled, held command returns what the structure does at f_m at the images "
+                  "|k f_c +- f_m|; dotted lines mark them (k >= 1), circles the detected PSD peaks above 20 Hz "
+                  f"(prominence >= {s.prominence_db:g} dB, {s.peak_segment_s:g} s Welch segments).")
+    for actuator in s.actuators:
+        for delay in dict.fromkeys(c.delay for c in result.cases):
+            cases = [c for c in result.cases if c.actuator == actuator and c.delay == delay]
+            if not cases:
+                continue
+            axes = control_rate_psd_plot(cases, s.f_max_hz, title=f"Body acceleration PSD per control rate: "
+                                                                  f"{actuator} actuator, delay {delay}")
+            tag = f"{prefix}_psd_{actuator}_{delay.replace(' ', '')}".replace("-", "_")
+            doc.figure(axes[0].figure, tag, f"Body acceleration PSD per control rate, {actuator} actuator, delay "
+                                            f"{delay}; predicted lines dotted, detected peaks circled")
+    peaks = result.peaks_frame()
+    doc.heading("Detected against predicted peaks (above 20 Hz)")
+    matched = int(peaks["matched"].sum()) if len(peaks) else 0
+    doc.paragraph(f"{matched} of {len(peaks)} detected peaks lie on a predicted line |k f_c +- f_m| (tolerance "
+                  "max(2 Hz, 3 %, 2 bins)).")
+    doc.table(peaks.set_index(["actuator", "rate_hz", "delay_s"]), f"{prefix}_peaks.csv")
+    metrics = result.metrics_frame()
+    doc.heading("Band metrics against control rate")
+    doc.table(metrics.set_index(["actuator", "rate_hz", "delay"]), f"{prefix}_metrics.csv")
+    axes = metrics_vs_rate_plot(metrics, title="Body acceleration in the structure-borne bands against control rate")
+    doc.figure(axes[0].figure, f"{prefix}_metrics", "Body acceleration RMS in 20-50 and 50-500 Hz against control rate")
+    doc.heading("Recommended control rates")
+    recommendation = pd.DataFrame(result.recommendation).set_index("rate_hz")[["recommended", "above_band", "reason"]]
+    doc.table(recommendation, f"{prefix}_recommendation.csv")
+    good = [f"{r['rate_hz']:g} Hz" for r in result.recommendation if r["recommended"]]
+    doc.paragraph("Recommended: " + (", ".join(good) if good else "none of the rates studied") +
+                  ". Avoid rates whose images k f_c +- f_m land on a structural mode (integer relations between "
+                  "f_c and the modal frequencies), or go well above the band of interest.")
+    plt.close("all")
+
+
+def write_control_rate(result: ControlRateResult, out: str | Path, overwrite: bool = False, command: str = "") -> Path:
+    """The control-rate study as its own report folder."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
+    doc = Document(out_dir, f"Control-rate study: {result.settings.model.upper()} ({result.parameters.name})")
+    add_control_rate(doc, result)
+    doc.section("Settings")
+    doc.key_values({**{k: v for k, v in result.settings.to_dict().items()}, "parameter set": result.parameters.name})
+    out_dir.write_json("control_rate.json", result.to_dict())
+    report = doc.write("Modulation lines of the sampled-data loop and the rates that keep them off the structure.")
+    out_dir.finish()
+    return report

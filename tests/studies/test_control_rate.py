@@ -1,0 +1,85 @@
+"""The control-rate study: lines in closed form, matching, recommendation, detection on simulations."""
+
+import pytest
+
+from quartercar import InputError
+from quartercar.cli import main
+from quartercar.road import RoadRoughness
+from quartercar.studies.control_rate import (ControlRateSettings, match_peaks, predicted_lines, recommend_rates,
+                                             run_control_rate_study)
+
+
+def test_lines_closed_form():
+    lines = predicted_lines(250.0, {"ring": 94.6, "wheel": 13.6}, 500.0)
+    freqs = sorted(round(l["frequency_hz"], 1) for l in lines)
+    expected = sorted([94.6, 13.6, 155.4, 344.6, 236.4, 263.6, 405.4, 486.4])
+    assert freqs == expected
+    assert all(l["frequency_hz"] <= 500 for l in lines)
+    k2 = [l for l in lines if l["k"] == 2]
+    assert {(l["mode"], l["sign"]) for l in k2} == {("ring", "-"), ("wheel", "-")}
+
+
+def test_matching_and_tolerance():
+    lines = predicted_lines(100.0, {"ring": 94.6}, 300.0)
+    peaks = [{"frequency_hz": 106.0, "psd": 1.0, "prominence_db": 10.0}, {"frequency_hz": 150.0, "psd": 1.0,
+                                                                         "prominence_db": 8.0}]
+    rows = match_peaks(peaks, lines)
+    assert rows[0]["matched"] and rows[0]["k"] == 2 and rows[0]["sign"] == "-" and rows[0]["error_hz"] == pytest.approx(0.6)
+    assert not rows[1]["matched"]
+
+
+def test_recommendation_rules():
+    modes = {"body": (1.2, 0.35), "wheel": (13.6, 0.29), "ring": (94.7, 0.055)}
+    rec = {r["rate_hz"]: r for r in recommend_rates([100, 200, 250, 1000], modes)}
+    assert not rec[200]["recommended"] and "105.3 Hz lies 10.6 Hz from the ring mode" in rec[200]["reason"]
+    assert rec[250]["recommended"] and not rec[250]["above_band"]
+    assert rec[1000]["recommended"] and rec[1000]["above_band"]
+    # a rate at twice the ring frequency puts 2 f_c - ... no: f_c - f_ring right on the ring mode
+    assert not recommend_rates([189.4], modes)[0]["recommended"]
+
+
+@pytest.fixture(scope="module")
+def study():
+    settings = ControlRateSettings(actuators=("ideal",), rates_hz=(100.0, 250.0, 1000.0), delays=("0", "period"),
+                                   duration_s=20.0)
+    return run_control_rate_study("c-class", settings)
+
+
+def test_detected_peaks_lie_on_predicted_lines(study):
+    low = [c for c in study.cases if c.rate_hz == 100.0 and c.delay == "0"][0]
+    assert len(low.matches) >= 5
+    matched = [m for m in low.matches if m["matched"]]
+    assert len(matched) >= 0.8 * len(low.matches)
+    assert any(m["k"] >= 2 for m in matched)  # images beyond the first
+    high = [c for c in study.cases if c.rate_hz == 1000.0 and c.delay == "0"][0]
+    assert all(m["k"] == 0 for m in high.matches if m["matched"])  # only the ring itself in band
+
+
+def test_band_metrics_fall_with_rate(study):
+    frame = study.metrics_frame()
+    ideal = frame[(frame.actuator == "ideal") & (frame.delay == "0")].sort_values("rate_hz")
+    values = ideal["body_acc 50-500"].tolist()
+    assert values[0] > values[1] > values[2]
+    assert set(frame["delay"]) == {"0", "1 period"}
+    delayed = frame[(frame.delay == "1 period") & (frame.rate_hz == 1000.0)]["delay_s"].iloc[0]
+    assert delayed == pytest.approx(1e-3)
+
+
+def test_invalid_rates_fail_before_running():
+    with pytest.raises(InputError, match="nearest valid"):
+        run_control_rate_study("c-class", ControlRateSettings(rates_hz=(3000.0,), duration_s=5.0))
+
+
+def test_cli_control_rate(tmp_path, capsys):
+    out = tmp_path / "rates"
+    code = main(["control-rate", "--model", "hfm-rb", "--actuator", "first-order", "--rates", "100,500",
+                 "--delays", "0", "--rate-duration", "8", "--workers", "1", "--out", str(out)])
+    assert code == 0
+    assert "recommended rates" in capsys.readouterr().out
+    for name in ("report.html", "report.md", "control_rate.json", "control_rate_peaks.csv",
+                 "control_rate_metrics.csv", "control_rate_recommendation.csv", "control_rate_metrics.png",
+                 "control_rate_psd_first_order_0.svg"):
+        assert (out / name).is_file(), name
+    assert main(["control-rate", "--rates", "100,abc", "--out", str(tmp_path / "x")]) == 2
+    assert main(["control-rate", "--rates", "3000", "--out", str(tmp_path / "y")]) == 2
+    assert "nearest valid" in capsys.readouterr().err
