@@ -290,6 +290,70 @@ def _cmd_control_rate(args) -> None:
     print(f"control-rate study written to {report.parent}; recommended rates [Hz]: {', '.join(good) or 'none'}")
 
 
+def _cmd_sweep(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .plotting import sweep_plot
+    from .studies.sweep import load_sweep, run_sweep
+
+    sweep = load_sweep(args.sweep)
+    out = Path(args.out)
+    if out.exists() and any(out.iterdir()) and not (out / "cases").is_dir() and not args.overwrite:
+        raise InputError(f"output folder '{out}' is not empty and holds no sweep; choose another --out or pass "
+                         "--overwrite")
+    with _sweep_executor(args) as executor:
+        table = run_sweep(sweep, out, executor, resume=args.resume, progress=None)
+    failed = int((table["status"] != "ok").sum())
+    metrics = args.plot or ["body_acc 0-20", "body_acc 50-500"]
+    for metric in metrics:
+        if metric not in table.columns:
+            raise unknown_name_error("metric", metric, [c for c in table.columns if " " in c and not c.startswith("axis")],
+                                     "--plot")
+        paths = [a.path for a in sweep.axes]
+        ax = sweep_plot(table, metric, paths[0], paths[1] if len(paths) > 1 else None)
+        stem = "sweep_" + metric.replace(" ", "_").replace("-", "_")
+        for fmt in ("png", "svg"):
+            ax.figure.savefig(out / f"{stem}.{fmt}", dpi=130)
+        plt.close(ax.figure)
+    print(f"{len(table)} cases ({failed} failed) in {out}/results.parquet and results.csv")
+
+
+def _sweep_executor(args):
+    from contextlib import contextmanager, nullcontext
+
+    if args.executor == "local":
+        if args.scheduler:
+            raise InputError("--scheduler goes with --executor dask")
+        return _executor(args.workers)
+
+    @contextmanager
+    def dask_executor():
+        try:
+            from dask.distributed import Client, LocalCluster
+        except ImportError:
+            raise InputError("--executor dask needs Dask: pip install \".[dask]\"") from None
+        cluster = None
+        if args.scheduler:
+            client = Client(args.scheduler)
+        else:
+            cluster = LocalCluster(n_workers=args.workers or None, threads_per_worker=1, processes=True)
+            client = Client(cluster)
+            from .execution import single_threaded_worker
+
+            client.run(single_threaded_worker)
+        try:
+            yield client.get_executor()
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+
+    return dask_executor() if args.executor == "dask" else nullcontext(None)
+
+
 # -- parser ---------------------------------------------------------------------------------------
 def _add_parameters(p) -> None:
     p.add_argument("--parameters", default="c-class", metavar="NAME|FILE",
@@ -430,6 +494,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--validation", metavar="PATH", default=None,
                    help="link a validation report (quartercar validate) from the study")
     p.set_defaults(run=_cmd_study)
+
+    p = sub.add_parser("sweep", help="parameter and control-rate sweeps on every core (or a Dask cluster)",
+                       description="Run every case of a sweep file (a base scenario and axes over scenario keys); "
+                                   "results go to DIR/results.parquet and results.csv, one row per case.")
+    p.add_argument("sweep", metavar="SWEEP.toml", help="sweep file (see quartercar.studies.sweep)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--executor", choices=("local", "dask"), default="local",
+                   help="local process pool (default) or Dask distributed")
+    p.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="Dask scheduler address (with --executor dask; without: a local Dask cluster)")
+    p.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes (default: every core)")
+    p.add_argument("--resume", action="store_true", help="run only the cases not yet recorded in --out")
+    p.add_argument("--overwrite", action="store_true", help="write into a non-empty folder that holds no sweep")
+    p.add_argument("--plot", action="append", metavar="METRIC",
+                   help="metric to plot against the first one or two axes (repeatable; default body_acc 0-20 "
+                        "and body_acc 50-500)")
+    p.set_defaults(run=_cmd_sweep)
 
     p = sub.add_parser("control-rate", help="modulation lines of the sampled loop against control rate",
                        description="Simulate LQR at several control rates (and delays), detect the PSD peaks above "

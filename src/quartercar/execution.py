@@ -13,7 +13,7 @@ import sys
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from typing import Callable, Iterable
 
-__all__ = ["local_executor", "map_cases", "available_cores"]
+__all__ = ["local_executor", "single_threaded_worker", "map_cases", "imap_cases", "available_cores"]
 
 
 def available_cores() -> int:
@@ -24,13 +24,27 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
+def single_threaded_worker() -> None:
+    """Make this process use one thread for BLAS and FFTs (the pool already uses every core;
+    nested threads would only compete: measured 1.03x instead of ~1.9x from 1 to 2 workers)."""
+    for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[name] = "1"
+    from threadpoolctl import threadpool_limits
+
+    from . import spectra
+
+    threadpool_limits(1)
+    spectra.FFT_WORKERS = 1
+
+
 def local_executor(workers: int | None = None) -> ProcessPoolExecutor:
-    """A process pool of ``workers`` (default: every core), started with ``spawn``.
+    """A process pool of ``workers`` (default: every core), started with ``spawn``, one thread each.
 
     ``spawn`` (not ``fork``) because the parent may hold threads (BLAS, numba) that a fork would
     copy mid-flight; each worker imports quartercar once and then runs many cases.
     """
-    return ProcessPoolExecutor(max_workers=workers or available_cores(), mp_context=multiprocessing.get_context("spawn"))
+    return ProcessPoolExecutor(max_workers=workers or available_cores(), mp_context=multiprocessing.get_context("spawn"),
+                               initializer=single_threaded_worker)
 
 
 def map_cases(function: Callable, cases: Iterable, executor: Executor | None = None, progress: bool | None = False,
@@ -49,17 +63,23 @@ def map_cases(function: Callable, cases: Iterable, executor: Executor | None = N
 
         bar = tqdm(total=len(cases), desc=description, unit="case", file=sys.stderr)
     results = [None] * len(cases)
-    if executor is None:
-        for i, case in enumerate(cases):
-            results[i] = function(case)
-            if bar is not None:
-                bar.update(1)
-    else:
-        futures = {executor.submit(function, case): i for i, case in enumerate(cases)}
-        for future in as_completed(futures):
-            results[futures[future]] = future.result()
-            if bar is not None:
-                bar.update(1)
+    for i, result in imap_cases(function, cases, executor):
+        results[i] = result
+        if bar is not None:
+            bar.update(1)
     if bar is not None:
         bar.close()
     return results
+
+
+def imap_cases(function: Callable, cases: Iterable, executor: Executor | None = None):
+    """Yield ``(index, result)`` as each case finishes (in completion order), so callers can store
+    results incrementally. ``executor=None`` runs in this process, in order."""
+    cases = list(cases)
+    if executor is None:
+        for i, case in enumerate(cases):
+            yield i, function(case)
+        return
+    futures = {executor.submit(function, case): i for i, case in enumerate(cases)}
+    for future in as_completed(futures):
+        yield futures[future], future.result()

@@ -59,7 +59,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-__all__ = ["Scenario", "load_scenario", "simulate", "load_user_controller", "DEFAULTS", "CONTROLLER_KINDS"]
+__all__ = ["Scenario", "load_scenario", "simulate", "prepare", "load_user_controller", "DEFAULTS", "CONTROLLER_KINDS"]
 
 CONTROLLER_KINDS = ("passive", "lqr", "mpc", "skyhook", "groundhook", "hybrid", "python")
 SEMI_ACTIVE = ("skyhook", "groundhook", "hybrid")
@@ -311,8 +311,12 @@ def load_scenario(source: str | Path | Mapping[str, Any]) -> Scenario:
     return Scenario(d, parameters, roughness, loop, limits, weights, where)
 
 
-def simulate(scenario: Scenario | str | Path | Mapping[str, Any], progress: bool | None = False) -> SimulationResult:
+def simulate(scenario: Scenario | str | Path | Mapping[str, Any], progress: bool | None = False,
+             prepared: tuple | None = None) -> SimulationResult:
     """Run a scenario (a :class:`Scenario`, a TOML path or a dict) and return its signals.
+
+    ``prepared``: a ``(plant, controller)`` pair from :func:`prepare` to reuse (sweeps run many
+    cases that differ only in road or seed).
 
     Examples
     --------
@@ -322,14 +326,20 @@ def simulate(scenario: Scenario | str | Path | Mapping[str, Any], progress: bool
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    controller = scenario.controller()
+    plant, controller = prepared or prepare(scenario)
     common = dict(outputs=scenario.outputs, transient_s=float(scenario.data["run"]["transient_s"]),
                   progress=progress, settings=scenario.to_dict())
     if scenario.data["controller"]["kind"] in SEMI_ACTIVE:
-        plants = controller.plants(scenario.data["model"]["name"], scenario.parameters)
-        return simulate_switched_loop(plants, controller, scenario.road(), scenario.loop, **common)
-    return simulate_loop(scenario.plant(), controller, scenario.road(), scenario.loop, limits=scenario.limits,
-                         **common)
+        return simulate_switched_loop(plant, controller, scenario.road(), scenario.loop, **common)
+    return simulate_loop(plant, controller, scenario.road(), scenario.loop, limits=scenario.limits, **common)
+
+
+def prepare(scenario: Scenario) -> tuple:
+    """The plant (a list of plants for a semi-active damper) and a fresh controller of a scenario."""
+    controller = scenario.controller()
+    if scenario.data["controller"]["kind"] in SEMI_ACTIVE:
+        return controller.plants(scenario.data["model"]["name"], scenario.parameters), controller
+    return scenario.plant(), controller
 
 
 def _validate_controller_options(ctl: dict, act: dict, where: str) -> None:

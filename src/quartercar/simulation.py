@@ -187,24 +187,17 @@ class LiftedPlant:
         self.g_new = P[N - 1 - np.arange(r, N)].sum(axis=0)
         self.g_road = Q[::-1].T.copy()  # column l: Phi^(N-1-l) Gamma_w
         p = len(idx)
-        out_state = np.empty((N, p, n))
-        out_old = np.zeros((N, p))
-        out_new = np.zeros((N, p))
-        out_road = np.zeros((N, p, N))
-        for i in range(N):
-            out_state[i] = C @ powers[i]
-            for l in range(i):
-                effect = C @ P[i - 1 - l]
-                if l < r:
-                    out_old[i] += effect
-                else:
-                    out_new[i] += effect
-                out_road[i, :, l] = C @ Q[i - 1 - l]
-            out_road[i, :, i] = D_w
-            if i < r:
-                out_old[i] += D_u
-            else:
-                out_new[i] += D_u
+        # Output y_i (step i of the period) = C Phi^i x_k + (effects of the commands and road samples
+        # before step i) + the feedthroughs at step i; all closed forms of cumulative sums of C P[m].
+        out_state = np.einsum("pn,inm->ipm", C, np.array(powers[:N]))
+        cp = np.vstack([np.zeros((1, p)), np.cumsum(P @ C.T, axis=0)])  # cp[m] = sum_{j<m} C P[j]
+        i = np.arange(N)
+        out_old = cp[i] - cp[i - np.minimum(i, r)] + np.outer(i < r, D_u)
+        out_new = cp[np.maximum(i - r, 0)] + np.outer(i >= r, D_u)
+        cq = Q @ C.T  # (N, p): C Phi^m Gamma_w
+        lag = i[:, None] - 1 - i[None, :]  # step i feels road sample l < i through Phi^(i-1-l)
+        out_road = np.where((lag >= 0)[:, None, :], cq[np.clip(lag, 0, None)].transpose(0, 2, 1), 0.0)
+        out_road[i, :, i] = D_w
         self.out_state = out_state.reshape(N * p, n)
         self.out_old, self.out_new = out_old.reshape(N * p), out_new.reshape(N * p)
         self.out_road = out_road.reshape(N * p, N)

@@ -30,6 +30,9 @@ __all__ = ["DEFAULT_SEGMENT_S", "Spectrum", "segment_samples", "welch_psd", "ban
 
 DEFAULT_SEGMENT_S = 10.0
 
+#: Threads of the FFTs (-1: every core; worker processes of a pool set 1).
+FFT_WORKERS = -1
+
 
 @dataclass(frozen=True)
 class Spectrum:
@@ -94,7 +97,7 @@ def welch_psd(signals: dict, sample_rate_hz: float, segment_s: float = DEFAULT_S
     n_segments = (data.shape[1] - nperseg) // step + 1
     segments = np.lib.stride_tricks.sliding_window_view(data, nperseg, axis=-1)[:, ::step][:, :n_segments]
     window = sps.get_window("hann", nperseg)
-    spectra = scipy.fft.rfft(segments * window, axis=-1, workers=-1, overwrite_x=True)
+    spectra = scipy.fft.rfft(segments * window, axis=-1, workers=FFT_WORKERS, overwrite_x=True)
     spectra -= segments.mean(axis=-1, keepdims=True) * scipy.fft.rfft(window)
     psd = (spectra.real**2 + spectra.imag**2).mean(axis=1) / (sample_rate_hz * np.sum(window**2))
     psd[:, 1:] *= 2.0

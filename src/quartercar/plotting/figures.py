@@ -11,7 +11,7 @@ from ..analysis.frequency import FrequencyResponse
 from ..metrics import Comparison
 
 __all__ = ["BAND_COLOURS", "thin_spectrum", "shade_bands", "bode_plot", "radar_chart", "psd_band_panels",
-           "time_history_plot", "control_rate_psd_plot", "metrics_vs_rate_plot"]
+           "time_history_plot", "control_rate_psd_plot", "metrics_vs_rate_plot", "sweep_plot"]
 
 #: Background colours of the evaluation bands.
 BAND_COLOURS = {"0-20": "#e8f1fa", "20-50": "#fdf1e1", "50-500": "#eef7ea"}
@@ -254,3 +254,46 @@ def metrics_vs_rate_plot(frame, indicators=("body_acc 20-50", "body_acc 50-500")
         ax.legend(fontsize=8)
     axes[0].figure.suptitle(title or "Band metrics against control rate")
     return axes
+
+
+def sweep_plot(table, metric: str, x: str, y: str | None = None, ax=None, title: str | None = None):
+    """A sweep metric against one axis (mean over seeds, min-max band) or two axes (a heat map).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The sweep's results (``axis <path>`` columns, metric columns, ``status``).
+    metric : str
+        A metric column, e.g. ``"body_acc 50-500"``.
+    x, y : str
+        Axis paths, e.g. ``"loop.control_rate_hz"``.
+    """
+    import matplotlib.pyplot as plt
+
+    ok = table[table["status"] == "ok"]
+    xc = f"axis {x}"
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+    if y is None:
+        grouped = ok.groupby(xc)[metric]
+        mean, low, high = grouped.mean(), grouped.min(), grouped.max()
+        ax.plot(mean.index, mean.values, "o-", label="mean over seeds")
+        ax.fill_between(mean.index, low.values, high.values, alpha=0.2, label="min-max over seeds")
+        ax.set_xlabel(x)
+        ax.set_ylabel(metric)
+        values = np.asarray(mean.index, dtype=float)
+        if values.size > 2 and values.min() > 0 and values.max() / values.min() > 20:
+            ax.set_xscale("log")
+        ax.legend(fontsize=8)
+    else:
+        yc = f"axis {y}"
+        grid = ok.pivot_table(index=yc, columns=xc, values=metric, aggfunc="mean")
+        mesh = ax.pcolormesh(np.arange(grid.shape[1] + 1), np.arange(grid.shape[0] + 1), grid.values, shading="flat")
+        ax.set_xticks(np.arange(grid.shape[1]) + 0.5, [f"{v:.3g}" for v in grid.columns], rotation=45, fontsize=8)
+        ax.set_yticks(np.arange(grid.shape[0]) + 0.5, [f"{v:.3g}" for v in grid.index], fontsize=8)
+        ax.set_xlabel(x)
+        ax.set_ylabel(y)
+        ax.figure.colorbar(mesh, ax=ax, label=metric)
+    ax.grid(True, color="#dddddd", lw=0.4)
+    ax.set_title(title or f"{metric} across the sweep")
+    return ax

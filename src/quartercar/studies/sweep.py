@@ -1,0 +1,331 @@
+"""Parameter and control-rate sweeps: a base scenario, axes over any scenario key, many cases.
+
+A sweep file::
+
+    [base.model]                 # the base scenario: the tables of a scenario file
+    name = "hfm-rb"              # (or, at top level: base = "scenario.toml")
+    [base.controller]
+    kind = "lqr"
+    [axes]                       # dotted paths into the scenario
+    "loop.control_rate_hz" = [100, 200, 500, 1000]
+    "model.parameters.bushing_stiffness" = { from = 2e5, to = 2e6, num = 10, scale = "log" }
+    [sampling]
+    method = "grid"              # | "random" | "latin-hypercube" (then samples = N, seed = 0)
+    [seeds]
+    count = 2                    # seeds per case: run.seed, run.seed + 1, ... (or values = [1, 7])
+
+Every case is validated as a scenario before anything runs. Each finished case is written at
+once to ``DIR/cases/<index>-<hash>.json`` (the hash covers the case's settings), so an interrupted
+sweep loses no finished case and ``resume`` runs only what is missing; the records are merged into
+``DIR/results.parquet`` and ``DIR/results.csv`` (one row per case: the varied values, the seed,
+every band metric, effort, status, error, runtime). A failing case is recorded with its error and
+does not stop the others.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import itertools
+import json
+import sys
+import time
+import traceback
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from ..errors import InputError, unknown_name_error
+from ..execution import imap_cases
+from ..scenario import DEFAULTS, load_scenario, simulate
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+__all__ = ["Sweep", "load_sweep", "run_sweep", "run_case", "merge_records", "SAMPLING_METHODS"]
+
+SAMPLING_METHODS = ("grid", "random", "latin-hypercube")
+_TOP = {"base", "axes", "sampling", "seeds"}
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One swept key: explicit values, or a range (``low``, ``high``, ``num``, ``scale``)."""
+
+    path: str
+    values: tuple | None = None
+    low: float | None = None
+    high: float | None = None
+    num: int | None = None
+    scale: str = "linear"
+
+    def grid(self) -> list:
+        if self.values is not None:
+            return list(self.values)
+        if self.num is None:
+            raise InputError(f"axis '{self.path}': a grid needs num (how many values from {self.low:g} to {self.high:g})")
+        if self.scale == "log":
+            return [float(v) for v in np.geomspace(self.low, self.high, self.num)]
+        return [float(v) for v in np.linspace(self.low, self.high, self.num)]
+
+    def at(self, u: float):
+        """The value at the unit coordinate ``u`` in [0, 1) (random and Latin-hypercube sampling)."""
+        if self.values is not None:
+            return self.values[min(int(u * len(self.values)), len(self.values) - 1)]
+        if self.scale == "log":
+            return float(np.exp(np.log(self.low) + u * (np.log(self.high) - np.log(self.low))))
+        return float(self.low + u * (self.high - self.low))
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A validated sweep: the base scenario (as a dict), the axes and the list of cases."""
+
+    base: dict
+    axes: tuple
+    cases: tuple  # of (varied: dict path -> value, seed: int, scenario dict)
+    source: str
+
+    def case_id(self, index: int) -> str:
+        varied, seed, scenario = self.cases[index]
+        digest = hashlib.sha1(json.dumps(scenario, sort_keys=True, default=str).encode()).hexdigest()[:10]
+        return f"{index:06d}-{digest}"
+
+
+def _set_path(data: dict, path: str, value, where: str) -> None:
+    keys = path.split(".")
+    if len(keys) < 2 or keys[0] not in DEFAULTS:
+        raise unknown_name_error("axis table", keys[0], DEFAULTS, f"{where} [axes] '{path}'")
+    table = data.setdefault(keys[0], {})
+    if keys[0] == "model" and keys[1] == "parameters" and len(keys) == 3:
+        parameters = table.get("parameters", "c-class")
+        if isinstance(parameters, str):
+            if parameters.endswith(".toml"):
+                from ..parameters import load_parameters
+
+                parameters = {**load_parameters(parameters).values()}
+            else:
+                parameters = {"base": parameters}
+        table["parameters"] = {**parameters, keys[2]: value}
+        return
+    if len(keys) != 2:
+        raise InputError(f"{where}: axis '{path}' must be 'table.key' (or 'model.parameters.name')")
+    if keys[1] not in DEFAULTS[keys[0]]:
+        raise unknown_name_error(f"key in [{keys[0]}]", keys[1], DEFAULTS[keys[0]], f"{where} [axes] '{path}'")
+    table[keys[1]] = value
+
+
+def _axis(path: str, spec, where: str) -> Axis:
+    if isinstance(spec, list):
+        if not spec:
+            raise InputError(f"{where}: axis '{path}' has no values")
+        return Axis(path, values=tuple(spec))
+    if isinstance(spec, Mapping):
+        allowed = {"from", "to", "num", "scale"}
+        for key in spec:
+            if key not in allowed:
+                raise unknown_name_error(f"key of axis '{path}'", key, allowed, where)
+        if "from" not in spec or "to" not in spec:
+            raise InputError(f"{where}: axis '{path}' needs from and to (and num for a grid)")
+        scale = spec.get("scale", "linear")
+        if scale not in ("linear", "log"):
+            raise unknown_name_error(f"scale of axis '{path}'", scale, ("linear", "log"), where)
+        low, high = spec["from"], spec["to"]
+        for name, v in (("from", low), ("to", high)):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
+                raise InputError(f"{where}: axis '{path}' {name} must be a finite number, got {v!r}")
+        if scale == "log" and (low <= 0 or high <= 0):
+            raise InputError(f"{where}: axis '{path}' on a log scale needs from, to > 0")
+        num = spec.get("num")
+        if num is not None and (isinstance(num, bool) or not isinstance(num, int) or num < 1):
+            raise InputError(f"{where}: axis '{path}' num must be a whole number >= 1, got {num!r}")
+        return Axis(path, low=float(low), high=float(high), num=num, scale=scale)
+    raise InputError(f"{where}: axis '{path}' must be a list of values or {{ from, to, num, scale }}, got {spec!r}")
+
+
+def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
+    """Validate a sweep (TOML path or dict) and expand it into cases, each validated as a scenario."""
+    if isinstance(source, Mapping):
+        where, data, folder = "sweep", dict(source), Path.cwd()
+    else:
+        path = Path(source)
+        where, folder = str(path), path.parent
+        if not path.is_file():
+            raise InputError(f"sweep file '{path}' does not exist")
+        try:
+            data = tomllib.loads(path.read_text(encoding="utf-8"))
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+            raise InputError(f"sweep file '{path}' is not valid TOML: {exc}") from None
+    for key in data:
+        if key not in _TOP:
+            raise unknown_name_error("table", key, _TOP, where)
+    base = data.get("base", {})
+    if isinstance(base, str):
+        base_path = Path(base) if Path(base).is_absolute() else folder / base
+        if not base_path.is_file():
+            raise InputError(f"{where}: base scenario '{base_path}' does not exist")
+        base = tomllib.loads(base_path.read_text(encoding="utf-8"))
+    if not isinstance(base, Mapping):
+        raise InputError(f"{where}: base must be a scenario file name or [base.*] tables")
+    base = copy.deepcopy(dict(base))
+    axes_spec = data.get("axes", {})
+    if not isinstance(axes_spec, Mapping) or not axes_spec:
+        raise InputError(f"{where}: [axes] must list at least one \"table.key\" = [values] or {{ from, to, num }}")
+    axes = tuple(_axis(p, spec, where) for p, spec in axes_spec.items())
+    sampling = dict(data.get("sampling", {}))
+    for key in sampling:
+        if key not in ("method", "samples", "seed"):
+            raise unknown_name_error("key in [sampling]", key, ("method", "samples", "seed"), where)
+    method = sampling.get("method", "grid")
+    if method not in SAMPLING_METHODS:
+        raise unknown_name_error("sampling method", method, SAMPLING_METHODS, where)
+    if method == "grid":
+        points = [dict(zip([a.path for a in axes], combo)) for combo in itertools.product(*[a.grid() for a in axes])]
+    else:
+        n = sampling.get("samples")
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise InputError(f"{where}: [sampling] method = \"{method}\" needs samples = N (a whole number >= 1)")
+        rng_seed = int(sampling.get("seed", 0))
+        if method == "random":
+            unit = np.random.default_rng(rng_seed).random((n, len(axes)))
+        else:
+            from scipy.stats import qmc
+
+            unit = qmc.LatinHypercube(d=len(axes), seed=rng_seed).random(n)
+        points = [{a.path: a.at(u) for a, u in zip(axes, row)} for row in unit]
+    seeds_spec = dict(data.get("seeds", {}))
+    for key in seeds_spec:
+        if key not in ("count", "values"):
+            raise unknown_name_error("key in [seeds]", key, ("count", "values"), where)
+    base_seed = int(base.get("run", {}).get("seed", DEFAULTS["run"]["seed"]))
+    if "values" in seeds_spec:
+        seeds = list(seeds_spec["values"])
+    else:
+        count = seeds_spec.get("count", 1)
+        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+            raise InputError(f"{where}: [seeds] count must be a whole number >= 1, got {count!r}")
+        seeds = [base_seed + i for i in range(count)]
+    cases = []
+    notices: set[str] = set()
+    for point in points:
+        for seed in seeds:
+            scenario = copy.deepcopy(base)
+            for path, value in point.items():
+                _set_path(scenario, path, _plain(value), where)
+            scenario.setdefault("run", {})["seed"] = seed
+            try:
+                with warnings.catch_warnings(record=True) as caught:
+                    warnings.simplefilter("always")
+                    load_scenario(scenario)
+                notices.update(str(w.message) for w in caught)
+            except InputError as exc:
+                shown = ", ".join(f"{k} = {v!r}" for k, v in point.items())
+                raise InputError(f"{where}: the case {shown} is not a valid scenario: {exc}") from None
+            cases.append((point, seed, scenario))
+    if notices:  # once for the sweep, not once per case
+        from ..errors import ParameterWarning
+
+        example = sorted(notices)[0]
+        warnings.warn(f"{len(notices)} distinct parameter warnings in the cases of {where}, e.g. {example}",
+                      ParameterWarning, stacklevel=2)
+    return Sweep(base, axes, tuple(cases), where)
+
+
+def _plain(value):
+    return value.item() if isinstance(value, np.generic) else value
+
+
+#: Plants and linear controllers already built in this (worker) process, by the settings that
+#: define them: cases that differ only in seed or road reuse them. Only stateless controllers.
+_PREPARED: dict = {}
+
+
+def _prepared(scenario):
+    from ..scenario import prepare
+
+    if scenario.data["controller"]["kind"] not in ("passive", "lqr"):
+        return None
+    key = json.dumps({k: scenario.data[k] for k in ("model", "actuator", "controller", "loop")}, sort_keys=True,
+                     default=str)
+    if key not in _PREPARED:
+        if len(_PREPARED) > 64:
+            _PREPARED.clear()
+        _PREPARED[key] = prepare(scenario)
+    return _PREPARED[key]
+
+
+def run_case(case: tuple) -> dict:
+    """Simulate one case and return its record (top level and picklable: it runs in workers)."""
+    varied, seed, scenario = case
+    start = time.perf_counter()
+    record = {**{f"axis {k}": v for k, v in varied.items()}, "seed": seed}
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            loaded = load_scenario(scenario)
+            stats = simulate(loaded, prepared=_prepared(loaded)).metrics()
+        record["warnings"] = "; ".join(sorted({str(w.message) for w in caught}))
+        record.update(stats.indicators())
+        record.update({"force_rms": stats.force_rms,
+                       **{k: v for k, v in stats.extra.items() if isinstance(v, (int, float)) and k != "segment_s"}})
+        record["status"], record["error"] = "ok", ""
+    except Exception as exc:  # a failing case is recorded, never stops the sweep
+        record["status"] = "error"
+        record["error"] = f"{type(exc).__name__}: {exc}" + ("" if isinstance(exc, InputError) else
+                                                            "\n" + traceback.format_exc(limit=3))
+    record["runtime_s"] = time.perf_counter() - start
+    return record
+
+
+def merge_records(out: Path, sweep: Sweep):
+    """Merge the per-case records into ``results.parquet`` and ``results.csv``; returns the table."""
+    import pandas as pd
+
+    rows = []
+    for index in range(len(sweep.cases)):
+        path = out / "cases" / f"{sweep.case_id(index)}.json"
+        if path.is_file():
+            rows.append({"case": index, **json.loads(path.read_text())})
+    table = pd.DataFrame(rows)
+    table.to_parquet(out / "results.parquet", index=False)
+    table.to_csv(out / "results.csv", index=False, float_format="%.10g")
+    return table
+
+
+def run_sweep(sweep: Sweep, out: str | Path, executor=None, resume: bool = False, progress: bool | None = False):
+    """Run every case not yet recorded in ``out`` (all of them unless ``resume``), then merge.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per case (see the module docstring).
+    """
+    out = Path(out)
+    cases_dir = out / "cases"
+    if cases_dir.exists() and any(cases_dir.iterdir()) and not resume:
+        raise InputError(f"'{out}' already holds sweep results; pass --resume to finish them or choose another --out")
+    cases_dir.mkdir(parents=True, exist_ok=True)
+    (out / "sweep.json").write_text(json.dumps({"source": sweep.source, "base": sweep.base,
+                                                "axes": [a.__dict__ for a in sweep.axes],
+                                                "cases": len(sweep.cases)}, indent=2, default=str))
+    todo = [i for i in range(len(sweep.cases)) if not (cases_dir / f"{sweep.case_id(i)}.json").is_file()]
+    bar = None
+    if progress or (progress is None and sys.stderr.isatty()):
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(todo), desc="sweep", unit="case", file=sys.stderr)
+    for position, record in imap_cases(run_case, [sweep.cases[i] for i in todo], executor):
+        target = cases_dir / f"{sweep.case_id(todo[position])}.json"
+        temporary = target.with_suffix(".tmp")
+        temporary.write_text(json.dumps(record, default=float))
+        temporary.replace(target)  # atomic: a kill never leaves half a record
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+    return merge_records(out, sweep)

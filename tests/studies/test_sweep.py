@@ -1,0 +1,147 @@
+"""Sweeps: expansion and validation, identical results on every executor, failures recorded, resume."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from quartercar import InputError, ParameterWarning
+from quartercar.cli import main
+from quartercar.execution import local_executor
+from quartercar.studies.sweep import load_sweep, run_sweep
+
+EXAMPLES = Path(__file__).parents[2] / "examples"
+SMALL = {"base": {"model": {"name": "lfm"}, "controller": {"kind": "lqr"}, "run": {"duration_s": 4.0, "transient_s": 1.0}},
+         "axes": {"loop.control_rate_hz": [250, 1000], "model.parameters.sprung_mass": [280.0, 320.0]},
+         "seeds": {"count": 2}}
+
+
+def _comparable(table):
+    return table.drop(columns=["runtime_s"]).sort_values("case").reset_index(drop=True)
+
+
+def test_grid_ranges_and_seeds():
+    with pytest.warns(ParameterWarning, match="3 distinct parameter warnings"):  # k_sb breaks the series identity
+            sweep = load_sweep({"base": {}, "axes": {"loop.control_rate_hz": [100, 1000],
+                                                 "model.parameters.bushing_stiffness": {"from": 2e5, "to": 2e6,
+                                                                                        "num": 3, "scale": "log"}},
+                            "seeds": {"values": [3, 9]}})
+    assert len(sweep.cases) == 2 * 3 * 2
+    stiffness = sorted({c[0]["model.parameters.bushing_stiffness"] for c in sweep.cases})
+    np.testing.assert_allclose(stiffness, [2e5, np.sqrt(2e5 * 2e6), 2e6])
+    assert {c[1] for c in sweep.cases} == {3, 9}
+    assert sweep.cases[0][2]["model"]["parameters"] == {"base": "c-class", "bushing_stiffness": 2e5}
+
+
+@pytest.mark.parametrize("method", ["random", "latin-hypercube"])
+def test_sampling_is_seeded_and_in_range(method):
+    spec = {"axes": {"road.speed_mps": {"from": 10, "to": 30}, "actuator.bandwidth_rad_s": {"from": 100, "to": 1000,
+                                                                                             "scale": "log"}},
+            "sampling": {"method": method, "samples": 16, "seed": 4}}
+    a, b = load_sweep(spec), load_sweep(spec)
+    assert [c[0] for c in a.cases] == [c[0] for c in b.cases] and len(a.cases) == 16
+    speeds = np.array([c[0]["road.speed_mps"] for c in a.cases])
+    assert speeds.min() >= 10 and speeds.max() <= 30
+    if method == "latin-hypercube":  # one sample per stratum of each axis
+        assert sorted(np.floor((speeds - 10) / 20 * 16).astype(int)) == list(range(16))
+
+
+@pytest.mark.parametrize("spec, message", [
+    ({"axes": {"lop.control_rate_hz": [1]}}, "unknown axis table 'lop'.*did you mean 'loop'"),
+    ({"axes": {"loop.control_rate": [1]}}, r"unknown key in \[loop\] 'control_rate'.*did you mean 'control_rate_hz'"),
+    ({"axes": {"loop.control_rate_hz": [1000, 3000]}}, "loop.control_rate_hz = 3000 is not a valid scenario.*nearest valid"),
+    ({"axes": {"road.speed_mps": {"from": 1}}}, "needs from and to"),
+    ({"axes": {"road.speed_mps": {"from": -1, "to": 2, "num": 2, "scale": "log"}}}, "log scale needs"),
+    ({"axes": {"road.speed_mps": {"from": 1, "to": 2}}}, "a grid needs num"),
+    ({"axes": {}}, "at least one"),
+    ({"axis": {}}, "unknown table 'axis'.*did you mean 'axes'"),
+    ({"axes": {"road.speed_mps": [10]}, "sampling": {"method": "sobol"}}, "unknown sampling method 'sobol'"),
+    ({"axes": {"road.speed_mps": [10]}, "seeds": {"count": 0}}, "count must be"),
+])
+def test_bad_sweeps_fail_before_running(spec, message):
+    with pytest.raises(InputError, match=message):
+        load_sweep(spec)
+
+
+def test_identical_results_in_process_on_a_pool_and_on_dask(tmp_path):
+    pytest.importorskip("dask.distributed")
+    from dask.distributed import Client, LocalCluster
+
+    sweep = load_sweep(SMALL)
+    serial = run_sweep(sweep, tmp_path / "serial")
+    with local_executor(2) as pool:
+        pooled = run_sweep(sweep, tmp_path / "pool", pool)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False) as cluster, Client(cluster) as client:
+        dasked = run_sweep(sweep, tmp_path / "dask", client.get_executor())
+    assert len(serial) == 8 and (serial["status"] == "ok").all()
+    pd.testing.assert_frame_equal(_comparable(serial), _comparable(pooled))
+    pd.testing.assert_frame_equal(_comparable(serial), _comparable(dasked))
+    assert pd.read_parquet(tmp_path / "serial" / "results.parquet").shape == serial.shape
+
+
+def test_failing_case_is_recorded_and_others_run(tmp_path):
+    good = f"{EXAMPLES / 'user_controllers.py'}:make_pd"
+    sweep = load_sweep({"base": {"run": {"duration_s": 3.0, "transient_s": 1.0}, "controller": {"kind": "python"}},
+                        "axes": {"controller.path": [good, good.replace("make_pd", "make_nothing")]}})
+    table = run_sweep(sweep, tmp_path / "out")
+    assert list(table["status"]) == ["ok", "error"]
+    assert "make_nothing" in table["error"].iloc[1] and "did you mean" in table["error"].iloc[1]
+    assert np.isfinite(table["body_acc 0-20"].iloc[0])
+
+
+def test_refuses_to_mix_results_without_resume(tmp_path):
+    sweep = load_sweep(SMALL)
+    run_sweep(sweep, tmp_path)
+    with pytest.raises(InputError, match="--resume"):
+        run_sweep(sweep, tmp_path)
+    again = run_sweep(sweep, tmp_path, resume=True)  # nothing left to do
+    assert len(again) == 8
+
+
+def test_kill_and_resume_gives_the_uninterrupted_table(tmp_path):
+    spec = tmp_path / "sweep.toml"
+    spec.write_text('[base.model]\nname = "hfm-rb"\n[base.controller]\nkind = "lqr"\n[base.run]\nduration_s = 6\n'
+                    '[axes]\n"loop.control_rate_hz" = [100, 200, 250, 500, 1000, 2000]\n[seeds]\ncount = 2\n')
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    command = [sys.executable, "-m", "quartercar.cli", "sweep", str(spec), "--workers", "1"]
+    killed = tmp_path / "killed"
+    process = subprocess.Popen(command + ["--out", str(killed)], env=env, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list((killed / "cases").glob("*.json"))) < 3:
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    done = len(list((killed / "cases").glob("*.json")))
+    assert 3 <= done < 12, "the sweep finished before it could be interrupted"
+    assert not (killed / "results.parquet").exists()
+    assert subprocess.run(command + ["--out", str(killed), "--resume"], env=env, capture_output=True).returncode == 0
+    whole = tmp_path / "whole"
+    assert subprocess.run(command + ["--out", str(whole)], env=env, capture_output=True).returncode == 0
+    a = pd.read_parquet(killed / "results.parquet")
+    b = pd.read_parquet(whole / "results.parquet")
+    pd.testing.assert_frame_equal(_comparable(a), _comparable(b))
+
+
+def test_cli_sweep(tmp_path, capsys):
+    spec = tmp_path / "s.toml"
+    spec.write_text('[base.model]\nname = "lfm"\n[base.run]\nduration_s = 3\ntransient_s = 1\n'
+                    '[axes]\n"road.speed_mps" = [10, 20]\n"loop.control_rate_hz" = [500, 1000]\n')
+    out = tmp_path / "o"
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "1", "--plot", "body_acc 20-50"]) == 0
+    assert "4 cases (0 failed)" in capsys.readouterr().out
+    assert (out / "sweep_body_acc_20_50.png").is_file() and (out / "results.csv").is_file()
+    assert json.loads((out / "sweep.json").read_text())["cases"] == 4
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "p"), "--workers", "1", "--plot", "body_ac"]) == 2
+    assert "did you mean 'body_acc" in capsys.readouterr().err
+    (tmp_path / "foreign").mkdir()
+    (tmp_path / "foreign" / "notes.txt").write_text("keep")
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "foreign")]) == 2
+    assert main(["sweep", str(spec), "--out", str(out), "--scheduler", "tcp://x:1"]) == 2
