@@ -354,6 +354,30 @@ def _sweep_executor(args):
     return dask_executor() if args.executor == "dask" else nullcontext(None)
 
 
+def _cmd_validate(args) -> None:
+    from .measurements import load_measurement
+    from .report.validation import write_validation
+    from .studies.validation import ValidationSettings, validate
+
+    if args.time_column is None and args.sample_rate is None:
+        args.time_column = "time"
+    measurement = load_measurement(args.measured, {"wheel": args.wheel_column, "body": args.body_column},
+                                   time_column=args.time_column, sample_rate_hz=args.sample_rate,
+                                   units=args.units)
+    try:
+        band = tuple(float(v) for v in args.fit_band.split(","))
+    except ValueError:
+        raise InputError(f"--fit-band needs two frequencies in Hz, e.g. 5,50; got '{args.fit_band}'") from None
+    if len(band) != 2 or not 0 <= band[0] < band[1]:
+        raise InputError(f"--fit-band needs f_low,f_high with 0 <= f_low < f_high, got '{args.fit_band}'")
+    settings = ValidationSettings(model=_model_names(args.model, False)[0], speed_kmh=args.speed_kmh,
+                                  fit_band_hz=band, resolution_hz=args.resolution, seed=args.seed)
+    result = validate(measurement, args.parameters, settings)
+    report = write_validation(result, args.out, overwrite=args.overwrite,
+                              command=" ".join(["quartercar", *sys.argv[1:]]))
+    print(f"fitted G_d(n0) = {result.fitted_gd_n0:.4g} m^3 (ISO class {result.equivalent_class}); report: {report}")
+
+
 # -- parser ---------------------------------------------------------------------------------------
 def _add_parameters(p) -> None:
     p.add_argument("--parameters", default="c-class", metavar="NAME|FILE",
@@ -511,6 +535,26 @@ def build_parser() -> argparse.ArgumentParser:
                    help="metric to plot against the first one or two axes (repeatable; default body_acc 0-20 "
                         "and body_acc 50-500)")
     p.set_defaults(run=_cmd_sweep)
+
+    p = sub.add_parser("validate", help="compare measured wheel and body accelerations with the model",
+                       description="Load measured accelerations (CSV or .mat), fit the road roughness on the wheel "
+                                   "PSD and compare measured and simulated PSDs per band.")
+    p.add_argument("--measured", required=True, metavar="FILE", help="CSV (header line) or MATLAB .mat file")
+    p.add_argument("--wheel-column", required=True, metavar="NAME", help="column / variable of the wheel-centre acceleration")
+    p.add_argument("--body-column", required=True, metavar="NAME", help="column / variable of the body acceleration")
+    p.add_argument("--time-column", metavar="NAME", default=None, help="time column [s] (default: 'time')")
+    p.add_argument("--sample-rate", type=float, metavar="HZ", default=None, help="sample rate, if there is no time column")
+    p.add_argument("--units", choices=("g", "m/s2"), default="m/s2", help="units of the acceleration columns")
+    p.add_argument("--speed-kmh", type=float, default=30.0, help="measured speed [km/h] (default: 30)")
+    p.add_argument("--parameters", default="test-vehicle-front", metavar="NAME|FILE",
+                   help="parameter set (default: test-vehicle-front)")
+    p.add_argument("--model", default="hfm-rb", help="model (default: hfm-rb)")
+    p.add_argument("--fit-band", default="5,50", metavar="F1,F2", help="roughness fit band [Hz] (default: 5,50)")
+    p.add_argument("--resolution", type=float, default=0.25, metavar="HZ", help="PSD resolution [Hz] (default: 0.25)")
+    p.add_argument("--seed", type=int, default=1, help="seed of the simulated road (default: 1)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--overwrite", action="store_true", help="write into a non-empty folder that quartercar did not write")
+    p.set_defaults(run=_cmd_validate)
 
     p = sub.add_parser("control-rate", help="modulation lines of the sampled loop against control rate",
                        description="Simulate LQR at several control rates (and delays), detect the PSD peaks above "

@@ -1,0 +1,190 @@
+"""Validation against measured accelerations (``SPEC.md`` section 13).
+
+Workflow: load the measured wheel-centre and body accelerations, resample to 1 024 Hz, Welch PSDs
+with confidence bounds; fit the road roughness ``G_d(n0)`` on the wheel PSD; simulate the vehicle
+(passive) at the measured speed on a road of the fitted roughness; compare per channel and band.
+
+The fit is a least-squares problem in log PSD that has a closed form: for a linear model the
+wheel PSD is proportional to ``G_d(n0)``, ``P_model(f) = G_d(n0) U(f)`` with ``U`` the analytic
+PSD for unit roughness (road high-pass included), so minimising
+``sum_f (log P_meas(f) - log G_d - log U(f))^2`` over the fit band gives
+``log G_d = mean_f (log P_meas - log U)``. The model form is not fitted away: the residual in each
+band is reported as the mean log-PSD error in dB, ``10 log10(P_sim / P_meas)`` averaged over the
+band's bins.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from ..analysis.bands import analytic_psd
+from ..control.base import PassiveController
+from ..errors import InputError
+from ..measurements import Measurement, psd_with_confidence, resample
+from ..models import build_model
+from ..parameters import ParameterSet, resolve_parameters
+from ..road import ISO8608_CLASSES, DEFAULT_N_MIN, RoadRoughness, white_velocity_road
+from ..simulation import LoopSettings, simulate_loop
+from ..spectra import Spectrum
+
+__all__ = ["ValidationSettings", "ValidationResult", "fit_roughness", "validate"]
+
+VALIDATION_BANDS = {"0-20": (0.0, 20.0), "20-50": (20.0, 50.0), "50-100": (50.0, 100.0), "100-500": (100.0, 500.0)}
+CHANNELS = {"wheel": "wheel_acc", "body": "body_acc"}
+PEAK_RANGES = {"body": (0.5, 4.0), "wheel": (5.0, 30.0)}
+
+
+@dataclass(frozen=True)
+class ValidationSettings:
+    """How a measurement is compared with the model.
+
+    Attributes
+    ----------
+    model : str
+    speed_kmh : float
+        Measured speed [km/h] (published case: 30 km/h on coarse asphalt).
+    fit_band_hz : tuple
+        Band of the roughness fit on the wheel PSD [Hz].
+    resolution_hz : float
+        Welch resolution of the compared PSDs [Hz].
+    analysis_rate_hz : float
+        Both records are resampled to it [Hz].
+    n_min : float
+        Road cut-off [cycles/m].
+    seed : int
+        Of the simulated road.
+    """
+
+    model: str = "hfm-rb"
+    speed_kmh: float = 30.0
+    fit_band_hz: tuple = (5.0, 50.0)
+    resolution_hz: float = 0.25
+    analysis_rate_hz: float = 1024.0
+    n_min: float = DEFAULT_N_MIN
+    seed: int = 1
+
+    @property
+    def speed_mps(self) -> float:
+        return self.speed_kmh / 3.6
+
+
+@dataclass
+class ValidationResult:
+    parameters: ParameterSet
+    settings: ValidationSettings
+    fitted_gd_n0: float
+    equivalent_class: str
+    measured: Spectrum
+    confidence: dict
+    simulated: Spectrum
+    analytic: dict
+    band_errors_db: dict
+    peaks: dict
+    source: str
+    extra: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        return {"source": self.source, "settings": asdict(self.settings), "parameters": self.parameters.to_dict(),
+                "fitted_gd_n0": self.fitted_gd_n0, "fitted_gd_n0_unit": "m^3",
+                "equivalent_iso8608_class": self.equivalent_class, "band_errors_db": self.band_errors_db,
+                "peaks": self.peaks, "welch": {"resolution_hz": self.measured.resolution_hz,
+                                               "segments": self.confidence["segments"],
+                                               "dof": self.confidence["dof"],
+                                               "confidence": self.confidence["confidence"]}, **self.extra}
+
+    def metrics_frame(self):
+        import pandas as pd
+
+        rows = [{"channel": ch, "band": band, "mean_log_psd_error_db": err}
+                for ch, bands in self.band_errors_db.items() for band, err in bands.items()]
+        return pd.DataFrame(rows)
+
+
+def _model_system(model_name: str, parameters: ParameterSet):
+    return build_model(model_name, parameters).open_loop()
+
+
+def fit_roughness(frequency_hz: np.ndarray, wheel_psd: np.ndarray, model_name: str, parameters: ParameterSet,
+                  speed_mps: float, band_hz: tuple = (5.0, 50.0), n_min: float = DEFAULT_N_MIN,
+                  dof: float | None = None) -> float:
+    """``G_d(n0)`` [m^3] that best matches the measured wheel PSD in log over ``band_hz`` (closed form).
+
+    ``dof``: degrees of freedom of the Welch estimate. The log of a chi-square estimate is biased,
+    ``E[log P_hat] = log P + psi(nu/2) - log(nu/2)`` (about ``-1/nu``: -2.8 % for 36 degrees of
+    freedom); the fit removes that bias when ``dof`` is given.
+    """
+    f1, f2 = band_hz
+    sel = (frequency_hz >= f1) & (frequency_hz <= f2) & (wheel_psd > 0)
+    if sel.sum() < 3:
+        raise InputError(f"the fit band {f1:g}-{f2:g} Hz holds fewer than 3 PSD bins")
+    unit = RoadRoughness(1.0, speed_mps, "unit", n_min)
+    model = analytic_psd(_model_system(model_name, parameters), unit, frequency_hz[sel], ["wheel_acc"])["wheel_acc"]
+    log_gd = np.mean(np.log(wheel_psd[sel]) - np.log(model))
+    if dof is not None:
+        from scipy.special import digamma
+
+        log_gd -= digamma(dof / 2) - np.log(dof / 2)
+    return float(np.exp(log_gd))
+
+
+def _band_error_db(f, simulated, measured, band):
+    sel = (f >= max(band[0], f[1])) & (f <= band[1]) & (measured > 0) & (simulated > 0)
+    return float(np.mean(10 * np.log10(simulated[sel] / measured[sel]))) if sel.any() else float("nan")
+
+
+def _peak(f, p, band):
+    sel = (f >= band[0]) & (f <= band[1])
+    return float(f[sel][np.argmax(p[sel])])
+
+
+def _nearest_class(gd_n0: float) -> str:
+    return min(ISO8608_CLASSES, key=lambda c: abs(np.log(ISO8608_CLASSES[c] / gd_n0)))
+
+
+def validate(measurement: Measurement, parameters: ParameterSet | str = "test-vehicle-front",
+             settings: ValidationSettings | None = None) -> ValidationResult:
+    """Fit the roughness on the wheel PSD and compare measured and simulated PSDs per channel and band.
+
+    Parameters
+    ----------
+    measurement : Measurement
+        With channels ``"wheel"`` and ``"body"`` [m/s^2].
+    """
+    s = settings or ValidationSettings()
+    p = resolve_parameters(parameters)
+    for channel in CHANNELS:
+        if channel not in measurement.channels:
+            raise InputError(f"{measurement.source}: the measurement needs a '{channel}' channel")
+    measured = resample(measurement, s.analysis_rate_hz)
+    spectrum, confidence = psd_with_confidence(measured.channels, s.analysis_rate_hz, s.resolution_hz)
+    f = spectrum.frequency_hz
+    gd = fit_roughness(f, spectrum.psd["wheel"], s.model, p, s.speed_mps, s.fit_band_hz, s.n_min, confidence["dof"])
+    road_level = RoadRoughness(gd, s.speed_mps, "fitted", s.n_min)
+    # time-domain simulation of the same length, resampled and estimated exactly like the measurement
+    duration = measurement.duration_s
+    road = white_velocity_road(road_level, int(round(duration / 1e-4)), 1e-4, s.seed)
+    run = simulate_loop(build_model(s.model, p), PassiveController(), road, LoopSettings(1000.0),
+                        outputs=list(CHANNELS.values()), transient_s=0.0)
+    skip = int(round(min(2.0, 0.1 * duration) * run.sample_rate_hz))  # start-up transient
+    simulated_record = Measurement({ch: run.signals[out][skip:] for ch, out in CHANNELS.items()},
+                                   run.sample_rate_hz, "simulation")
+    simulated_record = resample(simulated_record, s.analysis_rate_hz)
+    sim_spectrum = welch_psd_like(simulated_record, spectrum)
+    analytic = analytic_psd(_model_system(s.model, p), road_level, f[f > 0], list(CHANNELS.values()))
+    analytic = {ch: (f[f > 0], analytic[out]) for ch, out in CHANNELS.items()}
+    errors = {ch: {band: _band_error_db(f, sim_spectrum.psd[ch], spectrum.psd[ch], edges)
+                   for band, edges in VALIDATION_BANDS.items() if edges[0] < s.analysis_rate_hz / 2}
+              for ch in CHANNELS}
+    peaks = {ch: {"measured_hz": _peak(f, spectrum.psd[ch], PEAK_RANGES[ch]),
+                  "simulated_hz": _peak(f, sim_spectrum.psd[ch], PEAK_RANGES[ch])} for ch in CHANNELS}
+    return ValidationResult(p, s, gd, _nearest_class(gd), spectrum, confidence, sim_spectrum, analytic, errors, peaks,
+                            measurement.source, {"duration_s": duration})
+
+
+def welch_psd_like(record: Measurement, reference: Spectrum) -> Spectrum:
+    """A Welch PSD of ``record`` with the segment length of ``reference``."""
+    from ..spectra import welch_psd
+
+    return welch_psd(record.channels, record.sample_rate_hz, segment_s=reference.segment_s)

@@ -1,0 +1,74 @@
+"""Validation: the roughness fit recovers a known road, and the comparison shows model-form error."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from quartercar import build_model, get_parameter_set
+from quartercar.cli import main
+from quartercar.control import PassiveController
+from quartercar.measurements import Measurement, load_measurement
+from quartercar.road import RoadRoughness, white_velocity_road
+from quartercar.simulation import LoopSettings, simulate_loop
+from quartercar.studies.validation import ValidationSettings, validate
+
+DATA = Path(__file__).parents[2] / "examples" / "data" / "synthetic_measurement.csv"
+TRUE_GD_N0 = 8.0e-5  # examples/make_synthetic_measurement.py
+
+
+def test_fit_recovers_the_roughness_of_the_same_model():
+    """No model-form error: a record simulated by the compared model itself. The fit averages 180 log bins
+    (5-50 Hz at 0.25 Hz) of a Welch estimate with ~36 degrees of freedom: per bin a log-scatter of
+    sqrt(2/36) = 0.24, over ~90 independent bins (Hann overlap) 0.025; 8 % is about 3 sigma. The
+    log-chi-square bias (-2.8 %) is removed by the fit."""
+    p = get_parameter_set("test-vehicle-front")
+    level = RoadRoughness(3.0e-4, 30 / 3.6, "known")
+    road = white_velocity_road(level, 420_000, 1e-4, seed=5)
+    run = simulate_loop(build_model("hfm-rb", p), PassiveController(), road, LoopSettings(1000.0),
+                        outputs=["wheel_acc", "body_acc"])
+    record = Measurement({"wheel": run.signals["wheel_acc"][20_000:], "body": run.signals["body_acc"][20_000:]},
+                         10_000.0, "simulated")
+    result = validate(record, p, ValidationSettings(seed=9))
+    assert result.fitted_gd_n0 == pytest.approx(3.0e-4, rel=0.08)
+    for channel in ("wheel", "body"):
+        for band in ("0-20", "20-50", "50-100"):
+            assert abs(result.band_errors_db[channel][band]) < 0.6, (channel, band)
+
+
+def test_synthetic_record_fit_and_honest_model_form_error():
+    m = load_measurement(DATA, {"wheel": "wheel_g", "body": "body_g"}, time_column="time_s", units="g")
+    result = validate(m)
+    # The record's vehicle has tire damping and a top-mount mass the model lacks: the fit carries that
+    # model-form error (measured 3 %); 10 % is the stated tolerance.
+    assert result.fitted_gd_n0 == pytest.approx(TRUE_GD_N0, rel=0.10)
+    assert result.equivalent_class == "B"
+    # The sensor noise floor (0.01 m/s^2) dominates the measured body acceleration above 100 Hz: the model,
+    # which has no noise, is tens of dB lower there, and the report says so rather than hiding it.
+    assert result.band_errors_db["body"]["100-500"] < -20
+    assert abs(result.band_errors_db["body"]["0-20"]) < 1.0
+    assert result.peaks["wheel"]["measured_hz"] == pytest.approx(result.peaks["wheel"]["simulated_hz"], abs=1.0)
+
+
+def test_cli_validate(tmp_path, capsys):
+    out = tmp_path / "val"
+    code = main(["validate", "--measured", str(DATA), "--wheel-column", "wheel_g", "--body-column", "body_g",
+                 "--time-column", "time_s", "--units", "g", "--speed-kmh", "30", "--out", str(out)])
+    assert code == 0 and "fitted G_d(n0)" in capsys.readouterr().out
+    data = json.loads((out / "validation.json").read_text())
+    assert data["fitted_gd_n0"] == pytest.approx(TRUE_GD_N0, rel=0.1) and data["fitted_gd_n0_unit"] == "m^3"
+    assert set(data["band_errors_db"]["wheel"]) == {"0-20", "20-50", "50-100", "100-500"}
+    for name in ("report.html", "report.md", "validation_metrics.csv", "validation_wheel.png", "validation_body.svg"):
+        assert (out / name).is_file()
+    code = main(["validate", "--measured", str(DATA), "--wheel-column", "wheel", "--body-column", "body_g",
+                 "--time-column", "time_s", "--out", str(tmp_path / "x")])
+    assert code == 2 and "did you mean 'wheel_g'" in capsys.readouterr().err
+    code = main(["validate", "--measured", str(DATA), "--wheel-column", "wheel_g", "--body-column", "body_g",
+                 "--time-column", "time_s", "--fit-band", "50,5", "--out", str(tmp_path / "y")])
+    assert code == 2 and "f_low < f_high" in capsys.readouterr().err
+
+
+def test_study_links_the_validation(tmp_path):
+    assert main(["study", "--analytic-only", "--out", str(tmp_path / "s"), "--validation", "../val/report.html"]) == 0
+    assert "../val/report.html" in (tmp_path / "s" / "report.html").read_text()
