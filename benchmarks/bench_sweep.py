@@ -25,23 +25,27 @@ def sweep(cases: int):
                        "axes": {"road.speed_mps": [20.0]}, "seeds": {"count": cases}})
 
 
-def timed(s, workers: int) -> float:
+def timed(s, workers: int) -> tuple[float, float]:
+    """(wall time including the pool's start-up, time of the cases alone)."""
     with tempfile.TemporaryDirectory() as out:
         start = time.perf_counter()
         with local_executor(workers) as pool:
+            list(pool.map(abs, range(workers * 4)))  # start every worker (imports) before timing cases
+            ready = time.perf_counter()
             table = run_sweep(s, out, pool)
-        elapsed = time.perf_counter() - start
+        end = time.perf_counter()
     assert (table["status"] == "ok").all(), table[table["status"] != "ok"]["error"].iloc[0]
-    return elapsed
+    return end - start, end - ready
 
 
 def main():
     total = int(sys.argv[sys.argv.index("--cases") + 1]) if "--cases" in sys.argv else 1000
     warnings.simplefilter("ignore")
     small = sweep(200)
-    t1, t2 = timed(small, 1), timed(small, 2)
-    print(f"200 cases: 1 worker {t1:.1f} s, 2 workers {t2:.1f} s, speed-up {t1 / t2:.2f}x (ideal 2)")
-    t = timed(sweep(total), 2)
+    (w1, c1), (w2, c2) = timed(small, 1), timed(small, 2)
+    print(f"200 cases: 1 worker {w1:.1f} s, 2 workers {w2:.1f} s, speed-up {w1 / w2:.2f}x with the pool start-up, "
+          f"{c1 / c2:.2f}x for the cases alone (ideal 2)")
+    t, _ = timed(sweep(total), 2)
     print(f"{total} cases of 20 s on 2 workers: {t:.1f} s ({t / total * 1e3:.0f} ms per case, "
           f"{'within' if t < 60 else 'over'} the 60 s target)")
 
