@@ -379,6 +379,12 @@ def _cmd_validate(args) -> None:
 
 
 # -- parser ---------------------------------------------------------------------------------------
+def _add_out(p) -> None:
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--overwrite", action="store_true",
+                   help="write into a non-empty folder that quartercar did not write")
+
+
 def _add_parameters(p) -> None:
     p.add_argument("--parameters", default="c-class", metavar="NAME|FILE",
                    help="built-in parameter set (c-class, test-vehicle-front) or a parameter TOML file "
@@ -492,17 +498,13 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Simulate a scenario TOML file and write signals.npz, metrics.json, psd.csv "
                                    "and a PSD figure to an output folder.")
     p.add_argument("scenario", metavar="SCENARIO.toml", help="scenario file (see quartercar.scenario)")
-    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    p.add_argument("--overwrite", action="store_true",
-                   help="write into a non-empty folder that quartercar did not write")
+    _add_out(p)
     p.set_defaults(run=_cmd_simulate)
 
     p = sub.add_parser("study", help="the published full-band study, written as a report",
                        description="Run the published study and write tables (CSV/JSON), figures (PNG/SVG) "
                                    "and index.html to an output folder.")
-    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    p.add_argument("--overwrite", action="store_true",
-                   help="write into a non-empty folder that quartercar did not write")
+    _add_out(p)
     _add_parameters(p)
     _add_road(p)
     p.add_argument("--weights", default="40,100,40,16", metavar="R1,R2,R3,R4", help="LQR weights rho1..rho4")
@@ -568,9 +570,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--weights", default="40,100,40,16", metavar="R1,R2,R3,R4", help="LQR weights rho1..rho4")
     p.add_argument("--actuator-bandwidth", type=float, default=300.0, metavar="RAD_S",
                    help="first-order actuator bandwidth [rad/s] (default: 300)")
-    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    p.add_argument("--overwrite", action="store_true",
-                   help="write into a non-empty folder that quartercar did not write")
+    _add_out(p)
     p.set_defaults(run=_cmd_control_rate)
     return parser
 

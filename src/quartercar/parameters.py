@@ -15,18 +15,13 @@ Two sets are built in (``SPEC.md`` section 3):
 from __future__ import annotations
 
 import math
-import sys
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
 from .errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised on Python 3.10 only
-    import tomli as tomllib
+from .tomlfile import read_toml
 
 __all__ = ["ParameterSet", "Provenance", "SYMBOLS", "BUILT_IN", "get_parameter_set", "load_parameters",
            "save_parameters", "resolve_parameters", "IDENTITY_TOLERANCE"]
@@ -349,14 +344,7 @@ def load_parameters(path: str | Path) -> ParameterSet:
     InputError
         If the file is missing, not TOML, or holds an unknown key or invalid value.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"parameter file '{path}' does not exist")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"parameter file '{path}' is not valid TOML: {exc}") from None
-    return parameters_from_dict(data, where=str(path))
+    return parameters_from_dict(read_toml(path, "parameter file"), where=str(path))
 
 
 def save_parameters(parameters: ParameterSet, path: str | Path, *, overwrite: bool = False) -> Path:

@@ -46,6 +46,7 @@ from .actuators import ACTUATOR_KINDS, DEFAULT_BANDWIDTH_RAD_S, with_actuator
 from .control.base import PassiveController, StateFeedbackController
 from .control.lqr import LqrWeights, design_discrete_lqr, design_lqr
 from .errors import InputError, check_finite_number, unknown_name_error
+from .tomlfile import read_toml
 from .models import MODEL_NAMES, build_model
 from .parameters import ParameterSet, resolve_parameters
 from .road import (DEFAULT_N_MIN, EVENT_KINDS, RoadInput, RoadRoughness, event_road, load_profile_csv,
@@ -53,11 +54,6 @@ from .road import (DEFAULT_N_MIN, EVENT_KINDS, RoadInput, RoadRoughness, event_r
 from .simulation import (DEFAULT_OUTPUTS, ActuatorLimits, LoopSettings, SimulationResult, simulate_loop,
                          simulate_switched_loop)
 from .statespace import Model
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = ["Scenario", "load_scenario", "simulate", "prepare", "load_user_controller", "DEFAULTS", "CONTROLLER_KINDS"]
 
@@ -231,12 +227,7 @@ def load_scenario(source: str | Path | Mapping[str, Any]) -> Scenario:
     else:
         path = Path(source)
         where = str(path)
-        if not path.is_file():
-            raise InputError(f"scenario file '{path}' does not exist")
-        try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-            raise InputError(f"scenario file '{path}' is not valid TOML: {exc}") from None
+        data = read_toml(path, "scenario file")
     d = _merge(data, where)
     _choice(d["model"]["name"], MODEL_NAMES, "model", "name", where)
     parameters = d["model"]["parameters"]

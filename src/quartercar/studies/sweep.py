@@ -39,13 +39,9 @@ from typing import Any, Mapping
 import numpy as np
 
 from ..errors import InputError, unknown_name_error
+from ..tomlfile import read_toml
 from ..execution import imap_cases
 from ..scenario import DEFAULTS, load_scenario, simulate
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = ["Sweep", "load_sweep", "run_sweep", "run_case", "merge_records", "SAMPLING_METHODS"]
 
@@ -155,21 +151,14 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
     else:
         path = Path(source)
         where, folder = str(path), path.parent
-        if not path.is_file():
-            raise InputError(f"sweep file '{path}' does not exist")
-        try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-            raise InputError(f"sweep file '{path}' is not valid TOML: {exc}") from None
+        data = read_toml(path, "sweep file")
     for key in data:
         if key not in _TOP:
             raise unknown_name_error("table", key, _TOP, where)
     base = data.get("base", {})
     if isinstance(base, str):
         base_path = Path(base) if Path(base).is_absolute() else folder / base
-        if not base_path.is_file():
-            raise InputError(f"{where}: base scenario '{base_path}' does not exist")
-        base = tomllib.loads(base_path.read_text(encoding="utf-8"))
+        base = read_toml(base_path, "base scenario")
     if not isinstance(base, Mapping):
         raise InputError(f"{where}: base must be a scenario file name or [base.*] tables")
     base = copy.deepcopy(dict(base))
