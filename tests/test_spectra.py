@@ -16,8 +16,9 @@ def test_welch_equals_scipy(rng):
     spectrum = welch_psd({"a": x[0], "b": x[1]}, FS, segment_s=4.0)
     f, p = scipy.signal.welch(x, fs=FS, window="hann", nperseg=4096, noverlap=2048, detrend="constant")
     np.testing.assert_allclose(spectrum.frequency_hz, f)
-    np.testing.assert_allclose(spectrum.psd["a"], p[0], rtol=1e-12)
-    np.testing.assert_allclose(spectrum.psd["b"], p[1], rtol=1e-12)
+    # single-precision FFTs (spectra.py): rounding ~5e-7 relative against scipy's double precision
+    np.testing.assert_allclose(spectrum.psd["a"], p[0], rtol=1e-5)
+    np.testing.assert_allclose(spectrum.psd["b"], p[1], rtol=1e-5)
     assert spectrum.segment_s == pytest.approx(4.096)
 
 

@@ -12,7 +12,9 @@ record when the record is short.
 The Welch estimator is written here rather than called from :func:`scipy.signal.welch`
 because it is on the hot path of every sweep case: windowing a strided view once and
 removing the segment mean in the frequency domain (``rfft((x - m) w) = rfft(x w) - m rfft(w)``)
-makes it 2-3x faster than scipy's, and equal to it to rounding (tested).
+and computing the FFTs in single precision make it 2-3x faster than scipy's. Single precision is
+a choice: a PSD estimate scatters by ~1e-2 (its chi-square statistics) while float32 rounding moves
+it by ~5e-7 (tested against scipy.signal.welch to 1e-5); sums are accumulated in double precision.
 """
 
 from __future__ import annotations
@@ -97,9 +99,11 @@ def welch_psd(signals: dict, sample_rate_hz: float, segment_s: float = DEFAULT_S
     n_segments = (data.shape[1] - nperseg) // step + 1
     segments = np.lib.stride_tricks.sliding_window_view(data, nperseg, axis=-1)[:, ::step][:, :n_segments]
     window = sps.get_window("hann", nperseg)
-    spectra = scipy.fft.rfft(segments * window, axis=-1, workers=FFT_WORKERS, overwrite_x=True)
-    spectra -= segments.mean(axis=-1, keepdims=True) * scipy.fft.rfft(window)
-    psd = (spectra.real**2 + spectra.imag**2).mean(axis=1) / (sample_rate_hz * np.sum(window**2))
+    w32 = window.astype(np.float32)
+    spectra = scipy.fft.rfft(segments.astype(np.float32) * w32, axis=-1, workers=FFT_WORKERS, overwrite_x=True)
+    spectra -= segments.mean(axis=-1, keepdims=True).astype(np.float32) * scipy.fft.rfft(w32)
+    power = spectra.real**2 + spectra.imag**2
+    psd = power.mean(axis=1, dtype=np.float64) / (sample_rate_hz * np.sum(window**2))
     psd[:, 1:] *= 2.0
     if nperseg % 2 == 0:
         psd[:, -1] /= 2.0  # the Nyquist bin is not doubled
