@@ -8,11 +8,11 @@ import scipy.linalg
 
 from quartercar import InputError, build_model, closed_loop
 from quartercar.actuators import with_first_order_lag
-from quartercar.analysis import analytic_band_statistics, band_integral
+from quartercar.analysis import analytic_band_statistics
 from quartercar.analysis.bands import with_road_shape
 from quartercar.control import PassiveController, StateFeedbackController, design_lqr
 from quartercar.road import RoadInput, RoadRoughness, white_velocity_road
-from quartercar.simulation import ActuatorLimits, LiftedPlant, LoopSettings, discretize, simulate_loop
+from quartercar.simulation import ActuatorLimits, LoopSettings, discretize, simulate_loop
 
 ALL_OUTPUTS = ["body_acc", "susp_defl", "tire_load", "force", "ring_acc", "hub_vel"]
 

@@ -7,7 +7,7 @@ from quartercar import build_model, closed_loop
 from quartercar.actuators import with_first_order_lag
 from quartercar.analysis import modal_analysis, modal_deviation
 from quartercar.control import design_lqr
-from quartercar.network import ROAD, Network, Node, damper, kelvin_voigt, spring
+from quartercar.network import ROAD, Network, Node, kelvin_voigt, spring
 
 
 def test_one_dof_mode_is_closed_form():

@@ -4,7 +4,6 @@ import pytest
 
 from quartercar import InputError
 from quartercar.cli import main
-from quartercar.road import RoadRoughness
 from quartercar.studies.control_rate import (ControlRateSettings, match_peaks, predicted_lines, recommend_rates,
                                              run_control_rate_study)
 

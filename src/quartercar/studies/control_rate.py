@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 
-import numpy as np
 
 from ..actuators import DEFAULT_BANDWIDTH_RAD_S, with_actuator
 from ..analysis.modal import modal_analysis
