@@ -553,10 +553,9 @@ def simulate_loop(plant: Model, controller, road: RoadInput, loop: LoopSettings,
     gain = controller.linear_gain() if callable(getattr(controller, "linear_gain", None)) else None
     if gain is not None:
         gain = np.asarray(gain, dtype=float)
-        rho = np.max(np.abs(np.linalg.eigvals(lifted.closed_loop_matrix(gain))))
-        if rho >= 1.0 and not limits.active:
-            z = np.linalg.eigvals(lifted.closed_loop_matrix(gain))
-            worst = z[np.argmax(np.abs(z))]
+        z = np.linalg.eigvals(lifted.closed_loop_matrix(gain))
+        worst = z[np.argmax(np.abs(z))]
+        if abs(worst) >= 1.0 and not limits.active:
             raise InputError(
                 f"the closed loop is unstable at {loop.control_rate_hz:g} Hz with delay {loop.delay_s:g} s: "
                 f"discrete pole {worst.real:.4f}{worst.imag:+.4f}j has |z| = {abs(worst):.4f} >= 1 "
