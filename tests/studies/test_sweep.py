@@ -145,3 +145,15 @@ def test_cli_sweep(tmp_path, capsys):
     (tmp_path / "foreign" / "notes.txt").write_text("keep")
     assert main(["sweep", str(spec), "--out", str(tmp_path / "foreign")]) == 2
     assert main(["sweep", str(spec), "--out", str(out), "--scheduler", "tcp://x:1"]) == 2
+
+
+def test_cli_starts_a_local_dask_cluster(tmp_path, capsys):
+    pytest.importorskip("dask.distributed")
+    spec = tmp_path / "s.toml"
+    spec.write_text('[base.model]\nname = "lfm"\n[base.run]\nduration_s = 3\ntransient_s = 1\n'
+                    '[axes]\n"road.speed_mps" = [10, 20]\n')
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "d"), "--executor", "dask", "--workers", "1"]) == 0
+    local = tmp_path / "l"
+    assert main(["sweep", str(spec), "--out", str(local), "--workers", "1"]) == 0
+    pd.testing.assert_frame_equal(_comparable(pd.read_parquet(tmp_path / "d" / "results.parquet")),
+                                  _comparable(pd.read_parquet(local / "results.parquet")))

@@ -175,7 +175,11 @@ def run_published_study(parameters: ParameterSet | str = "c-class", settings: St
 
         result.control_rate = run_control_rate_study(p, control_rate, executor, progress)
     result.runtime_s = time.perf_counter() - start
+    import osqp
+    import scipy
+
     result.environment = {"quartercar": __version__, "python": platform.python_version(), "numpy": np.__version__,
+                          "scipy": scipy.__version__, "osqp": osqp.__version__, "platform": platform.platform(),
                           "runtime_s": result.runtime_s}
     return result
 
