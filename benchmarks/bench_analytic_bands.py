@@ -11,33 +11,30 @@ Run: python benchmarks/bench_analytic_bands.py
 
 from __future__ import annotations
 
-import time
 
 import numpy as np
+
+from _timing import best_of
 
 from quartercar import build_model, closed_loop
 from quartercar.actuators import with_first_order_lag
 from quartercar.analysis import BANDS, analytic_band_statistics, band_integral, frequency_response
+from quartercar.analysis.bands import with_road_shape
 from quartercar.evaluation import BAND_INDICATORS
 from quartercar.control import design_lqr
 from quartercar.road import RoadRoughness
 
 
-def best_of(fn, repeat=7):
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def quadrature(system, road):
+    system = with_road_shape(system, road)  # the same road spectrum as the analytic statistics
     return {b: np.sqrt(road.velocity_psd * band_integral(system.select(list(o)), *BANDS[b], method="quadrature"))
             for b, o in BAND_INDICATORS.items()}
 
 
 def trapezoid(system, road):
+    system = with_road_shape(system, road)
     out = {}
     for band, names in BAND_INDICATORS.items():
         f = np.arange(BANDS[band][0], BANDS[band][1] + 1e-9, 0.01)

@@ -16,11 +16,12 @@ Run: python benchmarks/bench_engine.py [--quick]
 from __future__ import annotations
 
 import sys
-import time
 import tracemalloc
 
 import numpy as np
 import scipy.signal
+
+from _timing import best_of
 
 from quartercar import build_model
 from quartercar.actuators import with_first_order_lag
@@ -32,13 +33,6 @@ from quartercar.simulation import LoopSettings, discretize, simulate_loop
 OUTPUTS = ["body_acc", "susp_defl", "tire_load", "force"]
 
 
-def best_of(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def per_step_loop(plant, gain, w, N):

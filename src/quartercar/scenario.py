@@ -188,11 +188,8 @@ class Scenario:
 
     @property
     def outputs(self) -> list[str]:
-        """Recorded outputs: as given, else the defaults for the controller kind."""
-        given = self.data["run"]["outputs"]
-        if given is not None:
-            return list(given)
-        return list(SEMI_ACTIVE_OUTPUTS if self.data["controller"]["kind"] in SEMI_ACTIVE else DEFAULT_OUTPUTS)
+        """Recorded outputs (given, or the defaults for the controller kind filled in by :func:`load_scenario`)."""
+        return list(self.data["run"]["outputs"])
 
     def road(self) -> RoadInput:
         """The road velocity record (seeded: the same every call)."""
@@ -291,7 +288,7 @@ def load_scenario(source: str | Path | Mapping[str, Any]) -> Scenario:
     outputs = run["outputs"]
     model_outputs = build_model(d["model"]["name"], parameters).output_names
     if outputs is None:
-        outputs = SEMI_ACTIVE_OUTPUTS if ctl["kind"] in SEMI_ACTIVE else list(DEFAULT_OUTPUTS)
+        outputs = run["outputs"] = list(SEMI_ACTIVE_OUTPUTS if ctl["kind"] in SEMI_ACTIVE else DEFAULT_OUTPUTS)
     if not isinstance(outputs, list) or not outputs:
         raise InputError(f"{where}: [run] outputs must be a non-empty list of output names")
     for name in outputs:

@@ -412,19 +412,21 @@ def _reconstruct(lifted: list, active: np.ndarray, X, u_old, u_new, segments, n_
     rows = max(1, (1 << 16) // N)  # chunk of periods for the road term: small temporaries
     outputs = lifted[0].outputs
     p = len(outputs)
+    # per map, once: (N, p, n + 2) state maps, (N, p, N) road maps, and the periods it is in force
+    maps = [(np.column_stack([m.out_state, m.out_old, m.out_new]).reshape(N, p, -1), m.out_road.reshape(N, p, N),
+             np.flatnonzero(active == index)) for index, m in enumerate(lifted)]
     signals = {}
     for j, name in enumerate(outputs):
         block = np.empty((K, N))  # this allocation is the output signal itself
-        for index, maps in enumerate(lifted):
-            periods = np.flatnonzero(active == index) if len(lifted) > 1 else slice(None)
-            state_map = np.column_stack([maps.out_state, maps.out_old, maps.out_new]).reshape(N, p, -1)[:, j, :].T
-            road_map = maps.out_road.reshape(N, p, N)[:, j, :].T
-            if len(lifted) == 1:
-                block[:] = sampled @ state_map
-                for a in range(0, K, rows):
-                    block[a:a + rows] += segments[a:a + rows] @ road_map
-            elif periods.size:
-                block[periods] = sampled[periods] @ state_map + segments[periods] @ road_map
+        if len(lifted) == 1:
+            state_map, road_map, _ = maps[0]
+            block[:] = sampled @ state_map[:, j, :].T
+            for a in range(0, K, rows):
+                block[a:a + rows] += segments[a:a + rows] @ road_map[:, j, :].T
+        else:
+            for state_map, road_map, periods in maps:
+                if periods.size:
+                    block[periods] = sampled[periods] @ state_map[:, j, :].T + segments[periods] @ road_map[:, j, :].T
         signals[name] = block.reshape(-1)[:n_samples]
     return signals
 
