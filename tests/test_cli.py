@@ -86,7 +86,7 @@ def test_bode_writes_and_refuses_to_overwrite(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["modal", "--model", "hfm_rb"], "did you mean 'hfm-rb'"),
+    (["modal", "--model", "hfm-rbb"], "did you mean 'hfm-rb'"),
     (["modal", "--model", "lfm,hfm-rt"], "needs one"),
     (["bands", "--model", "lfm", "--parameters", "c-clas"], "did you mean 'c-class'"),
     (["bands", "--model", "lfm", "--parameters", "missing.toml"], "does not exist"),
@@ -119,10 +119,9 @@ def test_identity_warning_is_printed_not_raised(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("argv", [["modal"], ["frobnicate"], ["bands", "--model", "lfm", "--format", "xml"], []])
-def test_bad_usage_exits_2(argv):
-    with pytest.raises(SystemExit) as info:
-        main(argv)
-    assert info.value.code == 2
+def test_bad_usage_exits_2(argv, capsys):
+    assert main(argv) == 2
+    assert "usage: quartercar" in capsys.readouterr().err
 
 
 def test_entry_point_help():

@@ -68,14 +68,16 @@ def test_event_and_gd_n0_roads():
 @pytest.mark.parametrize("data, message", [
     ({"modle": {}}, "unknown table 'modle'.*did you mean 'model'"),
     ({"model": {"nmae": "lfm"}}, r"unknown key in \[model\] 'nmae'.*did you mean 'name'"),
-    ({"model": {"name": "hfm-rbb"}}, r"value of \[model\] name 'hfm-rbb'.*did you mean 'hfm-rb'"),
+    ({"model": {"name": "hfm-rbb"}}, r"unknown model 'hfm-rbb' in case \[model\] name.*did you mean 'hfm-rb'"),
     ({"road": {"method": "white"}}, "did you mean 'white-velocity'"),
     ({"road": {"class": "C", "gd_n0": 1e-4}}, "both class and gd_n0"),
-    ({"road": {"speed_mps": -2}}, r"\[road\] speed_mps .* must be > 0"),
+    ({"road": {"speed_mps": -2}}, r"case: \[road\] speed_mps must be > 0"),
     ({"road": {"method": "profile"}}, "needs profile"),
     ({"actuator": {"kind": "hydraulic"}}, r"\[actuator\] kind 'hydraulic'"),
     ({"controller": {"kind": "lqr", "weights": [1, 2]}}, "list of 4 values"),
-    ({"controller": {"design": "discret"}}, "did you mean .discrete."),
+    ({"controller": {"kind": "lqr", "design": "discret"}}, "did you mean .discrete."),
+    ({"controller": {"kind": "mpc", "horizonn": 3}}, r"unknown key in \[controller\] \(kind 'mpc'\) 'horizonn'.*'horizon'"),
+    ({"controller": {"kind": "lqg"}}, r"unknown controller kind 'lqg'.*did you mean 'lqr'"),
     ({"loop": {"control_rate_hz": 3000}}, r"\[loop\] control period .* nearest valid"),
     ({"loop": {"delay_s": 1.5e-4}}, r"\[loop\] delay tau"),
     ({"run": {"duration_s": 1.0, "transient_s": 2.0}}, "transient_s = 2 must be shorter"),
@@ -97,7 +99,7 @@ def test_bad_files(tmp_path):
     with pytest.raises(InputError, match="not valid TOML"):
         load_scenario(bad)
     bad.write_text("[loop]\ncontrol_rate_hz = 'fast'\n")
-    with pytest.raises(InputError, match=r"bad.toml.*control_rate_hz .* must be a number"):
+    with pytest.raises(InputError, match=r"bad.toml: \[loop\] control_rate_hz must be a number, got 'fast'"):
         load_scenario(bad)
 
 
@@ -105,4 +107,12 @@ def test_shipped_example_is_valid():
     from pathlib import Path
 
     scenario = load_scenario(Path(__file__).parents[1] / "examples" / "hfm_rb_lqr.toml")
-    assert scenario.data["controller"]["kind"] == "lqr" and scenario.duration_s == 100
+    assert scenario.controller.kind == "lqr" and scenario.run.duration_s == 100
+
+
+def test_flat_controller_keys_of_another_kind_warn_and_are_ignored():
+    from quartercar import ParameterWarning
+
+    with pytest.warns(ParameterWarning, match=r"\[controller\] horizon does not apply to kind 'lqr' \(ignored\)"):
+        case = load_scenario({"controller": {"kind": "lqr", "horizon": 5}, **SHORT})
+    assert case.controller == load_scenario({"controller": {"kind": "lqr"}, **SHORT}).controller

@@ -10,13 +10,11 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import InputError, check_finite_number, unknown_name_error
+from .specs import ACTUATOR_KINDS, DEFAULT_BANDWIDTH_RAD_S
 from .statespace import Model
 
 __all__ = ["ACTUATOR_KINDS", "DEFAULT_BANDWIDTH_RAD_S", "with_first_order_lag", "with_actuator"]
 
-#: Default first-order actuator bandwidth [rad/s] (about 10 ms response, 47 Hz).
-DEFAULT_BANDWIDTH_RAD_S = 300.0
-ACTUATOR_KINDS = ("ideal", "first-order")
 
 
 def with_first_order_lag(model: Model, bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S) -> Model:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-__all__ = ["BANDS", "BAND_INDICATORS", "BandStatistics"]
+__all__ = ["BANDS", "BAND_INDICATORS", "BandStatistics", "METRIC_NAMES"]
 
 #: The frequency bands of the evaluation framework [Hz].
 BANDS: dict[str, tuple[float, float]] = {"0-20": (0.0, 20.0), "20-50": (20.0, 50.0), "50-500": (50.0, 500.0)}
@@ -14,6 +14,11 @@ BANDS: dict[str, tuple[float, float]] = {"0-20": (0.0, 20.0), "20-50": (20.0, 50
 #: transition, B3 in-cabin structure-borne noise.
 BAND_INDICATORS: dict[str, tuple[str, ...]] = {"0-20": ("body_acc", "susp_defl", "tire_load"),
                                                "20-50": ("body_acc",), "50-500": ("body_acc",)}
+
+#: Every metric of a sweep record: the band indicators, then the effort and comfort figures.
+METRIC_NAMES: tuple[str, ...] = (*(f"{out} {band}" for band, outs in BAND_INDICATORS.items() for out in outs),
+                                 "force_rms", "J_u", "force_peak", "body_acc_wk_rms", "damper_force_rms",
+                                 "damper_force_peak", "record_s", "runtime_s")
 
 
 @dataclass(frozen=True)

@@ -11,9 +11,13 @@ import multiprocessing
 import os
 import sys
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from contextlib import contextmanager, nullcontext
 from typing import Callable, Iterable
 
-__all__ = ["local_executor", "single_threaded_worker", "map_cases", "imap_cases", "available_cores"]
+from .errors import InputError
+
+__all__ = ["local_executor", "single_threaded_worker", "map_cases", "imap_cases", "available_cores", "executor_for",
+           "dask_executor"]
 
 
 def available_cores() -> int:
@@ -45,6 +49,39 @@ def local_executor(workers: int | None = None) -> ProcessPoolExecutor:
     """
     return ProcessPoolExecutor(max_workers=workers or available_cores(), mp_context=multiprocessing.get_context("spawn"),
                                initializer=single_threaded_worker)
+
+
+def executor_for(workers: int | None = None):
+    """A context with a local process pool of ``workers`` (default: every core), or None (this process) for 1."""
+    count = workers or available_cores()
+    return local_executor(count) if count > 1 else nullcontext(None)
+
+
+@contextmanager
+def dask_executor(scheduler: str | None = None, workers: int | None = None):
+    """A ``dask.distributed`` executor: of the cluster at ``scheduler``, or of a local cluster of ``workers``.
+
+    Workers of a local cluster run one thread each (like :func:`local_executor`). quartercar must be
+    installed on a remote cluster's workers; for clusters beyond one machine, secure the connection with
+    distributed's TLS settings (``distributed.security.Security``).
+    """
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise InputError("--executor dask needs Dask: pip install \".[dask]\"") from None
+    cluster = None
+    if scheduler:
+        client = Client(scheduler)
+    else:
+        cluster = LocalCluster(n_workers=workers or None, threads_per_worker=1, processes=True)
+        client = Client(cluster)
+        client.run(single_threaded_worker)
+    try:
+        yield client.get_executor()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def map_cases(function: Callable, cases: Iterable, executor: Executor | None = None, progress: bool | None = False,

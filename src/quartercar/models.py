@@ -23,10 +23,10 @@ import numpy as np
 from .errors import unknown_name_error
 from .network import ROAD, Actuator, Network, Node, OutputRow, kelvin_voigt, spring, damper
 from .parameters import ParameterSet, resolve_parameters
+from .specs import MODEL_NAMES, model_name
 from .statespace import Model
 
-__all__ = ["MODEL_NAMES", "DAMPERS", "build_model", "lfm", "hfm_rt", "hfm_rb", "hfm_rb_dual_path",
-           "network_for", "top_mount_dynamic_stiffness"]
+__all__ = ["MODEL_NAMES", "DAMPERS", "build_model", "network_for", "top_mount_dynamic_stiffness"]
 
 
 def _lfm_network(p: ParameterSet, damping: float) -> Network:
@@ -81,8 +81,7 @@ _NETWORKS: dict[str, Callable[[ParameterSet, float], Network]] = {
     "hfm-rb": _hfm_rb_network,
     "hfm-rb-dual-path": _hfm_rb_dual_path_network,
 }
-#: Names accepted by :func:`build_model`.
-MODEL_NAMES = tuple(_NETWORKS)
+assert tuple(_NETWORKS) == MODEL_NAMES, "quartercar.specs.MODEL_NAMES lists the reference models"
 
 #: The (controllable) damper of each model: (link name, parameter that sets it). A semi-active
 #: damper replaces exactly this element.
@@ -95,8 +94,7 @@ def network_for(name: str, parameters: ParameterSet, damper_damping: float | Non
 
     ``damper_damping`` [N s/m] replaces the coefficient of the model's damper (:data:`DAMPERS`).
     """
-    if name not in _NETWORKS:
-        raise unknown_name_error("model", name, MODEL_NAMES)
+    name = model_name(name)
     damping = getattr(parameters, DAMPERS[name][1]) if damper_damping is None else damper_damping
     return _NETWORKS[name](parameters, damping)
 
@@ -132,6 +130,7 @@ def build_model(name: str, parameters: ParameterSet | str = "c-class", damper_da
     Parameters
     ----------
     name : {"lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path"}
+        Case-insensitive (``"HFM-RB"``).
     parameters : ParameterSet or str
         A set, a built-in name or a TOML path.
     damper_damping : float, optional
@@ -155,29 +154,10 @@ def build_model(name: str, parameters: ParameterSet | str = "c-class", damper_da
     ('body_rel_disp', 'top_mount_rel_disp', 'hub_rel_disp', 'ring_rel_disp', 'body_vel', 'hub_vel', 'ring_vel')
     """
     p = resolve_parameters(parameters)
+    name = model_name(name)
     net = network_for(name, p, damper_damping)
     return net.model(_standard_outputs(net, p, DAMPERS[name][0]), name=name,
                      notes={"parameters": p.name, "tire_stiffness": p.tire_stiffness})
-
-
-def lfm(parameters: ParameterSet | str = "c-class") -> Model:
-    """The 2-mass low-frequency model (see :func:`build_model`)."""
-    return build_model("lfm", parameters)
-
-
-def hfm_rt(parameters: ParameterSet | str = "c-class") -> Model:
-    """The rigid-ring tire model (see :func:`build_model`)."""
-    return build_model("hfm-rt", parameters)
-
-
-def hfm_rb(parameters: ParameterSet | str = "c-class") -> Model:
-    """The rigid-ring tire + top-mount bushing model (see :func:`build_model`)."""
-    return build_model("hfm-rb", parameters)
-
-
-def hfm_rb_dual_path(parameters: ParameterSet | str = "c-class") -> Model:
-    """HFM-RB with a dual-path top mount (see :func:`build_model`)."""
-    return build_model("hfm-rb-dual-path", parameters)
 
 
 def top_mount_dynamic_stiffness(parameters: ParameterSet, frequency_hz: np.ndarray) -> dict[str, np.ndarray]:

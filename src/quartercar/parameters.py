@@ -4,16 +4,19 @@ A :class:`ParameterSet` holds the per-corner values of one vehicle in SI units,
 named in full (``sprung_mass``, ``bushing_stiffness``, ...). The symbols of the
 published tables (``m_s``, ``k_sb``, ...) are mapped once, in :data:`SYMBOLS`.
 
-Two sets are built in (``SPEC.md`` section 3):
+Two sets are built in (``docs/model.md``, "Parameter sets"), as TOML files in
+``quartercar/data/`` read by the same loader as a user's file:
 
 * ``"c-class"``: the C-class passenger car of Zhu et al.;
 * ``"test-vehicle-front"``: the measured test vehicle's front corner, whose
-  unpublished values are derived from the C-class set by keeping its
-  dimensionless ratios (every derived value is listed in ``provenance.assumed``).
+  unpublished values were derived from the C-class set by keeping its
+  dimensionless ratios (every derived value is listed in ``provenance.assumed``,
+  the ratios in its notes).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -21,7 +24,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from .errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
-from .tomlfile import read_toml
+from .tomlfile import read_toml, tomllib
 
 __all__ = ["ParameterSet", "Provenance", "SYMBOLS", "BUILT_IN", "get_parameter_set", "load_parameters",
            "save_parameters", "resolve_parameters", "IDENTITY_TOLERANCE"]
@@ -212,64 +215,11 @@ class ParameterSet:
 
 
 # -- built-in sets ------------------------------------------------------------------------------
-_ZHU = ("Z. Zhu, L. Zhang, D. Meng, S. Chen, 'A dual-effect quarter-vehicle model for "
-        "structural-acoustic frequency band analysis of electronically controlled suspension', "
-        "Journal of Vibration and Control, DOI 10.1177/10775463261462912")
+#: The built-in sets: TOML files in ``quartercar/data/``, read by the same loader as a user's file.
+BUILT_IN = ("c-class", "test-vehicle-front")
 
 
-def _c_class() -> ParameterSet:
-    return ParameterSet(
-        sprung_mass=300.0, unsprung_mass=36.9, hub_mass=30.0, ring_mass=6.9,
-        suspension_stiffness=20_000.0, suspension_damping=1_500.0, tire_stiffness=244_000.0,
-        sidewall_stiffness=1_804_000.0, sidewall_damping=324.0, contact_stiffness=282_160.0,
-        bushing_stiffness=750_000.0, bushing_damping=6_000.0,
-        strut_stiffness=20_548.0, strut_damping=2_000.0,
-        name="c-class",
-        provenance=Provenance(source=_ZHU + ", C-class passenger car reference set (per corner)",
-                              notes="tire_damping and top_mount_mass are 0 (not in the source)"),
-    )
-
-
-def _test_vehicle_front() -> ParameterSet:
-    """Front corner of the measured test vehicle; unpublished values from C-class ratios."""
-    ref = _c_class()
-    m_s, m_u, k_s, k_t = 559.0, 72.6, 36_000.0, 307_000.0
-    zeta_s = ref.suspension_damping / (2.0 * math.sqrt(ref.suspension_stiffness * ref.sprung_mass))
-    c_s = zeta_s * 2.0 * math.sqrt(k_s * m_s)
-    ring_fraction = ref.ring_mass / ref.unsprung_mass
-    m_tb = ring_fraction * m_u
-    k_b = ref.sidewall_stiffness / ref.tire_stiffness * k_t
-    k_ct = 1.0 / (1.0 / k_t - 1.0 / k_b)
-    # sidewall damping: keep the ring's sidewall damping ratio c_b / (2 sqrt(k_b m_tb))
-    zeta_b = ref.sidewall_damping / (2.0 * math.sqrt(ref.sidewall_stiffness * ref.ring_mass))
-    c_b = zeta_b * 2.0 * math.sqrt(k_b * m_tb)
-    k_sb = ref.bushing_stiffness / ref.suspension_stiffness * k_s
-    c_sb = ref.bushing_damping / ref.suspension_damping * c_s
-    k_sr = 1.0 / (1.0 / k_s - 1.0 / k_sb)
-    c_sr = 1.0 / (1.0 / c_s - 1.0 / c_sb)
-    assumed = ("suspension_damping", "hub_mass", "ring_mass", "sidewall_stiffness", "sidewall_damping",
-               "contact_stiffness", "bushing_stiffness", "bushing_damping", "strut_stiffness",
-               "strut_damping", "tire_damping", "top_mount_mass")
-    notes = (f"published: m_s, m_u, k_s = 36 N/mm, k_t = 307 N/mm, static wheel load 6.20 kN "
-             f"(= (m_s + m_u) g = {(m_s + m_u) * 9.81:.0f} N). Derived from the C-class set: "
-             f"suspension damping ratio {zeta_s:.4f}; ring mass fraction {ring_fraction:.4f}; "
-             f"k_b/k_t = {k_b / k_t:.4f}; sidewall damping ratio c_b/(2 sqrt(k_b m_tb)) = {zeta_b:.4f}; "
-             f"k_sb/k_s = {k_sb / k_s:.2f}; c_sb/c_s = {c_sb / c_s:.2f}; k_ct, k_sr, c_sr from the "
-             "series identities; tire_damping and top_mount_mass are 0")
-    return ParameterSet(
-        sprung_mass=m_s, unsprung_mass=m_u, hub_mass=m_u - m_tb, ring_mass=m_tb,
-        suspension_stiffness=k_s, suspension_damping=c_s, tire_stiffness=k_t,
-        sidewall_stiffness=k_b, sidewall_damping=c_b, contact_stiffness=k_ct,
-        bushing_stiffness=k_sb, bushing_damping=c_sb, strut_stiffness=k_sr, strut_damping=c_sr,
-        name="test-vehicle-front",
-        provenance=Provenance(source=_ZHU + ", test vehicle, front axle (per corner)",
-                              assumed=assumed, notes=notes),
-    )
-
-
-BUILT_IN = {"c-class": _c_class, "test-vehicle-front": _test_vehicle_front}
-
-
+@functools.lru_cache(maxsize=None)
 def get_parameter_set(name: str) -> ParameterSet:
     """Return a built-in parameter set by name (``"c-class"``, ``"test-vehicle-front"``).
 
@@ -280,7 +230,10 @@ def get_parameter_set(name: str) -> ParameterSet:
     """
     if name not in BUILT_IN:
         raise unknown_name_error("parameter set", name, BUILT_IN)
-    return BUILT_IN[name]()
+    from importlib.resources import files
+
+    text = files("quartercar").joinpath("data", f"{name}.toml").read_text(encoding="utf-8")
+    return parameters_from_dict(tomllib.loads(text), where=f"built-in set '{name}'")
 
 
 # -- TOML ---------------------------------------------------------------------------------------
@@ -364,24 +317,35 @@ def save_parameters(parameters: ParameterSet, path: str | Path, *, overwrite: bo
     return path
 
 
-def resolve_parameters(spec: str | Path | Mapping[str, Any] | ParameterSet, where: str = "") -> ParameterSet:
+def resolve_parameters(spec: str | Path | Mapping[str, Any] | ParameterSet, where: str = "",
+                       base_dir: str | Path | None = None) -> ParameterSet:
     """Turn a built-in name, a TOML path, a table or a :class:`ParameterSet` into a set.
 
-    A table is either full parameter values or ``{base = "c-class", key = value, ...}``.
+    A table is either a parameter document (``{name, provenance, parameters = {...}}``, as
+    :meth:`ParameterSet.to_dict` writes it) or flat values, optionally with a base:
+    ``{base = "c-class", key = value, ...}``. A relative TOML path is taken relative to
+    ``base_dir`` (the folder of the file that names it) when given.
     """
     if isinstance(spec, ParameterSet):
         return spec
     if isinstance(spec, Mapping):
+        if isinstance(spec.get("parameters"), Mapping):
+            return parameters_from_dict(spec, where=where or "parameter table")
         spec = dict(spec)
         base = spec.pop("base", None)
         return parameters_from_dict({"parameters": spec, **({"base": base} if base else {}),
                                      "name": str(base or "user") + (" (modified)" if base and spec else "")},
                                     where=where or "parameter table")
+    if not isinstance(spec, (str, Path)):
+        raise InputError(f"{where or 'parameters'}: a built-in name, a .toml path, a table or a ParameterSet, "
+                         f"got {spec!r}")
     text = str(spec)
     if text in BUILT_IN:
         return get_parameter_set(text)
-    if text.endswith(".toml") or Path(text).exists():
-        return load_parameters(text)
+    path = Path(text)
+    if base_dir is not None and not path.is_absolute():
+        path = Path(base_dir) / path
+    if text.endswith(".toml") or path.exists():
+        return load_parameters(path)
     error = unknown_name_error("parameter set", text, BUILT_IN, where)
     raise InputError(f"{error}; or give the path of a parameter .toml file")
-

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputError, check_finite_number, unknown_name_error
+from .specs import DEFAULT_N_MIN, EVENT_KINDS
 
 __all__ = ["REFERENCE_WAVENUMBER", "ISO8608_CLASSES", "class_gd_n0", "class_limits", "RoadRoughness", "RoadInput",
            "DEFAULT_N_MIN", "SYNTHESIS_METHODS", "white_velocity_road", "harmonic_road", "synthesize_road",
@@ -23,9 +24,6 @@ __all__ = ["REFERENCE_WAVENUMBER", "ISO8608_CLASSES", "class_gd_n0", "class_limi
 #: Reference spatial frequency n0 [cycles/m].
 REFERENCE_WAVENUMBER = 0.1
 
-#: Default lowest spatial frequency of the road [cycles/m] (longest wavelength ~91 m), the
-#: cut-off of the usual filtered-white-noise road model.
-DEFAULT_N_MIN = 0.011
 
 #: Geometric-mean G_d(n0) [m^3] of the ISO 8608 classes.
 ISO8608_CLASSES = {c: 16e-6 * 4.0**i for i, c in enumerate("ABCDEFGH")}
@@ -244,7 +242,6 @@ def synthesize_road(method: str, roughness: RoadRoughness, n_steps: int, step_s:
 
 
 # -- deterministic events and measured profiles ----------------------------------------------------
-EVENT_KINDS = ("bump", "pothole", "step", "sine", "swept-sine")
 
 
 def event_road(kind: str, n_steps: int, step_s: float, speed_mps: float, *, height_m: float = 0.05,

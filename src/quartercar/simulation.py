@@ -34,6 +34,7 @@ import scipy.linalg
 
 from .errors import InputError, check_finite_number, unknown_name_error
 from .road import RoadInput
+from .specs import _REL, LoopSettings
 from .statespace import Model
 
 __all__ = ["LoopSettings", "ActuatorLimits", "SimulationResult", "discretize", "LiftedPlant", "simulate_loop",
@@ -41,72 +42,6 @@ __all__ = ["LoopSettings", "ActuatorLimits", "SimulationResult", "discretize", "
 
 #: Signals recorded by default at the plant rate.
 DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force")
-_REL = 1e-9  # tolerance for "a whole multiple of the plant step"
-
-
-def _whole_steps(value_s: float, step_s: float, what: str, allow_zero: bool) -> int:
-    ratio = value_s / step_s
-    steps = int(round(ratio))
-    if abs(ratio - steps) > _REL * max(1.0, ratio) or (steps == 0 and not allow_zero):
-        low, high = max(math.floor(ratio), 0 if allow_zero else 1), max(math.ceil(ratio), 1)
-        raise InputError(f"{what} = {value_s:.6g} s is not a whole multiple of the plant step {step_s:g} s; "
-                         f"nearest valid: {low * step_s:.6g} s ({low} steps) or {high * step_s:.6g} s ({high} steps)")
-    return steps
-
-
-@dataclass(frozen=True)
-class LoopSettings:
-    """Timing of the sampled-data loop.
-
-    Parameters
-    ----------
-    control_rate_hz : float
-        Controller rate ``f_c`` [Hz]; ``1/f_c`` must be a whole multiple of ``plant_step_s``.
-    delay_s : float
-        Delay ``tau`` [s] from sampling to applying a command; a whole multiple of ``plant_step_s``.
-    plant_step_s : float
-        Plant step ``h`` [s].
-
-    Examples
-    --------
-    >>> LoopSettings(1000.0).steps_per_period
-    10
-    >>> LoopSettings(3000.0)
-    Traceback (most recent call last):
-    ...
-    quartercar.errors.InputError: control period 1/f_c = 0.000333333 s is not a whole multiple of the plant step 0.0001 s; nearest valid: 0.0003 s (3 steps) or 0.0004 s (4 steps), i.e. control rates 3333.33 Hz or 2500 Hz
-    """
-
-    control_rate_hz: float = 1000.0
-    delay_s: float = 0.0
-    plant_step_s: float = 1e-4
-
-    def __post_init__(self) -> None:
-        check_finite_number(self.control_rate_hz, "control_rate_hz", strictly_positive=True)
-        check_finite_number(self.delay_s, "delay_s", minimum=0.0)
-        check_finite_number(self.plant_step_s, "plant_step_s", strictly_positive=True)
-        try:
-            _whole_steps(1.0 / self.control_rate_hz, self.plant_step_s, "control period 1/f_c", False)
-        except InputError as exc:
-            ratio = 1.0 / (self.control_rate_hz * self.plant_step_s)
-            low, high = max(math.floor(ratio), 1), max(math.ceil(ratio), 1)
-            raise InputError(f"{exc}, i.e. control rates {1 / (low * self.plant_step_s):g} Hz or "
-                             f"{1 / (high * self.plant_step_s):g} Hz") from None
-        _whole_steps(self.delay_s, self.plant_step_s, "delay tau", True)
-
-    @property
-    def steps_per_period(self) -> int:
-        """``N = 1 / (f_c h)``."""
-        return int(round(1.0 / (self.control_rate_hz * self.plant_step_s)))
-
-    @property
-    def delay_steps(self) -> int:
-        """``D = tau / h``."""
-        return int(round(self.delay_s / self.plant_step_s))
-
-    @property
-    def control_period_s(self) -> float:
-        return self.steps_per_period * self.plant_step_s
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ import numpy as np
 
 from .errors import InputError, unknown_name_error
 
-__all__ = ["DegreeOfFreedom", "Model", "LinearSystem", "StateFeedback", "closed_loop"]
+__all__ = ["DegreeOfFreedom", "Model", "LinearSystem", "StateFeedback", "closed_loop", "as_linear_system"]
 
 
 @dataclass(frozen=True)
@@ -193,8 +193,28 @@ def closed_loop(model: Model, feedback: StateFeedback | None) -> LinearSystem:
     ``A_cl = A - B_u K``, ``C_cl = C - D_u K``; ``B`` and ``D`` are those of ``w``.
     ``feedback=None`` gives the open (passive) loop.
     """
+    if not isinstance(model, Model):
+        raise TypeError(f"closed_loop needs a Model (inputs u and w), got {type(model).__name__}")
     if feedback is None:
         return model.open_loop()
     k = feedback.aligned(model.state_names)
     return LinearSystem(model.A - np.outer(model.B_u, k), model.B_w, model.C - np.outer(model.D_u, k),
                         model.D_w, model.state_names, model.output_names, model.dofs, model.name)
+
+
+def as_linear_system(system: object, what: str = "system") -> LinearSystem:
+    """``system`` as a :class:`LinearSystem`: a :class:`Model` becomes its passive (open) loop.
+
+    Raises
+    ------
+    TypeError
+        Naming what was given and what is expected.
+    """
+    if isinstance(system, LinearSystem):
+        return system
+    if isinstance(system, Model):
+        return system.open_loop()
+    expected = "a LinearSystem (closed_loop(model, feedback), model.open_loop()) or a Model (its passive loop)"
+    if hasattr(system, "system") and callable(getattr(system, "system")):
+        expected += "; for a Case pass case.system()"
+    raise TypeError(f"{what} must be {expected}, got {type(system).__name__}")

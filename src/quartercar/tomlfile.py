@@ -12,7 +12,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
-__all__ = ["read_toml"]
+__all__ = ["read_toml", "tomllib"]
 
 
 def read_toml(path: str | Path, what: str) -> dict:

@@ -8,7 +8,7 @@ import pytest
 
 from quartercar import InputError, build_model, load_scenario, simulate
 from quartercar.road import RoadRoughness, white_velocity_road
-from quartercar.scenario import load_user_controller
+from quartercar.control.user import load_user_controller
 from quartercar.simulation import LoopSettings, simulate_loop
 
 EXAMPLES = Path(__file__).parents[2] / "examples"

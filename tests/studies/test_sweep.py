@@ -37,7 +37,9 @@ def test_grid_ranges_and_seeds():
     stiffness = sorted({c[0]["model.parameters.bushing_stiffness"] for c in sweep.cases})
     np.testing.assert_allclose(stiffness, [2e5, np.sqrt(2e5 * 2e6), 2e6])
     assert {c[1] for c in sweep.cases} == {3, 9}
-    assert sweep.cases[0][2]["model"]["parameters"] == {"base": "c-class", "bushing_stiffness": 2e5}
+    case = sweep.cases[0][2]
+    assert case.parameters.bushing_stiffness == 2e5 and case.parameters.provenance.source.startswith("Z. Zhu")
+    assert "overridden: bushing_stiffness=200000.0" in case.parameters.provenance.notes
 
 
 @pytest.mark.parametrize("method", ["random", "latin-hypercube"])
@@ -54,7 +56,7 @@ def test_sampling_is_seeded_and_in_range(method):
 
 
 @pytest.mark.parametrize("spec, message", [
-    ({"axes": {"lop.control_rate_hz": [1]}}, "unknown axis table 'lop'.*did you mean 'loop'"),
+    ({"axes": {"lop.control_rate_hz": [1]}}, "unknown table 'lop'.*did you mean 'loop'"),
     ({"axes": {"loop.control_rate": [1]}}, r"unknown key in \[loop\] 'control_rate'.*did you mean 'control_rate_hz'"),
     ({"axes": {"loop.control_rate_hz": [1000, 3000]}}, "loop.control_rate_hz = 3000 is not a valid scenario.*nearest valid"),
     ({"axes": {"road.speed_mps": {"from": 1}}}, "needs from and to"),
@@ -88,7 +90,7 @@ def test_identical_results_in_process_on_a_pool_and_on_dask(tmp_path):
 
 def test_failing_case_is_recorded_and_others_run(tmp_path):
     good = f"{EXAMPLES / 'user_controllers.py'}:make_pd"
-    sweep = load_sweep({"base": {"run": {"duration_s": 3.0, "transient_s": 1.0}, "controller": {"kind": "python"}},
+    sweep = load_sweep({"base": {"run": {"duration_s": 3.0, "transient_s": 1.0}, "controller": {"kind": "python", "path": good}},
                         "axes": {"controller.path": [good, good.replace("make_pd", "make_nothing")]}})
     table = run_sweep(sweep, tmp_path / "out")
     assert list(table["status"]) == ["ok", "error"]

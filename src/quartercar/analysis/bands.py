@@ -27,7 +27,7 @@ import scipy.linalg
 from ..errors import InputError
 from ..evaluation import BAND_INDICATORS, BANDS, BandStatistics
 from ..road import RoadRoughness
-from ..statespace import LinearSystem
+from ..statespace import LinearSystem, Model, as_linear_system
 
 __all__ = ["band_integral", "total_variance", "analytic_band_statistics", "check_stable", "wk_weighted",
            "with_road_shape", "analytic_psd"]
@@ -36,8 +36,9 @@ __all__ = ["band_integral", "total_variance", "analytic_band_statistics", "check
 _MAX_CONDITION = 1e8
 
 
-def check_stable(system: LinearSystem) -> None:
+def check_stable(system: LinearSystem | Model) -> None:
     """Raise :class:`InputError` naming the unstable poles when ``system`` is not asymptotically stable."""
+    system = as_linear_system(system, "check_stable: system")
     poles = system.poles
     bad = poles[poles.real >= 0]
     if bad.size:
@@ -74,7 +75,7 @@ def _quadrature_integral(A, B, C, D, w1, w2):
     return out
 
 
-def band_integral(system: LinearSystem, f_low: float, f_high: float, method: str = "exact") -> np.ndarray:
+def band_integral(system: LinearSystem | Model, f_low: float, f_high: float, method: str = "exact") -> np.ndarray:
     """``int_{f_low}^{f_high} |H(j 2 pi f)|^2 df`` for every output of ``system``.
 
     Parameters
@@ -92,6 +93,7 @@ def band_integral(system: LinearSystem, f_low: float, f_high: float, method: str
     ndarray, shape (p,)
         [output unit^2 / (m/s)^2 * Hz]; multiply by ``G_w`` for the band variance.
     """
+    system = as_linear_system(system, "band_integral: system")
     if not (0 <= f_low < f_high < np.inf):
         raise InputError(f"band edges need 0 <= f_low < f_high < inf, got {f_low}, {f_high} Hz")
     if method not in ("exact", "quadrature"):
@@ -104,19 +106,20 @@ def band_integral(system: LinearSystem, f_low: float, f_high: float, method: str
     return np.maximum(value, 0.0) / (2 * np.pi)
 
 
-def total_variance(system: LinearSystem, velocity_psd: float) -> np.ndarray:
+def total_variance(system: LinearSystem | Model, velocity_psd: float) -> np.ndarray:
     """Variance over 0-inf of every output for white road velocity ``G_w`` [m^2/s^2/Hz].
 
     Lyapunov: ``A P + P A' + (G_w / 2) B B' = 0``, variance ``C P C'``; infinite for
     an output with feedthrough (``D != 0``).
     """
+    system = as_linear_system(system, "total_variance: system")
     check_stable(system)
     P = scipy.linalg.solve_continuous_lyapunov(system.A, -0.5 * velocity_psd * np.outer(system.B, system.B))
     var = np.einsum("pi,ij,pj->p", system.C, P, system.C)
     return np.where(system.D != 0, np.inf, var)
 
 
-def analytic_band_statistics(system: LinearSystem, road: RoadRoughness,
+def analytic_band_statistics(system: LinearSystem | Model, road: RoadRoughness,
                              indicators: dict[str, tuple[str, ...]] | None = None,
                              bands: dict[str, tuple[float, float]] | None = None) -> BandStatistics:
     """Analytic band RMS values of ``system`` on a random road (``SPEC.md`` section 9).
@@ -141,6 +144,7 @@ def analytic_band_statistics(system: LinearSystem, road: RoadRoughness,
     >>> round(stats.value("0-20", "body_acc"), 4)
     1.5619
     """
+    system = as_linear_system(system, "analytic_band_statistics: system")
     indicators = indicators or BAND_INDICATORS
     bands = bands or BANDS
     system = with_road_shape(system, road)
@@ -162,11 +166,12 @@ def analytic_band_statistics(system: LinearSystem, road: RoadRoughness,
                           extra)
 
 
-def with_road_shape(system: LinearSystem, road: RoadRoughness) -> LinearSystem:
+def with_road_shape(system: LinearSystem | Model, road: RoadRoughness) -> LinearSystem:
     """``system`` driven through the road's first-order high-pass ``s / (s + w_0)``, ``w_0 = 2 pi n_min v``.
 
     The input of the result is white road velocity of level ``G_w``; unchanged when ``n_min = 0``.
     """
+    system = as_linear_system(system, "with_road_shape: system")
     w0 = road.cutoff_rad_s
     if w0 == 0:
         return system
@@ -179,11 +184,12 @@ def with_road_shape(system: LinearSystem, road: RoadRoughness) -> LinearSystem:
                         system.dofs, system.name)
 
 
-def wk_weighted(system: LinearSystem) -> LinearSystem:
+def wk_weighted(system: LinearSystem | Model) -> LinearSystem:
     """``system`` (one output) followed by the ISO 2631-1 ``W_k`` filter, as one system.
 
     Its total variance is the exact ``W_k``-weighted RMS^2 of the output.
     """
+    system = as_linear_system(system, "wk_weighted: system")
     from ..spectra import wk_state_space
 
     if len(system.output_names) != 1:
@@ -199,9 +205,10 @@ def wk_weighted(system: LinearSystem) -> LinearSystem:
                         system.dofs, system.name)
 
 
-def analytic_psd(system: LinearSystem, road: RoadRoughness, frequency_hz: np.ndarray,
+def analytic_psd(system: LinearSystem | Model, road: RoadRoughness, frequency_hz: np.ndarray,
                  outputs: list[str] | None = None) -> dict[str, np.ndarray]:
     """One-sided PSD ``G_w |H(j 2 pi f)|^2`` of each output on the road (with its high-pass) [unit^2/Hz]."""
+    system = as_linear_system(system, "analytic_psd: system")
     from .frequency import frequency_response
 
     shaped = with_road_shape(system, road)

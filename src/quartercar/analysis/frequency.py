@@ -8,7 +8,7 @@ from typing import Sequence
 import numpy as np
 
 from ..errors import InputError
-from ..statespace import LinearSystem, Model
+from ..statespace import LinearSystem, Model, as_linear_system
 
 __all__ = ["FrequencyResponse", "frequency_response", "log_frequency_grid"]
 
@@ -79,9 +79,7 @@ def frequency_response(system: Model | LinearSystem, frequency_hz: Sequence[floa
     >>> round(float(abs(fr.response["body_vel"][0])), 3)  # quasi-static: the body follows the road
     1.0
     """
-    if isinstance(system, Model):
-        system = system.open_loop()
-    system = system.select(outputs)
+    system = as_linear_system(system, "frequency_response: system").select(outputs)
     f = log_frequency_grid() if frequency_hz is None else np.asarray(frequency_hz, dtype=float)
     if f.ndim != 1 or not np.all(np.isfinite(f)) or np.any(f < 0):
         raise InputError("frequency_hz must be a 1-D array of finite frequencies >= 0 [Hz]")

@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..statespace import LinearSystem, Model
+from ..statespace import LinearSystem, Model, as_linear_system
 
 __all__ = ["Mode", "RealPole", "ModalResult", "modal_analysis", "modal_deviation"]
 
@@ -153,8 +153,7 @@ def modal_analysis(system: Model | LinearSystem) -> ModalResult:
     >>> round(result.mode("body").damped_frequency_hz, 3)
     1.216
     """
-    if isinstance(system, Model):
-        system = system.open_loop()
+    system = as_linear_system(system, "modal_analysis: system")
     values, vectors = np.linalg.eig(system.A)
     modes, real = [], []
     scale = np.max(np.abs(values)) if values.size else 1.0

@@ -1,8 +1,23 @@
-"""Controllers: the interface of the sampled-data loop, design functions and the laws they produce."""
+"""Controllers: the interface of the sampled-data loop, the registry of kinds, design functions and laws.
 
-from .base import Controller, PassiveController, StateFeedbackController
-from .lqr import (DEFAULT_WEIGHTS, LqrDesign, LqrWeights, design_discrete_lqr, design_lqr, lqr_gain,
-                  unified_objective)
+Imported lazily: ``from quartercar.control import register`` does not load numpy.
+"""
 
-__all__ = ["Controller", "PassiveController", "StateFeedbackController", "DEFAULT_WEIGHTS", "LqrDesign",
-           "LqrWeights", "design_discrete_lqr", "design_lqr", "lqr_gain", "unified_objective"]
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+from .registry import ControllerKind, get_kind, kind_names, register, unregister
+
+_LAZY = {"Controller": "base", "PassiveController": "base", "StateFeedbackController": "base",
+         "DEFAULT_WEIGHTS": "lqr", "LqrDesign": "lqr", "LqrWeights": "lqr", "design_discrete_lqr": "lqr",
+         "design_lqr": "lqr", "lqr_gain": "lqr", "unified_objective": "lqr"}
+
+__all__ = ["ControllerKind", "register", "unregister", "get_kind", "kind_names", *_LAZY]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -19,53 +19,13 @@ import numpy as np
 import scipy.linalg
 
 from ..errors import InputError, check_finite_number
+from ..specs import DEFAULT_WEIGHTS, LqrWeights
 from ..statespace import Model, StateFeedback, closed_loop
 
 __all__ = ["LqrWeights", "DEFAULT_WEIGHTS", "unified_objective", "lqr_gain", "LqrDesign", "design_lqr",
            "discretize_cost", "design_discrete_lqr"]
 
 
-@dataclass(frozen=True)
-class LqrWeights:
-    """Weights of the unified objective (body acceleration has weight 1).
-
-    Attributes
-    ----------
-    susp_defl, tire_defl, body_vel, hub_vel : float
-        ``rho_1 .. rho_4`` [(m/s^2)^2 per output unit^2]; defaults ``(40, 100, 40, 16)``.
-    command_weight : float
-        Extra penalty on ``u^2`` [(m/s^2)^2 / N^2]; 0 by default, needed only when
-        ``u`` does not reach the body acceleration directly (a design model with actuator state).
-    """
-
-    susp_defl: float = 40.0
-    tire_defl: float = 100.0
-    body_vel: float = 40.0
-    hub_vel: float = 16.0
-    command_weight: float = 0.0
-
-    def __post_init__(self) -> None:
-        for name in ("susp_defl", "tire_defl", "body_vel", "hub_vel", "command_weight"):
-            check_finite_number(getattr(self, name), f"LQR weight {name}", minimum=0.0)
-
-    @classmethod
-    def from_sequence(cls, rho: Sequence[float]) -> "LqrWeights":
-        """From ``(rho_1, rho_2, rho_3, rho_4)``."""
-        rho = list(rho)
-        if len(rho) != 4:
-            raise InputError(f"LQR weights need 4 values (rho1..rho4 for susp_defl, tire_defl, body_vel, "
-                             f"hub_vel), got {len(rho)}: {rho}")
-        return cls(*rho)
-
-    def output_weights(self) -> dict[str, float]:
-        return {"body_acc": 1.0, "susp_defl": self.susp_defl, "tire_defl": self.tire_defl,
-                "body_vel": self.body_vel, "hub_vel": self.hub_vel}
-
-    def as_tuple(self) -> tuple[float, float, float, float]:
-        return (self.susp_defl, self.tire_defl, self.body_vel, self.hub_vel)
-
-
-DEFAULT_WEIGHTS = LqrWeights()
 
 
 def unified_objective(model: Model, weights: LqrWeights = DEFAULT_WEIGHTS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -2,7 +2,7 @@
 matplotlib is imported here only, so the numerical library runs without it."""
 
 from .figures import (BAND_COLOURS, bode_plot, control_rate_psd_plot, metrics_vs_rate_plot, psd_band_panels,
-                      radar_chart, shade_bands, sweep_plot, time_history_plot)
+                      radar_chart, save_figure, shade_bands, sweep_plot, time_history_plot)
 
 __all__ = ["BAND_COLOURS", "bode_plot", "control_rate_psd_plot", "metrics_vs_rate_plot", "psd_band_panels",
-           "radar_chart", "shade_bands", "sweep_plot", "time_history_plot"]
+           "radar_chart", "save_figure", "shade_bands", "sweep_plot", "time_history_plot"]

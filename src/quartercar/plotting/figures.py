@@ -9,17 +9,13 @@ import numpy as np
 from ..evaluation import BANDS
 from ..analysis.frequency import FrequencyResponse
 from ..metrics import Comparison
+from ..outputs import per_road_velocity_unit, psd_unit
 
 __all__ = ["BAND_COLOURS", "thin_spectrum", "shade_bands", "bode_plot", "radar_chart", "psd_band_panels",
-           "time_history_plot", "control_rate_psd_plot", "metrics_vs_rate_plot", "sweep_plot"]
+           "time_history_plot", "control_rate_psd_plot", "metrics_vs_rate_plot", "sweep_plot", "save_figure"]
 
 #: Background colours of the evaluation bands.
 BAND_COLOURS = {"0-20": "#e8f1fa", "20-50": "#fdf1e1", "50-500": "#eef7ea"}
-
-_UNITS = {"body_acc": "(m/s^2)/(m/s)", "hub_acc": "(m/s^2)/(m/s)", "wheel_acc": "(m/s^2)/(m/s)",
-          "ring_acc": "(m/s^2)/(m/s)", "susp_defl": "m/(m/s)", "tire_defl": "m/(m/s)",
-          "tire_load": "N/(m/s)", "body_vel": "-", "hub_vel": "-", "force": "N/(m/s)"}
-
 
 def thin_spectrum(f: np.ndarray, p: np.ndarray, points: int = 1200, log: bool = True):
     """At most ``points`` points of a PSD for drawing, keeping each bin's maximum (peaks stay visible).
@@ -86,7 +82,7 @@ def bode_plot(responses: Sequence[FrequencyResponse], output: str = "body_acc", 
         ax.set_xlim(responses[0].frequency_hz[0], responses[0].frequency_hz[-1])
         shade_bands(ax, label=ax is ax_mag)
         _light_grid(ax)
-    ax_mag.set_ylabel(f"|{output} / road velocity| [{_UNITS.get(output, '-')}]")
+    ax_mag.set_ylabel(f"|{output} / road velocity| [{per_road_velocity_unit(output)}]")
     ax_phase.set_ylabel("phase [deg]")
     ax_phase.set_xlabel("frequency [Hz]")
     ax_mag.legend(loc="lower left", fontsize=8)
@@ -158,17 +154,13 @@ def psd_band_panels(spectra: dict, output: str = "body_acc", analytic: dict | No
         ax.set_title(f"{band} Hz", fontsize=10)
         ax.set_xlabel("frequency [Hz]")
         _light_grid(ax)
-    axes[0].set_ylabel(f"PSD of {output} [{_PSD_UNITS.get(output, 'unit^2/Hz')}]")
+    axes[0].set_ylabel(f"PSD of {output} [{psd_unit(output)}]")
     axes[0].legend(fontsize=8)
     if analytic:
         axes[-1].text(0.98, 0.98, "solid: simulation\ndashed: analytic", transform=axes[-1].transAxes,
                       ha="right", va="top", fontsize=8)
     axes[0].figure.suptitle(title or f"Power spectral density of {output}")
     return list(axes)
-
-
-_PSD_UNITS = {"body_acc": "(m/s^2)^2/Hz", "susp_defl": "m^2/Hz", "tire_load": "N^2/Hz", "force": "N^2/Hz",
-              "hub_acc": "(m/s^2)^2/Hz", "wheel_acc": "(m/s^2)^2/Hz", "ring_acc": "(m/s^2)^2/Hz"}
 
 
 def time_history_plot(histories: dict, output: str = "force", ax=None, title: str | None = None, unit: str = "N"):
@@ -297,3 +289,11 @@ def sweep_plot(table, metric: str, x: str, y: str | None = None, ax=None, title:
     ax.grid(True, color="#dddddd", lw=0.4)
     ax.set_title(title or f"{metric} across the sweep")
     return ax
+
+
+def save_figure(figure, path, dpi: int = 130) -> None:
+    """Save ``figure`` to ``path`` (format from the suffix) and close it."""
+    import matplotlib.pyplot as plt
+
+    figure.savefig(path, dpi=dpi)
+    plt.close(figure)

@@ -22,7 +22,7 @@ def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "co
     doc.section("Control-rate study")
     modes = ", ".join(f"{k} {v['frequency_hz']:.2f} Hz (zeta {v['damping_ratio']:.3f})" for k, v in result.modes.items())
     doc.paragraph(f"{s.model.upper()} with LQR (continuous design, emulated) at each control rate on the same road "
-                  f"({s.road.label}, {s.road.speed_mps:g} m/s, {s.duration_s:g} s, seed {s.seed}). Structural modes "
+                  f"({s.roughness.label}, {s.roughness.speed_mps:g} m/s, {s.duration_s:g} s, seed {s.seed}). Structural modes "
                   f"(passive): {modes}. A sampled, held command returns what the structure does at f_m at the images "
                   "|k f_c +- f_m|; dotted lines mark them (k >= 1), circles the detected PSD peaks above 20 Hz "
                   f"(prominence >= {s.prominence_db:g} dB, {s.peak_segment_s:g} s Welch segments).")

@@ -114,14 +114,14 @@ def write_study(result: StudyResult, out: str | Path, overwrite: bool = False, c
     doc.section("Settings and provenance")
     provenance = result.parameters.provenance
     doc.key_values({**{k: v for k, v in s.to_dict().items() if k != "road"},
-                    **{f"road {k}": v for k, v in s.road.to_dict().items()},
+                    **{f"road {k}": v for k, v in s.roughness.to_dict().items()},
                     "parameter set": result.parameters.name, "source": provenance.source,
                     "assumed values": ", ".join(provenance.assumed) or "none", "notes": provenance.notes,
                     **result.environment, "command": command})
     save_parameters(result.parameters, out_dir.file("parameters.toml"), overwrite=True)
     out_dir.write_json("study.json", result.to_dict())
-    report = doc.write(f"Road: {s.road.label} at {s.road.speed_mps:g} m/s (G_d(n0) = {s.road.gd_n0:.4g} m^3, "
-                       f"n_min = {s.road.n_min:g} cycles/m). Computed in {result.runtime_s:.1f} s; the settings "
+    report = doc.write(f"Road: {s.roughness.label} at {s.roughness.speed_mps:g} m/s (G_d(n0) = {s.roughness.gd_n0:.4g} m^3, "
+                       f"n_min = {s.roughness.n_min:g} cycles/m). Computed in {result.runtime_s:.1f} s; the settings "
                        "section lists everything needed to repeat the run.")
     out_dir.finish()
     return report

@@ -1,4 +1,4 @@
-"""The control-rate study (``SPEC.md`` section 12).
+"""The control-rate study (``docs/model.md``, "Control-rate study").
 
 A digital controller samples the state at ``f_c`` and holds its command: what the structure
 does at a modal frequency ``f_m`` comes back in the held force at the images ``|k f_c +- f_m|``.
@@ -19,18 +19,14 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 
-from ..actuators import DEFAULT_BANDWIDTH_RAD_S, with_actuator
-from ..analysis.modal import modal_analysis
-from ..control.base import StateFeedbackController
-from ..control.lqr import DEFAULT_WEIGHTS, LqrWeights, design_lqr
+from ..case import Case
 from ..errors import InputError
 from ..evaluation import BandStatistics
 from ..execution import map_cases
-from ..models import build_model
 from ..parameters import ParameterSet, resolve_parameters
-from ..road import RoadRoughness, white_velocity_road
-from ..simulation import LoopSettings, simulate_loop
 from ..spectra import Spectrum, find_peaks, welch_psd
+from ..specs import (DEFAULT_BANDWIDTH_RAD_S, DEFAULT_WEIGHTS, ActuatorSpec, LoopSettings, LqrSpec, LqrWeights,
+                     RoadSpec, RunSpec)
 
 __all__ = ["ControlRateSettings", "ControlRateResult", "predicted_lines", "match_peaks", "recommend_rates",
            "run_control_rate_study"]
@@ -48,7 +44,7 @@ class ControlRateSettings:
     rates_hz : tuple of float
     delays : tuple of str or float
         Each ``"0"``, ``"period"`` (one control period) or a delay in seconds.
-    road : RoadRoughness
+    road : RoadSpec
     duration_s, transient_s : float
     seed : int
     f_max_hz : float
@@ -63,7 +59,7 @@ class ControlRateSettings:
     actuators: tuple = ("ideal", "first-order")
     rates_hz: tuple = (100.0, 200.0, 250.0, 500.0, 1000.0, 2000.0)
     delays: tuple = ("0", "period")
-    road: RoadRoughness = field(default_factory=lambda: RoadRoughness.from_class("C", 20.0))
+    road: RoadSpec = field(default_factory=RoadSpec)
     weights: LqrWeights = DEFAULT_WEIGHTS
     actuator_bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S
     duration_s: float = 60.0
@@ -73,9 +69,21 @@ class ControlRateSettings:
     peak_segment_s: float = 1.0
     prominence_db: float = 6.0
 
+    @property
+    def roughness(self):
+        """The road's :class:`~quartercar.road.RoadRoughness`."""
+        return self.road.roughness()
+
+    def case(self, parameters: ParameterSet, actuator: str = "ideal", rate_hz: float = 1000.0,
+             delay_s: float = 0.0) -> Case:
+        """The LQR :class:`~quartercar.case.Case` of one rate, delay and actuator (passive for modes)."""
+        return Case(self.model, parameters, road=self.road, actuator=ActuatorSpec(actuator, self.actuator_bandwidth_rad_s),
+                    controller=LqrSpec(weights=self.weights.as_tuple(), command_weight=self.weights.command_weight),
+                    loop=LoopSettings(rate_hz, delay_s), run=RunSpec(self.duration_s, self.transient_s, self.seed))
+
     def to_dict(self) -> dict:
         data = asdict(self)
-        data["road"] = self.road.to_dict()
+        data["road"] = self.roughness.to_dict()
         data["weights"] = list(self.weights.as_tuple())
         return data
 
@@ -231,17 +239,12 @@ class ControlRateResult:
                 "recommendation": self.recommendation}
 
 
-def _run_case(case: tuple) -> tuple:
-    """One simulation (top level, picklable, for process pools)."""
-    parameters, s, actuator, rate, delay = case
-    model = build_model(s.model, parameters)
-    plant = with_actuator(model, actuator, s.actuator_bandwidth_rad_s)
-    feedback = design_lqr(model, s.weights).feedback
-    road = white_velocity_road(s.road, int(round(s.duration_s / 1e-4)), 1e-4, s.seed)
-    run = simulate_loop(plant, StateFeedbackController(feedback), road, LoopSettings(rate, delay), transient_s=s.transient_s)
-    stats = run.metrics()
-    spectrum = welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz, s.peak_segment_s)
-    return stats, spectrum
+def _run_case(job: tuple) -> tuple:
+    """One simulation and its peak spectrum (top level, picklable, for process pools)."""
+    case, segment_s = job
+    run = case.simulate()
+    spectrum = welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz, segment_s)
+    return run.metrics(), spectrum
 
 
 def run_control_rate_study(parameters: ParameterSet | str = "c-class", settings: ControlRateSettings | None = None,
@@ -249,23 +252,18 @@ def run_control_rate_study(parameters: ParameterSet | str = "c-class", settings:
     """Run the study; independent cases go to ``executor`` (e.g. :func:`quartercar.execution.local_executor`)."""
     s = settings or ControlRateSettings()
     p = resolve_parameters(parameters)
-    for rate in s.rates_hz:
-        for delay in s.delays:
-            LoopSettings(rate, s.delay_s(delay, rate))  # validate every case before running any
-    modal = modal_analysis(build_model(s.model, p))
+    combos = [(actuator, rate, delay) for actuator in s.actuators for rate in s.rates_hz for delay in s.delays]
+    cases = [s.case(p, actuator, rate, s.delay_s(delay, rate)) for actuator, rate, delay in combos]  # all checked first
+    modal = Case(s.model, p).modal()
     modes = {m.label: (m.damped_frequency_hz, m.damping_ratio) for m in modal.modes}
-    labels = [(actuator, rate, s.delay_label(delay)) for actuator in s.actuators for rate in s.rates_hz
-              for delay in s.delays]
-    cases = [(p, s, actuator, rate, s.delay_s(delay, rate)) for actuator in s.actuators for rate in s.rates_hz
-             for delay in s.delays]
-    outputs = map_cases(_run_case, cases, executor, progress, "control rates")
+    outputs = map_cases(_run_case, [(c, s.peak_segment_s) for c in cases], executor, progress, "control rates")
     results = []
     freqs = {label: f for label, (f, _) in modes.items()}
-    for (_, _, actuator, rate, delay), (_, _, label), (stats, spectrum) in zip(cases, labels, outputs):
+    for (actuator, rate, delay), case, (stats, spectrum) in zip(combos, cases, outputs):
         peaks = find_peaks(spectrum, "body_acc", f_min=20.0, f_max=s.f_max_hz, prominence_db=s.prominence_db)
         lines = predicted_lines(rate, freqs, s.f_max_hz)
         tolerance = 2.0 * spectrum.resolution_hz
-        results.append(RateCase(actuator, rate, delay, label, stats, spectrum, peaks, lines,
+        results.append(RateCase(actuator, rate, case.loop.delay_s, s.delay_label(delay), stats, spectrum, peaks, lines,
                                 match_peaks(peaks, lines, tolerance_hz=max(2.0, tolerance))))
     return ControlRateResult(p, s, {k: {"frequency_hz": f, "damping_ratio": z} for k, (f, z) in modes.items()},
                              results, recommend_rates(s.rates_hz, modes, s.f_max_hz))

@@ -1,4 +1,4 @@
-"""The published study (``SPEC.md`` section 14).
+"""The published study (``docs/model.md``, "Report").
 
 Modal tables with deviations, Bode responses, LQR gains, and the band comparisons of the
 passive (P-LFM, P-HFM-RT, P-HFM-RB) and LQR-controlled (A-LFM, A-HFM-RT, A-HFM-RB,
@@ -16,22 +16,18 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from .. import __version__
-from ..actuators import DEFAULT_BANDWIDTH_RAD_S, with_first_order_lag
-from ..analysis.bands import analytic_band_statistics, analytic_psd
-from ..analysis.frequency import FrequencyResponse, frequency_response
-from ..analysis.modal import ModalResult, modal_analysis, modal_deviation
-from ..control.base import PassiveController, StateFeedbackController
-from ..control.lqr import DEFAULT_WEIGHTS, LqrDesign, LqrWeights, design_lqr
-from ..control.mpc import MpcController
+from ..analysis.bands import analytic_psd
+from ..analysis.frequency import FrequencyResponse
+from ..analysis.modal import ModalResult, modal_deviation
+from ..case import Case
+from ..control.lqr import LqrDesign
 from ..evaluation import BandStatistics
 from ..execution import map_cases
 from ..metrics import Comparison, compare_variants
-from ..models import build_model
 from ..parameters import ParameterSet, resolve_parameters
-from ..road import RoadRoughness, white_velocity_road
-from ..simulation import LoopSettings, simulate_loop
 from ..spectra import Spectrum, welch_psd
-from ..statespace import closed_loop
+from ..specs import (DEFAULT_BANDWIDTH_RAD_S, DEFAULT_FORCE_LIMIT_N, DEFAULT_WEIGHTS, ActuatorSpec, ControllerSpec,
+                     LoopSettings, LqrSpec, LqrWeights, MpcSpec, RoadSpec, RunSpec)
 
 __all__ = ["StudySettings", "StudyResult", "run_published_study", "REFERENCE_MODELS"]
 
@@ -47,7 +43,7 @@ class StudySettings:
 
     Attributes
     ----------
-    road : RoadRoughness
+    road : RoadSpec
         Default ISO 8608 class C at 20 m/s, ``n_min`` = 0.011 cycles/m.
     weights : LqrWeights
     actuator_bandwidth_rad_s : float
@@ -64,7 +60,7 @@ class StudySettings:
         False: analytic results only.
     """
 
-    road: RoadRoughness = field(default_factory=lambda: RoadRoughness.from_class("C", 20.0))
+    road: RoadSpec = field(default_factory=RoadSpec)
     weights: LqrWeights = DEFAULT_WEIGHTS
     actuator_bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S
     control_rate_hz: float = 1000.0
@@ -74,14 +70,29 @@ class StudySettings:
     transient_s: float = 2.0
     seed: int = 1
     mpc_horizon: int = 20
-    force_limit_n: float = 1500.0
+    force_limit_n: float = DEFAULT_FORCE_LIMIT_N
     time_domain: bool = True
+
+    @property
+    def roughness(self):
+        """The road's :class:`~quartercar.road.RoadRoughness`."""
+        return self.road.roughness()
 
     def to_dict(self) -> dict:
         data = asdict(self)
-        data["road"] = self.road.to_dict()
+        data["road"] = self.roughness.to_dict()
         data["weights"] = list(self.weights.as_tuple())
         return data
+
+    def case(self, parameters: ParameterSet, model: str, controller: str = "passive", actuator: str = "ideal") -> Case:
+        """The :class:`~quartercar.case.Case` of one variant: ``controller`` passive, lqr or mpc."""
+        weights = dict(weights=self.weights.as_tuple(), command_weight=self.weights.command_weight)
+        specs = {"passive": ControllerSpec, "lqr": lambda: LqrSpec(**weights),
+                 "mpc": lambda: MpcSpec(**weights, horizon=self.mpc_horizon, force_limit_n=self.force_limit_n)}
+        return Case(model, parameters, road=self.road, actuator=ActuatorSpec(actuator, self.actuator_bandwidth_rad_s),
+                    controller=specs[controller](), loop=LoopSettings(self.control_rate_hz, self.delay_s,
+                                                                      self.plant_step_s),
+                    run=RunSpec(self.duration_s, self.transient_s, self.seed))
 
 
 @dataclass
@@ -148,28 +159,23 @@ def run_published_study(parameters: ParameterSet | str = "c-class", settings: St
     start = time.perf_counter()
     s = settings or StudySettings()
     p = resolve_parameters(parameters)
-    models = {name: build_model(name, p) for name in REFERENCE_MODELS}
-    modal = {name: modal_analysis(m) for name, m in models.items()}
+    variants = {f"P-{_LABEL[n]}": s.case(p, n) for n in REFERENCE_MODELS}
+    variants.update({f"A-{_LABEL[n]}": s.case(p, n, "lqr") for n in REFERENCE_MODELS})
+    variants["A-HFM-RB-AD1"] = s.case(p, "hfm-rb", "lqr", "first-order")
+    modal = {name: variants[f"P-{_LABEL[name]}"].modal() for name in REFERENCE_MODELS}
     deviation = {name: modal_deviation(modal["lfm"], modal[name]) for name in REFERENCE_MODELS[1:]}
-    lqr = {name: design_lqr(m, s.weights) for name, m in models.items()}
-
-    # variant -> (plant, state feedback or None)
-    variants = {f"P-{_LABEL[n]}": (models[n], None) for n in REFERENCE_MODELS}
-    variants.update({f"A-{_LABEL[n]}": (models[n], lqr[n].feedback) for n in REFERENCE_MODELS})
-    variants["A-HFM-RB-AD1"] = (with_first_order_lag(models["hfm-rb"], s.actuator_bandwidth_rad_s),
-                                lqr["hfm-rb"].feedback)
-    loops = {name: closed_loop(plant, fb) for name, (plant, fb) in variants.items()}
-    analytic = {name: analytic_band_statistics(system, s.road) for name, system in loops.items()}
+    lqr = {name: variants[f"A-{_LABEL[name]}"].lqr_design() for name in REFERENCE_MODELS}
+    analytic = {name: case.bands() for name, case in variants.items()}
 
     def comparison(statistics, names):
         return compare_variants({n: statistics[n].indicators() for n in names})
 
-    bode = [frequency_response(loops[n], outputs="body_acc", name=n) for n in PASSIVE]
-    bode_active = [frequency_response(loops[n], outputs="body_acc", name=n) for n in ACTIVE]
+    bode = [variants[n].frequency_response("body_acc") for n in PASSIVE]
+    bode_active = [variants[n].frequency_response("body_acc") for n in ACTIVE]
     result = StudyResult(p, s, modal, deviation, bode, bode_active, lqr, analytic,
                          comparison(analytic, PASSIVE), comparison(analytic, ACTIVE))
     if s.time_domain:
-        _time_domain(result, variants, loops, executor, progress)
+        _time_domain(result, variants, executor, progress)
     if control_rate is not None:
         from .control_rate import run_control_rate_study
 
@@ -184,38 +190,32 @@ def run_published_study(parameters: ParameterSet | str = "c-class", settings: St
     return result
 
 
-def _simulate_variant(case: tuple) -> dict:
+def _simulate_variant(variant: tuple) -> dict:
     """One time-domain run of the study (top level, picklable: runs in a worker process)."""
-    name, plant, law, s = case
-    loop = LoopSettings(s.control_rate_hz, s.delay_s, s.plant_step_s)
-    road = white_velocity_road(s.road, int(round(s.duration_s / s.plant_step_s)), s.plant_step_s, s.seed)
-    if law == "mpc":
-        controller = MpcController(s.weights, horizon=s.mpc_horizon, force_limit_n=s.force_limit_n)
-    elif law is None:
-        controller = PassiveController()
-    else:
-        controller = StateFeedbackController(law)
-    run = simulate_loop(plant, controller, road, loop, transient_s=s.transient_s)
+    name, case = variant
+    plant, controller = case.prepare()
+    run = case.simulate(prepared=(plant, controller))
     out = {"statistics": run.metrics(),
            "spectrum": welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz)}
-    if law is not None:
-        i0, i1 = (int(round(t * run.sample_rate_hz)) for t in (s.transient_s + 1.0, s.transient_s + 1.1))
+    if case.controller.kind != "passive":
+        t0 = case.run.transient_s
+        i0, i1 = (int(round(t * run.sample_rate_hz)) for t in (t0 + 1.0, t0 + 1.1))
         out["force_window"] = (np.arange(i0, i1) / run.sample_rate_hz, run.signals["force"][i0:i1].copy())
-    if law == "mpc":
-        out["mpc_solves"] = controller.stats.summary(loop.control_period_s)
+    if case.controller.kind == "mpc":
+        out["mpc_solves"] = controller.stats.summary(case.loop.control_period_s)
     return out
 
 
-def _time_domain(result: StudyResult, variants: dict, loops: dict, executor, progress) -> None:
+def _time_domain(result: StudyResult, variants: dict[str, Case], executor, progress) -> None:
     s = result.settings
-    cases = [(name, plant, feedback, s) for name, (plant, feedback) in variants.items()]
-    cases.append(("MPC", variants["A-HFM-RB-AD1"][0], "mpc", s))  # LQR vs MPC vs passive (SPEC section 14)
+    cases = list(variants.items())
+    cases.append(("MPC", s.case(result.parameters, "hfm-rb", "mpc", "first-order")))  # LQR vs MPC vs passive
     runs = dict(zip([c[0] for c in cases], map_cases(_simulate_variant, cases, executor, progress, "study runs")))
     grid = np.linspace(0.05, 500.0, 5000)
-    for name in variants:
+    for name, case in variants.items():
         result.time_domain[name] = runs[name]["statistics"]
         result.spectra[name] = runs[name]["spectrum"]
-        result.analytic_spectra[name] = (grid, analytic_psd(loops[name], s.road, grid, ["body_acc"])["body_acc"])
+        result.analytic_spectra[name] = (grid, analytic_psd(case.system(), case.roughness, grid, ["body_acc"])["body_acc"])
         if "force_window" in runs[name]:
             result.force_window[name] = runs[name]["force_window"]
     result.passive_time = compare_variants({n: result.time_domain[n].indicators() for n in PASSIVE})

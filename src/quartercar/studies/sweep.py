@@ -1,20 +1,23 @@
-"""Parameter and control-rate sweeps: a base scenario, axes over any scenario key, many cases.
+"""Parameter and control-rate sweeps: a base case, axes over any case key, many cases.
 
-A sweep file::
+A sweep file (the full reference is ``docs/sweep.md``)::
 
-    [base.model]                 # the base scenario: the tables of a scenario file
-    name = "hfm-rb"              # (or, at top level: base = "scenario.toml")
+    [base.model]                 # the base case: the tables of a case file
+    name = "hfm-rb"              # (or, at top level: base = "case.toml", relative to the sweep file)
     [base.controller]
     kind = "lqr"
     [axes]                       # dotted paths into the scenario
-    "loop.control_rate_hz" = [100, 200, 500, 1000]
+    "loop.control_rate_hz" = [100, 200, 500, 1000]      # dotted keys of Case.with_value
     "model.parameters.bushing_stiffness" = { from = 2e5, to = 2e6, num = 10, scale = "log" }
     [sampling]
     method = "grid"              # | "random" | "latin-hypercube" (then samples = N, seed = 0)
     [seeds]
     count = 2                    # seeds per case: run.seed, run.seed + 1, ... (or values = [1, 7])
 
-Every case is validated as a scenario before anything runs. Each finished case is written at
+Each case is the base :class:`~quartercar.case.Case` with :meth:`~quartercar.case.Case.with_value`
+applied per axis (``model.name`` and ``controller.kind`` first, so that the other keys apply to the
+new model or kind), and every case is built, hence checked, before anything runs. A parameter file
+named by the base is read relative to the sweep file and keeps its provenance. Each finished case is written at
 once to ``DIR/cases/<index>-<hash>.json`` (the hash covers the case's settings), so an interrupted
 sweep loses no finished case and ``resume`` runs only what is missing; the records are merged into
 ``DIR/results.parquet`` and ``DIR/results.csv`` (one row per case: the varied values, the seed,
@@ -38,10 +41,10 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from ..errors import InputError, unknown_name_error
-from ..tomlfile import read_toml
+from ..case import Case
+from ..errors import InputError, ParameterWarning, unknown_name_error
 from ..execution import imap_cases
-from ..scenario import DEFAULTS, load_scenario, simulate
+from ..tomlfile import read_toml
 
 __all__ = ["Sweep", "load_sweep", "run_sweep", "run_case", "merge_records", "SAMPLING_METHODS"]
 
@@ -80,40 +83,33 @@ class Axis:
 
 @dataclass(frozen=True)
 class Sweep:
-    """A validated sweep: the base scenario (as a dict), the axes and the list of cases."""
+    """A validated sweep: the base case, the axes and the list of cases."""
 
-    base: dict
+    base: Case
     axes: tuple
-    cases: tuple  # of (varied: dict path -> value, seed: int, scenario dict)
+    cases: tuple  # of (varied: dict path -> value, seed: int, Case)
     source: str
 
     def case_id(self, index: int) -> str:
-        varied, seed, scenario = self.cases[index]
-        digest = hashlib.sha1(json.dumps(scenario, sort_keys=True, default=str).encode()).hexdigest()[:10]
+        varied, seed, case = self.cases[index]
+        digest = hashlib.sha1(json.dumps(case.to_dict(), sort_keys=True, default=str).encode()).hexdigest()[:10]
         return f"{index:06d}-{digest}"
 
 
-def _set_path(data: dict, path: str, value, where: str) -> None:
-    keys = path.split(".")
-    if len(keys) < 2 or keys[0] not in DEFAULTS:
-        raise unknown_name_error("axis table", keys[0], DEFAULTS, f"{where} [axes] '{path}'")
-    table = data.setdefault(keys[0], {})
-    if keys[0] == "model" and keys[1] == "parameters" and len(keys) == 3:
-        parameters = table.get("parameters", "c-class")
-        if isinstance(parameters, str):
-            if parameters.endswith(".toml"):
-                from ..parameters import load_parameters
+#: Keys applied before the others: they change what the other keys refer to.
+_FIRST = ("model.name", "controller.kind")
 
-                parameters = {**load_parameters(parameters).values()}
-            else:
-                parameters = {"base": parameters}
-        table["parameters"] = {**parameters, keys[2]: value}
-        return
-    if len(keys) != 2:
-        raise InputError(f"{where}: axis '{path}' must be 'table.key' (or 'model.parameters.name')")
-    if keys[1] not in DEFAULTS[keys[0]]:
-        raise unknown_name_error(f"key in [{keys[0]}]", keys[1], DEFAULTS[keys[0]], f"{where} [axes] '{path}'")
-    table[keys[1]] = value
+
+def _apply(case: Case, point: dict, where: str) -> Case:
+    for path in sorted(point, key=lambda p: (p not in _FIRST, _FIRST.index(p) if p in _FIRST else 0)):
+        value = _plain(point[path])
+        if path == "road.gd_n0":  # a level given as G_d(n0) replaces the class, and the other way round
+            case = case.replace(road=case.road.replace(road_class=None, gd_n0=value))
+        elif path == "road.class":
+            case = case.replace(road=case.road.replace(road_class=value, gd_n0=None))
+        else:
+            case = case.with_value(path, value)
+    return case
 
 
 def _axis(path: str, spec, where: str) -> Axis:
@@ -158,10 +154,11 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
     base = data.get("base", {})
     if isinstance(base, str):
         base_path = Path(base) if Path(base).is_absolute() else folder / base
-        base = read_toml(base_path, "base scenario")
-    if not isinstance(base, Mapping):
-        raise InputError(f"{where}: base must be a scenario file name or [base.*] tables")
-    base = copy.deepcopy(dict(base))
+        base_case = Case.from_toml(base_path)
+    elif isinstance(base, Mapping):
+        base_case = Case.from_dict(base, source=f"{where} [base]", base_dir=folder)
+    else:
+        raise InputError(f"{where}: base must be a case file name or [base.*] tables")
     axes_spec = data.get("axes", {})
     if not isinstance(axes_spec, Mapping) or not axes_spec:
         raise InputError(f"{where}: [axes] must list at least one \"table.key\" = [values] or {{ from, to, num }}")
@@ -191,7 +188,7 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
     for key in seeds_spec:
         if key not in ("count", "values"):
             raise unknown_name_error("key in [seeds]", key, ("count", "values"), where)
-    base_seed = int(base.get("run", {}).get("seed", DEFAULTS["run"]["seed"]))
+    base_seed = base_case.run.seed
     if "values" in seeds_spec:
         seeds = list(seeds_spec["values"])
     else:
@@ -203,26 +200,20 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
     notices: set[str] = set()
     for point in points:
         for seed in seeds:
-            scenario = copy.deepcopy(base)
-            for path, value in point.items():
-                _set_path(scenario, path, _plain(value), where)
-            scenario.setdefault("run", {})["seed"] = seed
             try:
                 with warnings.catch_warnings(record=True) as caught:
                     warnings.simplefilter("always")
-                    load_scenario(scenario)
+                    case = _apply(base_case, {**point, "run.seed": seed}, where)
                 notices.update(str(w.message) for w in caught)
             except InputError as exc:
                 shown = ", ".join(f"{k} = {v!r}" for k, v in point.items())
                 raise InputError(f"{where}: the case {shown} is not a valid scenario: {exc}") from None
-            cases.append((point, seed, scenario))
+            cases.append((point, seed, case))
     if notices:  # once for the sweep, not once per case
-        from ..errors import ParameterWarning
-
         example = sorted(notices)[0]
         warnings.warn(f"{len(notices)} distinct parameter warnings in the cases of {where}, e.g. {example}",
                       ParameterWarning, stacklevel=2)
-    return Sweep(base, axes, tuple(cases), where)
+    return Sweep(base_case, axes, tuple(cases), where)
 
 
 def _plain(value):
@@ -234,30 +225,27 @@ def _plain(value):
 _PREPARED: dict = {}
 
 
-def _prepared(scenario):
-    from ..scenario import prepare
-
-    if scenario.data["controller"]["kind"] not in ("passive", "lqr"):
+def _prepared(case: Case):
+    if case.controller.kind not in ("passive", "lqr"):
         return None
-    key = json.dumps({k: scenario.data[k] for k in ("model", "actuator", "controller", "loop")}, sort_keys=True,
-                     default=str)
+    data = case.to_dict()
+    key = json.dumps({k: data[k] for k in ("model", "actuator", "controller", "loop")}, sort_keys=True, default=str)
     if key not in _PREPARED:
         if len(_PREPARED) > 64:
             _PREPARED.clear()
-        _PREPARED[key] = prepare(scenario)
+        _PREPARED[key] = case.prepare()
     return _PREPARED[key]
 
 
-def run_case(case: tuple) -> dict:
+def run_case(job: tuple) -> dict:
     """Simulate one case and return its record (top level and picklable: it runs in workers)."""
-    varied, seed, scenario = case
+    varied, seed, case = job
     start = time.perf_counter()
     record = {**{f"axis {k}": v for k, v in varied.items()}, "seed": seed}
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            loaded = load_scenario(scenario)
-            stats = simulate(loaded, prepared=_prepared(loaded)).metrics()
+            stats = case.simulate(prepared=_prepared(case)).metrics()
         record["warnings"] = "; ".join(sorted({str(w.message) for w in caught}))
         record.update(stats.indicators())
         record.update({"force_rms": stats.force_rms,
@@ -299,7 +287,7 @@ def run_sweep(sweep: Sweep, out: str | Path, executor=None, resume: bool = False
     if cases_dir.exists() and any(cases_dir.iterdir()) and not resume:
         raise InputError(f"'{out}' already holds sweep results; pass --resume to finish them or choose another --out")
     cases_dir.mkdir(parents=True, exist_ok=True)
-    (out / "sweep.json").write_text(json.dumps({"source": sweep.source, "base": sweep.base,
+    (out / "sweep.json").write_text(json.dumps({"source": sweep.source, "base": sweep.base.to_dict(),
                                                 "axes": [a.__dict__ for a in sweep.axes],
                                                 "cases": len(sweep.cases)}, indent=2, default=str))
     todo = [i for i in range(len(sweep.cases)) if not (cases_dir / f"{sweep.case_id(i)}.json").is_file()]

@@ -1,4 +1,4 @@
-"""Validation against measured accelerations (``SPEC.md`` section 13).
+"""Validation against measured accelerations (``docs/model.md``, "Validation against measurements").
 
 Workflow: load the measured wheel-centre and body accelerations, resample to 1 024 Hz, Welch PSDs
 with confidence bounds; fit the road roughness ``G_d(n0)`` on the wheel PSD; simulate the vehicle
@@ -20,14 +20,13 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..analysis.bands import analytic_psd
-from ..control.base import PassiveController
+from ..case import Case
 from ..errors import InputError
 from ..measurements import Measurement, psd_with_confidence, resample
-from ..models import build_model
 from ..parameters import ParameterSet, resolve_parameters
-from ..road import ISO8608_CLASSES, DEFAULT_N_MIN, RoadRoughness, white_velocity_road
-from ..simulation import LoopSettings, simulate_loop
+from ..road import ISO8608_CLASSES, RoadRoughness
 from ..spectra import Spectrum
+from ..specs import DEFAULT_N_MIN, RoadSpec, RunSpec
 
 __all__ = ["ValidationSettings", "ValidationResult", "fit_roughness", "validate"]
 
@@ -102,10 +101,6 @@ class ValidationResult:
         return pd.DataFrame(rows)
 
 
-def _model_system(model_name: str, parameters: ParameterSet):
-    return build_model(model_name, parameters).open_loop()
-
-
 def fit_roughness(frequency_hz: np.ndarray, wheel_psd: np.ndarray, model_name: str, parameters: ParameterSet,
                   speed_mps: float, band_hz: tuple = (5.0, 50.0), n_min: float = DEFAULT_N_MIN,
                   dof: float | None = None) -> float:
@@ -120,7 +115,7 @@ def fit_roughness(frequency_hz: np.ndarray, wheel_psd: np.ndarray, model_name: s
     if sel.sum() < 3:
         raise InputError(f"the fit band {f1:g}-{f2:g} Hz holds fewer than 3 PSD bins")
     unit = RoadRoughness(1.0, speed_mps, "unit", n_min)
-    model = analytic_psd(_model_system(model_name, parameters), unit, frequency_hz[sel], ["wheel_acc"])["wheel_acc"]
+    model = analytic_psd(Case(model_name, parameters).system(), unit, frequency_hz[sel], ["wheel_acc"])["wheel_acc"]
     log_gd = np.mean(np.log(wheel_psd[sel]) - np.log(model))
     if dof is not None:
         from scipy.special import digamma
@@ -161,18 +156,17 @@ def validate(measurement: Measurement, parameters: ParameterSet | str = "test-ve
     spectrum, confidence = psd_with_confidence(measured.channels, s.analysis_rate_hz, s.resolution_hz)
     f = spectrum.frequency_hz
     gd = fit_roughness(f, spectrum.psd["wheel"], s.model, p, s.speed_mps, s.fit_band_hz, s.n_min, confidence["dof"])
-    road_level = RoadRoughness(gd, s.speed_mps, "fitted", s.n_min)
     # time-domain simulation of the same length, resampled and estimated exactly like the measurement
-    duration = measurement.duration_s
-    road = white_velocity_road(road_level, int(round(duration / 1e-4)), 1e-4, s.seed)
-    run = simulate_loop(build_model(s.model, p), PassiveController(), road, LoopSettings(1000.0),
-                        outputs=list(CHANNELS.values()), transient_s=0.0)
-    skip = int(round(min(2.0, 0.1 * duration) * run.sample_rate_hz))  # start-up transient
+    case = Case(s.model, p, road=RoadSpec(road_class=None, gd_n0=gd, speed_mps=s.speed_mps, n_min=s.n_min),
+                run=RunSpec(measurement.duration_s, 0.0, s.seed, tuple(CHANNELS.values())))
+    road_level = case.roughness
+    run = case.simulate()
+    skip = int(round(min(2.0, 0.1 * measurement.duration_s) * run.sample_rate_hz))  # start-up transient
     simulated_record = Measurement({ch: run.signals[out][skip:] for ch, out in CHANNELS.items()},
                                    run.sample_rate_hz, "simulation")
     simulated_record = resample(simulated_record, s.analysis_rate_hz)
     sim_spectrum = welch_psd_like(simulated_record, spectrum)
-    analytic = analytic_psd(_model_system(s.model, p), road_level, f[f > 0], list(CHANNELS.values()))
+    analytic = analytic_psd(case.system(), road_level, f[f > 0], list(CHANNELS.values()))
     analytic = {ch: (f[f > 0], analytic[out]) for ch, out in CHANNELS.items()}
     errors = {ch: {band: _band_error_db(f, sim_spectrum.psd[ch], spectrum.psd[ch], edges)
                    for band, edges in VALIDATION_BANDS.items() if edges[0] < s.analysis_rate_hz / 2}
@@ -180,7 +174,7 @@ def validate(measurement: Measurement, parameters: ParameterSet | str = "test-ve
     peaks = {ch: {"measured_hz": _peak(f, spectrum.psd[ch], PEAK_RANGES[ch]),
                   "simulated_hz": _peak(f, sim_spectrum.psd[ch], PEAK_RANGES[ch])} for ch in CHANNELS}
     return ValidationResult(p, s, gd, _nearest_class(gd), spectrum, confidence, sim_spectrum, analytic, errors, peaks,
-                            measurement.source, {"duration_s": duration})
+                            measurement.source, {"duration_s": measurement.duration_s})
 
 
 def welch_psd_like(record: Measurement, reference: Spectrum) -> Spectrum:

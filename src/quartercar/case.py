@@ -1,0 +1,447 @@
+"""One run, composed: :class:`Case` (model + parameters + road + actuator + controller + loop + run).
+
+Every front end builds a Case: a case file, the CLI's flags, the studies and each case of a sweep
+(a base Case with :meth:`Case.with_value` per axis). The Case then answers everything about its
+run: the modes and frequency responses of its loop, its band statistics (exact analytic, or from
+the sampled-data simulation) and the simulation itself. Like pvlib's ``ModelChain`` and PyBaMM's
+``Simulation``: a new controller kind or plant variant is added in one place.
+
+A case file (every table and key is optional; the full reference is ``docs/scenario.md``)::
+
+    [model]
+    name = "hfm-rb"              # lfm | hfm-rt | hfm-rb | hfm-rb-dual-path
+    parameters = "c-class"       # a built-in set, a parameter TOML path (relative to this file),
+                                 # or a table { base = "c-class", bushing_stiffness = 5e5 }
+    [road]
+    class = "C"                  # or gd_n0 = 2.56e-4 [m^3]
+    speed_mps = 20.0
+    [actuator]
+    kind = "first-order"
+    [controller]
+    kind = "lqr"                 # any registered kind: passive | lqr | mpc | skyhook | groundhook | hybrid | python
+    weights = [40, 100, 40, 16]
+    [loop]
+    control_rate_hz = 1000
+    [run]
+    duration_s = 100
+    seed = 1
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .control.registry import ControllerKind, get_kind
+from .errors import InputError, ParameterWarning, unknown_name_error
+from .parameters import ParameterSet, resolve_parameters
+from .specs import (MODEL_NAMES, ActuatorSpec, ControllerSpec, LoopSettings, LqrSpec, MpcSpec, PythonSpec, RoadSpec,
+                    RunSpec, SemiActiveSpec, Spec, model_name)
+
+__all__ = ["Case", "MODEL_NAMES", "TABLES", "DEFAULT_OUTPUTS", "DAMPER_OUTPUTS"]
+
+#: The tables of a case file and their specs ([model] and [controller] are handled by Case).
+TABLES: dict[str, type[Spec]] = {"road": RoadSpec, "actuator": ActuatorSpec, "loop": LoopSettings, "run": RunSpec}
+#: Signals recorded by default at the plant rate (force controllers, semi-active dampers).
+DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force")
+DAMPER_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel")
+_MODEL_KEYS = ("name", "parameters")
+#: Keys of the flat ``[controller]`` table of earlier versions: accepted for any built-in kind (a key that
+#: belongs to another kind is ignored with a warning), so that every earlier scenario file still runs.
+_FLAT_CONTROLLER_KEYS = {k for spec in (LqrSpec, MpcSpec, SemiActiveSpec, PythonSpec) for k in spec.keys()}
+_BUILT_IN_KINDS = ("passive", "lqr", "mpc", "skyhook", "groundhook", "hybrid", "python")
+
+
+def controller_spec(table: Mapping[str, Any], where: str = "", *, lenient: bool = False) -> ControllerSpec:
+    """The typed spec of a ``[controller]`` table (its ``kind`` picks the spec class from the registry).
+
+    ``lenient``: drop keys the kind does not have (used when a sweep or :meth:`Case.with_value`
+    switches the kind of an existing controller). Otherwise keys of the earlier flat table that
+    belong to another built-in kind are ignored with a warning, and any other key is an error.
+    """
+    place = f"{where}: " if where else ""
+    if not isinstance(table, Mapping):
+        raise InputError(f"{place}[controller] must be a table, got {table!r}")
+    kind_name = table.get("kind", "passive")
+    kind = get_kind(str(kind_name), f"{where} [controller] kind" if where else "[controller] kind")
+    keys = kind.spec.keys()
+    values = {}
+    for key, value in table.items():
+        if key in keys:
+            values[key] = value
+        elif lenient:
+            continue
+        elif kind.name in _BUILT_IN_KINDS and key in _FLAT_CONTROLLER_KEYS:
+            warnings.warn(f"{place}[controller] {key} does not apply to kind '{kind.name}' (ignored)",
+                          ParameterWarning, stacklevel=3)
+        else:
+            raise unknown_name_error(f"key in [controller] (kind '{kind.name}')", key, keys, where)
+    values["kind"] = kind.name
+    return kind.spec.from_table(values, where)  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class Case:
+    """A typed, immutable description of one run.
+
+    Parameters
+    ----------
+    model : str
+        ``"lfm"``, ``"hfm-rt"``, ``"hfm-rb"`` or ``"hfm-rb-dual-path"`` (case-insensitive).
+    parameters : ParameterSet or str or Path or dict
+        Resolved once, at construction: a built-in name, a TOML path (relative to ``base_dir``), a
+        table, or a :class:`~quartercar.parameters.ParameterSet`.
+    road, actuator, controller, loop, run : specs
+        See :mod:`quartercar.specs`; defaults: ISO 8608 class C at 20 m/s, ideal actuator, passive,
+        1 kHz without delay at a 0.1 ms plant step, 100 s with 2 s start-up and seed 1.
+    source : str
+        Where it came from (a path, or "dict"); a relative user-controller file is looked up next to it.
+
+    Examples
+    --------
+    >>> case = Case("hfm-rb", controller=LqrSpec(), actuator=ActuatorSpec("first-order"))
+    >>> case.label
+    'A-HFM-RB-AD1'
+    >>> round(case.bands().value("50-500", "body_acc"), 4)
+    0.1752
+    >>> case.with_value("loop.control_rate_hz", 500).loop.control_rate_hz
+    500
+    """
+
+    model: str = "hfm-rb"
+    parameters: Any = "c-class"
+    road: RoadSpec = field(default_factory=RoadSpec)
+    actuator: ActuatorSpec = field(default_factory=ActuatorSpec)
+    controller: ControllerSpec = field(default_factory=ControllerSpec)
+    loop: LoopSettings = field(default_factory=LoopSettings)
+    run: RunSpec = field(default_factory=RunSpec)
+    source: str = field(default="dict", compare=False)
+    base_dir: Any = field(default=None, compare=False, repr=False)
+    _cache: dict = field(default_factory=dict, init=False, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        where = self.source if self.source != "dict" else "case"
+        set_ = object.__setattr__
+        set_(self, "model", model_name(self.model, f"{where} [model] name"))
+        if not isinstance(self.parameters, ParameterSet):
+            set_(self, "parameters", resolve_parameters(self.parameters, f"{where} [model] parameters", self.base_dir))
+        for name, spec in (("road", RoadSpec), ("actuator", ActuatorSpec), ("controller", ControllerSpec),
+                           ("loop", LoopSettings), ("run", RunSpec)):
+            if not isinstance(getattr(self, name), spec):
+                raise TypeError(f"Case.{name} must be a {spec.__name__}, got {type(getattr(self, name)).__name__}")
+        kind = self.kind  # an unknown kind fails here
+        if kind.semi_active and self.actuator.kind != "ideal":
+            raise InputError(f"{where}: a semi-active damper ({kind.name}) has no force actuator; "
+                             "remove [actuator] or set kind = \"ideal\"")
+        if self.road.is_random:
+            self.roughness  # checks the level
+        if round(self.run.duration_s / self.loop.plant_step_s) < 2:
+            raise InputError(f"{where}: [run] duration_s = {self.run.duration_s:g} is shorter than two plant steps")
+        if self.run.outputs is not None:
+            available = self.build_model().output_names
+            for name in self.run.outputs:
+                if name not in available:
+                    raise unknown_name_error("output in [run] outputs", str(name), available, where)
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state["_cache"] = {}  # rebuilt on demand in the receiving process
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+
+    # -- construction ------------------------------------------------------------------------------
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], *, source: str = "dict", base_dir: str | Path | None = None) -> "Case":
+        """A Case from its tables (``model``, ``road``, ``actuator``, ``controller``, ``loop``, ``run``).
+
+        Raises
+        ------
+        InputError
+            Naming the source, table, key and value, and what is allowed (with the nearest key).
+        """
+        where = source if source != "dict" else "case"
+        if not isinstance(data, Mapping):
+            raise InputError(f"{where}: a case is a table of tables, got {type(data).__name__}")
+        allowed = ("model", "controller", *TABLES)
+        for table in data:
+            if table not in allowed:
+                raise unknown_name_error("table", table, allowed, where)
+        model = data.get("model", {})
+        if not isinstance(model, Mapping):
+            raise InputError(f"{where}: [model] must be a table, got {model!r}")
+        for key in model:
+            if key not in _MODEL_KEYS:
+                raise unknown_name_error("key in [model]", key, _MODEL_KEYS, where)
+        specs = {name: spec.from_table(data.get(name, {}), where) for name, spec in TABLES.items()}
+        road = specs["road"]
+        if road.method == "profile" and base_dir is not None and not Path(road.profile).is_absolute():
+            specs["road"] = road.replace(profile=str(Path(base_dir) / road.profile))
+        return cls(model=model.get("name", "hfm-rb"), parameters=model.get("parameters", "c-class"),
+                   controller=controller_spec(data.get("controller", {}), where), source=source,
+                   base_dir=base_dir, **specs)
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> "Case":
+        """A Case from a case (scenario) file; relative paths in it are relative to its folder."""
+        from .tomlfile import read_toml
+
+        path = Path(path)
+        return cls.from_dict(read_toml(path, "case file"), source=str(path), base_dir=path.parent)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every table, with the resolved parameter values inline with their provenance.
+
+        ``Case.from_dict(case.to_dict()) == case``.
+        """
+        return {"model": {"name": self.model, "parameters": self.parameters.to_dict()},
+                "road": self.road.to_table(), "actuator": self.actuator.to_table(),
+                "controller": self.controller.to_table(), "loop": self.loop.to_table(), "run": self.run.to_table()}
+
+    def to_toml(self, path: str | Path, *, overwrite: bool = False) -> Path:
+        """Write :meth:`to_dict` as a case file that :meth:`from_toml` reads back equal."""
+        import tomli_w
+
+        path = Path(path)
+        if path.exists() and not overwrite:
+            raise InputError(f"'{path}' exists; pass overwrite=True to replace it")
+        path.write_text(tomli_w.dumps(self.to_dict()), encoding="utf-8")
+        return path
+
+    def replace(self, **changes: Any) -> "Case":
+        """A checked copy with some fields replaced (``model``, ``parameters``, a spec, ...)."""
+        names = [f.name for f in dataclasses.fields(self) if f.init]
+        for name in changes:
+            if name not in names:
+                raise unknown_name_error("Case field", name, names)
+        return dataclasses.replace(self, **changes)
+
+    def with_value(self, key: str, value: Any) -> "Case":
+        """A copy with one dotted key set, as sweeps name them.
+
+        ``"loop.control_rate_hz"``, ``"road.class"``, ``"controller.kind"`` (the options the new
+        kind shares with the old one are kept), ``"model.name"``, ``"model.parameters"`` (a set) or
+        ``"model.parameters.bushing_stiffness"`` (one value; the provenance records it).
+
+        Raises
+        ------
+        InputError
+            For an unknown key, naming the nearest one.
+        """
+        parts = str(key).split(".")
+        tables = ("model", "controller", *TABLES)
+        if parts[0] not in tables:
+            raise unknown_name_error("table", parts[0], tables, f"key '{key}'")
+        table = parts[0]
+        if table == "model":
+            if parts[1:] == ["name"]:
+                return self.replace(model=value)
+            if parts[1:] == ["parameters"]:
+                return self.replace(parameters=value)
+            if len(parts) == 3 and parts[1] == "parameters":
+                return self.replace(parameters=self.parameters.replace(**{parts[2]: value}))
+            raise unknown_name_error("key", str(key), self.keys(), "with_value")
+        if len(parts) != 2:
+            raise unknown_name_error("key", str(key), self.keys(), "with_value")
+        if table == "controller":
+            current = self.controller.to_table()
+            if parts[1] == "kind":
+                return self.replace(controller=controller_spec({**current, "kind": value}, lenient=True))
+            if parts[1] not in type(self.controller).keys():
+                raise unknown_name_error(f"key of controller kind '{self.controller.kind}'", str(key),
+                                         [f"controller.{k}" for k in type(self.controller).keys()], "with_value")
+            return self.replace(controller=controller_spec({**current, parts[1]: value}))
+        spec = getattr(self, table)
+        keys = type(spec).keys()
+        if parts[1] not in keys:
+            raise unknown_name_error(f"key in [{table}]", parts[1], keys, f"key '{key}'")
+        value = tuple(value) if isinstance(value, list) else value
+        try:
+            return self.replace(**{table: spec.replace(**{keys[parts[1]]: value})})
+        except InputError as exc:
+            raise InputError(f"{key} = {value!r}: {exc}") from None
+
+    def keys(self) -> list[str]:
+        """Every dotted key :meth:`with_value` accepts (parameter names included)."""
+        out = ["model.name", "model.parameters"]
+        out += [f"model.parameters.{name}" for name in self.parameters.values()]
+        out += [f"controller.{k}" for k in type(self.controller).keys()]
+        for table, spec in TABLES.items():
+            out += [f"{table}.{k}" for k in spec.keys()]
+        return out
+
+    # -- the pieces ---------------------------------------------------------------------------------
+    def _cached(self, key: str, make):
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
+
+    @property
+    def kind(self) -> ControllerKind:
+        """The registered controller kind."""
+        return get_kind(self.controller.kind, "[controller] kind")
+
+    @property
+    def is_lti(self) -> bool:
+        """True when the loop is linear time-invariant (passive, LQR): it has modes and analytic statistics."""
+        return self.kind.is_lti
+
+    @property
+    def roughness(self):
+        """The :class:`~quartercar.road.RoadRoughness` of a random road, or None (events, profiles)."""
+        return self._cached("roughness", self.road.roughness)
+
+    @property
+    def label(self) -> str:
+        """The published variant name: ``P-LFM``, ``A-HFM-RB``, ``A-HFM-RB-AD1``; other kinds by name."""
+        prefix = {"passive": "P", "lqr": "A"}.get(self.controller.kind, self.controller.kind.upper())
+        suffix = "-AD1" if self.actuator.kind == "first-order" else ""
+        return f"{prefix}-{self.model.upper()}{suffix}"
+
+    @property
+    def outputs(self) -> tuple[str, ...]:
+        """Recorded outputs: ``[run] outputs``, or the defaults of the controller kind."""
+        if self.run.outputs is not None:
+            return tuple(self.run.outputs)
+        return DAMPER_OUTPUTS if self.kind.semi_active else DEFAULT_OUTPUTS
+
+    def build_model(self):
+        """The :class:`~quartercar.statespace.Model` (no actuator dynamics)."""
+        from .models import build_model
+
+        return self._cached("model", lambda: build_model(self.model, self.parameters))
+
+    def plant(self):
+        """The simulated plant: the model with its actuator."""
+        from .actuators import with_actuator
+
+        return self._cached("plant", lambda: with_actuator(self.build_model(), self.actuator.kind,
+                                                           self.actuator.bandwidth_rad_s))
+
+    def design_model(self):
+        """The model the controller is designed on (with the actuator only when the spec asks)."""
+        return self.plant() if getattr(self.controller, "include_actuator", False) else self.build_model()
+
+    def lqr_design(self):
+        """The :class:`~quartercar.control.lqr.LqrDesign` of an LQR (or MPC) controller's weights."""
+        from .control.lqr import design_discrete_lqr, design_lqr
+
+        spec = self.controller
+        if not hasattr(spec, "lqr_weights"):
+            raise InputError(f"controller kind '{spec.kind}' has no LQR design")
+
+        def design():
+            if getattr(spec, "design", "continuous") == "discrete":
+                return design_discrete_lqr(self.design_model(), self.loop.control_period_s, spec.lqr_weights())
+            return design_lqr(self.design_model(), spec.lqr_weights())
+
+        return self._cached("lqr", design)
+
+    def feedback(self):
+        """The LTI law as :class:`~quartercar.statespace.StateFeedback` (None: no force)."""
+        self._require_lti("a state-feedback law")
+        return self._cached("feedback", lambda: self.kind.feedback(self.controller, self))  # type: ignore[misc]
+
+    def system(self):
+        """The continuous loop from road velocity to every output (:class:`~quartercar.statespace.LinearSystem`)."""
+        from .statespace import closed_loop
+
+        return self._cached("system", lambda: closed_loop(self.plant(), self.feedback()))
+
+    def make_controller(self):
+        """A fresh controller for one run (a damper-law controller for semi-active kinds)."""
+        made = self.kind.factory(self.controller, self)
+        if self.kind.semi_active:
+            from .control.semiactive import SemiActiveDamperController, SwitchedDamper
+
+            spec = self.controller
+            return SemiActiveDamperController.of(made, SwitchedDamper(spec.c_min, spec.c_max, spec.levels))
+        for method in ("reset", "command"):
+            if not callable(getattr(made, method, None)):
+                raise InputError(f"controller kind '{self.kind.name}' made {made!r}, which has no {method}() method; "
+                                 "see quartercar.control.base")
+        return made
+
+    def prepare(self) -> tuple:
+        """The plant (a list of plants, one per damper level, for semi-active kinds) and a fresh controller."""
+        controller = self.make_controller()
+        if self.kind.semi_active:
+            return controller.plants(self.model, self.parameters), controller
+        return self.plant(), controller
+
+    @property
+    def n_steps(self) -> int:
+        return int(round(self.run.duration_s / self.loop.plant_step_s))
+
+    def road_input(self):
+        """The road velocity record (:class:`~quartercar.road.RoadInput`; seeded: the same every call)."""
+        from .road import event_road, load_profile_csv, synthesize_road
+
+        r, h, n, seed = self.road, self.loop.plant_step_s, self.n_steps, self.run.seed
+        if r.is_random:
+            options = {"n_max": r.n_max} if r.method == "harmonic" else {}
+            return synthesize_road(r.method, self.roughness, n, h, seed, **options)
+        if r.method == "event":
+            return event_road(r.event, n, h, r.speed_mps, height_m=r.height_m, length_m=r.length_m,
+                              start_s=r.start_s, frequency_hz=r.frequency_hz, end_frequency_hz=r.end_frequency_hz,
+                              amplitude_m=r.amplitude_m)
+        return load_profile_csv(r.profile, n, h, r.speed_mps)
+
+    # -- what a case answers --------------------------------------------------------------------------
+    def _require_lti(self, what: str) -> None:
+        if not self.is_lti:
+            raise InputError(f"controller '{self.controller.kind}' is not a linear time-invariant loop: it has no "
+                             f"{what}; use the time domain (case.bands(method=\"time\"), "
+                             "'quartercar bands --method time')")
+
+    def modal(self):
+        """Complex modal analysis of the loop (:class:`~quartercar.analysis.modal.ModalResult`)."""
+        from .analysis.modal import modal_analysis
+
+        self._require_lti("modes")
+        return modal_analysis(self.system())
+
+    def frequency_response(self, output="body_acc", frequencies_hz=None):
+        """``H(j 2 pi f)`` from road velocity to ``output`` (a name or a list); default grid 0.1-500 Hz."""
+        from .analysis.frequency import frequency_response
+
+        self._require_lti("frequency response")
+        return frequency_response(self.system(), frequencies_hz, outputs=output, name=self.label)
+
+    def bands(self, method: str = "analytic"):
+        """Band RMS values, force RMS and W_k comfort (:class:`~quartercar.evaluation.BandStatistics`).
+
+        ``"analytic"``: exact integrals of the continuous loop on the random road (LTI kinds);
+        ``"time"``: the sampled-data simulation of :meth:`simulate`.
+        """
+        if method == "time":
+            return self.simulate().metrics()
+        if method != "analytic":
+            raise unknown_name_error("band method", str(method), ("analytic", "time"))
+        from .analysis.bands import analytic_band_statistics
+
+        self._require_lti("analytic band statistics")
+        if self.roughness is None:
+            raise InputError(f"analytic statistics need a random road; [road] method = \"{self.road.method}\" "
+                             "is deterministic: use method=\"time\"")
+        return analytic_band_statistics(self.system(), self.roughness)
+
+    def simulate(self, progress: bool | None = False, prepared: tuple | None = None):
+        """Run the sampled-data loop (:class:`~quartercar.simulation.SimulationResult`).
+
+        ``prepared``: a ``(plant, controller)`` pair from :meth:`prepare` to reuse, or to read the
+        controller's own records afterwards (e.g. the MPC's solve statistics).
+        """
+        from .simulation import simulate_loop, simulate_switched_loop
+
+        plant, controller = prepared or self.prepare()
+        common = dict(outputs=list(self.outputs), transient_s=float(self.run.transient_s), progress=progress,
+                      settings=self.to_dict())
+        if self.kind.semi_active:
+            return simulate_switched_loop(plant, controller, self.road_input(), self.loop, **common)
+        return simulate_loop(plant, controller, self.road_input(), self.loop, limits=self.actuator.limits(), **common)

@@ -1,0 +1,53 @@
+"""User controllers from files: ``kind = "python"`` with ``path = "module:factory"`` or ``"file.py:factory"``."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError, unknown_name_error
+
+__all__ = ["load_user_controller"]
+
+
+def load_user_controller(path: str, options: Mapping[str, Any] | None = None, source: str = "dict"):
+    """Import ``module:factory`` (or ``file.py:factory``) and call ``factory(**options)``.
+
+    A relative file is looked up next to the scenario file. The result must have ``reset`` and
+    ``command`` (see :mod:`quartercar.control.base`).
+    """
+    import importlib
+    import importlib.util
+
+    module_name, _, factory_name = str(path).partition(":")
+    base = Path(source).parent if source not in ("dict", "scenario") else Path.cwd()
+    try:
+        if module_name.endswith(".py"):
+            file = Path(module_name) if Path(module_name).is_absolute() else base / module_name
+            if not file.is_file():
+                raise InputError(f"controller file '{file}' does not exist")
+            spec = importlib.util.spec_from_file_location(file.stem, file)
+            module = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(module)
+        else:
+            sys.path.insert(0, str(base))
+            try:
+                module = importlib.import_module(module_name)
+            finally:
+                sys.path.remove(str(base))
+    except ImportError as exc:
+        raise InputError(f"cannot import controller module '{module_name}': {exc}") from None
+    factory = getattr(module, factory_name, None)
+    if not callable(factory):
+        names = [n for n in dir(module) if callable(getattr(module, n)) and not n.startswith("_")]
+        raise unknown_name_error(f"factory in '{module_name}'", factory_name, names)
+    try:
+        controller = factory(**dict(options or {}))
+    except TypeError as exc:
+        raise InputError(f"{path}: the factory does not accept the options {dict(options or {})}: {exc}") from None
+    for method in ("reset", "command"):
+        if not callable(getattr(controller, method, None)):
+            raise InputError(f"{path} returned {controller!r}, which has no {method}() method")
+    return controller

@@ -1,0 +1,51 @@
+"""The outputs every model provides, by name: unit and meaning (``docs/model.md``, "Outputs").
+
+One table for the CLI help, figure labels and report headers. Imports nothing heavy.
+"""
+
+from __future__ import annotations
+
+__all__ = ["OUTPUTS", "unit", "psd_unit", "per_road_velocity_unit", "describe"]
+
+#: name -> (unit, meaning)
+OUTPUTS: dict[str, tuple[str, str]] = {
+    "body_acc": ("m/s^2", "body (sprung-mass) vertical acceleration"),
+    "body_vel": ("m/s", "body vertical velocity"),
+    "hub_vel": ("m/s", "hub (unsprung-mass) vertical velocity"),
+    "susp_defl": ("m", "sensed suspension deflection (z_0 - z_hub where there is a top mount)"),
+    "tire_defl": ("m", "equivalent tire deflection: dynamic tire load / k_t"),
+    "tire_load": ("N", "dynamic tire load, compression positive"),
+    "hub_acc": ("m/s^2", "hub vertical acceleration"),
+    "wheel_acc": ("m/s^2", "wheel-centre acceleration (= hub_acc, the measured signal)"),
+    "ring_acc": ("m/s^2", "rigid-ring (tire belt) acceleration (HFM only)"),
+    "force": ("N", "actuator force"),
+    "damper_vel": ("m/s", "extension rate of the (controllable) damper"),
+    "damper_force": ("N", "damper tension c x damper_vel"),
+}
+
+
+def _bracket(text: str) -> str:
+    return f"({text})" if "/" in text else text
+
+
+def unit(name: str) -> str:
+    """The SI unit of an output (``"-"`` when unknown)."""
+    return OUTPUTS.get(name, ("-", ""))[0]
+
+
+def psd_unit(name: str) -> str:
+    """Unit of the one-sided PSD of an output, e.g. ``(m/s^2)^2/Hz``."""
+    return f"{_bracket(unit(name))}^2/Hz" if name in OUTPUTS else "unit^2/Hz"
+
+
+def per_road_velocity_unit(name: str) -> str:
+    """Unit of a frequency response from road velocity to an output, e.g. ``(m/s^2)/(m/s)``."""
+    u = unit(name)
+    if u == "m/s":
+        return "-"
+    return f"{_bracket(u)}/(m/s)" if name in OUTPUTS else "-"
+
+
+def describe() -> str:
+    """``name [unit]`` of every output, comma-separated (for CLI help)."""
+    return ", ".join(f"{n} [{u}]" for n, (u, _) in OUTPUTS.items())

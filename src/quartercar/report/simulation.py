@@ -1,0 +1,44 @@
+"""The files of ``quartercar simulate``: signals, metrics, spectra and the body-acceleration PSD figure."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .output import OutputDirectory
+
+__all__ = ["write_simulation"]
+
+
+def write_simulation(case, result, out: str | Path, overwrite: bool = False, command: str = ""):
+    """Write ``signals.npz``, ``metrics.json``, ``psd.csv`` and ``psd_body_acc.png/.svg``; returns the folder.
+
+    Parameters
+    ----------
+    case : Case
+    result : SimulationResult
+        Of ``case.simulate()``.
+    """
+    import numpy as np
+
+    from ..spectra import welch_psd
+
+    folder = OutputDirectory(out, overwrite=overwrite, command=command)
+    stats = result.metrics()
+    np.savez(folder.file("signals.npz"), time_s=result.time, **result.signals)
+    folder.write_json("metrics.json", {"bands": stats.bands, "force_rms": stats.force_rms, **stats.extra,
+                                       "settings": case.to_dict()})
+    spectrum = welch_psd({n: result.steady(n) for n in result.signals}, result.sample_rate_hz)
+    folder.write_csv("psd.csv", spectrum.to_frame())
+    if "body_acc" in result.signals:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from ..plotting import psd_band_panels
+
+        fig, axes = plt.subplots(1, 3, figsize=(12, 4), constrained_layout=True)
+        psd_band_panels({case.model: spectrum}, "body_acc", axes=axes, title=f"Body acceleration PSD: {case.source}")
+        folder.save_figure("psd_body_acc", fig)
+    folder.finish()
+    return folder.path

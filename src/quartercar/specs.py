@@ -1,0 +1,503 @@
+"""The typed settings of one run: road, actuator, controller, loop and run (``docs/model.md``).
+
+Each table of a case file (``[road]``, ``[actuator]``, ``[controller]``, ``[loop]``, ``[run]``)
+is one frozen dataclass here. Its fields are the table's keys, its defaults the one source of
+every default (the CLI's defaults and help text are read from them), and each field's metadata
+gives its unit and meaning. Values are checked when a spec is made; an error names the table,
+the key, the value and what is allowed.
+
+This module imports no numpy or scipy, so that the command line starts fast.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+from .errors import InputError, check_finite_number, unknown_name_error
+
+__all__ = ["Spec", "option", "RoadSpec", "ActuatorSpec", "LoopSettings", "RunSpec", "LqrWeights", "ControllerSpec",
+           "WeightedSpec", "LqrSpec", "MpcSpec", "DamperSpec", "SemiActiveSpec", "PythonSpec", "DEFAULT_N_MIN",
+           "DEFAULT_BANDWIDTH_RAD_S", "DEFAULT_FORCE_LIMIT_N", "DEFAULT_WEIGHTS", "ROAD_METHODS", "EVENT_KINDS",
+           "ACTUATOR_KINDS", "ROAD_CLASSES", "MODEL_NAMES",
+           "model_name"]
+
+#: Default lowest spatial frequency of the road [cycles/m] (longest wavelength ~91 m), the
+#: cut-off of the usual filtered-white-noise road model.
+DEFAULT_N_MIN = 0.011
+#: Default first-order actuator bandwidth [rad/s] (about 10 ms response, 47 Hz).
+DEFAULT_BANDWIDTH_RAD_S = 300.0
+#: Default MPC force bound [N].
+DEFAULT_FORCE_LIMIT_N = 1500.0
+
+#: Names of the reference models (``docs/model.md``, "Topologies"); case-insensitive on input.
+MODEL_NAMES = ("lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path")
+ROAD_CLASSES = tuple("ABCDEFGH")
+ROAD_METHODS = ("white-velocity", "harmonic", "event", "profile")
+EVENT_KINDS = ("bump", "pothole", "step", "sine", "swept-sine")
+ACTUATOR_KINDS = ("ideal", "first-order")
+_REL = 1e-9  # tolerance for "a whole multiple of the plant step"
+
+
+def model_name(name: object, where: str = "") -> str:
+    """A reference model name, case-insensitive (``HFM-RB`` is ``hfm-rb``); unknown names suggest the nearest."""
+    text = str(name).strip().lower().replace("_", "-")
+    if text not in MODEL_NAMES:
+        raise unknown_name_error("model", str(name), MODEL_NAMES, where)
+    return text
+
+
+def option(default: Any = None, unit: str = "", help: str = "", *, flag: str | None = None, key: str | None = None,
+           factory: Any = None) -> Any:
+    """A spec field with its unit, meaning, optional CLI flag and TOML key (when it differs from the name)."""
+    metadata = {"unit": unit, "help": help, "flag": flag, "key": key}
+    if factory is not None:
+        return field(default_factory=factory, metadata=metadata)
+    return field(default=default, metadata=metadata)
+
+
+def _is_int(value: object) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+@dataclass(frozen=True)
+class Spec:
+    """Base of the spec tables: construction from a TOML table and back, and checked values."""
+
+    TABLE: ClassVar[str] = ""
+
+    # -- checks used by __post_init__ -------------------------------------------------------------
+    def _where(self, name: str) -> str:
+        return f"[{self.TABLE}] {self.key_of(name)}"
+
+    def _number(self, name: str, *, positive: bool = True, optional: bool = False) -> None:
+        value = getattr(self, name)
+        if optional and value is None:
+            return
+        check_finite_number(value, self._where(name), strictly_positive=positive, minimum=None if positive else 0.0)
+
+    def _whole(self, name: str, minimum: int = 1) -> None:
+        value = getattr(self, name)
+        if not _is_int(value) or value < minimum:
+            raise InputError(f"{self._where(name)} must be a whole number >= {minimum}, got {value!r}")
+
+    def _choice(self, name: str, allowed) -> None:
+        value = getattr(self, name)
+        if value not in allowed:
+            raise unknown_name_error(f"value of {self._where(name)}", str(value), allowed)
+
+    # -- tables -------------------------------------------------------------------------------------
+    @classmethod
+    def key_of(cls, name: str) -> str:
+        """The TOML key of a field (``road_class`` is ``class``)."""
+        for f in dataclasses.fields(cls):
+            if f.name == name:
+                return f.metadata.get("key") or f.name
+        return name
+
+    @classmethod
+    def keys(cls) -> dict[str, str]:
+        """TOML key -> field name."""
+        return {(f.metadata.get("key") or f.name): f.name for f in dataclasses.fields(cls)}
+
+    @classmethod
+    def from_table(cls, table: Mapping[str, Any], where: str = "") -> "Spec":
+        """The spec of a parsed TOML table; unknown keys are errors naming the nearest one."""
+        place = f"{where}: " if where else ""
+        if not isinstance(table, Mapping):
+            raise InputError(f"{place}[{cls.TABLE}] must be a table, got {table!r}")
+        keys = cls.keys()
+        values = {}
+        for key, value in table.items():
+            if key not in keys:
+                raise unknown_name_error(f"key in [{cls.TABLE}]", key, keys, where)
+            values[keys[key]] = tuple(value) if isinstance(value, list) else value
+        try:
+            return cls(**values)
+        except InputError as exc:
+            text = str(exc)
+            raise InputError(f"{place}{text if text.startswith('[') else f'[{cls.TABLE}] {text}'}") from None
+
+    def to_table(self) -> dict[str, Any]:
+        """The TOML table (``None`` values left out: TOML has no null; tuples as lists)."""
+        out = {}
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if value is None:
+                continue
+            out[f.metadata.get("key") or f.name] = list(value) if isinstance(value, tuple) else value
+        return out
+
+    def replace(self, **changes: Any) -> "Spec":
+        """A checked copy with ``changes`` (field names)."""
+        names = {f.name for f in dataclasses.fields(self)}
+        for name in changes:
+            if name not in names:
+                raise unknown_name_error(f"key in [{self.TABLE}]", name, sorted(names))
+        return dataclasses.replace(self, **changes)
+
+    @classmethod
+    def describe(cls) -> list[dict[str, Any]]:
+        """Key, default, unit and meaning of every field (for reference docs and CLI help)."""
+        rows = []
+        for f in dataclasses.fields(cls):
+            default = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
+            rows.append({"key": f.metadata.get("key") or f.name, "name": f.name, "default": default,
+                         "unit": f.metadata.get("unit", ""), "meaning": f.metadata.get("help", ""),
+                         "flag": f.metadata.get("flag")})
+        return rows
+
+    @classmethod
+    def default_of(cls, name: str) -> Any:
+        for f in dataclasses.fields(cls):
+            if f.name == name:
+                return f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
+        raise KeyError(name)
+
+
+# -- road ---------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RoadSpec(Spec):
+    """The road: an ISO 8608 random road (white velocity or harmonic synthesis), an event or a profile."""
+
+    TABLE: ClassVar[str] = "road"
+
+    road_class: str | None = option("C", "", "ISO 8608 road class A-H (geometric-mean level)", key="class",
+                                    flag="--road-class")
+    gd_n0: float | None = option(None, "m^3", "road displacement PSD G_d(n0) at n0 = 0.1 cycles/m (instead of class)",
+                                 flag="--gd-n0")
+    speed_mps: float = option(20.0, "m/s", "vehicle speed", flag="--speed")
+    method: str = option("white-velocity", "", "white-velocity | harmonic | event | profile")
+    n_min: float = option(DEFAULT_N_MIN, "cycles/m", "road low-frequency cut-off, a first-order high-pass on the road "
+                                                   "velocity; 0 for white velocity", flag="--n-min")
+    n_max: float | None = option(None, "cycles/m", "highest spatial frequency of the harmonic synthesis "
+                                                    "(default 1.1 x 500 Hz / v)")
+    event: str = option("bump", "", "event kind: bump | pothole | step | sine | swept-sine")
+    height_m: float = option(0.05, "m", "bump height / pothole depth / step height")
+    length_m: float = option(0.5, "m", "bump or pothole length")
+    start_s: float = option(0.5, "s", "time the event starts")
+    frequency_hz: float = option(1.0, "Hz", "sine frequency (start of the swept sine)")
+    end_frequency_hz: float = option(100.0, "Hz", "end frequency of the swept sine")
+    amplitude_m: float = option(0.01, "m", "sine amplitude")
+    profile: str | None = option(None, "", "measured profile CSV (distance_m, elevation_m), relative to the case file")
+
+    def __post_init__(self) -> None:
+        self._choice("method", ROAD_METHODS)
+        self._number("speed_mps")
+        if self.method in ("white-velocity", "harmonic"):
+            if self.road_class is not None and self.gd_n0 is not None:
+                raise InputError("[road] has both class and gd_n0; give one")
+            if self.road_class is None and self.gd_n0 is None:
+                raise InputError("[road] needs class (A-H) or gd_n0 [m^3]")
+            if self.road_class is not None and str(self.road_class).upper() not in ROAD_CLASSES:
+                raise unknown_name_error("ISO 8608 road class", str(self.road_class), ROAD_CLASSES, "[road] class")
+            self._number("gd_n0", optional=True)
+            self._number("n_min", positive=False)
+            self._number("n_max", optional=True)
+        elif self.method == "event":
+            self._choice("event", EVENT_KINDS)
+        elif self.profile is None:
+            raise InputError("[road] method = \"profile\" needs profile = \"path/to/profile.csv\"")
+
+    @classmethod
+    def from_table(cls, table: Mapping[str, Any], where: str = "") -> "RoadSpec":
+        table = dict(table) if isinstance(table, Mapping) else table
+        if isinstance(table, dict) and "gd_n0" in table and "class" not in table:
+            table["class"] = None  # a level given as G_d(n0) replaces the default class
+        return super().from_table(table, where)  # type: ignore[return-value]
+
+    @property
+    def is_random(self) -> bool:
+        return self.method in ("white-velocity", "harmonic")
+
+    def roughness(self):
+        """The :class:`~quartercar.road.RoadRoughness` of a random road (None for events and profiles)."""
+        if not self.is_random:
+            return None
+        from .road import RoadRoughness
+
+        return RoadRoughness.from_settings(self.road_class, self.gd_n0, self.speed_mps, self.n_min)
+
+
+# -- actuator ---------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ActuatorSpec(Spec):
+    """The force actuator between the strut's nodes."""
+
+    TABLE: ClassVar[str] = "actuator"
+
+    kind: str = option("ideal", "", "ideal actuator (force = command) or first-order lag w_a/(s+w_a)", flag="--actuator")
+    bandwidth_rad_s: float = option(DEFAULT_BANDWIDTH_RAD_S, "rad/s", "first-order actuator bandwidth w_a",
+                                    flag="--actuator-bandwidth")
+    force_limit_n: float | None = option(None, "N", "saturation |u| <= F_max of every command")
+    rate_limit_n_per_s: float | None = option(None, "N/s", "rate limit of the command")
+
+    def __post_init__(self) -> None:
+        self._choice("kind", ACTUATOR_KINDS)
+        self._number("bandwidth_rad_s")
+        self._number("force_limit_n", optional=True)
+        self._number("rate_limit_n_per_s", optional=True)
+
+    def limits(self):
+        """The :class:`~quartercar.simulation.ActuatorLimits` applied at each control update."""
+        from .simulation import ActuatorLimits
+
+        return ActuatorLimits(self.force_limit_n, self.rate_limit_n_per_s)
+
+
+# -- loop -------------------------------------------------------------------------------------------------
+def _whole_steps(value_s: float, step_s: float, what: str, allow_zero: bool) -> int:
+    ratio = value_s / step_s
+    steps = int(round(ratio))
+    if abs(ratio - steps) > _REL * max(1.0, ratio) or (steps == 0 and not allow_zero):
+        low, high = max(math.floor(ratio), 0 if allow_zero else 1), max(math.ceil(ratio), 1)
+        raise InputError(f"{what} = {value_s:.6g} s is not a whole multiple of the plant step {step_s:g} s; "
+                         f"nearest valid: {low * step_s:.6g} s ({low} steps) or {high * step_s:.6g} s ({high} steps)")
+    return steps
+
+
+@dataclass(frozen=True)
+class LoopSettings(Spec):
+    """Timing of the sampled-data loop (``docs/model.md``, "The sampled-data engine").
+
+    Parameters
+    ----------
+    control_rate_hz : float
+        Controller rate ``f_c`` [Hz]; ``1/f_c`` must be a whole multiple of ``plant_step_s``.
+    delay_s : float
+        Delay ``tau`` [s] from sampling to applying a command; a whole multiple of ``plant_step_s``.
+    plant_step_s : float
+        Plant step ``h`` [s].
+
+    Examples
+    --------
+    >>> LoopSettings(1000.0).steps_per_period
+    10
+    >>> LoopSettings(3000.0)
+    Traceback (most recent call last):
+    ...
+    quartercar.errors.InputError: control period 1/f_c = 0.000333333 s is not a whole multiple of the plant step 0.0001 s; nearest valid: 0.0003 s (3 steps) or 0.0004 s (4 steps), i.e. control rates 3333.33 Hz or 2500 Hz
+    """
+
+    TABLE: ClassVar[str] = "loop"
+
+    control_rate_hz: float = option(1000.0, "Hz", "controller rate f_c; 1/f_c a whole multiple of the plant step",
+                                    flag="--control-rate")
+    delay_s: float = option(0.0, "s", "delay tau from sampling to applying a command", flag="--delay")
+    plant_step_s: float = option(1e-4, "s", "plant step h (exact zero-order-hold discretisation)")
+
+    def __post_init__(self) -> None:
+        check_finite_number(self.control_rate_hz, "control_rate_hz", strictly_positive=True)
+        check_finite_number(self.delay_s, "delay_s", minimum=0.0)
+        check_finite_number(self.plant_step_s, "plant_step_s", strictly_positive=True)
+        try:
+            _whole_steps(1.0 / self.control_rate_hz, self.plant_step_s, "control period 1/f_c", False)
+        except InputError as exc:
+            ratio = 1.0 / (self.control_rate_hz * self.plant_step_s)
+            low, high = max(math.floor(ratio), 1), max(math.ceil(ratio), 1)
+            raise InputError(f"{exc}, i.e. control rates {1 / (low * self.plant_step_s):g} Hz or "
+                             f"{1 / (high * self.plant_step_s):g} Hz") from None
+        _whole_steps(self.delay_s, self.plant_step_s, "delay tau", True)
+
+    @property
+    def steps_per_period(self) -> int:
+        """``N = 1 / (f_c h)``."""
+        return int(round(1.0 / (self.control_rate_hz * self.plant_step_s)))
+
+    @property
+    def delay_steps(self) -> int:
+        """``D = tau / h``."""
+        return int(round(self.delay_s / self.plant_step_s))
+
+    @property
+    def control_period_s(self) -> float:
+        return self.steps_per_period * self.plant_step_s
+
+
+# -- run --------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RunSpec(Spec):
+    """Length, start-up and seed of a simulation, and what it records."""
+
+    TABLE: ClassVar[str] = "run"
+
+    duration_s: float = option(100.0, "s", "simulated time", flag="--duration")
+    transient_s: float = option(2.0, "s", "start-up time discarded before metrics", flag="--transient")
+    seed: int = option(1, "", "road seed (same seed, same road, bit for bit)", flag="--seed")
+    outputs: tuple | None = option(None, "", "outputs recorded at the plant rate (default: body_acc, susp_defl, "
+                                             "tire_load and force, or the damper's force and velocity)")
+
+    def __post_init__(self) -> None:
+        self._number("duration_s")
+        self._number("transient_s", positive=False)
+        if self.transient_s >= self.duration_s:
+            raise InputError(f"[run] transient_s = {self.transient_s:g} must be shorter than duration_s = "
+                             f"{self.duration_s:g}")
+        if not _is_int(self.seed) or self.seed < 0:
+            raise InputError(f"[run] seed must be a non-negative integer, got {self.seed!r}")
+        if self.outputs is not None and (not isinstance(self.outputs, tuple) or not self.outputs
+                                         or not all(isinstance(o, str) for o in self.outputs)):
+            raise InputError(f"[run] outputs must be a non-empty list of output names, got {self.outputs!r}")
+
+
+# -- controllers ------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class LqrWeights:
+    """Weights of the unified objective (body acceleration has weight 1).
+
+    Attributes
+    ----------
+    susp_defl, tire_defl, body_vel, hub_vel : float
+        ``rho_1 .. rho_4`` [(m/s^2)^2 per output unit^2]; defaults ``(40, 100, 40, 16)``.
+    command_weight : float
+        Extra penalty on ``u^2`` [(m/s^2)^2 / N^2]; 0 by default, needed only when
+        ``u`` does not reach the body acceleration directly (a design model with actuator state).
+    """
+
+    susp_defl: float = 40.0
+    tire_defl: float = 100.0
+    body_vel: float = 40.0
+    hub_vel: float = 16.0
+    command_weight: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("susp_defl", "tire_defl", "body_vel", "hub_vel", "command_weight"):
+            check_finite_number(getattr(self, name), f"LQR weight {name}", minimum=0.0)
+
+    @classmethod
+    def from_sequence(cls, rho, command_weight: float = 0.0) -> "LqrWeights":
+        """From ``(rho_1, rho_2, rho_3, rho_4)``."""
+        rho = list(rho)
+        if len(rho) != 4:
+            raise InputError(f"LQR weights need 4 values (rho1..rho4 for susp_defl, tire_defl, body_vel, "
+                             f"hub_vel), got {len(rho)}: {rho}")
+        return cls(*rho, command_weight=command_weight)
+
+    def output_weights(self) -> dict[str, float]:
+        return {"body_acc": 1.0, "susp_defl": self.susp_defl, "tire_defl": self.tire_defl,
+                "body_vel": self.body_vel, "hub_vel": self.hub_vel}
+
+    def as_tuple(self) -> tuple[float, float, float, float]:
+        return (self.susp_defl, self.tire_defl, self.body_vel, self.hub_vel)
+
+
+DEFAULT_WEIGHTS = LqrWeights()
+
+
+@dataclass(frozen=True)
+class ControllerSpec(Spec):
+    """A controller kind without options (``passive``, or a registered kind that needs none)."""
+
+    TABLE: ClassVar[str] = "controller"
+
+    kind: str = option("passive", "", "controller kind (see quartercar.control.registry)", flag="--controller")
+
+
+@dataclass(frozen=True)
+class WeightedSpec(ControllerSpec):
+    """A controller with the stage cost of the unified objective."""
+
+    weights: tuple = option(DEFAULT_WEIGHTS.as_tuple(), "-", "rho1..rho4 on susp_defl, tire_defl, body_vel, "
+                                                             "hub_vel (body_acc has weight 1)", flag="--weights")
+    command_weight: float = option(0.0, "(m/s^2)^2/N^2", "extra penalty on u^2")
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.weights, tuple) or len(self.weights) != 4:
+            raise InputError(f"[controller] weights needs a list of 4 values (rho1..rho4), got {self.weights!r}")
+        for value in self.weights:
+            check_finite_number(value, "[controller] weights", minimum=0.0)
+        self._number("command_weight", positive=False)
+        object.__setattr__(self, "weights", tuple(float(w) for w in self.weights))
+
+    def lqr_weights(self) -> LqrWeights:
+        return LqrWeights.from_sequence(self.weights, float(self.command_weight))
+
+
+@dataclass(frozen=True)
+class LqrSpec(WeightedSpec):
+    """LQR of the unified objective (``docs/model.md``, "LQR")."""
+
+    kind: str = "lqr"
+    design: str = option("continuous", "", "continuous (emulated by the sampled loop) | discrete (dlqr at f_c)")
+    include_actuator: bool = option(False, "", "design on the model with its actuator state")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        self._choice("design", ("continuous", "discrete"))
+        if not isinstance(self.include_actuator, bool):
+            raise InputError("[controller] include_actuator must be true or false")
+
+
+@dataclass(frozen=True)
+class MpcSpec(WeightedSpec):
+    """Linear MPC with a force bound, solved with OSQP (``docs/model.md``, "Controllers beyond LQR")."""
+
+    kind: str = "mpc"
+    horizon: int = option(20, "periods", "prediction horizon N")
+    force_limit_n: float = option(DEFAULT_FORCE_LIMIT_N, "N", "force bound |u| <= F_max", flag="--force-limit")
+    preview_s: float = option(0.0, "s", "road preview (0: none)")
+    fallback: str = option("lqr", "", "command when the solver fails: lqr (clipped) | hold")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        self._whole("horizon")
+        self._number("force_limit_n")
+        self._number("preview_s", positive=False)
+        self._choice("fallback", ("lqr", "hold"))
+
+
+@dataclass(frozen=True)
+class DamperSpec(ControllerSpec):
+    """A controllable damper in place of the model's damper: the range of its coefficient."""
+
+    c_min: float = option(300.0, "N s/m", "lowest damper coefficient", flag="--c-min")
+    c_max: float = option(4000.0, "N s/m", "highest damper coefficient", flag="--c-max")
+    levels: int = option(16, "", "coefficients evenly spaced in [c_min, c_max]")
+
+    def __post_init__(self) -> None:
+        self._number("c_min", positive=False)
+        self._number("c_max", positive=False)
+        if self.c_max < self.c_min:
+            raise InputError(f"[controller] c_max = {self.c_max:g} must be >= c_min = {self.c_min:g}")
+        self._whole("levels")
+
+
+@dataclass(frozen=True)
+class SemiActiveSpec(DamperSpec):
+    """Skyhook, groundhook and hybrid laws (``docs/model.md``, "Controllers beyond LQR")."""
+
+    kind: str = "skyhook"
+    c_sky: float = option(3000.0, "N s/m", "reference damping to the sky (body)", flag="--c-sky")
+    c_ground: float = option(1500.0, "N s/m", "reference damping to the ground (wheel)")
+    alpha: float = option(0.5, "", "skyhook share of the hybrid law, in [0, 1]")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        self._number("c_sky", positive=False)
+        self._number("c_ground", positive=False)
+        self._number("alpha", positive=False)
+        if self.alpha > 1.0:
+            raise InputError(f"[controller] alpha must lie in [0, 1], got {self.alpha!r}")
+
+
+@dataclass(frozen=True)
+class PythonSpec(ControllerSpec):
+    """A user controller: ``factory(**options)`` from ``path = "module:factory"`` or ``"file.py:factory"``."""
+
+    kind: str = "python"
+    path: str | None = option(None, "", "\"module:factory\" or \"file.py:factory\" (relative to the case file)")
+    options: dict = option(None, "", "keyword arguments of the factory", factory=dict)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.path, str) or ":" not in self.path:
+            raise InputError(f"[controller] kind = \"python\" needs path = \"module:factory\" "
+                             f"(or \"file.py:factory\"), got {self.path!r}")
+        if not isinstance(self.options, Mapping):
+            raise InputError("[controller] options must be a table of keyword arguments")
+        object.__setattr__(self, "options", dict(self.options))
+
+    def __hash__(self) -> int:
+        return hash((self.kind, self.path, tuple(sorted(self.options))))
