@@ -11,26 +11,24 @@ Run: python benchmarks/bench_analytic_bands.py
 
 from __future__ import annotations
 
-
 import numpy as np
-
 from _timing import best_of
 
 from quartercar import build_model, closed_loop
 from quartercar.actuators import with_first_order_lag
 from quartercar.analysis import BANDS, analytic_band_statistics, band_integral, frequency_response
 from quartercar.analysis.bands import with_road_shape
-from quartercar.evaluation import BAND_INDICATORS
 from quartercar.control import design_lqr
+from quartercar.evaluation import BAND_INDICATORS
 from quartercar.road import RoadRoughness
-
-
 
 
 def quadrature(system, road):
     system = with_road_shape(system, road)  # the same road spectrum as the analytic statistics
-    return {b: np.sqrt(road.velocity_psd * band_integral(system.select(list(o)), *BANDS[b], method="quadrature"))
-            for b, o in BAND_INDICATORS.items()}
+    return {
+        b: np.sqrt(road.velocity_psd * band_integral(system.select(list(o)), *BANDS[b], method="quadrature"))
+        for b, o in BAND_INDICATORS.items()
+    }
 
 
 def trapezoid(system, road):
@@ -51,8 +49,10 @@ def main():
         systems[f"P-{name}"] = model.open_loop()
         design = design_lqr(model)
         systems[f"A-{name}-AD1"] = closed_loop(with_first_order_lag(model), design.feedback)
-    print(f"{'system':16s} {'analytic [ms]':>14s} {'quad [ms]':>10s} {'ratio':>7s} {'trapz [ms]':>11s} {'ratio':>7s}"
-          f" {'max rel. err trapz':>19s}")
+    print(
+        f"{'system':16s} {'analytic [ms]':>14s} {'quad [ms]':>10s} {'ratio':>7s} {'trapz [ms]':>11s} {'ratio':>7s}"
+        f" {'max rel. err trapz':>19s}"
+    )
     for name, system in systems.items():
         t_exact = best_of(lambda: analytic_band_statistics(system, road))
         t_quad = best_of(lambda: quadrature(system, road), repeat=2)
@@ -60,8 +60,10 @@ def main():
         exact = analytic_band_statistics(system, road).bands
         trap = trapezoid(system, road)
         err = max(abs(trap[b][o] / exact[b][o] - 1) for b in exact for o in exact[b])
-        print(f"{name:16s} {t_exact * 1e3:14.2f} {t_quad * 1e3:10.1f} {t_quad / t_exact:6.0f}x {t_trap * 1e3:11.1f}"
-              f" {t_trap / t_exact:6.0f}x {err:19.1e}")
+        print(
+            f"{name:16s} {t_exact * 1e3:14.2f} {t_quad * 1e3:10.1f} {t_quad / t_exact:6.0f}x {t_trap * 1e3:11.1f}"
+            f" {t_trap / t_exact:6.0f}x {err:19.1e}"
+        )
 
 
 if __name__ == "__main__":

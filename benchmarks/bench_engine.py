@@ -20,7 +20,6 @@ import tracemalloc
 
 import numpy as np
 import scipy.signal
-
 from _timing import best_of
 
 from quartercar import build_model
@@ -31,8 +30,6 @@ from quartercar.road import RoadRoughness, white_velocity_road
 from quartercar.simulation import LoopSettings, discretize, simulate_loop
 
 OUTPUTS = ["body_acc", "susp_defl", "tire_load", "force"]
-
-
 
 
 def per_step_loop(plant, gain, w, N):
@@ -96,14 +93,20 @@ def main(quick: bool = False):
     print(f"engine (LQR, compiled)        {t_engine * 1e3:9.1f} ms")
     print(f"engine (passive)              {t_passive * 1e3:9.1f} ms")
     print(f"per-step Python loop          {t_loop * 1e3:9.1f} ms   ratio {t_loop / t_engine:7.0f}x")
-    print(f"scipy.signal.dlsim (open loop){t_dlsim * 1e3:9.1f} ms   ratio {t_dlsim / t_engine:7.1f}x (vs LQR engine), "
-          f"{t_dlsim / t_passive:.1f}x (vs passive engine)")
+    print(
+        f"scipy.signal.dlsim (open loop){t_dlsim * 1e3:9.1f} ms   ratio {t_dlsim / t_engine:7.1f}x (vs LQR engine), "
+        f"{t_dlsim / t_passive:.1f}x (vs passive engine)"
+    )
     print(f"engine vs per-step loop: max relative difference {err:.1e} (first 2 s)")
-    print(f"band metrics of {result.steady('body_acc').size} samples x 3 signals: {t_metrics * 1e3:.1f} ms "
-          f"({t_metrics / 3 * 1e3:.1f} ms per signal); scipy.signal.welch baseline {t_scipy_metrics * 1e3:.1f} ms "
-          f"(ratio {t_scipy_metrics / t_metrics:.1f}x)")
-    print(f"peak memory of a run {peak / 2**20:.0f} MiB for {output_bytes / 2**20:.0f} MiB of requested outputs "
-          f"(+ road input {n * 8 / 2**20:.0f} MiB held by the caller)")
+    print(
+        f"band metrics of {result.steady('body_acc').size} samples x 3 signals: {t_metrics * 1e3:.1f} ms "
+        f"({t_metrics / 3 * 1e3:.1f} ms per signal); scipy.signal.welch baseline {t_scipy_metrics * 1e3:.1f} ms "
+        f"(ratio {t_scipy_metrics / t_metrics:.1f}x)"
+    )
+    print(
+        f"peak memory of a run {peak / 2**20:.0f} MiB for {output_bytes / 2**20:.0f} MiB of requested outputs "
+        f"(+ road input {n * 8 / 2**20:.0f} MiB held by the caller)"
+    )
 
 
 if __name__ == "__main__":

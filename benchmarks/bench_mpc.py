@@ -35,10 +35,15 @@ def main(quick: bool = False):
     simulate_loop(plant, lqr, road, loop)
     t_lqr = time.perf_counter() - start
     print(f"{duration:g} s at 1 kHz ({int(duration * 1000)} periods); compiled LQR loop {t_lqr * 1e3:.0f} ms")
-    print(f"{'case':24s} {'run [s]':>8s} {'vs LQR':>8s} {'QPs':>7s} {'p50 [us]':>9s} {'p99 [us]':>9s} "
-          f"{'max [us]':>9s} {'iter p50':>8s} {'fail':>5s}")
-    for label, options in (("default (1500 N)", {}), ("bound active (200 N)", {"force_limit_n": 200.0}),
-                           ("OSQP every period", {"shortcut": False})):
+    print(
+        f"{'case':24s} {'run [s]':>8s} {'vs LQR':>8s} {'QPs':>7s} {'p50 [us]':>9s} {'p99 [us]':>9s} "
+        f"{'max [us]':>9s} {'iter p50':>8s} {'fail':>5s}"
+    )
+    for label, options in (
+        ("default (1500 N)", {}),
+        ("bound active (200 N)", {"force_limit_n": 200.0}),
+        ("OSQP every period", {"shortcut": False}),
+    ):
         mpc = MpcController(**options)
         start = time.perf_counter()
         simulate_loop(plant, mpc, road, loop)
@@ -46,9 +51,11 @@ def main(quick: bool = False):
         s = mpc.stats.summary(1e-3)
         solves = s["qp_solves"]
         fmt = (lambda key: f"{s[key] * 1e6:9.0f}") if solves else (lambda key: f"{'-':>9s}")
-        print(f"{label:24s} {elapsed:8.2f} {elapsed / t_lqr:7.0f}x {solves:7d} {fmt('solve_time_p50_s')} "
-              f"{fmt('solve_time_p99_s')} {fmt('solve_time_max_s')} "
-              f"{s.get('iterations_p50', 0):8.0f} {s['failures']:5d}")
+        print(
+            f"{label:24s} {elapsed:8.2f} {elapsed / t_lqr:7.0f}x {solves:7d} {fmt('solve_time_p50_s')} "
+            f"{fmt('solve_time_p99_s')} {fmt('solve_time_max_s')} "
+            f"{s.get('iterations_p50', 0):8.0f} {s['failures']:5d}"
+        )
 
 
 if __name__ == "__main__":

@@ -19,10 +19,19 @@ from quartercar.studies.sweep import load_sweep, run_sweep
 
 
 def sweep(cases: int):
-    return load_sweep({"base": {"model": {"name": "hfm-rb"}, "actuator": {"kind": "first-order"},
-                                "controller": {"kind": "lqr"}, "loop": {"control_rate_hz": 1000},
-                                "run": {"duration_s": 20.0}},
-                       "axes": {"road.speed_mps": [20.0]}, "seeds": {"count": cases}})
+    return load_sweep(
+        {
+            "base": {
+                "model": {"name": "hfm-rb"},
+                "actuator": {"kind": "first-order"},
+                "controller": {"kind": "lqr"},
+                "loop": {"control_rate_hz": 1000},
+                "run": {"duration_s": 20.0},
+            },
+            "axes": {"road.speed_mps": [20.0]},
+            "seeds": {"count": cases},
+        }
+    )
 
 
 def timed(s, workers: int) -> tuple[float, float]:
@@ -43,11 +52,15 @@ def main():
     warnings.simplefilter("ignore")
     small = sweep(200)
     (w1, c1), (w2, c2) = timed(small, 1), timed(small, 2)
-    print(f"200 cases: 1 worker {w1:.1f} s, 2 workers {w2:.1f} s, speed-up {w1 / w2:.2f}x with the pool start-up, "
-          f"{c1 / c2:.2f}x for the cases alone (ideal 2)")
+    print(
+        f"200 cases: 1 worker {w1:.1f} s, 2 workers {w2:.1f} s, speed-up {w1 / w2:.2f}x with the pool start-up, "
+        f"{c1 / c2:.2f}x for the cases alone (ideal 2)"
+    )
     t, _ = timed(sweep(total), 2)
-    print(f"{total} cases of 20 s on 2 workers: {t:.1f} s ({t / total * 1e3:.0f} ms per case, "
-          f"{'within' if t < 60 else 'over'} the 60 s target)")
+    print(
+        f"{total} cases of 20 s on 2 workers: {t:.1f} s ({t / total * 1e3:.0f} ms per case, "
+        f"{'within' if t < 60 else 'over'} the 60 s target)"
+    )
 
 
 if __name__ == "__main__":

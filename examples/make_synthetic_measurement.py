@@ -33,15 +33,16 @@ TARGET = Path(__file__).parent / "data" / "synthetic_measurement.csv"
 def make(duration_s: float = 40.0, seed: int = 2026) -> np.ndarray:
     parameters = get_parameter_set("test-vehicle-front").replace(tire_damping=300.0, top_mount_mass=2.5)
     model = build_model("hfm-rb", parameters)
-    road = white_velocity_road(RoadRoughness(TRUE_GD_N0, SPEED_KMH / 3.6, "synthetic"), int((duration_s + 2) / 1e-4),
-                               1e-4, seed)
+    road = white_velocity_road(
+        RoadRoughness(TRUE_GD_N0, SPEED_KMH / 3.6, "synthetic"), int((duration_s + 2) / 1e-4), 1e-4, seed
+    )
     run = simulate_loop(model, PassiveController(), road, LoopSettings(1000.0), outputs=["wheel_acc", "body_acc"])
     from scipy.signal import decimate
 
     rng = np.random.default_rng(seed + 1)
     columns = []
     for name in ("wheel_acc", "body_acc"):
-        x = decimate(run.signals[name], 10, ftype="fir", zero_phase=True)[2000:2000 + int(duration_s * 1000)]
+        x = decimate(run.signals[name], 10, ftype="fir", zero_phase=True)[2000 : 2000 + int(duration_s * 1000)]
         columns.append((x + 0.01 * rng.standard_normal(x.size)) / G)
     t = np.arange(columns[0].size) / 1000.0
     return np.column_stack([t, *columns])
@@ -52,7 +53,8 @@ if __name__ == "__main__":
         sys.exit(f"{TARGET} exists; pass --overwrite to make it again")
     TARGET.parent.mkdir(parents=True, exist_ok=True)
     data = make()
-    header = "# SYNTHETIC record made by examples/make_synthetic_measurement.py (not a measurement)\n" \
-             "time_s,wheel_g,body_g"
+    header = (
+        "# SYNTHETIC record made by examples/make_synthetic_measurement.py (not a measurement)\ntime_s,wheel_g,body_g"
+    )
     np.savetxt(TARGET, data, delimiter=",", header=header, comments="", fmt=["%.4f", "%.6e", "%.6e"])
     print(f"wrote {TARGET} ({data.shape[0]} rows)")

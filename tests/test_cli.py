@@ -41,8 +41,22 @@ def test_modal_table_and_csv(capsys):
 
 
 def test_bands_json_shape_and_values(capsys):
-    code, out, _ = run(capsys, "bands", "--model", "hfm-rb", "--controller", "lqr", "--actuator", "first-order",
-                       "--road-class", "D", "--speed", "25", "--format", "json")
+    code, out, _ = run(
+        capsys,
+        "bands",
+        "--model",
+        "hfm-rb",
+        "--controller",
+        "lqr",
+        "--actuator",
+        "first-order",
+        "--road-class",
+        "D",
+        "--speed",
+        "25",
+        "--format",
+        "json",
+    )
     assert code == 0
     data = json.loads(out)
     assert set(data) == {"bands", "force_rms", "body_acc_wk_rms", "settings"}
@@ -52,8 +66,9 @@ def test_bands_json_shape_and_values(capsys):
     from quartercar.actuators import with_first_order_lag
 
     model = build_model("hfm-rb")
-    stats = analytic_band_statistics(closed_loop(with_first_order_lag(model), design_lqr(model).feedback),
-                                     RoadRoughness.from_class("D", 25.0))
+    stats = analytic_band_statistics(
+        closed_loop(with_first_order_lag(model), design_lqr(model).feedback), RoadRoughness.from_class("D", 25.0)
+    )
     assert data["bands"]["50-500"]["body_acc"] == pytest.approx(stats.bands["50-500"]["body_acc"], rel=1e-12)
     assert data["force_rms"] == pytest.approx(stats.force_rms, rel=1e-12)
     assert data["settings"]["road"]["gd_n0_m3"] == pytest.approx(1024e-6)
@@ -85,19 +100,22 @@ def test_bode_writes_and_refuses_to_overwrite(capsys, tmp_path):
     assert svg.read_text().startswith("<?xml")
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["modal", "--model", "hfm-rbb"], "did you mean 'hfm-rb'"),
-    (["modal", "--model", "lfm,hfm-rt"], "needs one"),
-    (["bands", "--model", "lfm", "--parameters", "c-clas"], "did you mean 'c-class'"),
-    (["bands", "--model", "lfm", "--parameters", "missing.toml"], "does not exist"),
-    (["bands", "--model", "lfm", "--road-class", "Z"], "ISO 8608 road class 'Z'"),
-    (["bands", "--model", "lfm", "--speed", "-3"], "must be > 0"),
-    (["bands", "--model", "lfm", "--controller", "lqr", "--weights", "1,2"], "4 values"),
-    (["bands", "--model", "lfm", "--controller", "lqr", "--weights", "a,b,c,d"], "4 comma-separated numbers"),
-    (["bode", "--model", "lfm", "--output", "ring_acc", "--out", "x.png"], "unknown output 'ring_acc'"),
-    (["bode", "--model", "lfm", "--out", "x.jpg"], ".png, .svg or .pdf"),
-    (["modal", "--model", "lfm", "--actuator", "first-order", "--actuator-bandwidth", "-1"], "must be > 0"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["modal", "--model", "hfm-rbb"], "did you mean 'hfm-rb'"),
+        (["modal", "--model", "lfm,hfm-rt"], "needs one"),
+        (["bands", "--model", "lfm", "--parameters", "c-clas"], "did you mean 'c-class'"),
+        (["bands", "--model", "lfm", "--parameters", "missing.toml"], "does not exist"),
+        (["bands", "--model", "lfm", "--road-class", "Z"], "ISO 8608 road class 'Z'"),
+        (["bands", "--model", "lfm", "--speed", "-3"], "must be > 0"),
+        (["bands", "--model", "lfm", "--controller", "lqr", "--weights", "1,2"], "4 values"),
+        (["bands", "--model", "lfm", "--controller", "lqr", "--weights", "a,b,c,d"], "4 comma-separated numbers"),
+        (["bode", "--model", "lfm", "--output", "ring_acc", "--out", "x.png"], "unknown output 'ring_acc'"),
+        (["bode", "--model", "lfm", "--out", "x.jpg"], ".png, .svg or .pdf"),
+        (["modal", "--model", "lfm", "--actuator", "first-order", "--actuator-bandwidth", "-1"], "must be > 0"),
+    ],
+)
 def test_user_errors_exit_2_with_a_message(capsys, argv, message):
     code, out, err = run(capsys, *argv)
     assert code == 2 and message in err and "Traceback" not in err and out == ""
@@ -130,7 +148,9 @@ def test_entry_point_help():
     for command in ("modal", "bode", "lqr", "bands", "study"):
         assert command in result.stdout
     for command in ("modal", "bode", "lqr", "bands", "simulate", "study"):
-        sub = subprocess.run([sys.executable, "-m", "quartercar.cli", command, "--help"], capture_output=True, text=True)
+        sub = subprocess.run(
+            [sys.executable, "-m", "quartercar.cli", command, "--help"], capture_output=True, text=True
+        )
         assert sub.returncode == 0 and "usage: quartercar" in sub.stdout
 
 
@@ -159,8 +179,10 @@ def test_bands_time_errors(capsys):
 
 def test_simulate_writes_outputs(capsys, tmp_path):
     scenario = tmp_path / "case.toml"
-    scenario.write_text('[model]\nname = "hfm-rb"\n[controller]\nkind = "lqr"\n[actuator]\nkind = "first-order"\n'
-                        '[run]\nduration_s = 6\nseed = 2\n')
+    scenario.write_text(
+        '[model]\nname = "hfm-rb"\n[controller]\nkind = "lqr"\n[actuator]\nkind = "first-order"\n'
+        "[run]\nduration_s = 6\nseed = 2\n"
+    )
     out = tmp_path / "run"
     code, stdout, err = run(capsys, "simulate", str(scenario), "--out", str(out))
     assert code == 0, err
@@ -176,6 +198,6 @@ def test_simulate_writes_outputs(capsys, tmp_path):
 
 def test_simulate_bad_scenario(capsys, tmp_path):
     scenario = tmp_path / "case.toml"
-    scenario.write_text('[loop]\ncontrol_rate_hz = 3000\n')
+    scenario.write_text("[loop]\ncontrol_rate_hz = 3000\n")
     code, _, err = run(capsys, "simulate", str(scenario), "--out", str(tmp_path / "o"))
     assert code == 2 and "case.toml" in err and "nearest valid" in err and not (tmp_path / "o").exists()

@@ -32,15 +32,18 @@ def test_semicolon_csv_and_comment_lines(tmp_path):
     assert load_measurement(path, COLUMNS, time_column="t").sample_rate_hz == pytest.approx(100.0)
 
 
-@pytest.mark.parametrize("rows, message", [
-    (["0,1,2", "0.01,x,2"], r"line 3, column 'w': 'x' is not a number"),
-    (["0,1,2", "0.01,nan,2"], r"line 3, column 'w': nan \(NaN and inf"),
-    (["0,1,2", "0.01,1,inf"], r"line 3, column 'b': inf"),
-    (["0,1,2", "0.01,1,2", "0.01,1,2"], "time is duplicated at line 4"),
-    (["0,1,2", "0.02,1,2", "0.01,1,2"], "time is decreasing at line 4"),
-    (["0,1,2", "0.01,1,2", "0.02,1,2", "0.05,1,2"], "irregular sampling at line 5"),
-    (["0,1,2"], "fewer than 2 data lines"),
-])
+@pytest.mark.parametrize(
+    "rows, message",
+    [
+        (["0,1,2", "0.01,x,2"], r"line 3, column 'w': 'x' is not a number"),
+        (["0,1,2", "0.01,nan,2"], r"line 3, column 'w': nan \(NaN and inf"),
+        (["0,1,2", "0.01,1,inf"], r"line 3, column 'b': inf"),
+        (["0,1,2", "0.01,1,2", "0.01,1,2"], "time is duplicated at line 4"),
+        (["0,1,2", "0.02,1,2", "0.01,1,2"], "time is decreasing at line 4"),
+        (["0,1,2", "0.01,1,2", "0.02,1,2", "0.05,1,2"], "irregular sampling at line 5"),
+        (["0,1,2"], "fewer than 2 data lines"),
+    ],
+)
 def test_bad_csv_files_name_file_line_and_column(tmp_path, rows, message):
     path = _csv(tmp_path, rows)
     with pytest.raises(InputError, match=message) as info:

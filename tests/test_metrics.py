@@ -2,7 +2,8 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from quartercar import InputError
 from quartercar.metrics import compare_variants
@@ -10,7 +11,7 @@ from quartercar.metrics import compare_variants
 
 def test_published_definitions():
     c = compare_variants({"LFM": {"x": 2.0}, "RT": {"x": 3.0}, "RB": {"x": 2.5}})
-    assert c.changes[:, 0] == pytest.approx([0.5, -0.25])       # (RT-LFM)/LFM, (RB-RT)/LFM
+    assert c.changes[:, 0] == pytest.approx([0.5, -0.25])  # (RT-LFM)/LFM, (RB-RT)/LFM
     assert c.contributions[:, 0] == pytest.approx([200 / 3, -100 / 3])
     frame = c.to_frame()
     assert list(frame.columns) == ["LFM", "RT", "RB", "dX RT", "dX RB", "C RT [%]", "C RB [%]"]
@@ -44,8 +45,12 @@ def test_effort_figures_closed_form():
     fs, T = 1000.0, 11.0
     t = np.arange(int(T * fs)) / fs
     F = 250.0
-    signals = {"force": F * np.sin(2 * np.pi * 5 * t), "body_acc": np.sin(2 * np.pi * 30 * t),
-               "susp_defl": 0 * t, "tire_load": 0 * t}
+    signals = {
+        "force": F * np.sin(2 * np.pi * 5 * t),
+        "body_acc": np.sin(2 * np.pi * 30 * t),
+        "susp_defl": 0 * t,
+        "tire_load": 0 * t,
+    }
     from quartercar.metrics import time_domain_statistics
 
     stats = time_domain_statistics(_result(signals))

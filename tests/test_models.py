@@ -8,7 +8,8 @@ on the diagonal of M, which the frequency domain handles without special cases.
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from quartercar import build_model, get_parameter_set
 from quartercar.analysis import frequency_response
@@ -31,22 +32,28 @@ def network_matrices(name, p):
     if name == "lfm":
         idx = {"body": 0, "hub": 1}
         masses = [p.sprung_mass, p.unsprung_mass]
-        links = [("body", "hub", p.suspension_stiffness, p.suspension_damping),
-                 ("hub", None, p.tire_stiffness, p.tire_damping)]
+        links = [
+            ("body", "hub", p.suspension_stiffness, p.suspension_damping),
+            ("hub", None, p.tire_stiffness, p.tire_damping),
+        ]
         act = ("body", "hub")
     elif name == "hfm-rt":
         idx = {"body": 0, "hub": 1, "ring": 2}
         masses = [p.sprung_mass, p.hub_mass, p.ring_mass]
-        links = [("body", "hub", p.suspension_stiffness, p.suspension_damping),
-                 ("hub", "ring", p.sidewall_stiffness, p.sidewall_damping),
-                 ("ring", None, p.contact_stiffness, p.tire_damping)]
+        links = [
+            ("body", "hub", p.suspension_stiffness, p.suspension_damping),
+            ("hub", "ring", p.sidewall_stiffness, p.sidewall_damping),
+            ("ring", None, p.contact_stiffness, p.tire_damping),
+        ]
         act = ("body", "hub")
     else:
         idx = {"body": 0, "top": 1, "hub": 2, "ring": 3}
         masses = [p.sprung_mass, p.top_mount_mass, p.hub_mass, p.ring_mass]
-        links = [("body", "top", p.bushing_stiffness, p.bushing_damping),
-                 ("hub", "ring", p.sidewall_stiffness, p.sidewall_damping),
-                 ("ring", None, p.contact_stiffness, p.tire_damping)]
+        links = [
+            ("body", "top", p.bushing_stiffness, p.bushing_damping),
+            ("hub", "ring", p.sidewall_stiffness, p.sidewall_damping),
+            ("ring", None, p.contact_stiffness, p.tire_damping),
+        ]
         if name == "hfm-rb":
             links.append(("top", "hub", p.strut_stiffness, p.strut_damping))
         else:  # dual path
@@ -77,9 +84,13 @@ def impedance_outputs(name, p, f):
         z_u = np.linalg.solve(D, bu)
         for key, z, road in (("w", z_w, zr), ("u", z_u, 0.0)):
             tire_k = kr[tire_node] + s * cr[tire_node]
-            values = {"body_acc": s * s * z[idx["body"]], "hub_acc": s * s * z[idx["hub"]],
-                      "susp_defl": z[idx[top]] - z[idx["hub"]], "tire_load": tire_k * (road - z[tire_node]),
-                      "body_vel": s * z[idx["body"]]}
+            values = {
+                "body_acc": s * s * z[idx["body"]],
+                "hub_acc": s * s * z[idx["hub"]],
+                "susp_defl": z[idx[top]] - z[idx["hub"]],
+                "tire_load": tire_k * (road - z[tire_node]),
+                "body_vel": s * z[idx["body"]],
+            }
             if "ring" in idx:
                 values["ring_acc"] = s * s * z[idx["ring"]]
             for name_, v in values.items():
@@ -98,9 +109,16 @@ def model_outputs(model, f):
     return out
 
 
-VARIANTS = [("lfm", {}), ("hfm-rt", {}), ("hfm-rb", {}), ("hfm-rb-dual-path", {}),
-            ("lfm", {"tire_damping": 150.0}), ("hfm-rt", {"tire_damping": 150.0}),
-            ("hfm-rb", {"top_mount_mass": 2.5}), ("hfm-rb-dual-path", {"top_mount_mass": 1.0, "tire_damping": 80.0})]
+VARIANTS = [
+    ("lfm", {}),
+    ("hfm-rt", {}),
+    ("hfm-rb", {}),
+    ("hfm-rb-dual-path", {}),
+    ("lfm", {"tire_damping": 150.0}),
+    ("hfm-rt", {"tire_damping": 150.0}),
+    ("hfm-rb", {"top_mount_mass": 2.5}),
+    ("hfm-rb-dual-path", {"top_mount_mass": 1.0, "tire_damping": 80.0}),
+]
 
 
 @pytest.mark.parametrize("name, changes", VARIANTS)
@@ -145,7 +163,17 @@ def test_random_hfm_rb_matches_impedance(c_class, scales):
 
 
 def test_every_model_has_the_spec_outputs(any_model):
-    required = {"body_acc", "body_vel", "hub_vel", "susp_defl", "tire_defl", "tire_load", "hub_acc", "wheel_acc", "force"}
+    required = {
+        "body_acc",
+        "body_vel",
+        "hub_vel",
+        "susp_defl",
+        "tire_defl",
+        "tire_load",
+        "hub_acc",
+        "wheel_acc",
+        "force",
+    }
     assert required <= set(any_model.output_names)
     assert ("ring_acc" in any_model.output_names) == (any_model.name != "lfm")
 
@@ -183,5 +211,6 @@ def test_export_to_scipy_and_control(any_model):
     assert list(ctl.input_labels) == ["force", "road_vel"]
     assert list(ctl.state_labels) == list(any_model.state_names)
     w = 2 * np.pi * 12.0
-    np.testing.assert_allclose(ctl(1j * w)[0, 1], frequency_response(any_model, [12.0], "body_acc").response["body_acc"][0],
-                               rtol=1e-10)
+    np.testing.assert_allclose(
+        ctl(1j * w)[0, 1], frequency_response(any_model, [12.0], "body_acc").response["body_acc"][0], rtol=1e-10
+    )

@@ -2,7 +2,8 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from quartercar import InputError, ParameterWarning, build_model
 from quartercar.models import network_for
@@ -66,8 +67,10 @@ def test_massless_node_gives_first_order_state():
     """A Maxwell element (spring k in series with damper c via a massless node) to a separate body:
     the decoupled massless node has the real pole -k / c."""
     k, c = 5e4, 250.0
-    net = Network([Node("body", 10.0), Node("node")],
-                  [spring("s", "body", ROAD, 1e3), spring("ks", "node", ROAD, k), damper("cd", "node", ROAD, c)])
+    net = Network(
+        [Node("body", 10.0), Node("node")],
+        [spring("s", "body", ROAD, 1e3), spring("ks", "node", ROAD, k), damper("cd", "node", ROAD, c)],
+    )
     assert net.state_names == ("body_rel_disp", "node_rel_disp", "body_vel")
     assert np.sort(np.linalg.eigvals(net.A).real)[0] == pytest.approx(-k / c)
 
@@ -85,21 +88,28 @@ def test_maxwell_impedance_through_massless_node():
         assert got == pytest.approx(expected, rel=1e-12)
 
 
-@pytest.mark.parametrize("nodes, links, actuator, message", [
-    ([Node("body", 1.0), Node("body", 2.0)], [spring("s", "body", ROAD, 1.0)], None, "unique"),
-    ([Node("road", 1.0)], [], None, "reserved"),
-    ([Node("body", 1.0)], [spring("s", "bdy", ROAD, 1.0)], None, "unknown node 'bdy'.*did you mean 'body'"),
-    ([Node("body", 1.0)], [spring("s", "body", "body", 1.0)], None, "to itself"),
-    ([Node("body", 1.0)], [spring("s", ROAD, "body", 1.0)], None, "road at the lower end"),
-    ([Node("body", 1.0), Node("hub", 1.0)], [spring("s", "body", "hub", 1.0)], None, "not attached to the road"),
-    ([Node("body", -1.0)], [spring("s", "body", ROAD, 1.0)], None, "mass in node 'body' must be >= 0"),
-    ([Node("body", 1.0)], [spring("s", "body", ROAD, float("nan"))], None, "must be finite"),
-    ([Node("body", 1.0)], [spring("s", "body", ROAD, 0.0)], None, "neither stiffness nor damping"),
-    ([Node("body", 1.0), Node("n")], [spring("s", "body", "n", 1.0), spring("t", "n", ROAD, 1.0)], None,
-     "massless node needs a damper.*'n'"),
-    ([Node("n")], [kelvin_voigt("s", "n", ROAD, 1.0, 1.0)], None, "at least one node with mass"),
-    ([Node("body", 1.0)], [spring("s", "body", ROAD, 1.0)], Actuator("body", "hubb"), "unknown node 'hubb'"),
-])
+@pytest.mark.parametrize(
+    "nodes, links, actuator, message",
+    [
+        ([Node("body", 1.0), Node("body", 2.0)], [spring("s", "body", ROAD, 1.0)], None, "unique"),
+        ([Node("road", 1.0)], [], None, "reserved"),
+        ([Node("body", 1.0)], [spring("s", "bdy", ROAD, 1.0)], None, "unknown node 'bdy'.*did you mean 'body'"),
+        ([Node("body", 1.0)], [spring("s", "body", "body", 1.0)], None, "to itself"),
+        ([Node("body", 1.0)], [spring("s", ROAD, "body", 1.0)], None, "road at the lower end"),
+        ([Node("body", 1.0), Node("hub", 1.0)], [spring("s", "body", "hub", 1.0)], None, "not attached to the road"),
+        ([Node("body", -1.0)], [spring("s", "body", ROAD, 1.0)], None, "mass in node 'body' must be >= 0"),
+        ([Node("body", 1.0)], [spring("s", "body", ROAD, float("nan"))], None, "must be finite"),
+        ([Node("body", 1.0)], [spring("s", "body", ROAD, 0.0)], None, "neither stiffness nor damping"),
+        (
+            [Node("body", 1.0), Node("n")],
+            [spring("s", "body", "n", 1.0), spring("t", "n", ROAD, 1.0)],
+            None,
+            "massless node needs a damper.*'n'",
+        ),
+        ([Node("n")], [kelvin_voigt("s", "n", ROAD, 1.0, 1.0)], None, "at least one node with mass"),
+        ([Node("body", 1.0)], [spring("s", "body", ROAD, 1.0)], Actuator("body", "hubb"), "unknown node 'hubb'"),
+    ],
+)
 def test_invalid_networks_are_explained(nodes, links, actuator, message):
     with pytest.raises(InputError, match=message):
         Network(nodes, links, actuator)

@@ -4,7 +4,8 @@ import math
 import warnings
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from quartercar import InputError, ParameterSet, ParameterWarning, get_parameter_set, load_parameters, save_parameters
 from quartercar.parameters import SYMBOLS, resolve_parameters
@@ -27,7 +28,9 @@ def test_test_vehicle_keeps_c_class_ratios(c_class):
 
     assert zeta(tv) == pytest.approx(zeta(c_class), rel=1e-12)
     assert tv.ring_mass / tv.unsprung_mass == pytest.approx(c_class.ring_mass / c_class.unsprung_mass, rel=1e-12)
-    assert tv.sidewall_stiffness / tv.tire_stiffness == pytest.approx(c_class.sidewall_stiffness / c_class.tire_stiffness)
+    assert tv.sidewall_stiffness / tv.tire_stiffness == pytest.approx(
+        c_class.sidewall_stiffness / c_class.tire_stiffness
+    )
     assert tv.bushing_damping / tv.suspension_damping == pytest.approx(4.0)
     for lhs, rhs in tv.identity_errors().values():
         assert lhs == pytest.approx(rhs, rel=1e-12)  # derived exactly through the identities
@@ -36,13 +39,16 @@ def test_test_vehicle_keeps_c_class_ratios(c_class):
     assert (tv.sprung_mass + tv.unsprung_mass) * 9.81 == pytest.approx(6200, rel=2e-3)
 
 
-@pytest.mark.parametrize("key, value, message", [
-    ("sprung_mass", -1.0, "sprung_mass .* must be > 0"),
-    ("tire_stiffness", 0.0, "tire_stiffness .* must be > 0"),
-    ("bushing_damping", -5.0, "bushing_damping .* must be >= 0"),
-    ("ring_mass", float("nan"), "ring_mass .* must be finite"),
-    ("hub_mass", "30", "hub_mass .* must be a number"),
-])
+@pytest.mark.parametrize(
+    "key, value, message",
+    [
+        ("sprung_mass", -1.0, "sprung_mass .* must be > 0"),
+        ("tire_stiffness", 0.0, "tire_stiffness .* must be > 0"),
+        ("bushing_damping", -5.0, "bushing_damping .* must be >= 0"),
+        ("ring_mass", float("nan"), "ring_mass .* must be finite"),
+        ("hub_mass", "30", "hub_mass .* must be a number"),
+    ],
+)
 def test_invalid_values_are_named(c_class, key, value, message):
     with pytest.raises(InputError, match=message):
         c_class.replace(**{key: value})
@@ -79,19 +85,23 @@ def test_save_refuses_to_overwrite(tmp_path, c_class):
 
 def test_toml_with_base_and_override(tmp_path):
     path = tmp_path / "soft.toml"
-    path.write_text('name = "soft"\nbase = "c-class"\n[parameters]\nsuspension_damping = 1200.0\n'
-                    'strut_damping = 1500.0\n')
+    path.write_text(
+        'name = "soft"\nbase = "c-class"\n[parameters]\nsuspension_damping = 1200.0\nstrut_damping = 1500.0\n'
+    )
     p = load_parameters(path)
     assert p.suspension_damping == 1200.0 and p.sprung_mass == 300.0 and p.name == "soft"
 
 
-@pytest.mark.parametrize("text, message", [
-    ("name = 'x'\nbase = 'c-class'\ncolour = 1\n", "unknown key 'colour'"),
-    ("base = 'c-class'\n[parameters]\nsprung_mas = 1.0\n", "did you mean 'sprung_mass'"),
-    ("base = 'c-klass'\n", "unknown parameter set 'c-klass'.*did you mean 'c-class'"),
-    ("base = 'c-class'\n[parameters]\nsprung_mass = -3.0\n", "sprung_mass in .*bad.toml must be > 0"),
-    ("this is = not [toml\n", "not valid TOML"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("name = 'x'\nbase = 'c-class'\ncolour = 1\n", "unknown key 'colour'"),
+        ("base = 'c-class'\n[parameters]\nsprung_mas = 1.0\n", "did you mean 'sprung_mass'"),
+        ("base = 'c-klass'\n", "unknown parameter set 'c-klass'.*did you mean 'c-class'"),
+        ("base = 'c-class'\n[parameters]\nsprung_mass = -3.0\n", "sprung_mass in .*bad.toml must be > 0"),
+        ("this is = not [toml\n", "not valid TOML"),
+    ],
+)
 def test_bad_files_name_file_and_key(tmp_path, text, message):
     path = tmp_path / "bad.toml"
     path.write_text(text)

@@ -4,8 +4,15 @@ import numpy as np
 import pytest
 
 from quartercar import InputError
-from quartercar.road import (RoadRoughness, event_road, harmonic_road, load_profile_csv, profile_road,
-                             synthesize_road, white_velocity_road)
+from quartercar.road import (
+    RoadRoughness,
+    event_road,
+    harmonic_road,
+    load_profile_csv,
+    profile_road,
+    synthesize_road,
+    white_velocity_road,
+)
 from quartercar.spectra import welch_psd
 
 H = 1e-4
@@ -96,11 +103,14 @@ def test_profile_csv(tmp_path):
     np.testing.assert_allclose(z, np.interp(xs, x, 0.01 * np.sin(x)) - 0.0, atol=1e-15)
 
 
-@pytest.mark.parametrize("text, message", [
-    ("d,z\n0,0\n1,x\n", "line 3: non-numeric"),
-    ("0,0\n1,0,3\n", "line 2: expected 2 columns"),
-    ("0,0\n", "fewer than 2"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("d,z\n0,0\n1,x\n", "line 3: non-numeric"),
+        ("0,0\n1,0,3\n", "line 2: expected 2 columns"),
+        ("0,0\n", "fewer than 2"),
+    ],
+)
 def test_bad_profile_files(tmp_path, text, message):
     path = tmp_path / "p.csv"
     path.write_text(text)

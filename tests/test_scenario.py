@@ -44,8 +44,15 @@ seed = 1
 
 
 def test_parameter_table_with_base_and_relative_file(tmp_path):
-    scenario = load_scenario({"model": {"name": "hfm-rb", "parameters": {"base": "c-class", "bushing_stiffness": 5e5,
-                                                                          "strut_stiffness": 20_833.33}}, **SHORT})
+    scenario = load_scenario(
+        {
+            "model": {
+                "name": "hfm-rb",
+                "parameters": {"base": "c-class", "bushing_stiffness": 5e5, "strut_stiffness": 20_833.33},
+            },
+            **SHORT,
+        }
+    )
     assert scenario.parameters.bushing_stiffness == 5e5
     (tmp_path / "car.toml").write_text('base = "c-class"\n[parameters]\nsprung_mass = 350.0\n')
     (tmp_path / "case.toml").write_text('[model]\nparameters = "car.toml"\n[run]\nduration_s = 3.0\n')
@@ -53,8 +60,14 @@ def test_parameter_table_with_base_and_relative_file(tmp_path):
 
 
 def test_discrete_design_and_limits():
-    result = simulate({"controller": {"kind": "lqr", "design": "discrete"}, "loop": {"control_rate_hz": 200},
-                       "actuator": {"force_limit_n": 100.0}, **SHORT})
+    result = simulate(
+        {
+            "controller": {"kind": "lqr", "design": "discrete"},
+            "loop": {"control_rate_hz": 200},
+            "actuator": {"force_limit_n": 100.0},
+            **SHORT,
+        }
+    )
     assert np.abs(result.signals["force"]).max() <= 100.0 + 1e-9
 
 
@@ -65,27 +78,33 @@ def test_event_and_gd_n0_roads():
     assert scenario.roughness.gd_n0 == 1e-4
 
 
-@pytest.mark.parametrize("data, message", [
-    ({"modle": {}}, "unknown table 'modle'.*did you mean 'model'"),
-    ({"model": {"nmae": "lfm"}}, r"unknown key in \[model\] 'nmae'.*did you mean 'name'"),
-    ({"model": {"name": "hfm-rbb"}}, r"unknown model 'hfm-rbb' in case \[model\] name.*did you mean 'hfm-rb'"),
-    ({"road": {"method": "white"}}, "did you mean 'white-velocity'"),
-    ({"road": {"class": "C", "gd_n0": 1e-4}}, "both class and gd_n0"),
-    ({"road": {"speed_mps": -2}}, r"case: \[road\] speed_mps must be > 0"),
-    ({"road": {"method": "profile"}}, "needs profile"),
-    ({"actuator": {"kind": "hydraulic"}}, r"\[actuator\] kind 'hydraulic'"),
-    ({"controller": {"kind": "lqr", "weights": [1, 2]}}, "list of 4 values"),
-    ({"controller": {"kind": "lqr", "design": "discret"}}, "did you mean .discrete."),
-    ({"controller": {"kind": "mpc", "horizonn": 3}}, r"unknown key in \[controller\] \(kind 'mpc'\) 'horizonn'.*'horizon'"),
-    ({"controller": {"kind": "lqg"}}, r"unknown controller kind 'lqg'.*did you mean 'lqr'"),
-    ({"loop": {"control_rate_hz": 3000}}, r"\[loop\] control period .* nearest valid"),
-    ({"loop": {"delay_s": 1.5e-4}}, r"\[loop\] delay tau"),
-    ({"run": {"duration_s": 1.0, "transient_s": 2.0}}, "transient_s = 2 must be shorter"),
-    ({"run": {"seed": 1.5}}, "seed must be a non-negative integer"),
-    ({"run": {"outputs": ["body_acc", "rign_acc"]}}, "did you mean 'ring_acc'"),
-    ({"model": {"parameters": {"base": "c-class", "sprung_mass": float("nan")}}}, "must be finite"),
-    ({"road": "C"}, r"\[road\] must be a table"),
-])
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ({"modle": {}}, "unknown table 'modle'.*did you mean 'model'"),
+        ({"model": {"nmae": "lfm"}}, r"unknown key in \[model\] 'nmae'.*did you mean 'name'"),
+        ({"model": {"name": "hfm-rbb"}}, r"unknown model 'hfm-rbb' in case \[model\] name.*did you mean 'hfm-rb'"),
+        ({"road": {"method": "white"}}, "did you mean 'white-velocity'"),
+        ({"road": {"class": "C", "gd_n0": 1e-4}}, "both class and gd_n0"),
+        ({"road": {"speed_mps": -2}}, r"case: \[road\] speed_mps must be > 0"),
+        ({"road": {"method": "profile"}}, "needs profile"),
+        ({"actuator": {"kind": "hydraulic"}}, r"\[actuator\] kind 'hydraulic'"),
+        ({"controller": {"kind": "lqr", "weights": [1, 2]}}, "list of 4 values"),
+        ({"controller": {"kind": "lqr", "design": "discret"}}, "did you mean .discrete."),
+        (
+            {"controller": {"kind": "mpc", "horizonn": 3}},
+            r"unknown key in \[controller\] \(kind 'mpc'\) 'horizonn'.*'horizon'",
+        ),
+        ({"controller": {"kind": "lqg"}}, r"unknown controller kind 'lqg'.*did you mean 'lqr'"),
+        ({"loop": {"control_rate_hz": 3000}}, r"\[loop\] control period .* nearest valid"),
+        ({"loop": {"delay_s": 1.5e-4}}, r"\[loop\] delay tau"),
+        ({"run": {"duration_s": 1.0, "transient_s": 2.0}}, "transient_s = 2 must be shorter"),
+        ({"run": {"seed": 1.5}}, "seed must be a non-negative integer"),
+        ({"run": {"outputs": ["body_acc", "rign_acc"]}}, "did you mean 'ring_acc'"),
+        ({"model": {"parameters": {"base": "c-class", "sprung_mass": float("nan")}}}, "must be finite"),
+        ({"road": "C"}, r"\[road\] must be a table"),
+    ],
+)
 def test_bad_scenarios_are_explained(data, message):
     with pytest.raises(InputError, match=message):
         load_scenario(data)

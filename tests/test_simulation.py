@@ -37,8 +37,9 @@ def brute_force(plant, gain, w, loop, limits=ActuatorLimits()):
     return np.array(ys).T, np.array(commands)
 
 
-@pytest.mark.parametrize("rate, delay", [(1000, 0.0), (1000, 3e-4), (1000, 1e-3), (250, 2.7e-3), (10000, 0.0),
-                                         (10000, 2e-4)])
+@pytest.mark.parametrize(
+    "rate, delay", [(1000, 0.0), (1000, 3e-4), (1000, 1e-3), (250, 2.7e-3), (10000, 0.0), (10000, 2e-4)]
+)
 def test_engine_equals_per_step_brute_force(rate, delay, rng):
     model = build_model("hfm-rb")
     plant = with_first_order_lag(model)
@@ -82,8 +83,9 @@ def test_limits_match_brute_force(rng):
     limits = ActuatorLimits(force_limit_n=40.0, rate_limit_n_per_s=1e4)
     w = rng.standard_normal(2000) * 0.5
     loop = LoopSettings(1000, 2e-4)
-    result = simulate_loop(model, StateFeedbackController(design_lqr(model).feedback), RoadInput(w, 1e-4, {}), loop,
-                           limits=limits)
+    result = simulate_loop(
+        model, StateFeedbackController(design_lqr(model).feedback), RoadInput(w, 1e-4, {}), loop, limits=limits
+    )
     expected, commands = brute_force(model, gain, w, loop, limits)
     np.testing.assert_allclose(result.commands, commands, atol=1e-10)
     np.testing.assert_allclose(result.signals["body_acc"], expected[0], atol=1e-10)
@@ -98,8 +100,9 @@ def test_engine_equals_ode_integration():
     h, n = 1e-4, 400
     t = np.arange(n) * h
     w = 0.2 * np.sin(2 * np.pi * 37 * t) + 0.1 * np.sign(np.sin(2 * np.pi * 3 * t))
-    result = simulate_loop(plant, StateFeedbackController(design.feedback), RoadInput(w, h, {}), loop,
-                           outputs=["body_acc", "susp_defl"])
+    result = simulate_loop(
+        plant, StateFeedbackController(design.feedback), RoadInput(w, h, {}), loop, outputs=["body_acc", "susp_defl"]
+    )
     gain = design.feedback.aligned(plant.state_names)
     x = np.zeros(plant.n_states)
     commands = []
@@ -111,8 +114,14 @@ def test_engine_equals_ode_integration():
         if j % 50 == 0:
             c, d_u, d_w = plant.output("susp_defl")
             assert result.signals["susp_defl"][j] == pytest.approx(c @ x + d_u * u + d_w * w[j], rel=1e-9, abs=1e-14)
-        sol = scipy.integrate.solve_ivp(lambda _, y: plant.A @ y + plant.B_u * u + plant.B_w * w[j], (0, h), x,
-                                        method="DOP853", rtol=1e-12, atol=1e-15)
+        sol = scipy.integrate.solve_ivp(
+            lambda _, y: plant.A @ y + plant.B_u * u + plant.B_w * w[j],
+            (0, h),
+            x,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-15,
+        )
         x = sol.y[:, -1]
 
 
@@ -138,7 +147,7 @@ def test_discrete_lyapunov_variance_at_the_plant_rate():
     # number of samples from the autocorrelation instead of a guess:
     x = result.signals["susp_defl"][20_000:] - np.mean(result.signals["susp_defl"][20_000:])
     spectrum = np.abs(np.fft.rfft(x)) ** 2
-    acf = np.fft.irfft(spectrum)[: 50_000] / x.size
+    acf = np.fft.irfft(spectrum)[:50_000] / x.size
     n_eff = x.size / (1 + 2 * np.sum((acf[1:] / acf[0]) ** 2))
     tolerance = 4 * np.sqrt(2 / n_eff)
     assert sample == pytest.approx(exact, rel=tolerance)
@@ -214,13 +223,16 @@ def test_sampling_raises_high_frequency_content():
     assert values[100] > 2.5 * values[10000]
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(control_rate_hz=3000), r"nearest valid: 0.0003 s \(3 steps\) or 0.0004 s \(4 steps\)"),
-    (dict(control_rate_hz=1000, delay_s=1.5e-4), r"delay tau = 0.00015 s .* 0.0001 s \(1 steps\) or 0.0002 s"),
-    (dict(control_rate_hz=20000), "control period"),
-    (dict(control_rate_hz=-1), "must be > 0"),
-    (dict(control_rate_hz=1000, plant_step_s=float("nan")), "must be finite"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(control_rate_hz=3000), r"nearest valid: 0.0003 s \(3 steps\) or 0.0004 s \(4 steps\)"),
+        (dict(control_rate_hz=1000, delay_s=1.5e-4), r"delay tau = 0.00015 s .* 0.0001 s \(1 steps\) or 0.0002 s"),
+        (dict(control_rate_hz=20000), "control period"),
+        (dict(control_rate_hz=-1), "must be > 0"),
+        (dict(control_rate_hz=1000, plant_step_s=float("nan")), "must be finite"),
+    ],
+)
 def test_loop_timing_errors_name_the_nearest_valid_values(kwargs, message):
     with pytest.raises(InputError, match=message):
         LoopSettings(**kwargs)
@@ -233,8 +245,9 @@ def test_unstable_closed_loop_is_refused():
     negative_damping = StateFeedback(np.array([-5000.0]), ("body_vel",))  # u = +5000 v_s
     road = RoadInput(np.zeros(1000), 1e-4, {})
     with pytest.raises(InputError, match=r"unstable at 100 Hz with delay 0.01 s: .*\|z\| = "):
-        simulate_loop(with_first_order_lag(model), StateFeedbackController(negative_damping), road,
-                      LoopSettings(100, 0.01))
+        simulate_loop(
+            with_first_order_lag(model), StateFeedbackController(negative_damping), road, LoopSettings(100, 0.01)
+        )
 
 
 def test_diverging_python_controller_is_reported():
@@ -257,9 +270,15 @@ def test_bad_inputs():
     with pytest.raises(InputError, match="sampled at"):
         simulate_loop(model, PassiveController(), RoadInput(np.zeros(10), 1e-3, {}), LoopSettings())
     with pytest.raises(InputError, match="did you mean 'ring_acc'"):
-        simulate_loop(build_model("hfm-rt"), PassiveController(), RoadInput(np.zeros(10), 1e-4, {}), LoopSettings(),
-                      outputs=["rign_acc"])
+        simulate_loop(
+            build_model("hfm-rt"),
+            PassiveController(),
+            RoadInput(np.zeros(10), 1e-4, {}),
+            LoopSettings(),
+            outputs=["rign_acc"],
+        )
     with pytest.raises(InputError, match="returned nan"):
+
         class Bad:
             def reset(self, plant, period):
                 pass

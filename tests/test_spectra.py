@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 import scipy.signal
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from quartercar import InputError
 from quartercar.spectra import band_power, band_rms_filtered, find_peaks, welch_psd, wk_weighting
@@ -30,7 +31,8 @@ def test_sine_band_rms_is_amplitude_over_root_two(amplitude, frequency, phase):
     spectrum = welch_psd({"x": x}, FS, segment_s=8.0)
     # Hann leakage spreads the line over +-2 bins (0.25 Hz): entirely inside 20-50 Hz
     assert np.sqrt(band_power(spectrum.frequency_hz, spectrum.psd["x"], 20, 50)) == pytest.approx(
-        amplitude / np.sqrt(2), rel=1e-3)
+        amplitude / np.sqrt(2), rel=1e-3
+    )
     assert band_rms_filtered(x, FS, 20, 50) == pytest.approx(amplitude / np.sqrt(2), rel=1e-3)
     # A record that does not hold whole periods leaks through the rectangular (brick-wall) filter
     # with sidelobes falling as 1 / (pi k): up to ~1 % of the amplitude lands 6 Hz away.
@@ -50,15 +52,33 @@ def test_white_noise_parseval_and_band_additivity(rng):
 
 def test_peaks():
     t = np.arange(100_000) / FS
-    x = np.sin(2 * np.pi * 94.6 * t) + 0.3 * np.sin(2 * np.pi * 200 * t) + 0.01 * np.random.default_rng(1).standard_normal(t.size)
+    x = (
+        np.sin(2 * np.pi * 94.6 * t)
+        + 0.3 * np.sin(2 * np.pi * 200 * t)
+        + 0.01 * np.random.default_rng(1).standard_normal(t.size)
+    )
     peaks = find_peaks(welch_psd({"x": x}, FS, 4.0), "x", f_min=20)
     assert [p["frequency_hz"] for p in peaks] == [pytest.approx(94.6, abs=0.25), pytest.approx(200.0, abs=0.25)]
 
 
 def test_wk_matches_iso_2631_table():
     """ISO 2631-1:1997 Table 3, W_k x 1000 at the one-third-octave frequencies."""
-    table = {0.5: 418, 1.0: 482, 2.0: 531, 4.0: 967, 5.0: 1039, 6.3: 1054, 8.0: 1036, 10.0: 988, 12.5: 902,
-             16.0: 768, 20.0: 636, 31.5: 405, 63.0: 186, 80.0: 132}
+    table = {
+        0.5: 418,
+        1.0: 482,
+        2.0: 531,
+        4.0: 967,
+        5.0: 1039,
+        6.3: 1054,
+        8.0: 1036,
+        10.0: 988,
+        12.5: 902,
+        16.0: 768,
+        20.0: 636,
+        31.5: 405,
+        63.0: 186,
+        80.0: 132,
+    }
     f = np.array(list(table))
     expected = np.array(list(table.values())) / 1000
     # the table is rounded to 3 digits and uses nominal band frequencies

@@ -11,14 +11,25 @@ from typing import Any
 __version__ = "0.1.0"
 
 _LAZY = {
-    "InputError": "errors", "ParameterWarning": "errors",
-    "ParameterSet": "parameters", "get_parameter_set": "parameters", "load_parameters": "parameters",
+    "InputError": "errors",
+    "ParameterWarning": "errors",
+    "ParameterSet": "parameters",
+    "get_parameter_set": "parameters",
+    "load_parameters": "parameters",
     "save_parameters": "parameters",
-    "MODEL_NAMES": "models", "build_model": "models",
-    "LinearSystem": "statespace", "Model": "statespace", "StateFeedback": "statespace", "closed_loop": "statespace",
-    "LoopSettings": "specs", "SimulationResult": "simulation", "simulate_loop": "simulation",
+    "MODEL_NAMES": "models",
+    "build_model": "models",
+    "LinearSystem": "statespace",
+    "Model": "statespace",
+    "StateFeedback": "statespace",
+    "closed_loop": "statespace",
+    "LoopSettings": "specs",
+    "SimulationResult": "simulation",
+    "simulate_loop": "simulation",
     "Case": "case",
-    "Scenario": "scenario", "load_scenario": "scenario", "simulate": "scenario",
+    "Scenario": "scenario",
+    "load_scenario": "scenario",
+    "simulate": "scenario",
 }
 
 __all__ = [*_LAZY, "__version__"]

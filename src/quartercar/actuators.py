@@ -16,7 +16,6 @@ from .statespace import Model
 __all__ = ["ACTUATOR_KINDS", "DEFAULT_BANDWIDTH_RAD_S", "with_first_order_lag", "with_actuator"]
 
 
-
 def with_first_order_lag(model: Model, bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S) -> Model:
     """Append a first-order actuator ``w_a / (s + w_a)`` to ``model``.
 
@@ -48,10 +47,19 @@ def with_first_order_lag(model: Model, bandwidth_rad_s: float = DEFAULT_BANDWIDT
     A[n, n] = -w_a
     B_u = np.zeros(n + 1)
     B_u[n] = w_a
-    return Model(A=A, B_u=B_u, B_w=np.append(model.B_w, 0.0), C=np.column_stack([model.C, model.D_u]),
-                 D_u=np.zeros_like(model.D_u), D_w=model.D_w.copy(),
-                 state_names=model.state_names + ("actuator_force",), output_names=model.output_names,
-                 dofs=model.dofs, name=f"{model.name}+AD", notes={**model.notes, "actuator_bandwidth_rad_s": w_a})
+    return Model(
+        A=A,
+        B_u=B_u,
+        B_w=np.append(model.B_w, 0.0),
+        C=np.column_stack([model.C, model.D_u]),
+        D_u=np.zeros_like(model.D_u),
+        D_w=model.D_w.copy(),
+        state_names=model.state_names + ("actuator_force",),
+        output_names=model.output_names,
+        dofs=model.dofs,
+        name=f"{model.name}+AD",
+        notes={**model.notes, "actuator_bandwidth_rad_s": w_a},
+    )
 
 
 def with_actuator(model: Model, kind: str = "ideal", bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S) -> Model:

@@ -39,8 +39,20 @@ from typing import Any
 from .control.registry import ControllerKind, get_kind
 from .errors import InputError, ParameterWarning, unknown_name_error
 from .parameters import ParameterSet, resolve_parameters
-from .specs import (MODEL_NAMES, ActuatorSpec, ControllerSpec, LoopSettings, LqrSpec, MpcSpec, PythonSpec, RoadSpec,
-                    RunSpec, SemiActiveSpec, Spec, model_name)
+from .specs import (
+    MODEL_NAMES,
+    ActuatorSpec,
+    ControllerSpec,
+    LoopSettings,
+    LqrSpec,
+    MpcSpec,
+    PythonSpec,
+    RoadSpec,
+    RunSpec,
+    SemiActiveSpec,
+    Spec,
+    model_name,
+)
 
 __all__ = ["Case", "MODEL_NAMES", "TABLES", "DEFAULT_OUTPUTS", "DAMPER_OUTPUTS"]
 
@@ -76,8 +88,11 @@ def controller_spec(table: Mapping[str, Any], where: str = "", *, lenient: bool 
         elif lenient:
             continue
         elif kind.name in _BUILT_IN_KINDS and key in _FLAT_CONTROLLER_KEYS:
-            warnings.warn(f"{place}[controller] {key} does not apply to kind '{kind.name}' (ignored)",
-                          ParameterWarning, stacklevel=3)
+            warnings.warn(
+                f"{place}[controller] {key} does not apply to kind '{kind.name}' (ignored)",
+                ParameterWarning,
+                stacklevel=3,
+            )
         else:
             raise unknown_name_error(f"key in [controller] (kind '{kind.name}')", key, keys, where)
     values["kind"] = kind.name
@@ -129,16 +144,23 @@ class Case:
         set_(self, "model", model_name(self.model, f"{where} [model] name"))
         if not isinstance(self.parameters, ParameterSet):
             set_(self, "parameters", resolve_parameters(self.parameters, f"{where} [model] parameters", self.base_dir))
-        for name, spec in (("road", RoadSpec), ("actuator", ActuatorSpec), ("controller", ControllerSpec),
-                           ("loop", LoopSettings), ("run", RunSpec)):
+        for name, spec in (
+            ("road", RoadSpec),
+            ("actuator", ActuatorSpec),
+            ("controller", ControllerSpec),
+            ("loop", LoopSettings),
+            ("run", RunSpec),
+        ):
             if not isinstance(getattr(self, name), spec):
                 raise TypeError(f"Case.{name} must be a {spec.__name__}, got {type(getattr(self, name)).__name__}")
         kind = self.kind  # an unknown kind fails here
         if kind.semi_active and self.actuator.kind != "ideal":
-            raise InputError(f"{where}: a semi-active damper ({kind.name}) has no force actuator; "
-                             "remove [actuator] or set kind = \"ideal\"")
-        if self.road.is_random:
-            self.roughness  # checks the level
+            raise InputError(
+                f"{where}: a semi-active damper ({kind.name}) has no force actuator; "
+                'remove [actuator] or set kind = "ideal"'
+            )
+        if self.road.is_random and self.roughness is None:  # building the roughness checks the level
+            raise InputError(f"{where}: [road] needs a level")
         if round(self.run.duration_s / self.loop.plant_step_s) < 2:
             raise InputError(f"{where}: [run] duration_s = {self.run.duration_s:g} is shorter than two plant steps")
         if self.run.outputs is not None:
@@ -157,7 +179,7 @@ class Case:
 
     # -- construction ------------------------------------------------------------------------------
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any], *, source: str = "dict", base_dir: str | Path | None = None) -> "Case":
+    def from_dict(cls, data: Mapping[str, Any], *, source: str = "dict", base_dir: str | Path | None = None) -> Case:
         """A Case from its tables (``model``, ``road``, ``actuator``, ``controller``, ``loop``, ``run``).
 
         Raises
@@ -178,16 +200,23 @@ class Case:
         for key in model:
             if key not in _MODEL_KEYS:
                 raise unknown_name_error("key in [model]", key, _MODEL_KEYS, where)
-        specs = {name: spec.from_table(data.get(name, {}), where) for name, spec in TABLES.items()}
-        road = specs["road"]
-        if road.method == "profile" and base_dir is not None and not Path(road.profile).is_absolute():
-            specs["road"] = road.replace(profile=str(Path(base_dir) / road.profile))
-        return cls(model=model.get("name", "hfm-rb"), parameters=model.get("parameters", "c-class"),
-                   controller=controller_spec(data.get("controller", {}), where), source=source,
-                   base_dir=base_dir, **specs)
+        road = RoadSpec.from_table(data.get("road", {}), where)
+        if road.profile is not None and base_dir is not None and not Path(road.profile).is_absolute():
+            road = RoadSpec.from_table({**road.to_table(), "profile": str(Path(base_dir) / road.profile)}, where)
+        return cls(
+            model=model.get("name", "hfm-rb"),
+            parameters=model.get("parameters", "c-class"),
+            road=road,
+            actuator=ActuatorSpec.from_table(data.get("actuator", {}), where),
+            controller=controller_spec(data.get("controller", {}), where),
+            loop=LoopSettings.from_table(data.get("loop", {}), where),
+            run=RunSpec.from_table(data.get("run", {}), where),
+            source=source,
+            base_dir=base_dir,
+        )
 
     @classmethod
-    def from_toml(cls, path: str | Path) -> "Case":
+    def from_toml(cls, path: str | Path) -> Case:
         """A Case from a case (scenario) file; relative paths in it are relative to its folder."""
         from .tomlfile import read_toml
 
@@ -199,9 +228,14 @@ class Case:
 
         ``Case.from_dict(case.to_dict()) == case``.
         """
-        return {"model": {"name": self.model, "parameters": self.parameters.to_dict()},
-                "road": self.road.to_table(), "actuator": self.actuator.to_table(),
-                "controller": self.controller.to_table(), "loop": self.loop.to_table(), "run": self.run.to_table()}
+        return {
+            "model": {"name": self.model, "parameters": self.parameters.to_dict()},
+            "road": self.road.to_table(),
+            "actuator": self.actuator.to_table(),
+            "controller": self.controller.to_table(),
+            "loop": self.loop.to_table(),
+            "run": self.run.to_table(),
+        }
 
     def to_toml(self, path: str | Path, *, overwrite: bool = False) -> Path:
         """Write :meth:`to_dict` as a case file that :meth:`from_toml` reads back equal."""
@@ -213,7 +247,7 @@ class Case:
         path.write_text(tomli_w.dumps(self.to_dict()), encoding="utf-8")
         return path
 
-    def replace(self, **changes: Any) -> "Case":
+    def replace(self, **changes: Any) -> Case:
         """A checked copy with some fields replaced (``model``, ``parameters``, a spec, ...)."""
         names = [f.name for f in dataclasses.fields(self) if f.init]
         for name in changes:
@@ -221,7 +255,7 @@ class Case:
                 raise unknown_name_error("Case field", name, names)
         return dataclasses.replace(self, **changes)
 
-    def with_value(self, key: str, value: Any) -> "Case":
+    def with_value(self, key: str, value: Any) -> Case:
         """A copy with one dotted key set, as sweeps name them.
 
         ``"loop.control_rate_hz"``, ``"road.class"``, ``"controller.kind"`` (the options the new
@@ -253,8 +287,12 @@ class Case:
             if parts[1] == "kind":
                 return self.replace(controller=controller_spec({**current, "kind": value}, lenient=True))
             if parts[1] not in type(self.controller).keys():
-                raise unknown_name_error(f"key of controller kind '{self.controller.kind}'", str(key),
-                                         [f"controller.{k}" for k in type(self.controller).keys()], "with_value")
+                raise unknown_name_error(
+                    f"key of controller kind '{self.controller.kind}'",
+                    str(key),
+                    [f"controller.{k}" for k in type(self.controller).keys()],
+                    "with_value",
+                )
             return self.replace(controller=controller_spec({**current, parts[1]: value}))
         spec = getattr(self, table)
         keys = type(spec).keys()
@@ -320,8 +358,9 @@ class Case:
         """The simulated plant: the model with its actuator."""
         from .actuators import with_actuator
 
-        return self._cached("plant", lambda: with_actuator(self.build_model(), self.actuator.kind,
-                                                           self.actuator.bandwidth_rad_s))
+        return self._cached(
+            "plant", lambda: with_actuator(self.build_model(), self.actuator.kind, self.actuator.bandwidth_rad_s)
+        )
 
     def design_model(self):
         """The model the controller is designed on (with the actuator only when the spec asks)."""
@@ -363,8 +402,10 @@ class Case:
             return SemiActiveDamperController.of(made, SwitchedDamper(spec.c_min, spec.c_max, spec.levels))
         for method in ("reset", "command"):
             if not callable(getattr(made, method, None)):
-                raise InputError(f"controller kind '{self.kind.name}' made {made!r}, which has no {method}() method; "
-                                 "see quartercar.control.base")
+                raise InputError(
+                    f"controller kind '{self.kind.name}' made {made!r}, which has no {method}() method; "
+                    "see quartercar.control.base"
+                )
         return made
 
     def prepare(self) -> tuple:
@@ -387,17 +428,28 @@ class Case:
             options = {"n_max": r.n_max} if r.method == "harmonic" else {}
             return synthesize_road(r.method, self.roughness, n, h, seed, **options)
         if r.method == "event":
-            return event_road(r.event, n, h, r.speed_mps, height_m=r.height_m, length_m=r.length_m,
-                              start_s=r.start_s, frequency_hz=r.frequency_hz, end_frequency_hz=r.end_frequency_hz,
-                              amplitude_m=r.amplitude_m)
+            return event_road(
+                r.event,
+                n,
+                h,
+                r.speed_mps,
+                height_m=r.height_m,
+                length_m=r.length_m,
+                start_s=r.start_s,
+                frequency_hz=r.frequency_hz,
+                end_frequency_hz=r.end_frequency_hz,
+                amplitude_m=r.amplitude_m,
+            )
         return load_profile_csv(r.profile, n, h, r.speed_mps)
 
     # -- what a case answers --------------------------------------------------------------------------
     def _require_lti(self, what: str) -> None:
         if not self.is_lti:
-            raise InputError(f"controller '{self.controller.kind}' is not a linear time-invariant loop: it has no "
-                             f"{what}; use the time domain (case.bands(method=\"time\"), "
-                             "'quartercar bands --method time')")
+            raise InputError(
+                f"controller '{self.controller.kind}' is not a linear time-invariant loop: it has no "
+                f'{what}; use the time domain (case.bands(method="time"), '
+                "'quartercar bands --method time')"
+            )
 
     def modal(self):
         """Complex modal analysis of the loop (:class:`~quartercar.analysis.modal.ModalResult`)."""
@@ -427,8 +479,10 @@ class Case:
 
         self._require_lti("analytic band statistics")
         if self.roughness is None:
-            raise InputError(f"analytic statistics need a random road; [road] method = \"{self.road.method}\" "
-                             "is deterministic: use method=\"time\"")
+            raise InputError(
+                f'analytic statistics need a random road; [road] method = "{self.road.method}" '
+                'is deterministic: use method="time"'
+            )
         return analytic_band_statistics(self.system(), self.roughness)
 
     def simulate(self, progress: bool | None = False, prepared: tuple | None = None):
@@ -440,8 +494,10 @@ class Case:
         from .simulation import simulate_loop, simulate_switched_loop
 
         plant, controller = prepared or self.prepare()
-        common = dict(outputs=list(self.outputs), transient_s=float(self.run.transient_s), progress=progress,
-                      settings=self.to_dict())
+        outputs, transient, settings = list(self.outputs), float(self.run.transient_s), self.to_dict()
+        road = self.road_input()
         if self.kind.semi_active:
-            return simulate_switched_loop(plant, controller, self.road_input(), self.loop, **common)
-        return simulate_loop(plant, controller, self.road_input(), self.loop, limits=self.actuator.limits(), **common)
+            return simulate_switched_loop(plant, controller, road, self.loop, outputs, transient, progress, settings)
+        return simulate_loop(
+            plant, controller, road, self.loop, outputs, self.actuator.limits(), transient, progress, settings
+        )

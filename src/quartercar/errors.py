@@ -39,13 +39,12 @@ def unknown_name_error(what: str, name: str, allowed: Iterable[str], where: str 
     """Build the error for an unknown name, listing the allowed ones and the closest match."""
     allowed = sorted(allowed)
     place = f" in {where}" if where else ""
-    return InputError(
-        f"unknown {what} '{name}'{place}{did_you_mean(name, allowed)}; allowed: {', '.join(allowed)}"
-    )
+    return InputError(f"unknown {what} '{name}'{place}{did_you_mean(name, allowed)}; allowed: {', '.join(allowed)}")
 
 
-def check_finite_number(value: object, name: str, *, minimum: float | None = None,
-                        strictly_positive: bool = False, where: str = "") -> float:
+def check_finite_number(
+    value: object, name: str, *, minimum: float | None = None, strictly_positive: bool = False, where: str = ""
+) -> float:
     """Return ``value`` as a float, or raise :class:`InputError` naming ``name``.
 
     Parameters

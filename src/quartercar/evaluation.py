@@ -12,13 +12,24 @@ BANDS: dict[str, tuple[float, float]] = {"0-20": (0.0, 20.0), "20-50": (20.0, 50
 
 #: Indicators evaluated per band: B1 ride comfort and road holding, B2 vibration-acoustic
 #: transition, B3 in-cabin structure-borne noise.
-BAND_INDICATORS: dict[str, tuple[str, ...]] = {"0-20": ("body_acc", "susp_defl", "tire_load"),
-                                               "20-50": ("body_acc",), "50-500": ("body_acc",)}
+BAND_INDICATORS: dict[str, tuple[str, ...]] = {
+    "0-20": ("body_acc", "susp_defl", "tire_load"),
+    "20-50": ("body_acc",),
+    "50-500": ("body_acc",),
+}
 
 #: Every metric of a sweep record: the band indicators, then the effort and comfort figures.
-METRIC_NAMES: tuple[str, ...] = (*(f"{out} {band}" for band, outs in BAND_INDICATORS.items() for out in outs),
-                                 "force_rms", "J_u", "force_peak", "body_acc_wk_rms", "damper_force_rms",
-                                 "damper_force_peak", "record_s", "runtime_s")
+METRIC_NAMES: tuple[str, ...] = (
+    *(f"{out} {band}" for band, outs in BAND_INDICATORS.items() for out in outs),
+    "force_rms",
+    "J_u",
+    "force_peak",
+    "body_acc_wk_rms",
+    "damper_force_rms",
+    "damper_force_peak",
+    "record_s",
+    "runtime_s",
+)
 
 
 @dataclass(frozen=True)
@@ -47,9 +58,17 @@ class BandStatistics:
 
     def indicators(self) -> dict[str, float]:
         """Flat ``{"body_acc 0-20": value, ...}`` in the order of :data:`BAND_INDICATORS`."""
-        return {f"{out} {band}": self.bands[band][out] for band, outs in BAND_INDICATORS.items() for out in outs
-                if band in self.bands and out in self.bands[band]}
+        return {
+            f"{out} {band}": self.bands[band][out]
+            for band, outs in BAND_INDICATORS.items()
+            for out in outs
+            if band in self.bands and out in self.bands[band]
+        }
 
     def to_dict(self) -> dict:
-        return {"bands": {b: dict(v) for b, v in self.bands.items()}, "force_rms": self.force_rms,
-                **self.extra, "settings": dict(self.settings)}
+        return {
+            "bands": {b: dict(v) for b, v in self.bands.items()},
+            "force_rms": self.force_rms,
+            **self.extra,
+            "settings": dict(self.settings),
+        }

@@ -10,14 +10,21 @@ from __future__ import annotations
 import multiprocessing
 import os
 import sys
+from collections.abc import Callable, Iterable
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from contextlib import contextmanager, nullcontext
-from typing import Callable, Iterable
 
 from .errors import InputError
 
-__all__ = ["local_executor", "single_threaded_worker", "map_cases", "imap_cases", "available_cores", "executor_for",
-           "dask_executor"]
+__all__ = [
+    "local_executor",
+    "single_threaded_worker",
+    "map_cases",
+    "imap_cases",
+    "available_cores",
+    "executor_for",
+    "dask_executor",
+]
 
 
 def available_cores() -> int:
@@ -47,8 +54,11 @@ def local_executor(workers: int | None = None) -> ProcessPoolExecutor:
     ``spawn`` (not ``fork``) because the parent may hold threads (BLAS, numba) that a fork would
     copy mid-flight; each worker imports quartercar once and then runs many cases.
     """
-    return ProcessPoolExecutor(max_workers=workers or available_cores(), mp_context=multiprocessing.get_context("spawn"),
-                               initializer=single_threaded_worker)
+    return ProcessPoolExecutor(
+        max_workers=workers or available_cores(),
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=single_threaded_worker,
+    )
 
 
 def executor_for(workers: int | None = None):
@@ -68,7 +78,7 @@ def dask_executor(scheduler: str | None = None, workers: int | None = None):
     try:
         from dask.distributed import Client, LocalCluster
     except ImportError:
-        raise InputError("--executor dask needs Dask: pip install \".[dask]\"") from None
+        raise InputError('--executor dask needs Dask: pip install ".[dask]"') from None
     cluster = None
     if scheduler:
         client = Client(scheduler)
@@ -84,8 +94,13 @@ def dask_executor(scheduler: str | None = None, workers: int | None = None):
             cluster.close()
 
 
-def map_cases(function: Callable, cases: Iterable, executor: Executor | None = None, progress: bool | None = False,
-              description: str = "cases") -> list:
+def map_cases(
+    function: Callable,
+    cases: Iterable,
+    executor: Executor | None = None,
+    progress: bool | None = False,
+    description: str = "cases",
+) -> list:
     """``[function(case) for case in cases]``, in order, on ``executor`` (None: in this process).
 
     Parameters

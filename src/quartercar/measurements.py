@@ -56,19 +56,28 @@ def _check_time(time: np.ndarray, where: str, lines: list[int], unit: str = "lin
     bad = np.flatnonzero(step <= 0)
     if bad.size:
         kind = "duplicated" if step[bad[0]] == 0 else "decreasing"
-        raise InputError(f"{where}: time is {kind} at {unit} {lines[bad[0] + 1]} "
-                         f"({time[bad[0]]!r} then {time[bad[0] + 1]!r}); it must increase strictly")
+        raise InputError(
+            f"{where}: time is {kind} at {unit} {lines[bad[0] + 1]} "
+            f"({time[bad[0]]!r} then {time[bad[0] + 1]!r}); it must increase strictly"
+        )
     median = float(np.median(step))
     off = np.flatnonzero(np.abs(step - median) > IRREGULAR_TOLERANCE * median)
     if off.size:
         i = off[0]
-        raise InputError(f"{where}: irregular sampling at {unit} {lines[i + 1]}: step {step[i]:.6g} s against "
-                         f"the median {median:.6g} s (tolerance {IRREGULAR_TOLERANCE:.0%}); resample the file first")
+        raise InputError(
+            f"{where}: irregular sampling at {unit} {lines[i + 1]}: step {step[i]:.6g} s against "
+            f"the median {median:.6g} s (tolerance {IRREGULAR_TOLERANCE:.0%}); resample the file first"
+        )
     return 1.0 / median
 
 
-def load_measurement(path: str | Path, columns: dict[str, str], time_column: str | None = None,
-                     sample_rate_hz: float | None = None, units: str = "m/s2") -> Measurement:
+def load_measurement(
+    path: str | Path,
+    columns: dict[str, str],
+    time_column: str | None = None,
+    sample_rate_hz: float | None = None,
+    units: str = "m/s2",
+) -> Measurement:
     """Load measured accelerations from a CSV or a MATLAB ``.mat`` file.
 
     Parameters
@@ -103,7 +112,7 @@ def load_measurement(path: str | Path, columns: dict[str, str], time_column: str
         lines, unit = list(range(1, len(data[wanted[0]]) + 1)), "element"
     else:
         (data, lines), unit = _read_csv(path, wanted), "line"
-    rate = _check_time(data[time_column], str(path), lines, unit) if time_column else float(sample_rate_hz)
+    rate = _check_time(data[time_column], str(path), lines, unit) if time_column else float(sample_rate_hz or 0.0)
     scale = UNITS[units]
     return Measurement({name: data[col] * scale for name, col in columns.items()}, rate, str(path))
 
@@ -114,8 +123,11 @@ def _read_csv(path: Path, wanted: list[str]) -> tuple[dict[str, np.ndarray], lis
         text = path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError:
         raise InputError(f"{path}: not a text (UTF-8) CSV file") from None
-    lines = [(number, line) for number, line in enumerate(text.splitlines(), start=1)
-             if line.strip() and not line.lstrip().startswith("#")]
+    lines = [
+        (number, line)
+        for number, line in enumerate(text.splitlines(), start=1)
+        if line.strip() and not line.lstrip().startswith("#")
+    ]
     if not lines:
         raise InputError(f"{path}: the file is empty")
     try:
@@ -165,7 +177,9 @@ def _read_mat(path: Path, wanted: list[str]) -> dict[str, np.ndarray]:
             raise InputError(f"{path}: variable '{w}' is not numeric") from None
         bad = np.flatnonzero(~np.isfinite(array))
         if bad.size:
-            raise InputError(f"{path}, variable '{w}', element {bad[0] + 1}: {array[bad[0]]} (NaN and inf are not allowed)")
+            raise InputError(
+                f"{path}, variable '{w}', element {bad[0] + 1}: {array[bad[0]]} (NaN and inf are not allowed)"
+            )
         data[w] = array
     lengths = {w: a.size for w, a in data.items()}
     if len(set(lengths.values())) > 1:
@@ -184,8 +198,9 @@ def resample(measurement: Measurement, rate_hz: float = 1024.0) -> Measurement:
     return Measurement(channels, float(rate_hz), measurement.source)
 
 
-def psd_with_confidence(channels: dict, sample_rate_hz: float, resolution_hz: float = 0.25,
-                        confidence: float = 0.9) -> tuple[Spectrum, dict]:
+def psd_with_confidence(
+    channels: dict, sample_rate_hz: float, resolution_hz: float = 0.25, confidence: float = 0.9
+) -> tuple[Spectrum, dict]:
     """Welch PSD (Hann, 50 % overlap) at about ``resolution_hz``, with chi-square confidence bounds.
 
     With ``K`` segments a Welch estimate has ``nu ~ 2 K`` degrees of freedom (a little fewer for
@@ -206,15 +221,21 @@ def psd_with_confidence(channels: dict, sample_rate_hz: float, resolution_hz: fl
     nperseg = 2 ** int(round(np.log2(sample_rate_hz / resolution_hz)))
     segments = 2 * (n // nperseg) - 1
     if segments < 8:
-        raise InputError(f"a {n / sample_rate_hz:.1f} s record gives only {max(segments, 0)} Welch segments at "
-                         f"{resolution_hz:g} Hz resolution; at least 8 are needed: record longer or ask for a coarser "
-                         "resolution")
+        raise InputError(
+            f"a {n / sample_rate_hz:.1f} s record gives only {max(segments, 0)} Welch segments at "
+            f"{resolution_hz:g} Hz resolution; at least 8 are needed: record longer or ask for a coarser "
+            "resolution"
+        )
     spectrum = welch_psd(channels, sample_rate_hz, segment_s=nperseg / sample_rate_hz)
     dof = 2 * segments / (1 + 2 * 0.167**2)
     alpha = 1 - confidence
     low = dof / stats.chi2.ppf(1 - alpha / 2, dof)
     high = dof / stats.chi2.ppf(alpha / 2, dof)
-    bounds = {"lower": {k: v * low for k, v in spectrum.psd.items()},
-              "upper": {k: v * high for k, v in spectrum.psd.items()}, "dof": dof, "segments": segments,
-              "confidence": confidence}
+    bounds = {
+        "lower": {k: v * low for k, v in spectrum.psd.items()},
+        "upper": {k: v * high for k, v in spectrum.psd.items()},
+        "dof": dof,
+        "segments": segments,
+        "confidence": confidence,
+    }
     return spectrum, bounds

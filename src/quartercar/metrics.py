@@ -10,8 +10,8 @@ change each modelling step adds, relative to the first variant, is
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 
@@ -55,13 +55,18 @@ class Comparison:
         return pd.DataFrame(data, index=pd.Index(self.indicators, name="indicator"))
 
     def to_dict(self) -> dict:
-        return {"variants": list(self.variants), "indicators": list(self.indicators),
-                "values": {v: dict(zip(self.indicators, map(float, self.values[i])))
-                           for i, v in enumerate(self.variants)},
-                "changes": {v: dict(zip(self.indicators, map(float, self.changes[k])))
-                            for k, v in enumerate(self.variants[1:])},
-                "contributions_percent": {v: dict(zip(self.indicators, map(float, self.contributions[k])))
-                                          for k, v in enumerate(self.variants[1:])}}
+        return {
+            "variants": list(self.variants),
+            "indicators": list(self.indicators),
+            "values": {v: dict(zip(self.indicators, map(float, self.values[i]))) for i, v in enumerate(self.variants)},
+            "changes": {
+                v: dict(zip(self.indicators, map(float, self.changes[k]))) for k, v in enumerate(self.variants[1:])
+            },
+            "contributions_percent": {
+                v: dict(zip(self.indicators, map(float, self.contributions[k])))
+                for k, v in enumerate(self.variants[1:])
+            },
+        }
 
 
 def compare_variants(values: Mapping[str, Mapping[str, float]]) -> Comparison:
@@ -91,9 +96,13 @@ def compare_variants(values: Mapping[str, Mapping[str, float]]) -> Comparison:
 
 
 # -- time-domain band statistics ---------------------------------------------------------------------
-def time_domain_statistics(result, segment_s: float | None = None, method: str = "welch",
-                           indicators: Mapping[str, tuple[str, ...]] | None = None,
-                           bands: Mapping[str, tuple[float, float]] | None = None) -> BandStatistics:
+def time_domain_statistics(
+    result,
+    segment_s: float | None = None,
+    method: str = "welch",
+    indicators: Mapping[str, tuple[str, ...]] | None = None,
+    bands: Mapping[str, tuple[float, float]] | None = None,
+) -> BandStatistics:
     """Band RMS values, effort and the ISO 2631-1 weighted RMS of a simulation after its transient.
 
     Parameters

@@ -16,12 +16,11 @@ Every model provides the outputs of ``SPEC.md`` section 4 by name.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
-from .errors import unknown_name_error
-from .network import ROAD, Actuator, Network, Node, OutputRow, kelvin_voigt, spring, damper
+from .network import ROAD, Actuator, Network, Node, OutputRow, damper, kelvin_voigt, spring
 from .parameters import ParameterSet, resolve_parameters
 from .specs import MODEL_NAMES, model_name
 from .statespace import Model
@@ -32,16 +31,20 @@ __all__ = ["MODEL_NAMES", "DAMPERS", "build_model", "network_for", "top_mount_dy
 def _lfm_network(p: ParameterSet, damping: float) -> Network:
     return Network(
         [Node("body", p.sprung_mass, "body"), Node("hub", p.unsprung_mass, "wheel")],
-        [kelvin_voigt("suspension", "body", "hub", p.suspension_stiffness, damping),
-         kelvin_voigt("tire", "hub", ROAD, p.tire_stiffness, p.tire_damping)],
+        [
+            kelvin_voigt("suspension", "body", "hub", p.suspension_stiffness, damping),
+            kelvin_voigt("tire", "hub", ROAD, p.tire_stiffness, p.tire_damping),
+        ],
         Actuator("body", "hub"),
     )
 
 
 def _tire_ring(p: ParameterSet) -> tuple[list[Node], list]:
     nodes = [Node("hub", p.hub_mass, "wheel"), Node("ring", p.ring_mass, "ring")]
-    links = [kelvin_voigt("sidewall", "hub", "ring", p.sidewall_stiffness, p.sidewall_damping),
-             kelvin_voigt("contact", "ring", ROAD, p.contact_stiffness, p.tire_damping)]
+    links = [
+        kelvin_voigt("sidewall", "hub", "ring", p.sidewall_stiffness, p.sidewall_damping),
+        kelvin_voigt("contact", "ring", ROAD, p.contact_stiffness, p.tire_damping),
+    ]
     return nodes, links
 
 
@@ -58,8 +61,11 @@ def _hfm_rb_network(p: ParameterSet, damping: float) -> Network:
     tire_nodes, tire_links = _tire_ring(p)
     return Network(
         [Node("body", p.sprung_mass, "body"), Node("top_mount", p.top_mount_mass, "top-mount"), *tire_nodes],
-        [kelvin_voigt("bushing", "body", "top_mount", p.bushing_stiffness, p.bushing_damping),
-         kelvin_voigt("strut", "top_mount", "hub", p.strut_stiffness, damping), *tire_links],
+        [
+            kelvin_voigt("bushing", "body", "top_mount", p.bushing_stiffness, p.bushing_damping),
+            kelvin_voigt("strut", "top_mount", "hub", p.strut_stiffness, damping),
+            *tire_links,
+        ],
         Actuator("top_mount", "hub"),
     )
 
@@ -68,9 +74,12 @@ def _hfm_rb_dual_path_network(p: ParameterSet, damping: float) -> Network:
     tire_nodes, tire_links = _tire_ring(p)
     return Network(
         [Node("body", p.sprung_mass, "body"), Node("top_mount", p.top_mount_mass, "top-mount"), *tire_nodes],
-        [spring("spring", "body", "hub", p.suspension_stiffness),
-         kelvin_voigt("bushing", "body", "top_mount", p.bushing_stiffness, p.bushing_damping),
-         damper("damper", "top_mount", "hub", damping), *tire_links],
+        [
+            spring("spring", "body", "hub", p.suspension_stiffness),
+            kelvin_voigt("bushing", "body", "top_mount", p.bushing_stiffness, p.bushing_damping),
+            damper("damper", "top_mount", "hub", damping),
+            *tire_links,
+        ],
         Actuator("top_mount", "hub"),
     )
 
@@ -85,8 +94,12 @@ assert tuple(_NETWORKS) == MODEL_NAMES, "quartercar.specs.MODEL_NAMES lists the 
 
 #: The (controllable) damper of each model: (link name, parameter that sets it). A semi-active
 #: damper replaces exactly this element.
-DAMPERS = {"lfm": ("suspension", "suspension_damping"), "hfm-rt": ("suspension", "suspension_damping"),
-           "hfm-rb": ("strut", "strut_damping"), "hfm-rb-dual-path": ("damper", "suspension_damping")}
+DAMPERS = {
+    "lfm": ("suspension", "suspension_damping"),
+    "hfm-rt": ("suspension", "suspension_damping"),
+    "hfm-rb": ("strut", "strut_damping"),
+    "hfm-rb-dual-path": ("damper", "suspension_damping"),
+}
 
 
 def network_for(name: str, parameters: ParameterSet, damper_damping: float | None = None) -> Network:
@@ -118,9 +131,9 @@ def _standard_outputs(net: Network, p: ParameterSet, damper_link: str) -> dict[s
     if "ring" in node_names:
         outputs["ring_acc"] = net.acceleration("ring")
     outputs["force"] = net.actuator_force()
-    link = next(k for k in net.links if k.name == damper_link)
-    outputs["damper_vel"] = net.velocity(link.upper) - net.velocity(link.lower)
-    outputs["damper_force"] = outputs["damper_vel"] * link.damping
+    damper = next(k for k in net.links if k.name == damper_link)
+    outputs["damper_vel"] = net.velocity(damper.upper) - net.velocity(damper.lower)
+    outputs["damper_force"] = outputs["damper_vel"] * damper.damping
     return outputs
 
 
@@ -156,8 +169,11 @@ def build_model(name: str, parameters: ParameterSet | str = "c-class", damper_da
     p = resolve_parameters(parameters)
     name = model_name(name)
     net = network_for(name, p, damper_damping)
-    return net.model(_standard_outputs(net, p, DAMPERS[name][0]), name=name,
-                     notes={"parameters": p.name, "tire_stiffness": p.tire_stiffness})
+    return net.model(
+        _standard_outputs(net, p, DAMPERS[name][0]),
+        name=name,
+        notes={"parameters": p.name, "tire_stiffness": p.tire_stiffness},
+    )
 
 
 def top_mount_dynamic_stiffness(parameters: ParameterSet, frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
@@ -182,5 +198,9 @@ def top_mount_dynamic_stiffness(parameters: ParameterSet, frequency_hz: np.ndarr
     series = 1.0 / (1.0 / strut + 1.0 / bushing)
     with np.errstate(divide="ignore", invalid="ignore"):
         damping = np.where(omega > 0, series.imag / np.where(omega > 0, omega, 1.0), np.nan)
-    return {"series": series, "suspension": p.suspension_stiffness + 1j * omega * p.suspension_damping,
-            "equivalent_stiffness": series.real, "equivalent_damping": damping}
+    return {
+        "series": series,
+        "suspension": p.suspension_stiffness + 1j * omega * p.suspension_damping,
+        "equivalent_stiffness": series.real,
+        "equivalent_damping": damping,
+    }

@@ -26,8 +26,8 @@ Finally ``\\dot y = v - 1 w``.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Iterable, Mapping
 
 import numpy as np
 
@@ -106,13 +106,13 @@ class OutputRow:
     d_u: float = 0.0
     d_w: float = 0.0
 
-    def __add__(self, other: "OutputRow") -> "OutputRow":
+    def __add__(self, other: OutputRow) -> OutputRow:
         return OutputRow(self.c + other.c, self.d_u + other.d_u, self.d_w + other.d_w)
 
-    def __sub__(self, other: "OutputRow") -> "OutputRow":
+    def __sub__(self, other: OutputRow) -> OutputRow:
         return self + other * -1.0
 
-    def __mul__(self, factor: float) -> "OutputRow":
+    def __mul__(self, factor: float) -> OutputRow:
         return OutputRow(self.c * factor, self.d_u * factor, self.d_w * factor)
 
     __rmul__ = __mul__
@@ -225,8 +225,10 @@ class Network:
             c_ll = Cd[np.ix_(light, light)]
             if np.linalg.matrix_rank(c_ll) < light.size:
                 undamped = [self.nodes[i].name for i in light if Cd[i, i] == 0]
-                raise InputError("every massless node needs a damper attached (its velocity follows from "
-                                 f"the damper forces); check node(s) {undamped or [self.nodes[i].name for i in light]}")
+                raise InputError(
+                    "every massless node needs a damper attached (its velocity follows from "
+                    f"the damper forces); check node(s) {undamped or [self.nodes[i].name for i in light]}"
+                )
             rhs_x = np.zeros((light.size, n_x))
             rhs_x[:, :n] = -K[light]
             rhs_x[:, n:] = -Cd[np.ix_(light, heavy)]
@@ -247,9 +249,10 @@ class Network:
         B_w[n:] = (c_road[heavy] - Cd[heavy] @ vel_w) * inv_m
         self.A, self.B_u, self.B_w = A, B_u, B_w
         self.stiffness_matrix, self.damping_matrix, self.masses = K, Cd, masses
-        self._index, self._heavy, self._vel = index, list(heavy), (vel_x, vel_u, vel_w)
-        self.state_names = tuple([f"{node.name}_rel_disp" for node in self.nodes]
-                                 + [f"{self.nodes[i].name}_vel" for i in heavy])
+        self._index, self._heavy, self._vel = index, [int(h) for h in heavy], (vel_x, vel_u, vel_w)
+        self.state_names = tuple(
+            [f"{node.name}_rel_disp" for node in self.nodes] + [f"{self.nodes[i].name}_vel" for i in heavy]
+        )
 
     # -- output rows --------------------------------------------------------------------------
     def _node(self, name: str) -> int:
@@ -276,7 +279,7 @@ class Network:
         i = self._node(node)
         if self.masses[i] == 0:
             raise InputError(f"node '{node}' is massless: its acceleration is not a finite output")
-        row = len(self.nodes) + self._heavy.index(i)
+        row = len(self.nodes) + self._heavy.index(int(i))
         return OutputRow(self.A[row].copy(), float(self.B_u[row]), float(self.B_w[row]))
 
     def deflection(self, upper: str, lower: str) -> OutputRow:
@@ -290,8 +293,10 @@ class Network:
         if name not in links:
             raise unknown_name_error("link", name, links)
         link = links[name]
-        return (self.deflection(link.upper, link.lower) * link.stiffness
-                + (self.velocity(link.upper) - self.velocity(link.lower)) * link.damping)
+        return (
+            self.deflection(link.upper, link.lower) * link.stiffness
+            + (self.velocity(link.upper) - self.velocity(link.lower)) * link.damping
+        )
 
     def actuator_force(self) -> OutputRow:
         """The actuator force [N] (equal to the input ``u``)."""
@@ -304,18 +309,25 @@ class Network:
     # -- results ------------------------------------------------------------------------------
     def dofs(self) -> tuple[DegreeOfFreedom, ...]:
         """The displacement degrees of freedom with node, mode label and mass."""
-        return tuple(DegreeOfFreedom(node.name, node.mode_label, node.mass, f"{node.name}_rel_disp")
-                     for node in self.nodes)
+        return tuple(
+            DegreeOfFreedom(node.name, node.mode_label, node.mass, f"{node.name}_rel_disp") for node in self.nodes
+        )
 
     def model(self, outputs: Mapping[str, OutputRow], name: str = "", notes: dict | None = None) -> Model:
         """Assemble a :class:`Model` with the given named outputs."""
         names = tuple(outputs)
         rows = list(outputs.values())
         return Model(
-            A=self.A.copy(), B_u=self.B_u.copy(), B_w=self.B_w.copy(),
+            A=self.A.copy(),
+            B_u=self.B_u.copy(),
+            B_w=self.B_w.copy(),
             C=np.array([r.c for r in rows]).reshape(len(rows), -1),
-            D_u=np.array([r.d_u for r in rows]), D_w=np.array([r.d_w for r in rows]),
-            state_names=self.state_names, output_names=names, dofs=self.dofs(), name=name,
+            D_u=np.array([r.d_u for r in rows]),
+            D_w=np.array([r.d_w for r in rows]),
+            state_names=self.state_names,
+            output_names=names,
+            dofs=self.dofs(),
+            name=name,
             notes=dict(notes or {}),
         )
 

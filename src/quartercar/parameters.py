@@ -19,15 +19,25 @@ from __future__ import annotations
 import functools
 import math
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from .errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
 from .tomlfile import read_toml, tomllib
 
-__all__ = ["ParameterSet", "Provenance", "SYMBOLS", "BUILT_IN", "get_parameter_set", "load_parameters",
-           "save_parameters", "resolve_parameters", "IDENTITY_TOLERANCE"]
+__all__ = [
+    "ParameterSet",
+    "Provenance",
+    "SYMBOLS",
+    "BUILT_IN",
+    "get_parameter_set",
+    "load_parameters",
+    "save_parameters",
+    "resolve_parameters",
+    "IDENTITY_TOLERANCE",
+]
 
 #: Relative tolerance of the consistency identities. The published C-class set
 #: satisfies them to ~1.4e-5 (the values are rounded), so 1e-3 flags only real
@@ -54,9 +64,18 @@ SYMBOLS: dict[str, tuple[str, str, str]] = {
     "top_mount_mass": ("m_0", "kg", "mass of the top-mount node z_0 (0: massless node)"),
 }
 
-_POSITIVE = ("sprung_mass", "unsprung_mass", "hub_mass", "ring_mass", "suspension_stiffness",
-             "tire_stiffness", "sidewall_stiffness", "contact_stiffness", "bushing_stiffness",
-             "strut_stiffness")
+_POSITIVE = (
+    "sprung_mass",
+    "unsprung_mass",
+    "hub_mass",
+    "ring_mass",
+    "suspension_stiffness",
+    "tire_stiffness",
+    "sidewall_stiffness",
+    "contact_stiffness",
+    "bushing_stiffness",
+    "strut_stiffness",
+)
 _OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0}
 
 
@@ -118,8 +137,9 @@ class ParameterSet:
 
     # -- construction ---------------------------------------------------------------------
     @classmethod
-    def from_mapping(cls, values: Mapping[str, Any], *, name: str = "user",
-                     provenance: Provenance | None = None, where: str = "") -> "ParameterSet":
+    def from_mapping(
+        cls, values: Mapping[str, Any], *, name: str = "user", provenance: Provenance | None = None, where: str = ""
+    ) -> ParameterSet:
         """Validate ``values`` (full names, SI units) and build a set.
 
         Unknown keys are rejected with the closest valid name; missing keys are
@@ -131,14 +151,16 @@ class ParameterSet:
                 raise unknown_name_error("parameter", key, SYMBOLS, where)
         missing = [k for k in SYMBOLS if k not in values and k not in _OPTIONAL_DEFAULTS]
         if missing:
-            raise InputError(f"{where} is missing {', '.join(missing)} (or give base = \"c-class\" "
-                             "to take the missing values from a built-in set)")
+            raise InputError(
+                f'{where} is missing {", ".join(missing)} (or give base = "c-class" '
+                "to take the missing values from a built-in set)"
+            )
         clean = {k: _check_value(k, v, where) for k, v in values.items()}
         result = cls(**clean, name=name, provenance=provenance or Provenance())
         result.check_identities()
         return result
 
-    def replace(self, **changes: float) -> "ParameterSet":
+    def replace(self, **changes: float) -> ParameterSet:
         """Return a validated copy with ``changes`` applied (full names).
 
         The copy's provenance records the changed keys.
@@ -150,8 +172,11 @@ class ParameterSet:
         values.update(changes)
         notes = self.provenance.notes
         changed = ", ".join(f"{k}={v}" for k, v in changes.items())
-        prov = Provenance(source=self.provenance.source, assumed=self.provenance.assumed,
-                          notes=(notes + "; " if notes else "") + f"overridden: {changed}")
+        prov = Provenance(
+            source=self.provenance.source,
+            assumed=self.provenance.assumed,
+            notes=(notes + "; " if notes else "") + f"overridden: {changed}",
+        )
         return ParameterSet.from_mapping(values, name=f"{self.name} (modified)", provenance=prov)
 
     # -- views -----------------------------------------------------------------------------
@@ -170,17 +195,24 @@ class ParameterSet:
             ``1/k_sr + 1/k_sb = 1/k_s``, ``1/c_sr + 1/c_sb = 1/c_s``, each side as
             the equivalent mass [kg], stiffness [N/m] or damping [N s/m].
         """
+
         def series(a: float, b: float) -> float:
             return 1.0 / (1.0 / a + 1.0 / b) if a > 0 and b > 0 else 0.0
 
         return {
             "hub_mass + ring_mass = unsprung_mass": (self.hub_mass + self.ring_mass, self.unsprung_mass),
-            "sidewall_stiffness in series with contact_stiffness = tire_stiffness":
-                (series(self.sidewall_stiffness, self.contact_stiffness), self.tire_stiffness),
-            "strut_stiffness in series with bushing_stiffness = suspension_stiffness":
-                (series(self.strut_stiffness, self.bushing_stiffness), self.suspension_stiffness),
-            "strut_damping in series with bushing_damping = suspension_damping":
-                (series(self.strut_damping, self.bushing_damping), self.suspension_damping),
+            "sidewall_stiffness in series with contact_stiffness = tire_stiffness": (
+                series(self.sidewall_stiffness, self.contact_stiffness),
+                self.tire_stiffness,
+            ),
+            "strut_stiffness in series with bushing_stiffness = suspension_stiffness": (
+                series(self.strut_stiffness, self.bushing_stiffness),
+                self.suspension_stiffness,
+            ),
+            "strut_damping in series with bushing_damping = suspension_damping": (
+                series(self.strut_damping, self.bushing_damping),
+                self.suspension_damping,
+            ),
         }
 
     def check_identities(self, tolerance: float = IDENTITY_TOLERANCE) -> list[str]:
@@ -192,25 +224,41 @@ class ParameterSet:
         for identity, (lhs, rhs) in self.identity_errors().items():
             rel = abs(lhs - rhs) / rhs if rhs else math.inf
             if rel > tolerance:
-                messages.append(f"parameter set '{self.name}': {identity} does not hold: "
-                                f"{lhs:.6g} vs {rhs:.6g} ({rel:.2%} off, tolerance {tolerance:.1%})")
+                messages.append(
+                    f"parameter set '{self.name}': {identity} does not hold: "
+                    f"{lhs:.6g} vs {rhs:.6g} ({rel:.2%} off, tolerance {tolerance:.1%})"
+                )
         for message in messages:
             warnings.warn(message, ParameterWarning, stacklevel=3)
         return messages
 
     def to_dict(self) -> dict[str, Any]:
         """A TOML/JSON-ready dict: name, provenance and values."""
-        return {"name": self.name,
-                "provenance": {"source": self.provenance.source, "assumed": list(self.provenance.assumed),
-                               "notes": self.provenance.notes},
-                "parameters": self.values()}
+        return {
+            "name": self.name,
+            "provenance": {
+                "source": self.provenance.source,
+                "assumed": list(self.provenance.assumed),
+                "notes": self.provenance.notes,
+            },
+            "parameters": self.values(),
+        }
 
     def to_frame(self):
         """The values as a :class:`pandas.DataFrame` with symbol, unit, meaning and provenance."""
         import pandas as pd
 
-        rows = [{"name": k, "symbol": s, "value": getattr(self, k), "unit": u, "meaning": m,
-                 "assumed": k in self.provenance.assumed} for k, (s, u, m) in SYMBOLS.items()]
+        rows = [
+            {
+                "name": k,
+                "symbol": s,
+                "value": getattr(self, k),
+                "unit": u,
+                "meaning": m,
+                "assumed": k in self.provenance.assumed,
+            }
+            for k, (s, u, m) in SYMBOLS.items()
+        ]
         return pd.DataFrame(rows).set_index("name")
 
 
@@ -219,7 +267,7 @@ class ParameterSet:
 BUILT_IN = ("c-class", "test-vehicle-front")
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def get_parameter_set(name: str) -> ParameterSet:
     """Return a built-in parameter set by name (``"c-class"``, ``"test-vehicle-front"``).
 
@@ -232,7 +280,7 @@ def get_parameter_set(name: str) -> ParameterSet:
         raise unknown_name_error("parameter set", name, BUILT_IN)
     from importlib.resources import files
 
-    text = files("quartercar").joinpath("data", f"{name}.toml").read_text(encoding="utf-8")
+    text = (files("quartercar") / "data" / f"{name}.toml").read_text(encoding="utf-8")
     return parameters_from_dict(tomllib.loads(text), where=f"built-in set '{name}'")
 
 
@@ -273,8 +321,11 @@ def parameters_from_dict(data: Mapping[str, Any], where: str) -> ParameterSet:
     assumed = prov_data.get("assumed", [])
     if not isinstance(assumed, list) or not all(isinstance(a, str) for a in assumed):
         raise InputError(f"provenance.assumed in {where} must be a list of parameter names")
-    provenance = Provenance(source=str(prov_data.get("source", default_source)),
-                            assumed=tuple(assumed), notes=str(prov_data.get("notes", "")))
+    provenance = Provenance(
+        source=str(prov_data.get("source", default_source)),
+        assumed=tuple(assumed),
+        notes=str(prov_data.get("notes", "")),
+    )
     return ParameterSet.from_mapping(values, name=name, provenance=provenance, where=where)
 
 
@@ -317,8 +368,9 @@ def save_parameters(parameters: ParameterSet, path: str | Path, *, overwrite: bo
     return path
 
 
-def resolve_parameters(spec: str | Path | Mapping[str, Any] | ParameterSet, where: str = "",
-                       base_dir: str | Path | None = None) -> ParameterSet:
+def resolve_parameters(
+    spec: str | Path | Mapping[str, Any] | ParameterSet, where: str = "", base_dir: str | Path | None = None
+) -> ParameterSet:
     """Turn a built-in name, a TOML path, a table or a :class:`ParameterSet` into a set.
 
     A table is either a parameter document (``{name, provenance, parameters = {...}}``, as
@@ -333,12 +385,18 @@ def resolve_parameters(spec: str | Path | Mapping[str, Any] | ParameterSet, wher
             return parameters_from_dict(spec, where=where or "parameter table")
         spec = dict(spec)
         base = spec.pop("base", None)
-        return parameters_from_dict({"parameters": spec, **({"base": base} if base else {}),
-                                     "name": str(base or "user") + (" (modified)" if base and spec else "")},
-                                    where=where or "parameter table")
+        return parameters_from_dict(
+            {
+                "parameters": spec,
+                **({"base": base} if base else {}),
+                "name": str(base or "user") + (" (modified)" if base and spec else ""),
+            },
+            where=where or "parameter table",
+        )
     if not isinstance(spec, (str, Path)):
-        raise InputError(f"{where or 'parameters'}: a built-in name, a .toml path, a table or a ParameterSet, "
-                         f"got {spec!r}")
+        raise InputError(
+            f"{where or 'parameters'}: a built-in name, a .toml path, a table or a ParameterSet, got {spec!r}"
+        )
     text = str(spec)
     if text in BUILT_IN:
         return get_parameter_set(text)

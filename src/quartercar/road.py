@@ -17,9 +17,23 @@ import numpy as np
 from .errors import InputError, check_finite_number, unknown_name_error
 from .specs import DEFAULT_N_MIN, EVENT_KINDS
 
-__all__ = ["REFERENCE_WAVENUMBER", "ISO8608_CLASSES", "class_gd_n0", "class_limits", "RoadRoughness", "RoadInput",
-           "DEFAULT_N_MIN", "SYNTHESIS_METHODS", "white_velocity_road", "harmonic_road", "synthesize_road",
-           "EVENT_KINDS", "event_road", "profile_road", "load_profile_csv"]
+__all__ = [
+    "REFERENCE_WAVENUMBER",
+    "ISO8608_CLASSES",
+    "class_gd_n0",
+    "class_limits",
+    "RoadRoughness",
+    "RoadInput",
+    "DEFAULT_N_MIN",
+    "SYNTHESIS_METHODS",
+    "white_velocity_road",
+    "harmonic_road",
+    "synthesize_road",
+    "EVENT_KINDS",
+    "event_road",
+    "profile_road",
+    "load_profile_csv",
+]
 
 #: Reference spatial frequency n0 [cycles/m].
 REFERENCE_WAVENUMBER = 0.1
@@ -77,18 +91,20 @@ class RoadRoughness:
         check_finite_number(self.n_min, "n_min [cycles/m]", minimum=0.0)
 
     @classmethod
-    def from_class(cls, road_class: str, speed_mps: float, n_min: float = DEFAULT_N_MIN) -> "RoadRoughness":
+    def from_class(cls, road_class: str, speed_mps: float, n_min: float = DEFAULT_N_MIN) -> RoadRoughness:
         """The geometric-mean level of an ISO 8608 class."""
         return cls(class_gd_n0(road_class), speed_mps, f"ISO 8608 class {str(road_class).upper()}", n_min)
 
     @classmethod
-    def from_settings(cls, road_class: str | None, gd_n0: float | None, speed_mps: float,
-                      n_min: float = DEFAULT_N_MIN) -> "RoadRoughness":
+    def from_settings(
+        cls, road_class: str | None, gd_n0: float | None, speed_mps: float, n_min: float = DEFAULT_N_MIN
+    ) -> RoadRoughness:
         """From a class letter or a ``G_d(n0)`` value (exactly one of them)."""
         if (road_class is None) == (gd_n0 is None):
             raise InputError("give exactly one of road class (e.g. 'C') and gd_n0 [m^3]")
         if road_class is not None:
             return cls.from_class(road_class, speed_mps, n_min)
+        assert gd_n0 is not None
         return cls(gd_n0, speed_mps, f"G_d(n0) = {gd_n0:.4g} m^3", n_min)
 
     @property
@@ -102,8 +118,13 @@ class RoadRoughness:
         return (2.0 * math.pi * REFERENCE_WAVENUMBER) ** 2 * self.gd_n0 * self.speed_mps
 
     def to_dict(self) -> dict:
-        return {"gd_n0_m3": self.gd_n0, "speed_mps": self.speed_mps, "label": self.label,
-                "n_min_cycles_per_m": self.n_min, "velocity_psd_m2_s2_hz": self.velocity_psd}
+        return {
+            "gd_n0_m3": self.gd_n0,
+            "speed_mps": self.speed_mps,
+            "label": self.label,
+            "n_min_cycles_per_m": self.n_min,
+            "velocity_psd_m2_s2_hz": self.velocity_psd,
+        }
 
 
 # -- time-domain synthesis ------------------------------------------------------------------------
@@ -180,8 +201,14 @@ def white_velocity_road(roughness: RoadRoughness, n_steps: int, step_s: float, s
     return _from_displacement(z, step_s, {"method": "white-velocity", "seed": seed, **roughness.to_dict()})
 
 
-def harmonic_road(roughness: RoadRoughness, n_steps: int, step_s: float, seed: int,
-                  n_max: float | None = None, f_max_hz: float = 500.0) -> RoadInput:
+def harmonic_road(
+    roughness: RoadRoughness,
+    n_steps: int,
+    step_s: float,
+    seed: int,
+    n_max: float | None = None,
+    f_max_hz: float = 500.0,
+) -> RoadInput:
     """Random-phase harmonic (inverse-FFT) displacement profile of PSD ``G_d(n0) (n/n0)^-2``.
 
     Parameters
@@ -204,10 +231,14 @@ def harmonic_road(roughness: RoadRoughness, n_steps: int, step_s: float, seed: i
     """
     _check_synthesis(n_steps, step_s)
     v, n_min = roughness.speed_mps, roughness.n_min
-    n_max = 1.1 * f_max_hz / v if n_max is None else check_finite_number(n_max, "n_max [cycles/m]", strictly_positive=True)
+    n_max = (
+        1.1 * f_max_hz / v if n_max is None else check_finite_number(n_max, "n_max [cycles/m]", strictly_positive=True)
+    )
     if n_max * v * step_s >= 0.5:
-        raise InputError(f"n_max = {n_max:g} cycles/m at {v:g} m/s is {n_max * v:g} Hz, above the plant Nyquist "
-                         f"frequency {0.5 / step_s:g} Hz; lower n_max or the plant step")
+        raise InputError(
+            f"n_max = {n_max:g} cycles/m at {v:g} m/s is {n_max * v:g} Hz, above the plant Nyquist "
+            f"frequency {0.5 / step_s:g} Hz; lower n_max or the plant step"
+        )
     length = v * n_steps * step_s
     dn = 1.0 / length
     k = np.arange(n_steps // 2 + 1)
@@ -231,8 +262,9 @@ def _check_synthesis(n_steps: int, step_s: float) -> None:
     check_finite_number(step_s, "plant step [s]", strictly_positive=True)
 
 
-def synthesize_road(method: str, roughness: RoadRoughness, n_steps: int, step_s: float, seed: int,
-                    **options) -> RoadInput:
+def synthesize_road(
+    method: str, roughness: RoadRoughness, n_steps: int, step_s: float, seed: int, **options
+) -> RoadInput:
     """Dispatch to :func:`white_velocity_road` (``"white-velocity"``) or :func:`harmonic_road` (``"harmonic"``)."""
     if method == "white-velocity":
         return white_velocity_road(roughness, n_steps, step_s, seed, **options)
@@ -244,9 +276,19 @@ def synthesize_road(method: str, roughness: RoadRoughness, n_steps: int, step_s:
 # -- deterministic events and measured profiles ----------------------------------------------------
 
 
-def event_road(kind: str, n_steps: int, step_s: float, speed_mps: float, *, height_m: float = 0.05,
-               length_m: float = 0.5, start_s: float = 0.5, frequency_hz: float = 1.0,
-               end_frequency_hz: float = 100.0, amplitude_m: float = 0.01) -> RoadInput:
+def event_road(
+    kind: str,
+    n_steps: int,
+    step_s: float,
+    speed_mps: float,
+    *,
+    height_m: float = 0.05,
+    length_m: float = 0.5,
+    start_s: float = 0.5,
+    frequency_hz: float = 1.0,
+    end_frequency_hz: float = 100.0,
+    amplitude_m: float = 0.01,
+) -> RoadInput:
     """A deterministic road event as held velocity.
 
     Parameters
@@ -278,13 +320,30 @@ def event_road(kind: str, n_steps: int, step_s: float, speed_mps: float, *, heig
         total = t[-1]
         rate = np.log(f2 / f1) / total
         z = amplitude_m * np.sin(2 * np.pi * f1 * (np.expm1(rate * t) / rate if rate else t))
-    return _from_displacement(z, step_s, {"method": kind, "speed_mps": v, "height_m": height_m,
-                                          "length_m": length_m, "start_s": start_s, "frequency_hz": frequency_hz,
-                                          "end_frequency_hz": end_frequency_hz, "amplitude_m": amplitude_m})
+    return _from_displacement(
+        z,
+        step_s,
+        {
+            "method": kind,
+            "speed_mps": v,
+            "height_m": height_m,
+            "length_m": length_m,
+            "start_s": start_s,
+            "frequency_hz": frequency_hz,
+            "end_frequency_hz": end_frequency_hz,
+            "amplitude_m": amplitude_m,
+        },
+    )
 
 
-def profile_road(distance_m: np.ndarray, elevation_m: np.ndarray, n_steps: int, step_s: float,
-                 speed_mps: float, source: str = "profile") -> RoadInput:
+def profile_road(
+    distance_m: np.ndarray,
+    elevation_m: np.ndarray,
+    n_steps: int,
+    step_s: float,
+    speed_mps: float,
+    source: str = "profile",
+) -> RoadInput:
     """A measured profile (distance, elevation) resampled in distance at ``v h`` and driven at ``v``.
 
     Raises
@@ -303,12 +362,15 @@ def profile_road(distance_m: np.ndarray, elevation_m: np.ndarray, n_steps: int, 
         raise InputError(f"{source}: non-finite value in data row {bad[0] + 1}")
     steps = np.flatnonzero(np.diff(x) <= 0)
     if steps.size:
-        raise InputError(f"{source}: distance must increase strictly; data row {steps[0] + 2} "
-                         f"({x[steps[0] + 1]:g} m) does not")
+        raise InputError(
+            f"{source}: distance must increase strictly; data row {steps[0] + 2} ({x[steps[0] + 1]:g} m) does not"
+        )
     needed = v * n_steps * step_s
     if x[-1] - x[0] < needed:
-        raise InputError(f"{source}: profile covers {x[-1] - x[0]:g} m but {needed:g} m are needed "
-                         f"({n_steps * step_s:g} s at {v:g} m/s)")
+        raise InputError(
+            f"{source}: profile covers {x[-1] - x[0]:g} m but {needed:g} m are needed "
+            f"({n_steps * step_s:g} s at {v:g} m/s)"
+        )
     xs = x[0] + v * step_s * np.arange(n_steps + 1)
     return _from_displacement(np.interp(xs, x, z), step_s, {"method": "profile", "source": source, "speed_mps": v})
 
@@ -320,7 +382,7 @@ def load_profile_csv(path, n_steps: int, step_s: float, speed_mps: float) -> Roa
     path = Path(path)
     if not path.is_file():
         raise InputError(f"road profile '{path}' does not exist")
-    rows = []
+    rows: list[tuple[float, float]] = []
     for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
         cells = [c.strip() for c in line.replace(";", ",").split(",") if c.strip()]
         if not cells or line.lstrip().startswith("#"):
@@ -333,7 +395,7 @@ def load_profile_csv(path, n_steps: int, step_s: float, speed_mps: float) -> Roa
             raise InputError(f"{path}, line {number}: non-numeric cell in {line!r}") from None
         if len(values) != 2:
             raise InputError(f"{path}, line {number}: expected 2 columns (distance, elevation), got {len(values)}")
-        rows.append(values)
+        rows.append((values[0], values[1]))
     if len(rows) < 2:
         raise InputError(f"{path}: fewer than 2 data rows")
     data = np.array(rows)

@@ -33,8 +33,9 @@ def load_scenario(source: str | Path | Mapping[str, Any] | Case) -> Case:
     return Case.from_toml(source)
 
 
-def simulate(scenario: Case | str | Path | Mapping[str, Any], progress: bool | None = False,
-             prepared: tuple | None = None):
+def simulate(
+    scenario: Case | str | Path | Mapping[str, Any], progress: bool | None = False, prepared: tuple | None = None
+):
     """Run a case (a :class:`Case`, a TOML path or a dict) and return its signals.
 
     Examples

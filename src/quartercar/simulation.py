@@ -26,8 +26,8 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Sequence
 
 import numpy as np
 import scipy.linalg
@@ -37,8 +37,16 @@ from .road import RoadInput
 from .specs import _REL, LoopSettings
 from .statespace import Model
 
-__all__ = ["LoopSettings", "ActuatorLimits", "SimulationResult", "discretize", "LiftedPlant", "simulate_loop",
-           "simulate_switched_loop", "DEFAULT_OUTPUTS"]
+__all__ = [
+    "LoopSettings",
+    "ActuatorLimits",
+    "SimulationResult",
+    "discretize",
+    "LiftedPlant",
+    "simulate_loop",
+    "simulate_switched_loop",
+    "DEFAULT_OUTPUTS",
+]
 
 #: Signals recorded by default at the plant rate.
 DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force")
@@ -177,8 +185,9 @@ def _recursion_python(lifted, road_force, controller, limits, period_s, progress
         x = lifted.phi_period @ x + lifted.g_old * u_old + lifted.g_new * u_new + road_force[k]
         if k % 1000 == 999:
             if not np.all(np.abs(x) < limit):
-                raise InputError(f"the closed loop diverged: state magnitude {np.abs(x).max():.3g} at "
-                                 f"t = {(k + 1) * period_s:.6g} s")
+                raise InputError(
+                    f"the closed loop diverged: state magnitude {np.abs(x).max():.3g} at t = {(k + 1) * period_s:.6g} s"
+                )
             if bar is not None:
                 bar.update(1000)
     if bar is not None:
@@ -277,11 +286,13 @@ class SimulationResult:
         """The named signal after the transient."""
         start = int(round(self.transient_s * self.sample_rate_hz))
         if start >= self.n_samples:
-            raise InputError(f"the transient ({self.transient_s:g} s) is as long as the record "
-                             f"({self.n_samples / self.sample_rate_hz:g} s)")
+            raise InputError(
+                f"the transient ({self.transient_s:g} s) is as long as the record "
+                f"({self.n_samples / self.sample_rate_hz:g} s)"
+            )
         return self.signals[name][start:]
 
-    def decimate(self, rate_hz: float, anti_alias: bool = True) -> "SimulationResult":
+    def decimate(self, rate_hz: float, anti_alias: bool = True) -> SimulationResult:
         """Resample to ``rate_hz`` (an integer divisor of the sample rate).
 
         With ``anti_alias`` a zero-phase FIR low-pass (``scipy.signal.decimate``, Hamming
@@ -294,8 +305,9 @@ class SimulationResult:
         factor = self.sample_rate_hz / rate_hz
         q = int(round(factor))
         if q < 1 or abs(factor - q) > 1e-9 * factor:
-            raise InputError(f"analysis rate {rate_hz:g} Hz must divide the sample rate {self.sample_rate_hz:g} Hz "
-                             f"by a whole number")
+            raise InputError(
+                f"analysis rate {rate_hz:g} Hz must divide the sample rate {self.sample_rate_hz:g} Hz by a whole number"
+            )
         signals = {}
         for name, x in self.signals.items():
             if q == 1:
@@ -310,9 +322,14 @@ class SimulationResult:
                 signals[name] = y
             else:
                 signals[name] = x[::q].copy()
-        return SimulationResult(signals, self.sample_rate_hz / q, self.commands, self.control_rate_hz,
-                                self.transient_s, {**self.settings, "decimated_to_hz": self.sample_rate_hz / q,
-                                                   "anti_alias": anti_alias})
+        return SimulationResult(
+            signals,
+            self.sample_rate_hz / q,
+            self.commands,
+            self.control_rate_hz,
+            self.transient_s,
+            {**self.settings, "decimated_to_hz": self.sample_rate_hz / q, "anti_alias": anti_alias},
+        )
 
     def to_frame(self):
         """Signals as a :class:`pandas.DataFrame` indexed by time [s]."""
@@ -348,8 +365,14 @@ def _reconstruct(lifted: list, active: np.ndarray, X, u_old, u_new, segments, n_
     outputs = lifted[0].outputs
     p = len(outputs)
     # per map, once: (N, p, n + 2) state maps, (N, p, N) road maps, and the periods it is in force
-    maps = [(np.column_stack([m.out_state, m.out_old, m.out_new]).reshape(N, p, -1), m.out_road.reshape(N, p, N),
-             np.flatnonzero(active == index)) for index, m in enumerate(lifted)]
+    maps = [
+        (
+            np.column_stack([m.out_state, m.out_old, m.out_new]).reshape(N, p, -1),
+            m.out_road.reshape(N, p, N),
+            np.flatnonzero(active == index),
+        )
+        for index, m in enumerate(lifted)
+    ]
     signals = {}
     for j, name in enumerate(outputs):
         block = np.empty((K, N))  # this allocation is the output signal itself
@@ -357,7 +380,7 @@ def _reconstruct(lifted: list, active: np.ndarray, X, u_old, u_new, segments, n_
             state_map, road_map, _ = maps[0]
             block[:] = sampled @ state_map[:, j, :].T
             for a in range(0, K, rows):
-                block[a:a + rows] += segments[a:a + rows] @ road_map[:, j, :].T
+                block[a : a + rows] += segments[a : a + rows] @ road_map[:, j, :].T
         else:
             for state_map, road_map, periods in maps:
                 if periods.size:
@@ -376,10 +399,16 @@ def _check_road(road: RoadInput, loop: LoopSettings) -> np.ndarray:
     return w
 
 
-def simulate_switched_loop(plants: Sequence[Model], controller, road: RoadInput, loop: LoopSettings,
-                           outputs: Sequence[str] = ("body_acc", "susp_defl", "tire_load", "damper_force"),
-                           transient_s: float = 2.0, progress: bool | None = False,
-                           settings: dict | None = None) -> SimulationResult:
+def simulate_switched_loop(
+    plants: Sequence[Model],
+    controller,
+    road: RoadInput,
+    loop: LoopSettings,
+    outputs: Sequence[str] = ("body_acc", "susp_defl", "tire_load", "damper_force"),
+    transient_s: float = 2.0,
+    progress: bool | None = False,
+    settings: dict | None = None,
+) -> SimulationResult:
     """The sampled-data loop for a controller that switches between linear plants (semi-active dampers).
 
     Parameters
@@ -400,8 +429,10 @@ def simulate_switched_loop(plants: Sequence[Model], controller, road: RoadInput,
     """
     w = _check_road(road, loop)
     if loop.delay_steps % loop.steps_per_period:
-        raise InputError(f"a switched (semi-active) loop needs a delay of whole control periods; got "
-                         f"{loop.delay_s:g} s with a period of {loop.control_period_s:g} s")
+        raise InputError(
+            f"a switched (semi-active) loop needs a delay of whole control periods; got "
+            f"{loop.delay_s:g} s with a period of {loop.control_period_s:g} s"
+        )
     names = plants[0].state_names
     for plant in plants[1:]:
         if plant.state_names != names:
@@ -423,8 +454,9 @@ def simulate_switched_loop(plants: Sequence[Model], controller, road: RoadInput,
         X[k] = x
         level = int(controller.command(k * period, x.copy()))
         if not 0 <= level < len(plants):
-            raise InputError(f"the controller chose level {level} at t = {k * period:.6g} s; "
-                             f"there are {len(plants)} plants")
+            raise InputError(
+                f"the controller chose level {level} at t = {k * period:.6g} s; there are {len(plants)} plants"
+            )
         levels[k] = level
         active[k] = levels[k - q] if k >= q else initial  # a choice takes effect q periods later
         maps = lifted[active[k]]
@@ -435,14 +467,22 @@ def simulate_switched_loop(plants: Sequence[Model], controller, road: RoadInput,
         bar.close()
     zeros = np.zeros(K)
     signals = _reconstruct(lifted, active, X, zeros, zeros, segments, w.size)
-    return SimulationResult(signals, 1.0 / loop.plant_step_s, levels.astype(float), loop.control_rate_hz,
-                            transient_s, dict(settings or {}))
+    return SimulationResult(
+        signals, 1.0 / loop.plant_step_s, levels.astype(float), loop.control_rate_hz, transient_s, dict(settings or {})
+    )
 
 
-def simulate_loop(plant: Model, controller, road: RoadInput, loop: LoopSettings,
-                  outputs: Sequence[str] = DEFAULT_OUTPUTS, limits: ActuatorLimits | None = None,
-                  transient_s: float = 2.0, progress: bool | None = False,
-                  settings: dict | None = None) -> SimulationResult:
+def simulate_loop(
+    plant: Model,
+    controller,
+    road: RoadInput,
+    loop: LoopSettings,
+    outputs: Sequence[str] = DEFAULT_OUTPUTS,
+    limits: ActuatorLimits | None = None,
+    transient_s: float = 2.0,
+    progress: bool | None = False,
+    settings: dict | None = None,
+) -> SimulationResult:
     """Run the sampled-data loop over the whole road record.
 
     Parameters
@@ -497,18 +537,27 @@ def simulate_loop(plant: Model, controller, road: RoadInput, loop: LoopSettings,
                 f"the closed loop is unstable at {loop.control_rate_hz:g} Hz with delay {loop.delay_s:g} s: "
                 f"discrete pole {worst.real:.4f}{worst.imag:+.4f}j has |z| = {abs(worst):.4f} >= 1 "
                 f"(growth x{abs(worst) ** (1 / period):.3g} per second); raise the control rate, reduce the delay "
-                "or the gains")
-        X, U = _compiled_recursion()(lifted.phi_period, lifted.g_old, lifted.g_new, road_force, gain,
-                                     lifted.delay_periods, limits.force_limit_n or 0.0,
-                                     (limits.rate_limit_n_per_s or 0.0) * period)
+                "or the gains"
+            )
+        X, U = _compiled_recursion()(
+            lifted.phi_period,
+            lifted.g_old,
+            lifted.g_new,
+            road_force,
+            gain,
+            lifted.delay_periods,
+            limits.force_limit_n or 0.0,
+            (limits.rate_limit_n_per_s or 0.0) * period,
+        )
         if not np.all(np.isfinite(X)) or np.abs(X).max() > 1e12:
             raise InputError("the closed loop diverged (saturated loop with unstable linear part)")
     else:
         X, U = _recursion_python(lifted, road_force, controller, limits, period, progress)
     del road_force  # control-rate data no longer needed: keep the peak memory near the outputs
     q = lifted.delay_periods
-    u_new = np.concatenate([np.zeros(q), U[:K - q]]) if q else U
-    u_old = np.concatenate([np.zeros(q + 1), U[:K - q - 1]])
+    u_new = np.concatenate([np.zeros(q), U[: K - q]]) if q else U
+    u_old = np.concatenate([np.zeros(q + 1), U[: K - q - 1]])
     signals = _reconstruct([lifted], np.zeros(K, dtype=int), X, u_old, u_new, segments, n_samples)
-    return SimulationResult(signals, 1.0 / loop.plant_step_s, U, loop.control_rate_hz, transient_s,
-                            dict(settings or {}))
+    return SimulationResult(
+        signals, 1.0 / loop.plant_step_s, U, loop.control_rate_hz, transient_s, dict(settings or {})
+    )

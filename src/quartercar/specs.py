@@ -15,15 +15,36 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any, ClassVar, TypeVar
 
 from .errors import InputError, check_finite_number, unknown_name_error
 
-__all__ = ["Spec", "option", "RoadSpec", "ActuatorSpec", "LoopSettings", "RunSpec", "LqrWeights", "ControllerSpec",
-           "WeightedSpec", "LqrSpec", "MpcSpec", "DamperSpec", "SemiActiveSpec", "PythonSpec", "DEFAULT_N_MIN",
-           "DEFAULT_BANDWIDTH_RAD_S", "DEFAULT_FORCE_LIMIT_N", "DEFAULT_WEIGHTS", "ROAD_METHODS", "EVENT_KINDS",
-           "ACTUATOR_KINDS", "ROAD_CLASSES", "MODEL_NAMES",
-           "model_name"]
+__all__ = [
+    "Spec",
+    "option",
+    "RoadSpec",
+    "ActuatorSpec",
+    "LoopSettings",
+    "RunSpec",
+    "LqrWeights",
+    "ControllerSpec",
+    "WeightedSpec",
+    "LqrSpec",
+    "MpcSpec",
+    "DamperSpec",
+    "SemiActiveSpec",
+    "PythonSpec",
+    "DEFAULT_N_MIN",
+    "DEFAULT_BANDWIDTH_RAD_S",
+    "DEFAULT_FORCE_LIMIT_N",
+    "DEFAULT_WEIGHTS",
+    "ROAD_METHODS",
+    "EVENT_KINDS",
+    "ACTUATOR_KINDS",
+    "ROAD_CLASSES",
+    "MODEL_NAMES",
+    "model_name",
+]
 
 #: Default lowest spatial frequency of the road [cycles/m] (longest wavelength ~91 m), the
 #: cut-off of the usual filtered-white-noise road model.
@@ -40,6 +61,7 @@ ROAD_METHODS = ("white-velocity", "harmonic", "event", "profile")
 EVENT_KINDS = ("bump", "pothole", "step", "sine", "swept-sine")
 ACTUATOR_KINDS = ("ideal", "first-order")
 _REL = 1e-9  # tolerance for "a whole multiple of the plant step"
+_S = TypeVar("_S", bound="Spec")
 
 
 def model_name(name: object, where: str = "") -> str:
@@ -50,13 +72,25 @@ def model_name(name: object, where: str = "") -> str:
     return text
 
 
-def option(default: Any = None, unit: str = "", help: str = "", *, flag: str | None = None, key: str | None = None,
-           factory: Any = None) -> Any:
+def option(
+    default: Any = None,
+    unit: str = "",
+    help: str = "",
+    *,
+    flag: str | None = None,
+    key: str | None = None,
+    factory: Any = None,
+) -> Any:
     """A spec field with its unit, meaning, optional CLI flag and TOML key (when it differs from the name)."""
     metadata = {"unit": unit, "help": help, "flag": flag, "key": key}
     if factory is not None:
         return field(default_factory=factory, metadata=metadata)
     return field(default=default, metadata=metadata)
+
+
+def _default(f: dataclasses.Field) -> Any:
+    factory: Any = f.default_factory
+    return f.default if f.default is not dataclasses.MISSING else factory()
 
 
 def _is_int(value: object) -> bool:
@@ -104,7 +138,7 @@ class Spec:
         return {(f.metadata.get("key") or f.name): f.name for f in dataclasses.fields(cls)}
 
     @classmethod
-    def from_table(cls, table: Mapping[str, Any], where: str = "") -> "Spec":
+    def from_table(cls: type[_S], table: Mapping[str, Any], where: str = "") -> _S:
         """The spec of a parsed TOML table; unknown keys are errors naming the nearest one."""
         place = f"{where}: " if where else ""
         if not isinstance(table, Mapping):
@@ -131,7 +165,7 @@ class Spec:
             out[f.metadata.get("key") or f.name] = list(value) if isinstance(value, tuple) else value
         return out
 
-    def replace(self, **changes: Any) -> "Spec":
+    def replace(self: _S, **changes: Any) -> _S:
         """A checked copy with ``changes`` (field names)."""
         names = {f.name for f in dataclasses.fields(self)}
         for name in changes:
@@ -144,17 +178,24 @@ class Spec:
         """Key, default, unit and meaning of every field (for reference docs and CLI help)."""
         rows = []
         for f in dataclasses.fields(cls):
-            default = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
-            rows.append({"key": f.metadata.get("key") or f.name, "name": f.name, "default": default,
-                         "unit": f.metadata.get("unit", ""), "meaning": f.metadata.get("help", ""),
-                         "flag": f.metadata.get("flag")})
+            default = _default(f)
+            rows.append(
+                {
+                    "key": f.metadata.get("key") or f.name,
+                    "name": f.name,
+                    "default": default,
+                    "unit": f.metadata.get("unit", ""),
+                    "meaning": f.metadata.get("help", ""),
+                    "flag": f.metadata.get("flag"),
+                }
+            )
         return rows
 
     @classmethod
     def default_of(cls, name: str) -> Any:
         for f in dataclasses.fields(cls):
             if f.name == name:
-                return f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
+                return _default(f)
         raise KeyError(name)
 
 
@@ -165,16 +206,23 @@ class RoadSpec(Spec):
 
     TABLE: ClassVar[str] = "road"
 
-    road_class: str | None = option("C", "", "ISO 8608 road class A-H (geometric-mean level)", key="class",
-                                    flag="--road-class")
-    gd_n0: float | None = option(None, "m^3", "road displacement PSD G_d(n0) at n0 = 0.1 cycles/m (instead of class)",
-                                 flag="--gd-n0")
+    road_class: str | None = option(
+        "C", "", "ISO 8608 road class A-H (geometric-mean level)", key="class", flag="--road-class"
+    )
+    gd_n0: float | None = option(
+        None, "m^3", "road displacement PSD G_d(n0) at n0 = 0.1 cycles/m (instead of class)", flag="--gd-n0"
+    )
     speed_mps: float = option(20.0, "m/s", "vehicle speed", flag="--speed")
     method: str = option("white-velocity", "", "white-velocity | harmonic | event | profile")
-    n_min: float = option(DEFAULT_N_MIN, "cycles/m", "road low-frequency cut-off, a first-order high-pass on the road "
-                                                   "velocity; 0 for white velocity", flag="--n-min")
-    n_max: float | None = option(None, "cycles/m", "highest spatial frequency of the harmonic synthesis "
-                                                    "(default 1.1 x 500 Hz / v)")
+    n_min: float = option(
+        DEFAULT_N_MIN,
+        "cycles/m",
+        "road low-frequency cut-off, a first-order high-pass on the road velocity; 0 for white velocity",
+        flag="--n-min",
+    )
+    n_max: float | None = option(
+        None, "cycles/m", "highest spatial frequency of the harmonic synthesis (default 1.1 x 500 Hz / v)"
+    )
     event: str = option("bump", "", "event kind: bump | pothole | step | sine | swept-sine")
     height_m: float = option(0.05, "m", "bump height / pothole depth / step height")
     length_m: float = option(0.5, "m", "bump or pothole length")
@@ -200,14 +248,13 @@ class RoadSpec(Spec):
         elif self.method == "event":
             self._choice("event", EVENT_KINDS)
         elif self.profile is None:
-            raise InputError("[road] method = \"profile\" needs profile = \"path/to/profile.csv\"")
+            raise InputError('[road] method = "profile" needs profile = "path/to/profile.csv"')
 
     @classmethod
-    def from_table(cls, table: Mapping[str, Any], where: str = "") -> "RoadSpec":
-        table = dict(table) if isinstance(table, Mapping) else table
-        if isinstance(table, dict) and "gd_n0" in table and "class" not in table:
-            table["class"] = None  # a level given as G_d(n0) replaces the default class
-        return super().from_table(table, where)  # type: ignore[return-value]
+    def from_table(cls: type[_S], table: Mapping[str, Any], where: str = "") -> _S:
+        if isinstance(table, Mapping) and "gd_n0" in table and "class" not in table:
+            table = {**table, "class": None}  # a level given as G_d(n0) replaces the default class
+        return Spec.from_table.__func__(cls, table, where)  # type: ignore[attr-defined]
 
     @property
     def is_random(self) -> bool:
@@ -229,9 +276,12 @@ class ActuatorSpec(Spec):
 
     TABLE: ClassVar[str] = "actuator"
 
-    kind: str = option("ideal", "", "ideal actuator (force = command) or first-order lag w_a/(s+w_a)", flag="--actuator")
-    bandwidth_rad_s: float = option(DEFAULT_BANDWIDTH_RAD_S, "rad/s", "first-order actuator bandwidth w_a",
-                                    flag="--actuator-bandwidth")
+    kind: str = option(
+        "ideal", "", "ideal actuator (force = command) or first-order lag w_a/(s+w_a)", flag="--actuator"
+    )
+    bandwidth_rad_s: float = option(
+        DEFAULT_BANDWIDTH_RAD_S, "rad/s", "first-order actuator bandwidth w_a", flag="--actuator-bandwidth"
+    )
     force_limit_n: float | None = option(None, "N", "saturation |u| <= F_max of every command")
     rate_limit_n_per_s: float | None = option(None, "N/s", "rate limit of the command")
 
@@ -254,8 +304,10 @@ def _whole_steps(value_s: float, step_s: float, what: str, allow_zero: bool) -> 
     steps = int(round(ratio))
     if abs(ratio - steps) > _REL * max(1.0, ratio) or (steps == 0 and not allow_zero):
         low, high = max(math.floor(ratio), 0 if allow_zero else 1), max(math.ceil(ratio), 1)
-        raise InputError(f"{what} = {value_s:.6g} s is not a whole multiple of the plant step {step_s:g} s; "
-                         f"nearest valid: {low * step_s:.6g} s ({low} steps) or {high * step_s:.6g} s ({high} steps)")
+        raise InputError(
+            f"{what} = {value_s:.6g} s is not a whole multiple of the plant step {step_s:g} s; "
+            f"nearest valid: {low * step_s:.6g} s ({low} steps) or {high * step_s:.6g} s ({high} steps)"
+        )
     return steps
 
 
@@ -276,16 +328,17 @@ class LoopSettings(Spec):
     --------
     >>> LoopSettings(1000.0).steps_per_period
     10
-    >>> LoopSettings(3000.0)
+    >>> LoopSettings(3000.0)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    quartercar.errors.InputError: control period 1/f_c = 0.000333333 s is not a whole multiple of the plant step 0.0001 s; nearest valid: 0.0003 s (3 steps) or 0.0004 s (4 steps), i.e. control rates 3333.33 Hz or 2500 Hz
+    quartercar.errors.InputError: control period 1/f_c = 0.000333333 s is not a whole multiple ... or 2500 Hz
     """
 
     TABLE: ClassVar[str] = "loop"
 
-    control_rate_hz: float = option(1000.0, "Hz", "controller rate f_c; 1/f_c a whole multiple of the plant step",
-                                    flag="--control-rate")
+    control_rate_hz: float = option(
+        1000.0, "Hz", "controller rate f_c; 1/f_c a whole multiple of the plant step", flag="--control-rate"
+    )
     delay_s: float = option(0.0, "s", "delay tau from sampling to applying a command", flag="--delay")
     plant_step_s: float = option(1e-4, "s", "plant step h (exact zero-order-hold discretisation)")
 
@@ -298,8 +351,10 @@ class LoopSettings(Spec):
         except InputError as exc:
             ratio = 1.0 / (self.control_rate_hz * self.plant_step_s)
             low, high = max(math.floor(ratio), 1), max(math.ceil(ratio), 1)
-            raise InputError(f"{exc}, i.e. control rates {1 / (low * self.plant_step_s):g} Hz or "
-                             f"{1 / (high * self.plant_step_s):g} Hz") from None
+            raise InputError(
+                f"{exc}, i.e. control rates {1 / (low * self.plant_step_s):g} Hz or "
+                f"{1 / (high * self.plant_step_s):g} Hz"
+            ) from None
         _whole_steps(self.delay_s, self.plant_step_s, "delay tau", True)
 
     @property
@@ -327,19 +382,25 @@ class RunSpec(Spec):
     duration_s: float = option(100.0, "s", "simulated time", flag="--duration")
     transient_s: float = option(2.0, "s", "start-up time discarded before metrics", flag="--transient")
     seed: int = option(1, "", "road seed (same seed, same road, bit for bit)", flag="--seed")
-    outputs: tuple | None = option(None, "", "outputs recorded at the plant rate (default: body_acc, susp_defl, "
-                                             "tire_load and force, or the damper's force and velocity)")
+    outputs: tuple | None = option(
+        None,
+        "",
+        "outputs recorded at the plant rate (default: body_acc, susp_defl, "
+        "tire_load and force, or the damper's force and velocity)",
+    )
 
     def __post_init__(self) -> None:
         self._number("duration_s")
         self._number("transient_s", positive=False)
         if self.transient_s >= self.duration_s:
-            raise InputError(f"[run] transient_s = {self.transient_s:g} must be shorter than duration_s = "
-                             f"{self.duration_s:g}")
+            raise InputError(
+                f"[run] transient_s = {self.transient_s:g} must be shorter than duration_s = {self.duration_s:g}"
+            )
         if not _is_int(self.seed) or self.seed < 0:
             raise InputError(f"[run] seed must be a non-negative integer, got {self.seed!r}")
-        if self.outputs is not None and (not isinstance(self.outputs, tuple) or not self.outputs
-                                         or not all(isinstance(o, str) for o in self.outputs)):
+        if self.outputs is not None and (
+            not isinstance(self.outputs, tuple) or not self.outputs or not all(isinstance(o, str) for o in self.outputs)
+        ):
             raise InputError(f"[run] outputs must be a non-empty list of output names, got {self.outputs!r}")
 
 
@@ -368,17 +429,24 @@ class LqrWeights:
             check_finite_number(getattr(self, name), f"LQR weight {name}", minimum=0.0)
 
     @classmethod
-    def from_sequence(cls, rho, command_weight: float = 0.0) -> "LqrWeights":
+    def from_sequence(cls, rho, command_weight: float = 0.0) -> LqrWeights:
         """From ``(rho_1, rho_2, rho_3, rho_4)``."""
         rho = list(rho)
         if len(rho) != 4:
-            raise InputError(f"LQR weights need 4 values (rho1..rho4 for susp_defl, tire_defl, body_vel, "
-                             f"hub_vel), got {len(rho)}: {rho}")
-        return cls(*rho, command_weight=command_weight)
+            raise InputError(
+                f"LQR weights need 4 values (rho1..rho4 for susp_defl, tire_defl, body_vel, "
+                f"hub_vel), got {len(rho)}: {rho}"
+            )
+        return cls(float(rho[0]), float(rho[1]), float(rho[2]), float(rho[3]), command_weight)
 
     def output_weights(self) -> dict[str, float]:
-        return {"body_acc": 1.0, "susp_defl": self.susp_defl, "tire_defl": self.tire_defl,
-                "body_vel": self.body_vel, "hub_vel": self.hub_vel}
+        return {
+            "body_acc": 1.0,
+            "susp_defl": self.susp_defl,
+            "tire_defl": self.tire_defl,
+            "body_vel": self.body_vel,
+            "hub_vel": self.hub_vel,
+        }
 
     def as_tuple(self) -> tuple[float, float, float, float]:
         return (self.susp_defl, self.tire_defl, self.body_vel, self.hub_vel)
@@ -400,8 +468,12 @@ class ControllerSpec(Spec):
 class WeightedSpec(ControllerSpec):
     """A controller with the stage cost of the unified objective."""
 
-    weights: tuple = option(DEFAULT_WEIGHTS.as_tuple(), "-", "rho1..rho4 on susp_defl, tire_defl, body_vel, "
-                                                             "hub_vel (body_acc has weight 1)", flag="--weights")
+    weights: tuple = option(
+        DEFAULT_WEIGHTS.as_tuple(),
+        "-",
+        "rho1..rho4 on susp_defl, tire_defl, body_vel, hub_vel (body_acc has weight 1)",
+        flag="--weights",
+    )
     command_weight: float = option(0.0, "(m/s^2)^2/N^2", "extra penalty on u^2")
 
     def __post_init__(self) -> None:
@@ -488,13 +560,14 @@ class PythonSpec(ControllerSpec):
     """A user controller: ``factory(**options)`` from ``path = "module:factory"`` or ``"file.py:factory"``."""
 
     kind: str = "python"
-    path: str | None = option(None, "", "\"module:factory\" or \"file.py:factory\" (relative to the case file)")
+    path: str | None = option(None, "", '"module:factory" or "file.py:factory" (relative to the case file)')
     options: dict = option(None, "", "keyword arguments of the factory", factory=dict)
 
     def __post_init__(self) -> None:
         if not isinstance(self.path, str) or ":" not in self.path:
-            raise InputError(f"[controller] kind = \"python\" needs path = \"module:factory\" "
-                             f"(or \"file.py:factory\"), got {self.path!r}")
+            raise InputError(
+                f'[controller] kind = "python" needs path = "module:factory" (or "file.py:factory"), got {self.path!r}'
+            )
         if not isinstance(self.options, Mapping):
             raise InputError("[controller] options must be a table of keyword arguments")
         object.__setattr__(self, "options", dict(self.options))

@@ -27,8 +27,17 @@ from scipy import signal as sps
 
 from .errors import InputError, check_finite_number
 
-__all__ = ["DEFAULT_SEGMENT_S", "Spectrum", "segment_samples", "welch_psd", "band_power", "band_rms_filtered", "find_peaks",
-           "wk_weighting", "wk_state_space"]
+__all__ = [
+    "DEFAULT_SEGMENT_S",
+    "Spectrum",
+    "segment_samples",
+    "welch_psd",
+    "band_power",
+    "band_rms_filtered",
+    "find_peaks",
+    "wk_weighting",
+    "wk_state_space",
+]
 
 DEFAULT_SEGMENT_S = 10.0
 
@@ -136,8 +145,9 @@ def band_rms_filtered(x: np.ndarray, sample_rate_hz: float, f_low: float, f_high
     return float(np.sqrt(np.mean(np.fft.irfft(spectrum, x.size) ** 2)))
 
 
-def find_peaks(spectrum: Spectrum, name: str, f_min: float = 0.0, f_max: float | None = None,
-               prominence_db: float = 6.0) -> list[dict]:
+def find_peaks(
+    spectrum: Spectrum, name: str, f_min: float = 0.0, f_max: float | None = None, prominence_db: float = 6.0
+) -> list[dict]:
     """Peaks of a PSD that stand ``prominence_db`` above their surroundings (on a dB scale).
 
     Returns
@@ -151,8 +161,10 @@ def find_peaks(spectrum: Spectrum, name: str, f_min: float = 0.0, f_max: float |
     db = 10 * np.log10(p[sel])
     idx, props = sps.find_peaks(db, prominence=prominence_db)
     fs = f[sel]
-    return [{"frequency_hz": float(fs[i]), "psd": float(p[sel][i]), "prominence_db": float(pr)}
-            for i, pr in zip(idx, props["prominences"])]
+    return [
+        {"frequency_hz": float(fs[i]), "psd": float(p[sel][i]), "prominence_db": float(pr)}
+        for i, pr in zip(idx, props["prominences"])
+    ]
 
 
 # -- ISO 2631-1 frequency weighting W_k (vertical, seated) -----------------------------------------

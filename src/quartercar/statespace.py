@@ -9,8 +9,8 @@ which the modal analysis uses to label modes.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import Sequence
 
 import numpy as np
 
@@ -66,11 +66,10 @@ class LinearSystem:
     dofs: tuple[DegreeOfFreedom, ...] = ()
     name: str = ""
 
-    def select(self, outputs: Sequence[str] | str | None) -> "LinearSystem":
+    def select(self, outputs: Sequence[str] | str | None) -> LinearSystem:
         """The same system keeping only the named outputs (in the given order)."""
         idx = _names_index(self.output_names, outputs, "output")
-        return replace(self, C=self.C[idx], D=self.D[idx],
-                       output_names=tuple(self.output_names[i] for i in idx))
+        return replace(self, C=self.C[idx], D=self.D[idx], output_names=tuple(self.output_names[i] for i in idx))
 
     @property
     def poles(self) -> np.ndarray:
@@ -91,8 +90,16 @@ class LinearSystem:
         """The system as :class:`control.StateSpace` with state, input and output names."""
         import control
 
-        return control.ss(self.A, self.B[:, None], self.C, self.D[:, None], name=self.name or None,
-                          states=list(self.state_names), inputs=["road_vel"], outputs=list(self.output_names))
+        return control.ss(
+            self.A,
+            self.B[:, None],
+            self.C,
+            self.D[:, None],
+            name=self.name or None,
+            states=list(self.state_names),
+            inputs=["road_vel"],
+            outputs=list(self.output_names),
+        )
 
 
 @dataclass(frozen=True)
@@ -138,24 +145,32 @@ class Model:
 
     def open_loop(self) -> LinearSystem:
         """The passive system (``u = 0``) from road velocity to the outputs."""
-        return LinearSystem(self.A, self.B_w, self.C, self.D_w, self.state_names, self.output_names,
-                            self.dofs, self.name)
+        return LinearSystem(
+            self.A, self.B_w, self.C, self.D_w, self.state_names, self.output_names, self.dofs, self.name
+        )
 
     def to_scipy(self):
         """The model as :class:`scipy.signal.StateSpace` with inputs ``[u, w]``."""
         from scipy import signal
 
-        return signal.StateSpace(self.A, np.column_stack([self.B_u, self.B_w]), self.C,
-                                 np.column_stack([self.D_u, self.D_w]))
+        return signal.StateSpace(
+            self.A, np.column_stack([self.B_u, self.B_w]), self.C, np.column_stack([self.D_u, self.D_w])
+        )
 
     def to_control(self):
         """The model as :class:`control.StateSpace` with inputs ``["force", "road_vel"]`` and names."""
         import control
 
-        return control.ss(self.A, np.column_stack([self.B_u, self.B_w]), self.C,
-                          np.column_stack([self.D_u, self.D_w]), name=self.name or None,
-                          states=list(self.state_names), inputs=["force", "road_vel"],
-                          outputs=list(self.output_names))
+        return control.ss(
+            self.A,
+            np.column_stack([self.B_u, self.B_w]),
+            self.C,
+            np.column_stack([self.D_u, self.D_w]),
+            name=self.name or None,
+            states=list(self.state_names),
+            inputs=["force", "road_vel"],
+            outputs=list(self.output_names),
+        )
 
 
 @dataclass(frozen=True)
@@ -174,8 +189,10 @@ class StateFeedback:
         """The gain as a row over ``state_names`` (zero where this law has no entry)."""
         extra = [s for s in self.state_names if s not in state_names]
         if extra:
-            raise InputError(f"the feedback gain has states {extra} that the model does not have "
-                             f"(model states: {', '.join(state_names)})")
+            raise InputError(
+                f"the feedback gain has states {extra} that the model does not have "
+                f"(model states: {', '.join(state_names)})"
+            )
         row = np.zeros(len(state_names))
         for name, value in zip(self.state_names, self.gain):
             row[list(state_names).index(name)] = value
@@ -198,8 +215,16 @@ def closed_loop(model: Model, feedback: StateFeedback | None) -> LinearSystem:
     if feedback is None:
         return model.open_loop()
     k = feedback.aligned(model.state_names)
-    return LinearSystem(model.A - np.outer(model.B_u, k), model.B_w, model.C - np.outer(model.D_u, k),
-                        model.D_w, model.state_names, model.output_names, model.dofs, model.name)
+    return LinearSystem(
+        model.A - np.outer(model.B_u, k),
+        model.B_w,
+        model.C - np.outer(model.D_u, k),
+        model.D_w,
+        model.state_names,
+        model.output_names,
+        model.dofs,
+        model.name,
+    )
 
 
 def as_linear_system(system: object, what: str = "system") -> LinearSystem:
@@ -215,6 +240,6 @@ def as_linear_system(system: object, what: str = "system") -> LinearSystem:
     if isinstance(system, Model):
         return system.open_loop()
     expected = "a LinearSystem (closed_loop(model, feedback), model.open_loop()) or a Model (its passive loop)"
-    if hasattr(system, "system") and callable(getattr(system, "system")):
+    if hasattr(system, "system") and callable(system.system):
         expected += "; for a Case pass case.system()"
     raise TypeError(f"{what} must be {expected}, got {type(system).__name__}")

@@ -2,7 +2,8 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from quartercar import InputError, build_model, closed_loop
 from quartercar.actuators import with_first_order_lag
@@ -75,7 +76,9 @@ def test_feedthrough_only_integrates_to_band_width():
 
 
 def test_unstable_system_is_refused():
-    system = LinearSystem(np.array([[0.5]]), np.array([1.0]), np.array([[1.0]]), np.array([0.0]), ("x",), ("y",), name="bad")
+    system = LinearSystem(
+        np.array([[0.5]]), np.array([1.0]), np.array([[1.0]]), np.array([0.0]), ("x",), ("y",), name="bad"
+    )
     with pytest.raises(InputError, match=r"not stable .*0\.5"):
         band_integral(system, 0, 20)
 

@@ -13,7 +13,7 @@ from quartercar.network import ROAD, Network, Node, kelvin_voigt, spring
 def test_one_dof_mode_is_closed_form():
     m, k, c = 250.0, 2.5e4, 800.0
     net = Network([Node("body", m)], [kelvin_voigt("mount", "body", ROAD, k, c)])
-    mode, = modal_analysis(net.model({"body_vel": net.velocity("body")})).modes
+    (mode,) = modal_analysis(net.model({"body_vel": net.velocity("body")})).modes
     wn, zeta = np.sqrt(k / m), c / (2 * np.sqrt(k * m))
     assert mode.natural_frequency_hz == pytest.approx(wn / (2 * np.pi), rel=1e-12)
     assert mode.damping_ratio == pytest.approx(zeta, rel=1e-12)
@@ -21,8 +21,10 @@ def test_one_dof_mode_is_closed_form():
     assert mode.label == "body" and mode.energy_share == {"body": pytest.approx(1.0)}
 
 
-@pytest.mark.parametrize("name, labels", [("lfm", ["body", "wheel"]), ("hfm-rt", ["body", "wheel", "ring"]),
-                                          ("hfm-rb", ["body", "wheel", "ring"])])
+@pytest.mark.parametrize(
+    "name, labels",
+    [("lfm", ["body", "wheel"]), ("hfm-rt", ["body", "wheel", "ring"]), ("hfm-rb", ["body", "wheel", "ring"])],
+)
 def test_reference_models_have_labelled_modes(name, labels):
     result = modal_analysis(build_model(name))
     assert [m.label for m in result.modes] == labels
@@ -36,9 +38,10 @@ def test_reference_models_have_labelled_modes(name, labels):
 
 def test_massless_node_real_pole_is_minus_k_over_c():
     k, c = 4e4, 200.0
-    net = Network([Node("body", 10.0), Node("node")],
-                  [spring("s", "body", ROAD, 1e3), kelvin_voigt("kc", "node", ROAD, k, c)])
-    pole, = modal_analysis(net.model({"body_vel": net.velocity("body")})).real_poles
+    net = Network(
+        [Node("body", 10.0), Node("node")], [spring("s", "body", ROAD, 1e3), kelvin_voigt("kc", "node", ROAD, k, c)]
+    )
+    (pole,) = modal_analysis(net.model({"body_vel": net.velocity("body")})).real_poles
     assert pole.pole == pytest.approx(-k / c) and pole.label == "node"
     assert pole.time_constant_s == pytest.approx(c / k)
 
@@ -50,7 +53,7 @@ def test_deviation_from_lfm():
         expected = rb.mode(label).damped_frequency_hz / lfm.mode(label).damped_frequency_hz - 1
         assert dev[label]["deviation"] == pytest.approx(expected)
     assert abs(dev["body"]["deviation"]) < 0.03  # published claim holds for the body mode...
-    assert dev["wheel"]["deviation"] > 0.03      # ...not for the wheel mode of this HFM-RB (5.6 %, see docs/model.md)
+    assert dev["wheel"]["deviation"] > 0.03  # ...not for the wheel mode of this HFM-RB (5.6 %, see docs/model.md)
 
 
 def test_closed_loop_with_actuator_lists_all_poles():

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 import scipy.linalg
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from quartercar import InputError, build_model, closed_loop
 from quartercar.actuators import with_first_order_lag
@@ -113,8 +114,9 @@ def test_sampled_cost_closed_form():
     from quartercar.control.lqr import discretize_cost
 
     a, b, q, T = -2.0, 1.0, 3.0, 0.1
-    phi, gamma, q_d, r_d, n_d = discretize_cost(np.array([[a]]), np.array([[b]]), np.array([[q]]),
-                                                np.array([[0.0]]), np.array([[0.0]]), T)
+    phi, gamma, q_d, r_d, n_d = discretize_cost(
+        np.array([[a]]), np.array([[b]]), np.array([[q]]), np.array([[0.0]]), np.array([[0.0]]), T
+    )
     assert phi[0, 0] == pytest.approx(np.exp(a * T))
     assert gamma[0, 0] == pytest.approx(b * (np.exp(a * T) - 1) / a)
     assert q_d[0, 0] == pytest.approx(q * (np.exp(2 * a * T) - 1) / (2 * a), rel=1e-12)

@@ -31,8 +31,9 @@ def test_fixed_coefficient_reproduces_passive_exactly(model, key):
     semi = simulate_switched_loop(ctl.plants(model, P), ctl, ROAD, LoopSettings(1000), OUTPUTS)
     passive = simulate_loop(build_model(model), PassiveController(), ROAD, LoopSettings(1000), OUTPUTS)
     for name in OUTPUTS:
-        np.testing.assert_allclose(semi.signals[name], passive.signals[name], rtol=0,
-                                   atol=1e-12 * np.abs(passive.signals[name]).max())
+        np.testing.assert_allclose(
+            semi.signals[name], passive.signals[name], rtol=0, atol=1e-12 * np.abs(passive.signals[name]).max()
+        )
 
 
 def test_coefficient_is_held_between_updates():
@@ -43,7 +44,7 @@ def test_coefficient_is_held_between_updates():
     c = np.where(ok, f / np.where(ok, v, 1.0), np.nan)
     steps = 100  # plant steps per 100 Hz period
     for k in range(5, 50):
-        chunk = c[k * steps:(k + 1) * steps]
+        chunk = c[k * steps : (k + 1) * steps]
         chunk = chunk[np.isfinite(chunk)]
         assert np.allclose(chunk, ctl.coefficients[int(result.commands[k])], rtol=1e-9)
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from quartercar import InputError, build_model, load_scenario, simulate
-from quartercar.road import RoadRoughness, white_velocity_road
 from quartercar.control.user import load_user_controller
+from quartercar.road import RoadRoughness, white_velocity_road
 from quartercar.simulation import LoopSettings, simulate_loop
 
 EXAMPLES = Path(__file__).parents[2] / "examples"
@@ -26,23 +26,29 @@ def test_python_object_in_the_loop():
 def test_scenario_file_with_user_controller(tmp_path):
     shutil.copy(EXAMPLES / "user_controllers.py", tmp_path / "user_controllers.py")
     scenario = tmp_path / "case.toml"
-    scenario.write_text('[model]\nname = "hfm-rb"\n[actuator]\nkind = "first-order"\n[controller]\nkind = "python"\n'
-                        'path = "user_controllers.py:make_filtered_lqr"\noptions = { cutoff_hz = 40.0 }\n'
-                        '[run]\nduration_s = 4\n')
+    scenario.write_text(
+        '[model]\nname = "hfm-rb"\n[actuator]\nkind = "first-order"\n[controller]\nkind = "python"\n'
+        'path = "user_controllers.py:make_filtered_lqr"\noptions = { cutoff_hz = 40.0 }\n'
+        "[run]\nduration_s = 4\n"
+    )
     result = simulate(scenario)
     assert result.metrics().force_rms > 10.0
-    (tmp_path / "case2.toml").write_text('[controller]\nkind = "python"\npath = "user_controllers:make_pd"\n'
-                                         '[run]\nduration_s = 3\n')
+    (tmp_path / "case2.toml").write_text(
+        '[controller]\nkind = "python"\npath = "user_controllers:make_pd"\n[run]\nduration_s = 3\n'
+    )
     assert simulate(tmp_path / "case2.toml").n_samples == 30_000
 
 
-@pytest.mark.parametrize("path, options, message", [
-    ("nowhere.py:make", {}, "does not exist"),
-    ("no_such_module_xyz:make", {}, "cannot import"),
-    (f"{EXAMPLES / 'user_controllers.py'}:make_pdd", {}, "did you mean 'make_pd'"),
-    (f"{EXAMPLES / 'user_controllers.py'}:make_pd", {"gian": 1.0}, "does not accept the options"),
-    (f"{EXAMPLES / 'user_controllers.py'}:np", {}, "unknown factory|no reset"),
-])
+@pytest.mark.parametrize(
+    "path, options, message",
+    [
+        ("nowhere.py:make", {}, "does not exist"),
+        ("no_such_module_xyz:make", {}, "cannot import"),
+        (f"{EXAMPLES / 'user_controllers.py'}:make_pdd", {}, "did you mean 'make_pd'"),
+        (f"{EXAMPLES / 'user_controllers.py'}:make_pd", {"gian": 1.0}, "does not accept the options"),
+        (f"{EXAMPLES / 'user_controllers.py'}:np", {}, "unknown factory|no reset"),
+    ],
+)
 def test_bad_user_controllers(path, options, message):
     with pytest.raises(InputError, match=message):
         load_user_controller(path, options)

@@ -10,9 +10,16 @@ import pytest
 
 from quartercar.cli import main
 
-SECTIONS = ["Complex modal analysis", "Frequency response", "LQR gains", "Passive comparison",
-            "Active (LQR) comparison", "LQR vs MPC vs passive on HFM-RB with actuator lag", "Control-rate study",
-            "Settings and provenance"]
+SECTIONS = [
+    "Complex modal analysis",
+    "Frequency response",
+    "LQR gains",
+    "Passive comparison",
+    "Active (LQR) comparison",
+    "LQR vs MPC vs passive on HFM-RB with actuator lag",
+    "Control-rate study",
+    "Settings and provenance",
+]
 
 
 @pytest.fixture(scope="module")
@@ -79,10 +86,26 @@ window.addEventListener('load', () => {
     page = (report / "report.html").read_text().replace("<head>", "<head>" + probe, 1)
     checked = tmp_path / "checked.html"
     checked.write_text(page)
-    result = subprocess.run([_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                             "--no-first-run", "--disable-background-networking", "--disable-component-update",
-                             "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=15000",
-                             "--dump-dom", checked.as_uri()], capture_output=True, text=True, timeout=120)
+    result = subprocess.run(
+        [
+            _chromium(),
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={tmp_path / 'profile'}",
+            "--virtual-time-budget=15000",
+            "--dump-dom",
+            checked.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     match = re.search(r"data-check=\"([^\"]+)\"", result.stdout)
     assert match, result.stderr[-2000:]
     check = json.loads(match.group(1).replace("&quot;", '"'))

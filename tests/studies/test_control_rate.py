@@ -4,8 +4,13 @@ import pytest
 
 from quartercar import InputError
 from quartercar.cli import main
-from quartercar.studies.control_rate import (ControlRateSettings, match_peaks, predicted_lines, recommend_rates,
-                                             run_control_rate_study)
+from quartercar.studies.control_rate import (
+    ControlRateSettings,
+    match_peaks,
+    predicted_lines,
+    recommend_rates,
+    run_control_rate_study,
+)
 
 
 def test_lines_closed_form():
@@ -20,10 +25,17 @@ def test_lines_closed_form():
 
 def test_matching_and_tolerance():
     lines = predicted_lines(100.0, {"ring": 94.6}, 300.0)
-    peaks = [{"frequency_hz": 106.0, "psd": 1.0, "prominence_db": 10.0}, {"frequency_hz": 150.0, "psd": 1.0,
-                                                                         "prominence_db": 8.0}]
+    peaks = [
+        {"frequency_hz": 106.0, "psd": 1.0, "prominence_db": 10.0},
+        {"frequency_hz": 150.0, "psd": 1.0, "prominence_db": 8.0},
+    ]
     rows = match_peaks(peaks, lines)
-    assert rows[0]["matched"] and rows[0]["k"] == 2 and rows[0]["sign"] == "-" and rows[0]["error_hz"] == pytest.approx(0.6)
+    assert (
+        rows[0]["matched"]
+        and rows[0]["k"] == 2
+        and rows[0]["sign"] == "-"
+        and rows[0]["error_hz"] == pytest.approx(0.6)
+    )
     assert not rows[1]["matched"]
 
 
@@ -39,8 +51,9 @@ def test_recommendation_rules():
 
 @pytest.fixture(scope="module")
 def study():
-    settings = ControlRateSettings(actuators=("ideal",), rates_hz=(100.0, 250.0, 1000.0), delays=("0", "period"),
-                                   duration_s=20.0)
+    settings = ControlRateSettings(
+        actuators=("ideal",), rates_hz=(100.0, 250.0, 1000.0), delays=("0", "period"), duration_s=20.0
+    )
     return run_control_rate_study("c-class", settings)
 
 
@@ -71,13 +84,37 @@ def test_invalid_rates_fail_before_running():
 
 def test_cli_control_rate(tmp_path, capsys):
     out = tmp_path / "rates"
-    code = main(["control-rate", "--model", "hfm-rb", "--actuator", "first-order", "--rates", "100,500",
-                 "--delays", "0", "--rate-duration", "8", "--workers", "1", "--out", str(out)])
+    code = main(
+        [
+            "control-rate",
+            "--model",
+            "hfm-rb",
+            "--actuator",
+            "first-order",
+            "--rates",
+            "100,500",
+            "--delays",
+            "0",
+            "--rate-duration",
+            "8",
+            "--workers",
+            "1",
+            "--out",
+            str(out),
+        ]
+    )
     assert code == 0
     assert "recommended rates" in capsys.readouterr().out
-    for name in ("report.html", "report.md", "control_rate.json", "control_rate_peaks.csv",
-                 "control_rate_metrics.csv", "control_rate_recommendation.csv", "control_rate_metrics.png",
-                 "control_rate_psd_first_order_0.svg"):
+    for name in (
+        "report.html",
+        "report.md",
+        "control_rate.json",
+        "control_rate_peaks.csv",
+        "control_rate_metrics.csv",
+        "control_rate_recommendation.csv",
+        "control_rate_metrics.png",
+        "control_rate_psd_first_order_0.svg",
+    ):
         assert (out / name).is_file(), name
     assert main(["control-rate", "--rates", "100,abc", "--out", str(tmp_path / "x")]) == 2
     assert main(["control-rate", "--rates", "3000", "--out", str(tmp_path / "y")]) == 2

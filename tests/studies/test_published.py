@@ -23,8 +23,13 @@ def study():
 def test_variants_and_comparisons(study):
     assert study.passive.variants == ("P-LFM", "P-HFM-RT", "P-HFM-RB")
     assert study.active.variants == ("A-LFM", "A-HFM-RT", "A-HFM-RB", "A-HFM-RB-AD1")
-    assert study.passive.indicators == ("body_acc 0-20", "susp_defl 0-20", "tire_load 0-20",
-                                        "body_acc 20-50", "body_acc 50-500")
+    assert study.passive.indicators == (
+        "body_acc 0-20",
+        "susp_defl 0-20",
+        "tire_load 0-20",
+        "body_acc 20-50",
+        "body_acc 50-500",
+    )
     # the rigid ring raises the 50-500 Hz body acceleration (ring resonance at ~95 Hz)
     assert study.passive.changes[0, -1] > 1.0
 
@@ -50,21 +55,67 @@ def test_numbers_equal_direct_computation(study):
 
 def test_cli_study_writes_report(tmp_path, study):
     out = tmp_path / "results"
-    assert main(["study", "--out", str(out), "--duration", "20", "--rates", "250", "--delays", "0",
-                 "--rate-duration", "6", "--workers", "1"]) == 0
-    for name in ("report.html", "report.md", "index.html", "study.json", "modal.csv", "modal_deviation.csv", "lqr_gains.csv",
-                 "bands_passive_analytic.csv", "bands_active_analytic.csv", "bands_passive_time.csv",
-                 "bands_active_time.csv", "control_effort.csv", "bode_passive.png", "bode_passive.svg",
-                 "radar_passive_analytic.png", "radar_active_time.png", "psd_passive.png", "psd_active.svg",
-                 "force_history.png", "parameters.toml", "quartercar-manifest.json"):
+    assert (
+        main(
+            [
+                "study",
+                "--out",
+                str(out),
+                "--duration",
+                "20",
+                "--rates",
+                "250",
+                "--delays",
+                "0",
+                "--rate-duration",
+                "6",
+                "--workers",
+                "1",
+            ]
+        )
+        == 0
+    )
+    for name in (
+        "report.html",
+        "report.md",
+        "index.html",
+        "study.json",
+        "modal.csv",
+        "modal_deviation.csv",
+        "lqr_gains.csv",
+        "bands_passive_analytic.csv",
+        "bands_active_analytic.csv",
+        "bands_passive_time.csv",
+        "bands_active_time.csv",
+        "control_effort.csv",
+        "bode_passive.png",
+        "bode_passive.svg",
+        "radar_passive_analytic.png",
+        "radar_active_time.png",
+        "psd_passive.png",
+        "psd_active.svg",
+        "force_history.png",
+        "parameters.toml",
+        "quartercar-manifest.json",
+    ):
         assert (out / name).is_file(), name
     data = json.loads((out / "study.json").read_text())
     np.testing.assert_allclose(
         [data["bands_passive_analytic"]["values"]["P-HFM-RB"][i] for i in study.passive.indicators],
-        study.passive.values[2], rtol=1e-12)
+        study.passive.values[2],
+        rtol=1e-12,
+    )
     page = (out / "report.html").read_text()
-    for title in ("Complex modal analysis", "Frequency response", "LQR gains", "Passive comparison",
-                  "Active (LQR) comparison", "Control effort", "Control-rate study", "Settings and provenance"):
+    for title in (
+        "Complex modal analysis",
+        "Frequency response",
+        "LQR gains",
+        "Passive comparison",
+        "Active (LQR) comparison",
+        "Control effort",
+        "Control-rate study",
+        "Settings and provenance",
+    ):
         assert title in page
     assert page.count("data:image/png;base64,") == 12  # 9 + control-rate PSDs (2 actuators) + metrics
     assert main(["study", "--out", str(out), "--analytic-only"]) == 0  # a quartercar folder may be rewritten
@@ -82,8 +133,23 @@ def test_refuses_a_foreign_folder(tmp_path, study, capsys):
 
 
 def test_study_with_other_vehicle_and_road(tmp_path):
-    assert main(["study", "--out", str(tmp_path / "tv"), "--parameters", "test-vehicle-front", "--gd-n0", "1e-4",
-                 "--speed", "8.33", "--analytic-only"]) == 0
+    assert (
+        main(
+            [
+                "study",
+                "--out",
+                str(tmp_path / "tv"),
+                "--parameters",
+                "test-vehicle-front",
+                "--gd-n0",
+                "1e-4",
+                "--speed",
+                "8.33",
+                "--analytic-only",
+            ]
+        )
+        == 0
+    )
     data = json.loads((tmp_path / "tv" / "study.json").read_text())
     assert data["parameters"]["name"] == "test-vehicle-front"
     assert data["settings"]["road"]["gd_n0_m3"] == pytest.approx(1e-4)

@@ -18,9 +18,11 @@ from quartercar.execution import local_executor
 from quartercar.studies.sweep import load_sweep, run_sweep
 
 EXAMPLES = Path(__file__).parents[2] / "examples"
-SMALL = {"base": {"model": {"name": "lfm"}, "controller": {"kind": "lqr"}, "run": {"duration_s": 4.0, "transient_s": 1.0}},
-         "axes": {"loop.control_rate_hz": [250, 1000], "model.parameters.sprung_mass": [280.0, 320.0]},
-         "seeds": {"count": 2}}
+SMALL = {
+    "base": {"model": {"name": "lfm"}, "controller": {"kind": "lqr"}, "run": {"duration_s": 4.0, "transient_s": 1.0}},
+    "axes": {"loop.control_rate_hz": [250, 1000], "model.parameters.sprung_mass": [280.0, 320.0]},
+    "seeds": {"count": 2},
+}
 
 
 def _comparable(table):
@@ -29,10 +31,16 @@ def _comparable(table):
 
 def test_grid_ranges_and_seeds():
     with pytest.warns(ParameterWarning, match="3 distinct parameter warnings"):  # k_sb breaks the series identity
-            sweep = load_sweep({"base": {}, "axes": {"loop.control_rate_hz": [100, 1000],
-                                                 "model.parameters.bushing_stiffness": {"from": 2e5, "to": 2e6,
-                                                                                        "num": 3, "scale": "log"}},
-                            "seeds": {"values": [3, 9]}})
+        sweep = load_sweep(
+            {
+                "base": {},
+                "axes": {
+                    "loop.control_rate_hz": [100, 1000],
+                    "model.parameters.bushing_stiffness": {"from": 2e5, "to": 2e6, "num": 3, "scale": "log"},
+                },
+                "seeds": {"values": [3, 9]},
+            }
+        )
     assert len(sweep.cases) == 2 * 3 * 2
     stiffness = sorted({c[0]["model.parameters.bushing_stiffness"] for c in sweep.cases})
     np.testing.assert_allclose(stiffness, [2e5, np.sqrt(2e5 * 2e6), 2e6])
@@ -44,9 +52,13 @@ def test_grid_ranges_and_seeds():
 
 @pytest.mark.parametrize("method", ["random", "latin-hypercube"])
 def test_sampling_is_seeded_and_in_range(method):
-    spec = {"axes": {"road.speed_mps": {"from": 10, "to": 30}, "actuator.bandwidth_rad_s": {"from": 100, "to": 1000,
-                                                                                             "scale": "log"}},
-            "sampling": {"method": method, "samples": 16, "seed": 4}}
+    spec = {
+        "axes": {
+            "road.speed_mps": {"from": 10, "to": 30},
+            "actuator.bandwidth_rad_s": {"from": 100, "to": 1000, "scale": "log"},
+        },
+        "sampling": {"method": method, "samples": 16, "seed": 4},
+    }
     a, b = load_sweep(spec), load_sweep(spec)
     assert [c[0] for c in a.cases] == [c[0] for c in b.cases] and len(a.cases) == 16
     speeds = np.array([c[0]["road.speed_mps"] for c in a.cases])
@@ -55,18 +67,27 @@ def test_sampling_is_seeded_and_in_range(method):
         assert sorted(np.floor((speeds - 10) / 20 * 16).astype(int)) == list(range(16))
 
 
-@pytest.mark.parametrize("spec, message", [
-    ({"axes": {"lop.control_rate_hz": [1]}}, "unknown table 'lop'.*did you mean 'loop'"),
-    ({"axes": {"loop.control_rate": [1]}}, r"unknown key in \[loop\] 'control_rate'.*did you mean 'control_rate_hz'"),
-    ({"axes": {"loop.control_rate_hz": [1000, 3000]}}, "loop.control_rate_hz = 3000 is not a valid scenario.*nearest valid"),
-    ({"axes": {"road.speed_mps": {"from": 1}}}, "needs from and to"),
-    ({"axes": {"road.speed_mps": {"from": -1, "to": 2, "num": 2, "scale": "log"}}}, "log scale needs"),
-    ({"axes": {"road.speed_mps": {"from": 1, "to": 2}}}, "a grid needs num"),
-    ({"axes": {}}, "at least one"),
-    ({"axis": {}}, "unknown table 'axis'.*did you mean 'axes'"),
-    ({"axes": {"road.speed_mps": [10]}, "sampling": {"method": "sobol"}}, "unknown sampling method 'sobol'"),
-    ({"axes": {"road.speed_mps": [10]}, "seeds": {"count": 0}}, "count must be"),
-])
+@pytest.mark.parametrize(
+    "spec, message",
+    [
+        ({"axes": {"lop.control_rate_hz": [1]}}, "unknown table 'lop'.*did you mean 'loop'"),
+        (
+            {"axes": {"loop.control_rate": [1]}},
+            r"unknown key in \[loop\] 'control_rate'.*did you mean 'control_rate_hz'",
+        ),
+        (
+            {"axes": {"loop.control_rate_hz": [1000, 3000]}},
+            "loop.control_rate_hz = 3000 is not a valid scenario.*nearest valid",
+        ),
+        ({"axes": {"road.speed_mps": {"from": 1}}}, "needs from and to"),
+        ({"axes": {"road.speed_mps": {"from": -1, "to": 2, "num": 2, "scale": "log"}}}, "log scale needs"),
+        ({"axes": {"road.speed_mps": {"from": 1, "to": 2}}}, "a grid needs num"),
+        ({"axes": {}}, "at least one"),
+        ({"axis": {}}, "unknown table 'axis'.*did you mean 'axes'"),
+        ({"axes": {"road.speed_mps": [10]}, "sampling": {"method": "sobol"}}, "unknown sampling method 'sobol'"),
+        ({"axes": {"road.speed_mps": [10]}, "seeds": {"count": 0}}, "count must be"),
+    ],
+)
 def test_bad_sweeps_fail_before_running(spec, message):
     with pytest.raises(InputError, match=message):
         load_sweep(spec)
@@ -90,8 +111,12 @@ def test_identical_results_in_process_on_a_pool_and_on_dask(tmp_path):
 
 def test_failing_case_is_recorded_and_others_run(tmp_path):
     good = f"{EXAMPLES / 'user_controllers.py'}:make_pd"
-    sweep = load_sweep({"base": {"run": {"duration_s": 3.0, "transient_s": 1.0}, "controller": {"kind": "python", "path": good}},
-                        "axes": {"controller.path": [good, good.replace("make_pd", "make_nothing")]}})
+    sweep = load_sweep(
+        {
+            "base": {"run": {"duration_s": 3.0, "transient_s": 1.0}, "controller": {"kind": "python", "path": good}},
+            "axes": {"controller.path": [good, good.replace("make_pd", "make_nothing")]},
+        }
+    )
     table = run_sweep(sweep, tmp_path / "out")
     assert list(table["status"]) == ["ok", "error"]
     assert "make_nothing" in table["error"].iloc[1] and "did you mean" in table["error"].iloc[1]
@@ -109,13 +134,16 @@ def test_refuses_to_mix_results_without_resume(tmp_path):
 
 def test_kill_and_resume_gives_the_uninterrupted_table(tmp_path):
     spec = tmp_path / "sweep.toml"
-    spec.write_text('[base.model]\nname = "hfm-rb"\n[base.controller]\nkind = "lqr"\n[base.run]\nduration_s = 6\n'
-                    '[axes]\n"loop.control_rate_hz" = [100, 200, 250, 500, 1000, 2000]\n[seeds]\ncount = 2\n')
+    spec.write_text(
+        '[base.model]\nname = "hfm-rb"\n[base.controller]\nkind = "lqr"\n[base.run]\nduration_s = 6\n'
+        '[axes]\n"loop.control_rate_hz" = [100, 200, 250, 500, 1000, 2000]\n[seeds]\ncount = 2\n'
+    )
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     command = [sys.executable, "-m", "quartercar.cli", "sweep", str(spec), "--workers", "1"]
     killed = tmp_path / "killed"
-    process = subprocess.Popen(command + ["--out", str(killed)], env=env, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL)
+    process = subprocess.Popen(
+        command + ["--out", str(killed)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     deadline = time.time() + 120
     while time.time() < deadline and len(list((killed / "cases").glob("*.json"))) < 3:
         time.sleep(0.05)
@@ -134,8 +162,10 @@ def test_kill_and_resume_gives_the_uninterrupted_table(tmp_path):
 
 def test_cli_sweep(tmp_path, capsys):
     spec = tmp_path / "s.toml"
-    spec.write_text('[base.model]\nname = "lfm"\n[base.run]\nduration_s = 3\ntransient_s = 1\n'
-                    '[axes]\n"road.speed_mps" = [10, 20]\n"loop.control_rate_hz" = [500, 1000]\n')
+    spec.write_text(
+        '[base.model]\nname = "lfm"\n[base.run]\nduration_s = 3\ntransient_s = 1\n'
+        '[axes]\n"road.speed_mps" = [10, 20]\n"loop.control_rate_hz" = [500, 1000]\n'
+    )
     out = tmp_path / "o"
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "1", "--plot", "body_acc 20-50"]) == 0
     assert "4 cases (0 failed)" in capsys.readouterr().out
@@ -152,10 +182,13 @@ def test_cli_sweep(tmp_path, capsys):
 def test_cli_starts_a_local_dask_cluster(tmp_path, capsys):
     pytest.importorskip("dask.distributed")
     spec = tmp_path / "s.toml"
-    spec.write_text('[base.model]\nname = "lfm"\n[base.run]\nduration_s = 3\ntransient_s = 1\n'
-                    '[axes]\n"road.speed_mps" = [10, 20]\n')
+    spec.write_text(
+        '[base.model]\nname = "lfm"\n[base.run]\nduration_s = 3\ntransient_s = 1\n[axes]\n"road.speed_mps" = [10, 20]\n'
+    )
     assert main(["sweep", str(spec), "--out", str(tmp_path / "d"), "--executor", "dask", "--workers", "1"]) == 0
     local = tmp_path / "l"
     assert main(["sweep", str(spec), "--out", str(local), "--workers", "1"]) == 0
-    pd.testing.assert_frame_equal(_comparable(pd.read_parquet(tmp_path / "d" / "results.parquet")),
-                                  _comparable(pd.read_parquet(local / "results.parquet")))
+    pd.testing.assert_frame_equal(
+        _comparable(pd.read_parquet(tmp_path / "d" / "results.parquet")),
+        _comparable(pd.read_parquet(local / "results.parquet")),
+    )

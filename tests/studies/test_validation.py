@@ -25,10 +25,12 @@ def test_fit_recovers_the_roughness_of_the_same_model():
     p = get_parameter_set("test-vehicle-front")
     level = RoadRoughness(3.0e-4, 30 / 3.6, "known")
     road = white_velocity_road(level, 420_000, 1e-4, seed=5)
-    run = simulate_loop(build_model("hfm-rb", p), PassiveController(), road, LoopSettings(1000.0),
-                        outputs=["wheel_acc", "body_acc"])
-    record = Measurement({"wheel": run.signals["wheel_acc"][20_000:], "body": run.signals["body_acc"][20_000:]},
-                         10_000.0, "simulated")
+    run = simulate_loop(
+        build_model("hfm-rb", p), PassiveController(), road, LoopSettings(1000.0), outputs=["wheel_acc", "body_acc"]
+    )
+    record = Measurement(
+        {"wheel": run.signals["wheel_acc"][20_000:], "body": run.signals["body_acc"][20_000:]}, 10_000.0, "simulated"
+    )
     result = validate(record, p, ValidationSettings(seed=9))
     assert result.fitted_gd_n0 == pytest.approx(3.0e-4, rel=0.08)
     for channel in ("wheel", "body"):
@@ -52,19 +54,64 @@ def test_synthetic_record_fit_and_honest_model_form_error():
 
 def test_cli_validate(tmp_path, capsys):
     out = tmp_path / "val"
-    code = main(["validate", "--measured", str(DATA), "--wheel-column", "wheel_g", "--body-column", "body_g",
-                 "--time-column", "time_s", "--units", "g", "--speed-kmh", "30", "--out", str(out)])
+    code = main(
+        [
+            "validate",
+            "--measured",
+            str(DATA),
+            "--wheel-column",
+            "wheel_g",
+            "--body-column",
+            "body_g",
+            "--time-column",
+            "time_s",
+            "--units",
+            "g",
+            "--speed-kmh",
+            "30",
+            "--out",
+            str(out),
+        ]
+    )
     assert code == 0 and "fitted G_d(n0)" in capsys.readouterr().out
     data = json.loads((out / "validation.json").read_text())
     assert data["fitted_gd_n0"] == pytest.approx(TRUE_GD_N0, rel=0.1) and data["fitted_gd_n0_unit"] == "m^3"
     assert set(data["band_errors_db"]["wheel"]) == {"0-20", "20-50", "50-100", "100-500"}
     for name in ("report.html", "report.md", "validation_metrics.csv", "validation_wheel.png", "validation_body.svg"):
         assert (out / name).is_file()
-    code = main(["validate", "--measured", str(DATA), "--wheel-column", "wheel", "--body-column", "body_g",
-                 "--time-column", "time_s", "--out", str(tmp_path / "x")])
+    code = main(
+        [
+            "validate",
+            "--measured",
+            str(DATA),
+            "--wheel-column",
+            "wheel",
+            "--body-column",
+            "body_g",
+            "--time-column",
+            "time_s",
+            "--out",
+            str(tmp_path / "x"),
+        ]
+    )
     assert code == 2 and "did you mean 'wheel_g'" in capsys.readouterr().err
-    code = main(["validate", "--measured", str(DATA), "--wheel-column", "wheel_g", "--body-column", "body_g",
-                 "--time-column", "time_s", "--fit-band", "50,5", "--out", str(tmp_path / "y")])
+    code = main(
+        [
+            "validate",
+            "--measured",
+            str(DATA),
+            "--wheel-column",
+            "wheel_g",
+            "--body-column",
+            "body_g",
+            "--time-column",
+            "time_s",
+            "--fit-band",
+            "50,5",
+            "--out",
+            str(tmp_path / "y"),
+        ]
+    )
     assert code == 2 and "f_low < f_high" in capsys.readouterr().err
 
 

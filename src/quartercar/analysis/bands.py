@@ -29,8 +29,15 @@ from ..evaluation import BAND_INDICATORS, BANDS, BandStatistics
 from ..road import RoadRoughness
 from ..statespace import LinearSystem, Model, as_linear_system
 
-__all__ = ["band_integral", "total_variance", "analytic_band_statistics", "check_stable", "wk_weighted",
-           "with_road_shape", "analytic_psd"]
+__all__ = [
+    "band_integral",
+    "total_variance",
+    "analytic_band_statistics",
+    "check_stable",
+    "wk_weighted",
+    "with_road_shape",
+    "analytic_psd",
+]
 
 #: Eigenvector condition number above which the closed form gives way to quadrature.
 _MAX_CONDITION = 1e8
@@ -43,8 +50,10 @@ def check_stable(system: LinearSystem | Model) -> None:
     bad = poles[poles.real >= 0]
     if bad.size:
         listed = ", ".join(f"{p.real:.4g}{p.imag:+.4g}j" for p in bad)
-        raise InputError(f"system '{system.name}' is not stable (poles with Re >= 0: {listed} rad/s); "
-                         "stationary statistics do not exist")
+        raise InputError(
+            f"system '{system.name}' is not stable (poles with Re >= 0: {listed} rad/s); "
+            "stationary statistics do not exist"
+        )
 
 
 def _modal_integral(A, B, C, D, w1, w2):
@@ -70,8 +79,10 @@ def _quadrature_integral(A, B, C, D, w1, w2):
     out = np.empty(C.shape[0])
     edges = np.concatenate([[w1], breaks, [w2]])
     for i in range(C.shape[0]):
-        out[i] = sum(scipy.integrate.quad(h2, a, b, args=(i,), epsabs=0.0, epsrel=1e-11, limit=400)[0]
-                     for a, b in zip(edges[:-1], edges[1:]))
+        out[i] = sum(
+            scipy.integrate.quad(h2, a, b, args=(i,), epsabs=0.0, epsrel=1e-11, limit=400)[0]
+            for a, b in zip(edges[:-1], edges[1:])
+        )
     return out
 
 
@@ -119,9 +130,12 @@ def total_variance(system: LinearSystem | Model, velocity_psd: float) -> np.ndar
     return np.where(system.D != 0, np.inf, var)
 
 
-def analytic_band_statistics(system: LinearSystem | Model, road: RoadRoughness,
-                             indicators: dict[str, tuple[str, ...]] | None = None,
-                             bands: dict[str, tuple[float, float]] | None = None) -> BandStatistics:
+def analytic_band_statistics(
+    system: LinearSystem | Model,
+    road: RoadRoughness,
+    indicators: dict[str, tuple[str, ...]] | None = None,
+    bands: dict[str, tuple[float, float]] | None = None,
+) -> BandStatistics:
     """Analytic band RMS values of ``system`` on a random road (``SPEC.md`` section 9).
 
     Parameters
@@ -160,10 +174,10 @@ def analytic_band_statistics(system: LinearSystem | Model, road: RoadRoughness,
         force_rms = float(np.sqrt(total_variance(system.select("force"), road.velocity_psd)[0]))
     extra = {}
     if "body_acc" in system.output_names:
-        extra["body_acc_wk_rms"] = float(np.sqrt(total_variance(wk_weighted(system.select("body_acc")),
-                                                                road.velocity_psd)[0]))
-    return BandStatistics(out, force_rms, {"system": system.name, "method": "analytic", "road": road.to_dict()},
-                          extra)
+        extra["body_acc_wk_rms"] = float(
+            np.sqrt(total_variance(wk_weighted(system.select("body_acc")), road.velocity_psd)[0])
+        )
+    return BandStatistics(out, force_rms, {"system": system.name, "method": "analytic", "road": road.to_dict()}, extra)
 
 
 def with_road_shape(system: LinearSystem | Model, road: RoadRoughness) -> LinearSystem:
@@ -180,8 +194,16 @@ def with_road_shape(system: LinearSystem | Model, road: RoadRoughness) -> Linear
     A = np.block([[system.A, -w0 * system.B[:, None]], [np.zeros((1, n)), np.array([[-w0]])]])
     B = np.concatenate([system.B, [1.0]])
     C = np.column_stack([system.C, -w0 * system.D])
-    return LinearSystem(A, B, C, system.D.copy(), system.state_names + ("road_high_pass",), system.output_names,
-                        system.dofs, system.name)
+    return LinearSystem(
+        A,
+        B,
+        C,
+        system.D.copy(),
+        system.state_names + ("road_high_pass",),
+        system.output_names,
+        system.dofs,
+        system.name,
+    )
 
 
 def wk_weighted(system: LinearSystem | Model) -> LinearSystem:
@@ -201,12 +223,14 @@ def wk_weighted(system: LinearSystem | Model) -> LinearSystem:
     B = np.concatenate([system.B, bw[:, 0] * d])
     C = np.concatenate([dw[0, 0] * c, cw[0]])[None, :]
     names = system.state_names + tuple(f"wk_{i}" for i in range(m))
-    return LinearSystem(A, B, C, np.array([dw[0, 0] * d]), names, (f"{system.output_names[0]}_wk",),
-                        system.dofs, system.name)
+    return LinearSystem(
+        A, B, C, np.array([dw[0, 0] * d]), names, (f"{system.output_names[0]}_wk",), system.dofs, system.name
+    )
 
 
-def analytic_psd(system: LinearSystem | Model, road: RoadRoughness, frequency_hz: np.ndarray,
-                 outputs: list[str] | None = None) -> dict[str, np.ndarray]:
+def analytic_psd(
+    system: LinearSystem | Model, road: RoadRoughness, frequency_hz: np.ndarray, outputs: list[str] | None = None
+) -> dict[str, np.ndarray]:
     """One-sided PSD ``G_w |H(j 2 pi f)|^2`` of each output on the road (with its high-pass) [unit^2/Hz]."""
     system = as_linear_system(system, "analytic_psd: system")
     from .frequency import frequency_response

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -59,8 +59,12 @@ class FrequencyResponse:
         return pd.DataFrame(data, index=pd.Index(self.frequency_hz, name="frequency_hz"))
 
 
-def frequency_response(system: Model | LinearSystem, frequency_hz: Sequence[float] | None = None,
-                       outputs: Sequence[str] | str | None = None, name: str | None = None) -> FrequencyResponse:
+def frequency_response(
+    system: Model | LinearSystem,
+    frequency_hz: Sequence[float] | np.ndarray | None = None,
+    outputs: Sequence[str] | str | None = None,
+    name: str | None = None,
+) -> FrequencyResponse:
     """``H(j 2 pi f) = C (j 2 pi f I - A)^-1 B + D`` from road velocity to each output.
 
     Parameters
@@ -88,5 +92,6 @@ def frequency_response(system: Model | LinearSystem, frequency_hz: Sequence[floa
     pencil = s[:, None, None] * np.eye(n)[None] - system.A[None]
     x = np.linalg.solve(pencil, np.broadcast_to(system.B[:, None], (f.size, n, 1)).astype(complex))[..., 0]
     h = x @ system.C.T + system.D[None, :]
-    return FrequencyResponse(f, {k: h[:, i] for i, k in enumerate(system.output_names)},
-                             name if name is not None else system.name)
+    return FrequencyResponse(
+        f, {k: h[:, i] for i, k in enumerate(system.output_names)}, name if name is not None else system.name
+    )

@@ -48,12 +48,18 @@ class Mode:
     energy_share: dict
 
     def to_dict(self) -> dict:
-        return {"label": self.label, "damped_frequency_hz": self.damped_frequency_hz,
-                "natural_frequency_hz": self.natural_frequency_hz, "damping_ratio": self.damping_ratio,
-                "pole_real": self.pole.real, "pole_imag": self.pole.imag,
-                "shape": {k: {"magnitude": abs(v), "phase_deg": float(np.degrees(np.angle(v)))}
-                          for k, v in self.shape.items()},
-                "energy_share": dict(self.energy_share)}
+        return {
+            "label": self.label,
+            "damped_frequency_hz": self.damped_frequency_hz,
+            "natural_frequency_hz": self.natural_frequency_hz,
+            "damping_ratio": self.damping_ratio,
+            "pole_real": self.pole.real,
+            "pole_imag": self.pole.imag,
+            "shape": {
+                k: {"magnitude": abs(v), "phase_deg": float(np.degrees(np.angle(v)))} for k, v in self.shape.items()
+            },
+            "energy_share": dict(self.energy_share),
+        }
 
 
 @dataclass(frozen=True)
@@ -85,19 +91,38 @@ class ModalResult:
         raise KeyError(f"no '{label}' mode in {self.model}; labels: {[m.label for m in self.modes]}")
 
     def to_dict(self) -> dict:
-        return {"model": self.model, "modes": [m.to_dict() for m in self.modes],
-                "real_poles": [p.to_dict() for p in self.real_poles]}
+        return {
+            "model": self.model,
+            "modes": [m.to_dict() for m in self.modes],
+            "real_poles": [p.to_dict() for p in self.real_poles],
+        }
 
     def to_frame(self):
         """One row per mode and real pole (``kind`` column), as a :class:`pandas.DataFrame`."""
         import pandas as pd
 
-        rows = [{"model": self.model, "kind": "mode", "label": m.label,
-                 "damped_frequency_hz": m.damped_frequency_hz, "natural_frequency_hz": m.natural_frequency_hz,
-                 "damping_ratio": m.damping_ratio} for m in self.modes]
-        rows += [{"model": self.model, "kind": "real pole", "label": p.label,
-                  "damped_frequency_hz": 0.0, "natural_frequency_hz": p.corner_frequency_hz,
-                  "damping_ratio": 1.0} for p in self.real_poles]
+        rows = [
+            {
+                "model": self.model,
+                "kind": "mode",
+                "label": m.label,
+                "damped_frequency_hz": m.damped_frequency_hz,
+                "natural_frequency_hz": m.natural_frequency_hz,
+                "damping_ratio": m.damping_ratio,
+            }
+            for m in self.modes
+        ]
+        rows += [
+            {
+                "model": self.model,
+                "kind": "real pole",
+                "label": p.label,
+                "damped_frequency_hz": 0.0,
+                "natural_frequency_hz": p.corner_frequency_hz,
+                "damping_ratio": 1.0,
+            }
+            for p in self.real_poles
+        ]
         return pd.DataFrame(rows)
 
 
@@ -115,7 +140,7 @@ def _dominant(vector: np.ndarray, system: LinearSystem, by_energy: bool) -> tupl
     labels = {dof.node: dof.label for dof in system.dofs}
     if not amplitudes:
         return "state", {}, {}
-    node = max(energy, key=energy.get) if total > 0 else max(amplitudes, key=lambda k: abs(amplitudes[k]))
+    node = max(energy, key=lambda k: energy[k]) if total > 0 else max(amplitudes, key=lambda k: abs(amplitudes[k]))
     if not by_energy:
         largest = max(amplitudes, key=lambda k: abs(amplitudes[k]))
         runner_up = max((abs(v) for k, v in amplitudes.items() if k in energy), default=0.0)
@@ -164,15 +189,25 @@ def modal_analysis(system: Model | LinearSystem) -> ModalResult:
             lam = float(value.real)
             real.append(RealPole(lam, abs(lam) / (2 * np.pi), -1.0 / lam if lam != 0 else np.inf, label))
         elif value.imag > 0:
-            modes.append(Mode(label, float(value.imag / (2 * np.pi)), float(abs(value) / (2 * np.pi)),
-                              float(-value.real / abs(value)), complex(value), shape, share))
+            modes.append(
+                Mode(
+                    label,
+                    float(value.imag / (2 * np.pi)),
+                    float(abs(value) / (2 * np.pi)),
+                    float(-value.real / abs(value)),
+                    complex(value),
+                    shape,
+                    share,
+                )
+            )
     modes.sort(key=lambda m: m.natural_frequency_hz)
     real.sort(key=lambda p: -p.pole)
     return ModalResult(system.name, tuple(modes), tuple(real))
 
 
-def modal_deviation(reference: ModalResult, other: ModalResult,
-                    labels: tuple[str, ...] = ("body", "wheel")) -> dict[str, dict[str, float]]:
+def modal_deviation(
+    reference: ModalResult, other: ModalResult, labels: tuple[str, ...] = ("body", "wheel")
+) -> dict[str, dict[str, float]]:
     """Relative deviation of the labelled modes of ``other`` from ``reference``.
 
     Returns
@@ -185,7 +220,11 @@ def modal_deviation(reference: ModalResult, other: ModalResult,
     out = {}
     for label in labels:
         ref, mod = reference.mode(label), other.mode(label)
-        out[label] = {"reference_hz": ref.damped_frequency_hz, "model_hz": mod.damped_frequency_hz,
-                      "deviation": (mod.damped_frequency_hz - ref.damped_frequency_hz) / ref.damped_frequency_hz,
-                      "damping_ratio_reference": ref.damping_ratio, "damping_ratio_model": mod.damping_ratio}
+        out[label] = {
+            "reference_hz": ref.damped_frequency_hz,
+            "model_hz": mod.damped_frequency_hz,
+            "deviation": (mod.damped_frequency_hz - ref.damped_frequency_hz) / ref.damped_frequency_hz,
+            "damping_ratio_reference": ref.damping_ratio,
+            "damping_ratio_model": mod.damping_ratio,
+        }
     return out

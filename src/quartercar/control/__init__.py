@@ -10,9 +10,18 @@ from typing import Any
 
 from .registry import ControllerKind, get_kind, kind_names, register, unregister
 
-_LAZY = {"Controller": "base", "PassiveController": "base", "StateFeedbackController": "base",
-         "DEFAULT_WEIGHTS": "lqr", "LqrDesign": "lqr", "LqrWeights": "lqr", "design_discrete_lqr": "lqr",
-         "design_lqr": "lqr", "lqr_gain": "lqr", "unified_objective": "lqr"}
+_LAZY = {
+    "Controller": "base",
+    "PassiveController": "base",
+    "StateFeedbackController": "base",
+    "DEFAULT_WEIGHTS": "lqr",
+    "LqrDesign": "lqr",
+    "LqrWeights": "lqr",
+    "design_discrete_lqr": "lqr",
+    "design_lqr": "lqr",
+    "lqr_gain": "lqr",
+    "unified_objective": "lqr",
+}
 
 __all__ = ["ControllerKind", "register", "unregister", "get_kind", "kind_names", *_LAZY]
 

@@ -69,4 +69,5 @@ class StateFeedbackController:
         return -float(self._gain @ state)
 
     def linear_gain(self) -> np.ndarray:
+        assert self._gain is not None, "reset() first"
         return self._gain

@@ -13,7 +13,6 @@ velocity is an unknown disturbance (zero in the design).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Sequence
 
 import numpy as np
 import scipy.linalg
@@ -22,10 +21,16 @@ from ..errors import InputError, check_finite_number
 from ..specs import DEFAULT_WEIGHTS, LqrWeights
 from ..statespace import Model, StateFeedback, closed_loop
 
-__all__ = ["LqrWeights", "DEFAULT_WEIGHTS", "unified_objective", "lqr_gain", "LqrDesign", "design_lqr",
-           "discretize_cost", "design_discrete_lqr"]
-
-
+__all__ = [
+    "LqrWeights",
+    "DEFAULT_WEIGHTS",
+    "unified_objective",
+    "lqr_gain",
+    "LqrDesign",
+    "design_lqr",
+    "discretize_cost",
+    "design_discrete_lqr",
+]
 
 
 def unified_objective(model: Model, weights: LqrWeights = DEFAULT_WEIGHTS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -47,8 +52,9 @@ def unified_objective(model: Model, weights: LqrWeights = DEFAULT_WEIGHTS) -> tu
     return Q, R, N
 
 
-def lqr_gain(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray,
-             N: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def lqr_gain(
+    A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, N: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Continuous LQR with cross term: ``K = R^-1 (B' P + N')``.
 
     Parameters
@@ -71,13 +77,17 @@ def lqr_gain(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray,
     B = np.atleast_2d(B).reshape(A.shape[0], -1)
     N = np.zeros_like(B) if N is None else np.asarray(N).reshape(B.shape)
     if np.any(np.linalg.eigvalsh(np.atleast_2d(R)) <= 0):
-        raise InputError("the control weight R is not positive: the force does not appear in the cost; "
-                         "give LqrWeights(command_weight=...) > 0")
+        raise InputError(
+            "the control weight R is not positive: the force does not appear in the cost; "
+            "give LqrWeights(command_weight=...) > 0"
+        )
     try:
         P = scipy.linalg.solve_continuous_are(A, B, Q, R, s=N)
     except (np.linalg.LinAlgError, ValueError) as exc:
-        raise InputError(f"the Riccati equation has no stabilising solution ({exc}); "
-                         "check that the model is stabilisable and the weights detectable") from None
+        raise InputError(
+            f"the Riccati equation has no stabilising solution ({exc}); "
+            "check that the model is stabilisable and the weights detectable"
+        ) from None
     K = np.linalg.solve(R, B.T @ P + N.T)
     return K, P
 
@@ -109,8 +119,12 @@ class LqrDesign:
         return self.feedback.gain
 
     def to_dict(self) -> dict:
-        return {"model": self.model, "weights": list(self.weights.as_tuple()), "gain": self.feedback.to_dict(),
-                "closed_loop_poles": [{"real": float(p.real), "imag": float(p.imag)} for p in self.closed_loop_poles]}
+        return {
+            "model": self.model,
+            "weights": list(self.weights.as_tuple()),
+            "gain": self.feedback.to_dict(),
+            "closed_loop_poles": [{"real": float(p.real), "imag": float(p.imag)} for p in self.closed_loop_poles],
+        }
 
     def to_frame(self):
         """Gains by state as a one-column :class:`pandas.DataFrame`."""
@@ -136,8 +150,9 @@ def design_lqr(model: Model, weights: LqrWeights = DEFAULT_WEIGHTS) -> LqrDesign
     return LqrDesign(feedback, P, weights, model.name, poles)
 
 
-def discretize_cost(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, N: np.ndarray,
-                    period_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def discretize_cost(
+    A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, N: np.ndarray, period_s: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """ZOH plant and exact sampled cost over one period (Van Loan).
 
     With ``u`` held over ``[0, T)``, ``int_0^T [x; u]' [[Q, N], [N', R]] [x; u] dt =

@@ -60,12 +60,22 @@ class SolveStatistics:
 
     def summary(self, period_s: float) -> dict:
         t = np.asarray(self.solve_time_s)
-        out = {"qp_solves": int(t.size), "shortcut_periods": self.shortcut_periods, "failures": len(self.failures),
-               "control_period_s": period_s}
+        out = {
+            "qp_solves": int(t.size),
+            "shortcut_periods": self.shortcut_periods,
+            "failures": len(self.failures),
+            "control_period_s": period_s,
+        }
         if t.size:
-            out.update({"solve_time_p50_s": float(np.percentile(t, 50)), "solve_time_p99_s": float(np.percentile(t, 99)),
-                        "solve_time_max_s": float(t.max()), "iterations_p50": float(np.median(self.iterations)),
-                        "iterations_max": int(np.max(self.iterations))})
+            out.update(
+                {
+                    "solve_time_p50_s": float(np.percentile(t, 50)),
+                    "solve_time_p99_s": float(np.percentile(t, 99)),
+                    "solve_time_max_s": float(t.max()),
+                    "iterations_p50": float(np.median(self.iterations)),
+                    "iterations_max": int(np.max(self.iterations)),
+                }
+            )
         return out
 
 
@@ -91,8 +101,16 @@ class MpcController:
 
     name = "mpc"
 
-    def __init__(self, weights: LqrWeights = DEFAULT_WEIGHTS, horizon: int = 20, force_limit_n: float = 1500.0,
-                 preview_s: float = 0.0, fallback: str = "lqr", shortcut: bool = True, eps: float = 1e-6):
+    def __init__(
+        self,
+        weights: LqrWeights = DEFAULT_WEIGHTS,
+        horizon: int = 20,
+        force_limit_n: float = 1500.0,
+        preview_s: float = 0.0,
+        fallback: str = "lqr",
+        shortcut: bool = True,
+        eps: float = 1e-6,
+    ):
         if isinstance(horizon, bool) or not isinstance(horizon, (int, np.integer)) or horizon < 1:
             raise InputError(f"MPC horizon must be a whole number of periods >= 1, got {horizon!r}")
         if fallback not in FALLBACKS:
@@ -118,7 +136,7 @@ class MpcController:
         powers = [np.eye(n)]
         for _ in range(N):
             powers.append(phi @ powers[-1])
-        Sx = np.array(powers)                         # (N+1, n, n)
+        Sx = np.array(powers)  # (N+1, n, n)
         Su = np.zeros((N + 1, n, N))
         for i in range(1, N + 1):
             for j in range(i):
@@ -139,16 +157,25 @@ class MpcController:
         H = 0.5 * (H + H.T)
         self._Sx, self._Su, self._Qbar, self._nd = Sx, Su, Qbar, n_d
         scale = self.force_limit
-        self.H = 2 * H * scale**2                    # QP: 1/2 v' H v + f' v with U = scale v
-        self.G = 2 * G * scale                        # f = G x0 (+ preview term)
+        self.H = 2 * H * scale**2  # QP: 1/2 v' H v + f' v with U = scale v
+        self.G = 2 * G * scale  # f = G x0 (+ preview term)
         self._unconstrained = -np.linalg.solve(self.H, np.eye(N))  # v* = this @ f
         import osqp
 
         self._solver = osqp.OSQP()
-        self._solver.setup(P=scipy.sparse.triu(scipy.sparse.csc_matrix(self.H), format="csc"),
-                           q=np.zeros(N), A=scipy.sparse.identity(N, format="csc"), l=-np.ones(N), u=np.ones(N),
-                           verbose=False, warm_starting=True, polishing=False, eps_abs=self.eps, eps_rel=self.eps,
-                           max_iter=4000)
+        self._solver.setup(
+            P=scipy.sparse.triu(scipy.sparse.csc_matrix(self.H), format="csc"),
+            q=np.zeros(N),
+            A=scipy.sparse.identity(N, format="csc"),
+            l=-np.ones(N),
+            u=np.ones(N),
+            verbose=False,
+            warm_starting=True,
+            polishing=False,
+            eps_abs=self.eps,
+            eps_rel=self.eps,
+            max_iter=4000,
+        )
         self._solved_status = osqp.SolverStatus.OSQP_SOLVED
         self._previous = np.zeros(N)
         self._last = 0.0
@@ -186,7 +213,7 @@ class MpcController:
                 row = row.copy()
                 row[i] += 2 * n_d[:, 0]
             for j in range(i):
-                W[:, j * n:(j + 1) * n] += row @ Sx[i - 1 - j]
+                W[:, j * n : (j + 1) * n] += row @ Sx[i - 1 - j]
         return W * self.force_limit
 
     # -- control ---------------------------------------------------------------------------------
@@ -194,7 +221,7 @@ class MpcController:
         f = self.G @ state
         if self._road_force is not None:
             k = int(round(time_s / self.period))
-            ahead = self._road_force[k:k + self._preview_periods]
+            ahead = self._road_force[k : k + self._preview_periods]
             f = f + self._preview[:, : ahead.size] @ ahead.ravel()
         v_free = self._unconstrained @ f
         if self.shortcut and np.all(np.abs(v_free) <= 1.0):

@@ -35,8 +35,9 @@ This module imports no numpy: the built-in factories import what they need when 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 from ..errors import InputError, unknown_name_error
 from ..specs import ControllerSpec, DamperSpec, LqrSpec, MpcSpec, PythonSpec, SemiActiveSpec
@@ -67,15 +68,16 @@ class ControllerKind:
 
     name: str
     factory: Callable[[Any, Any], Any]
-    spec: type = ControllerSpec
+    spec: type[ControllerSpec] = ControllerSpec
     feedback: Callable[[Any, Any], Any] | None = None
     semi_active: bool = False
     description: str = ""
 
     def __post_init__(self) -> None:
         if not (isinstance(self.spec, type) and issubclass(self.spec, ControllerSpec)):
-            raise TypeError(f"the spec of controller kind '{self.name}' must be a ControllerSpec subclass, "
-                            f"got {self.spec!r}")
+            raise TypeError(
+                f"the spec of controller kind '{self.name}' must be a ControllerSpec subclass, got {self.spec!r}"
+            )
         if self.semi_active and not issubclass(self.spec, DamperSpec):
             raise TypeError(f"the spec of semi-active kind '{self.name}' must subclass DamperSpec")
         if not callable(self.factory):
@@ -89,9 +91,16 @@ class ControllerKind:
 _REGISTRY: dict[str, ControllerKind] = {}
 
 
-def register(kind: str | ControllerKind, factory: Callable | None = None, *, spec: type = ControllerSpec,
-             feedback: Callable | None = None, semi_active: bool = False, description: str = "",
-             replace: bool = False) -> ControllerKind:
+def register(
+    kind: str | ControllerKind,
+    factory: Callable | None = None,
+    *,
+    spec: type[ControllerSpec] = ControllerSpec,
+    feedback: Callable | None = None,
+    semi_active: bool = False,
+    description: str = "",
+    replace: bool = False,
+) -> ControllerKind:
     """Register a controller kind (see the module docstring); returns it.
 
     Raises
@@ -99,8 +108,12 @@ def register(kind: str | ControllerKind, factory: Callable | None = None, *, spe
     InputError
         When the name is taken and ``replace`` is false.
     """
-    entry = kind if isinstance(kind, ControllerKind) else ControllerKind(kind, factory, spec, feedback,  # type: ignore[arg-type]
-                                                                         semi_active, description)
+    if isinstance(kind, ControllerKind):
+        entry = kind
+    elif factory is None:
+        raise TypeError(f"register('{kind}', factory): the factory is missing")
+    else:
+        entry = ControllerKind(kind, factory, spec, feedback, semi_active, description)
     if entry.name in _REGISTRY and not replace:
         raise InputError(f"controller kind '{entry.name}' is already registered; pass replace=True to replace it")
     _REGISTRY[entry.name] = entry
@@ -133,8 +146,9 @@ def get_kind(kind: str, where: str = "") -> ControllerKind:
         loaded = points[kind].load()
         entry = loaded if isinstance(loaded, ControllerKind) else ControllerKind(kind, loaded)
         if entry.name != kind:
-            entry = ControllerKind(kind, entry.factory, entry.spec, entry.feedback, entry.semi_active,
-                                   entry.description)
+            entry = ControllerKind(
+                kind, entry.factory, entry.spec, entry.feedback, entry.semi_active, entry.description
+            )
         return register(entry, replace=True)
     raise unknown_name_error("controller kind", str(kind), list(_REGISTRY) + list(points), where)
 
@@ -181,7 +195,10 @@ def _python(spec, case):
 register("passive", _passive, feedback=_no_force, description="no force")
 register("lqr", _lqr, spec=LqrSpec, feedback=_lqr_feedback, description="LQR of the unified objective")
 register("mpc", _mpc, spec=MpcSpec, description="linear MPC with a force bound (OSQP)")
-for _law, _text in (("skyhook", "damper to the sky on the body"), ("groundhook", "damper to the ground on the wheel"),
-                    ("hybrid", "alpha x skyhook + (1 - alpha) x groundhook")):
+for _law, _text in (
+    ("skyhook", "damper to the sky on the body"),
+    ("groundhook", "damper to the ground on the wheel"),
+    ("hybrid", "alpha x skyhook + (1 - alpha) x groundhook"),
+):
     register(_law, _damper_law, spec=SemiActiveSpec, semi_active=True, description=f"semi-active: {_text}")
-register("python", _python, spec=PythonSpec, description="your own controller: path = \"module:factory\"")
+register("python", _python, spec=PythonSpec, description='your own controller: path = "module:factory"')

@@ -104,14 +104,22 @@ class SemiActiveDamperController:
     built-in law; ``SemiActiveDamperController.of(law, damper)`` joins any law to a damper.
     """
 
-    def __init__(self, kind: str = "skyhook", c_sky: float = 3000.0, c_ground: float = 1500.0,
-                 c_min: float = 300.0, c_max: float = 4000.0, levels: int = 16, alpha: float = 0.5):
+    def __init__(
+        self,
+        kind: str = "skyhook",
+        c_sky: float = 3000.0,
+        c_ground: float = 1500.0,
+        c_min: float = 300.0,
+        c_max: float = 4000.0,
+        levels: int = 16,
+        alpha: float = 0.5,
+    ):
         self.law = DamperLaw(kind, c_sky, c_ground, alpha)
         self.damper = SwitchedDamper(c_min, c_max, levels)
         self.name = getattr(self.law, "name", "semi-active")
 
     @classmethod
-    def of(cls, law, damper: SwitchedDamper) -> "SemiActiveDamperController":
+    def of(cls, law, damper: SwitchedDamper) -> SemiActiveDamperController:
         for method in ("reset", "coefficient"):
             if not callable(getattr(law, method, None)):
                 raise InputError(f"the damper law {law!r} has no {method}() method; see quartercar.control.semiactive")

@@ -29,6 +29,8 @@ def load_user_controller(path: str, options: Mapping[str, Any] | None = None, so
             if not file.is_file():
                 raise InputError(f"controller file '{file}' does not exist")
             spec = importlib.util.spec_from_file_location(file.stem, file)
+            if spec is None or spec.loader is None:
+                raise InputError(f"controller file '{file}' cannot be imported")
             module = importlib.util.module_from_spec(spec)
             spec.loader.exec_module(module)
         else:

@@ -2,20 +2,32 @@
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
-from ..evaluation import BANDS
 from ..analysis.frequency import FrequencyResponse
+from ..evaluation import BANDS
 from ..metrics import Comparison
 from ..outputs import per_road_velocity_unit, psd_unit
 
-__all__ = ["BAND_COLOURS", "thin_spectrum", "shade_bands", "bode_plot", "radar_chart", "psd_band_panels",
-           "time_history_plot", "control_rate_psd_plot", "metrics_vs_rate_plot", "sweep_plot", "save_figure"]
+__all__ = [
+    "BAND_COLOURS",
+    "thin_spectrum",
+    "shade_bands",
+    "bode_plot",
+    "radar_chart",
+    "psd_band_panels",
+    "time_history_plot",
+    "control_rate_psd_plot",
+    "metrics_vs_rate_plot",
+    "sweep_plot",
+    "save_figure",
+]
 
 #: Background colours of the evaluation bands.
 BAND_COLOURS = {"0-20": "#e8f1fa", "20-50": "#fdf1e1", "50-500": "#eef7ea"}
+
 
 def thin_spectrum(f: np.ndarray, p: np.ndarray, points: int = 1200, log: bool = True):
     """At most ``points`` points of a PSD for drawing, keeping each bin's maximum (peaks stay visible).
@@ -49,9 +61,16 @@ def shade_bands(ax, bands=BANDS, label: bool = True) -> None:
     for name, (f1, f2) in bands.items():
         ax.axvspan(max(f1, low), f2, color=BAND_COLOURS.get(name, "#f2f2f2"), zorder=0, lw=0)
         if label:
-            ax.text(np.sqrt(max(f1, low) * f2) if ax.get_xscale() == "log" else (f1 + f2) / 2, 0.98,
-                    f"{name} Hz", transform=ax.get_xaxis_transform(), ha="center", va="top", fontsize=8,
-                    color="#555555")
+            ax.text(
+                np.sqrt(max(f1, low) * f2) if ax.get_xscale() == "log" else (f1 + f2) / 2,
+                0.98,
+                f"{name} Hz",
+                transform=ax.get_xaxis_transform(),
+                ha="center",
+                va="top",
+                fontsize=8,
+                color="#555555",
+            )
 
 
 def bode_plot(responses: Sequence[FrequencyResponse], output: str = "body_acc", axes=None, title: str | None = None):
@@ -71,8 +90,9 @@ def bode_plot(responses: Sequence[FrequencyResponse], output: str = "body_acc", 
     import matplotlib.pyplot as plt
 
     if axes is None:
-        fig, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 6), constrained_layout=True,
-                                 gridspec_kw={"height_ratios": [2, 1]})
+        fig, axes = plt.subplots(
+            2, 1, sharex=True, figsize=(8, 6), constrained_layout=True, gridspec_kw={"height_ratios": [2, 1]}
+        )
     ax_mag, ax_phase = axes
     for response in responses:
         f = response.frequency_hz
@@ -117,8 +137,14 @@ def radar_chart(comparison: Comparison, ax=None, title: str | None = None):
     return ax
 
 
-def psd_band_panels(spectra: dict, output: str = "body_acc", analytic: dict | None = None, axes=None,
-                    title: str | None = None, bands=BANDS):
+def psd_band_panels(
+    spectra: dict,
+    output: str = "body_acc",
+    analytic: dict | None = None,
+    axes=None,
+    title: str | None = None,
+    bands=BANDS,
+):
     """PSD of ``output`` per variant in one panel per band (0-20, 20-50, 50-500 Hz).
 
     Parameters
@@ -143,8 +169,9 @@ def psd_band_panels(spectra: dict, output: str = "body_acc", analytic: dict | No
             f = spectrum.frequency_hz
             sel = (f >= f1) & (f <= f2) & (f > 0)
             colour = colours[i % len(colours)]
-            ax.semilogy(*thin_spectrum(f[sel], spectrum.psd[output][sel], 800, log=False), color=colour, lw=1.0,
-                        label=name)
+            ax.semilogy(
+                *thin_spectrum(f[sel], spectrum.psd[output][sel], 800, log=False), color=colour, lw=1.0, label=name
+            )
             if analytic and name in analytic:
                 fa, pa = analytic[name]
                 sel_a = (fa >= f1) & (fa <= f2)
@@ -157,8 +184,15 @@ def psd_band_panels(spectra: dict, output: str = "body_acc", analytic: dict | No
     axes[0].set_ylabel(f"PSD of {output} [{psd_unit(output)}]")
     axes[0].legend(fontsize=8)
     if analytic:
-        axes[-1].text(0.98, 0.98, "solid: simulation\ndashed: analytic", transform=axes[-1].transAxes,
-                      ha="right", va="top", fontsize=8)
+        axes[-1].text(
+            0.98,
+            0.98,
+            "solid: simulation\ndashed: analytic",
+            transform=axes[-1].transAxes,
+            ha="right",
+            va="top",
+            fontsize=8,
+        )
     axes[0].figure.suptitle(title or f"Power spectral density of {output}")
     return list(axes)
 
@@ -212,17 +246,29 @@ def control_rate_psd_plot(cases: list, f_max_hz: float = 500.0, axes=None, title
             if line["k"] >= 1:
                 ax.axvline(line["frequency_hz"], color=_MODE_COLOURS.get(line["mode"], "grey"), ls=":", lw=0.9)
         for m in case.matches:
-            ax.plot(m["frequency_hz"], m["psd"], "o", ms=5, mfc=_MODE_COLOURS.get(m["mode"], "white") if m["matched"]
-                    else "white", mec="black", mew=0.7)
+            ax.plot(
+                m["frequency_hz"],
+                m["psd"],
+                "o",
+                ms=5,
+                mfc=_MODE_COLOURS.get(m["mode"], "white") if m["matched"] else "white",
+                mec="black",
+                mew=0.7,
+            )
         ax.set_title(f"f_c = {case.rate_hz:g} Hz, delay {case.delay_s * 1e3:g} ms", fontsize=9)
         ax.set_xlabel("frequency [Hz]")
         ax.set_ylabel("PSD body_acc [(m/s^2)^2/Hz]", fontsize=8)
         _light_grid(ax)
     for ax in axes[n:]:
         ax.set_visible(False)
-    handles = [plt.Line2D([], [], color=c, ls=":", label=f"|k f_c +- f_{m}|") for m, c in _MODE_COLOURS.items()
-               if any(line["mode"] == m for case in cases for line in case.lines)]
-    handles.append(plt.Line2D([], [], marker="o", ls="", mfc="white", mec="black", label="detected peak (filled: matched)"))
+    handles = [
+        plt.Line2D([], [], color=c, ls=":", label=f"|k f_c +- f_{m}|")
+        for m, c in _MODE_COLOURS.items()
+        if any(line["mode"] == m for case in cases for line in case.lines)
+    ]
+    handles.append(
+        plt.Line2D([], [], marker="o", ls="", mfc="white", mec="black", label="detected peak (filled: matched)")
+    )
     axes[0].legend(handles=handles, fontsize=7, loc="upper right")
     axes[0].figure.suptitle(title or "Body acceleration PSD per control rate, predicted modulation lines dotted")
     return axes[:n]
@@ -233,8 +279,9 @@ def metrics_vs_rate_plot(frame, indicators=("body_acc 20-50", "body_acc 50-500")
     import matplotlib.pyplot as plt
 
     if axes is None:
-        fig, axes = plt.subplots(1, len(indicators), figsize=(5 * len(indicators), 3.8), constrained_layout=True,
-                                 squeeze=False)
+        fig, axes = plt.subplots(
+            1, len(indicators), figsize=(5 * len(indicators), 3.8), constrained_layout=True, squeeze=False
+        )
         axes = list(axes.ravel())
     for ax, indicator in zip(axes, indicators):
         for (actuator, delay), group in frame.groupby(["actuator", "delay"], sort=False):

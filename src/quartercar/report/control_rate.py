@@ -20,27 +20,38 @@ def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "co
 
     s = result.settings
     doc.section("Control-rate study")
-    modes = ", ".join(f"{k} {v['frequency_hz']:.2f} Hz (zeta {v['damping_ratio']:.3f})" for k, v in result.modes.items())
-    doc.paragraph(f"{s.model.upper()} with LQR (continuous design, emulated) at each control rate on the same road "
-                  f"({s.roughness.label}, {s.roughness.speed_mps:g} m/s, {s.duration_s:g} s, seed {s.seed}). Structural modes "
-                  f"(passive): {modes}. A sampled, held command returns what the structure does at f_m at the images "
-                  "|k f_c +- f_m|; dotted lines mark them (k >= 1), circles the detected PSD peaks above 20 Hz "
-                  f"(prominence >= {s.prominence_db:g} dB, {s.peak_segment_s:g} s Welch segments).")
+    modes = ", ".join(
+        f"{k} {v['frequency_hz']:.2f} Hz (zeta {v['damping_ratio']:.3f})" for k, v in result.modes.items()
+    )
+    doc.paragraph(
+        f"{s.model.upper()} with LQR (continuous design, emulated) at each control rate on the same road "
+        f"({s.roughness.label}, {s.roughness.speed_mps:g} m/s, {s.duration_s:g} s, seed {s.seed}). Structural modes "
+        f"(passive): {modes}. A sampled, held command returns what the structure does at f_m at the images "
+        "|k f_c +- f_m|; dotted lines mark them (k >= 1), circles the detected PSD peaks above 20 Hz "
+        f"(prominence >= {s.prominence_db:g} dB, {s.peak_segment_s:g} s Welch segments)."
+    )
     for actuator in s.actuators:
         for delay in dict.fromkeys(c.delay for c in result.cases):
             cases = [c for c in result.cases if c.actuator == actuator and c.delay == delay]
             if not cases:
                 continue
-            axes = control_rate_psd_plot(cases, s.f_max_hz, title=f"Body acceleration PSD per control rate: "
-                                                                  f"{actuator} actuator, delay {delay}")
+            axes = control_rate_psd_plot(
+                cases, s.f_max_hz, title=f"Body acceleration PSD per control rate: {actuator} actuator, delay {delay}"
+            )
             tag = f"{prefix}_psd_{actuator}_{delay.replace(' ', '')}".replace("-", "_")
-            doc.figure(axes[0].figure, tag, f"Body acceleration PSD per control rate, {actuator} actuator, delay "
-                                            f"{delay}; predicted lines dotted, detected peaks circled")
+            doc.figure(
+                axes[0].figure,
+                tag,
+                f"Body acceleration PSD per control rate, {actuator} actuator, delay "
+                f"{delay}; predicted lines dotted, detected peaks circled",
+            )
     peaks = result.peaks_frame()
     doc.heading("Detected against predicted peaks (above 20 Hz)")
     matched = int(peaks["matched"].sum()) if len(peaks) else 0
-    doc.paragraph(f"{matched} of {len(peaks)} detected peaks lie on a predicted line |k f_c +- f_m| (tolerance "
-                  "max(2 Hz, 3 %, 2 bins)).")
+    doc.paragraph(
+        f"{matched} of {len(peaks)} detected peaks lie on a predicted line |k f_c +- f_m| (tolerance "
+        "max(2 Hz, 3 %, 2 bins))."
+    )
     doc.table(peaks.set_index(["actuator", "rate_hz", "delay_s"]), f"{prefix}_peaks.csv")
     metrics = result.metrics_frame()
     doc.heading("Band metrics against control rate")
@@ -51,9 +62,12 @@ def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "co
     recommendation = pd.DataFrame(result.recommendation).set_index("rate_hz")[["recommended", "above_band", "reason"]]
     doc.table(recommendation, f"{prefix}_recommendation.csv")
     good = [f"{r['rate_hz']:g} Hz" for r in result.recommendation if r["recommended"]]
-    doc.paragraph("Recommended: " + (", ".join(good) if good else "none of the rates studied") +
-                  ". Avoid rates whose images k f_c +- f_m land on a structural mode (integer relations between "
-                  "f_c and the modal frequencies), or go well above the band of interest.")
+    doc.paragraph(
+        "Recommended: "
+        + (", ".join(good) if good else "none of the rates studied")
+        + ". Avoid rates whose images k f_c +- f_m land on a structural mode (integer relations between "
+        "f_c and the modal frequencies), or go well above the band of interest."
+    )
     plt.close("all")
 
 

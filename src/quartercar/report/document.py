@@ -66,13 +66,19 @@ class Document:
         if csv_name:
             self.out.write_csv(csv_name, frame)
         note = f'<p class="small">CSV: <code>{html.escape(csv_name)}</code></p>' if csv_name else ""
-        self._add(frame.to_html(float_format=lambda x: f"{x:.{digits}g}", border=0, na_rep="") + note,
-                  markdown_table(frame, digits) + (f"\n\nCSV: `{csv_name}`" if csv_name else ""))
+        self._add(
+            frame.to_html(float_format=lambda x: f"{x:.{digits}g}", border=0, na_rep="") + note,
+            markdown_table(frame, digits) + (f"\n\nCSV: `{csv_name}`" if csv_name else ""),
+        )
 
     def key_values(self, rows: dict) -> None:
-        body = "".join(f"<tr><th>{html.escape(str(k))}</th><td class='text'>{html.escape(str(v))}</td></tr>"
-                       for k, v in rows.items())
-        md = "| setting | value |\n|---|---|\n" + "\n".join(f"| {k} | {str(v).replace('|', '/')} |" for k, v in rows.items())
+        body = "".join(
+            f"<tr><th>{html.escape(str(k))}</th><td class='text'>{html.escape(str(v))}</td></tr>"
+            for k, v in rows.items()
+        )
+        md = "| setting | value |\n|---|---|\n" + "\n".join(
+            f"| {k} | {str(v).replace('|', '/')} |" for k, v in rows.items()
+        )
         self._add(f"<table>{body}</table>", md)
 
     def figure(self, figure, stem: str, caption: str) -> Path:
@@ -80,22 +86,28 @@ class Document:
         paths = self.out.save_figure(stem, figure)
         data = base64.b64encode(paths["png"].read_bytes()).decode("ascii")
         self.figure_count += 1
-        self._add(f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">'
-                  f"<figcaption>Figure {self.figure_count}: {html.escape(caption)} "
-                  f"(<code>{paths['png'].name}</code>, <code>{paths['svg'].name}</code>)</figcaption></figure>",
-                  f"![{caption}]({paths['png'].name})\n\n*Figure {self.figure_count}: {caption}*")
+        self._add(
+            f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">'
+            f"<figcaption>Figure {self.figure_count}: {html.escape(caption)} "
+            f"(<code>{paths['png'].name}</code>, <code>{paths['svg'].name}</code>)</figcaption></figure>",
+            f"![{caption}]({paths['png'].name})\n\n*Figure {self.figure_count}: {caption}*",
+        )
         return paths["png"]
 
     def write(self, intro: str = "") -> Path:
         """Write ``report.html``, ``report.md`` and an ``index.html`` that opens the report."""
         anchors = [(f"s{i}", title) for i, (title, _) in enumerate(self.sections) if title]
         nav = "<nav>" + "".join(f'<a href="#{a}">{html.escape(t)}</a>' for a, t in anchors) + "</nav>"
-        body = "".join((f'<h2 id="s{i}">{html.escape(title)}</h2>' if title else "") + "".join(h for h, _ in parts)
-                       for i, (title, parts) in enumerate(self.sections))
-        page = (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
-                f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
-                f"<title>{html.escape(self.title)}</title><style>{_CSS}</style></head><body>"
-                f"<h1>{html.escape(self.title)}</h1><p>{html.escape(intro)}</p>{nav}{body}</body></html>")
+        body = "".join(
+            (f'<h2 id="s{i}">{html.escape(title)}</h2>' if title else "") + "".join(h for h, _ in parts)
+            for i, (title, parts) in enumerate(self.sections)
+        )
+        page = (
+            f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+            f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
+            f"<title>{html.escape(self.title)}</title><style>{_CSS}</style></head><body>"
+            f"<h1>{html.escape(self.title)}</h1><p>{html.escape(intro)}</p>{nav}{body}</body></html>"
+        )
         report = self.out.file("report.html")
         report.write_text(page, encoding="utf-8")
         md = [f"# {self.title}", "", intro, ""]
@@ -108,5 +120,6 @@ class Document:
         self.out.file("index.html").write_text(
             "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><meta http-equiv='refresh' content='0; "
             "url=report.html'><title>report</title></head><body><a href='report.html'>report.html</a></body></html>",
-            encoding="utf-8")
+            encoding="utf-8",
+        )
         return report

@@ -43,10 +43,11 @@ class OutputDirectory:
         self.path = Path(path)
         if self.path.exists() and not self.path.is_dir():
             raise InputError(f"output path '{self.path}' exists and is not a folder")
-        if (self.path.is_dir() and any(self.path.iterdir()) and not (self.path / MANIFEST).exists()
-                and not overwrite):
-            raise InputError(f"output folder '{self.path}' is not empty and was not written by quartercar; "
-                             "choose another --out or pass --overwrite")
+        if self.path.is_dir() and any(self.path.iterdir()) and not (self.path / MANIFEST).exists() and not overwrite:
+            raise InputError(
+                f"output folder '{self.path}' is not empty and was not written by quartercar; "
+                "choose another --out or pass --overwrite"
+            )
         self.path.mkdir(parents=True, exist_ok=True)
         self.files: list[str] = []
         self.command = command
@@ -80,6 +81,7 @@ class OutputDirectory:
     def finish(self) -> Path:
         """Write the manifest (the list of files and the command)."""
         path = self.path / MANIFEST
-        path.write_text(json.dumps({"command": self.command, "files": sorted(set(self.files))}, indent=2),
-                        encoding="utf-8")
+        path.write_text(
+            json.dumps({"command": self.command, "files": sorted(set(self.files))}, indent=2), encoding="utf-8"
+        )
         return path

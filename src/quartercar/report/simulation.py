@@ -25,8 +25,9 @@ def write_simulation(case, result, out: str | Path, overwrite: bool = False, com
     folder = OutputDirectory(out, overwrite=overwrite, command=command)
     stats = result.metrics()
     np.savez(folder.file("signals.npz"), time_s=result.time, **result.signals)
-    folder.write_json("metrics.json", {"bands": stats.bands, "force_rms": stats.force_rms, **stats.extra,
-                                       "settings": case.to_dict()})
+    folder.write_json(
+        "metrics.json", {"bands": stats.bands, "force_rms": stats.force_rms, **stats.extra, "settings": case.to_dict()}
+    )
     spectrum = welch_psd({n: result.steady(n) for n in result.signals}, result.sample_rate_hz)
     folder.write_csv("psd.csv", spectrum.to_frame())
     if "body_acc" in result.signals:

@@ -13,8 +13,9 @@ from .output import OutputDirectory
 __all__ = ["write_study"]
 
 
-def write_study(result: StudyResult, out: str | Path, overwrite: bool = False, command: str = "",
-                validation_link: str | None = None) -> Path:
+def write_study(
+    result: StudyResult, out: str | Path, overwrite: bool = False, command: str = "", validation_link: str | None = None
+) -> Path:
     """Write the study; returns the path of ``report.html``."""
     import matplotlib
 
@@ -30,32 +31,52 @@ def write_study(result: StudyResult, out: str | Path, overwrite: bool = False, c
     doc = Document(out_dir, f"Full-band quarter-vehicle study: {result.parameters.name}")
 
     doc.section("Complex modal analysis")
-    doc.table(pd.concat([m.to_frame() for m in result.modal.values()], ignore_index=True).set_index(["model", "kind"]),
-              "modal.csv")
-    doc.paragraph("Deviation of the body and wheel modes (damped frequency) of HFM-RT and HFM-RB from the LFM "
-                  "(published claim: below 3 %):")
-    doc.table(pd.DataFrame([{"model": model, "mode": label, **values} for model, dev in result.modal_deviation.items()
-                            for label, values in dev.items()]).set_index(["model", "mode"]), "modal_deviation.csv")
+    doc.table(
+        pd.concat([m.to_frame() for m in result.modal.values()], ignore_index=True).set_index(["model", "kind"]),
+        "modal.csv",
+    )
+    doc.paragraph(
+        "Deviation of the body and wheel modes (damped frequency) of HFM-RT and HFM-RB from the LFM "
+        "(published claim: below 3 %):"
+    )
+    doc.table(
+        pd.DataFrame(
+            [
+                {"model": model, "mode": label, **values}
+                for model, dev in result.modal_deviation.items()
+                for label, values in dev.items()
+            ]
+        ).set_index(["model", "mode"]),
+        "modal_deviation.csv",
+    )
 
     doc.section("Frequency response")
-    for stem, responses, title in (("bode_passive", result.bode, "passive models"),
-                                   ("bode_active", result.bode_active, "LQR, continuous loop")):
-        fig, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 6), constrained_layout=True,
-                                 gridspec_kw={"height_ratios": [2, 1]})
+    for stem, responses, title in (
+        ("bode_passive", result.bode, "passive models"),
+        ("bode_active", result.bode_active, "LQR, continuous loop"),
+    ):
+        fig, axes = plt.subplots(
+            2, 1, sharex=True, figsize=(8, 6), constrained_layout=True, gridspec_kw={"height_ratios": [2, 1]}
+        )
         bode_plot(responses, "body_acc", axes=axes, title=f"Body acceleration per road velocity: {title}")
         doc.figure(fig, stem, f"Bode plot of body_acc / road velocity, {title} (analytic)")
 
     doc.section("LQR gains")
-    doc.paragraph(f"Unified objective, weights rho = {list(s.weights.as_tuple())}; u = -K x with K in N/m on relative "
-                  "displacements and N s/m on velocities (empty: the model has no such state).")
+    doc.paragraph(
+        f"Unified objective, weights rho = {list(s.weights.as_tuple())}; u = -K x with K in N/m on relative "
+        "displacements and N s/m on velocities (empty: the model has no such state)."
+    )
     doc.table(pd.concat([d.to_frame() for d in result.lqr.values()], axis=1), "lqr_gains.csv", digits=6)
 
     for key, names, analytic, timed, title in (
-            ("passive", PASSIVE, result.passive, result.passive_time, "Passive comparison"),
-            ("active", ACTIVE, result.active, result.active_time, "Active (LQR) comparison")):
+        ("passive", PASSIVE, result.passive, result.passive_time, "Passive comparison"),
+        ("active", ACTIVE, result.active, result.active_time, "Active (LQR) comparison"),
+    ):
         doc.section(title)
-        doc.paragraph("Band RMS: body_acc [m/s^2], susp_defl [m], tire_load [N]; each dX is a variant's change from "
-                      "the previous one relative to the first; C in % of the summed |dX|.")
+        doc.paragraph(
+            "Band RMS: body_acc [m/s^2], susp_defl [m], tire_load [N]; each dX is a variant's change from "
+            "the previous one relative to the first; C in % of the summed |dX|."
+        )
         doc.heading("Analytic (continuous loop, exact)")
         doc.table(analytic.to_frame(), f"bands_{key}_analytic.csv")
         fig = plt.figure(figsize=(6.5, 6), constrained_layout=True)
@@ -68,18 +89,30 @@ def write_study(result: StudyResult, out: str | Path, overwrite: bool = False, c
             radar_chart(timed, ax=fig.add_subplot(projection="polar"), title=f"{title}, time domain")
             doc.figure(fig, f"radar_{key}_time", f"Radar chart, {title.lower()}, time domain")
             fig, axes = plt.subplots(1, 3, figsize=(12, 4), constrained_layout=True)
-            psd_band_panels({n: result.spectra[n] for n in names}, "body_acc",
-                            {n: result.analytic_spectra[n] for n in names}, axes=axes,
-                            title=f"Body acceleration PSD: {title}")
-            doc.figure(fig, f"psd_{key}", f"Body acceleration PSD per band, {title.lower()} (solid: simulation, "
-                                          "dashed: analytic)")
+            psd_band_panels(
+                {n: result.spectra[n] for n in names},
+                "body_acc",
+                {n: result.analytic_spectra[n] for n in names},
+                axes=axes,
+                title=f"Body acceleration PSD: {title}",
+            )
+            doc.figure(
+                fig,
+                f"psd_{key}",
+                f"Body acceleration PSD per band, {title.lower()} (solid: simulation, dashed: analytic)",
+            )
         if key == "active":
             effort = {n: {"force_rms_analytic_N": result.analytic[n].force_rms} for n in names}
             for n in names:
                 if n in result.time_domain:
                     t = result.time_domain[n]
-                    effort[n].update({"force_rms_time_N": t.force_rms, "force_peak_N": t.extra["force_peak"],
-                                      "J_u_N2s": t.extra["J_u"]})
+                    effort[n].update(
+                        {
+                            "force_rms_time_N": t.force_rms,
+                            "force_peak_N": t.extra["force_peak"],
+                            "J_u_N2s": t.extra["J_u"],
+                        }
+                    )
             doc.heading("Control effort")
             doc.table(pd.DataFrame(effort).T, "control_effort.csv")
             if result.force_window:
@@ -89,19 +122,31 @@ def write_study(result: StudyResult, out: str | Path, overwrite: bool = False, c
 
     if result.controllers:
         doc.section("LQR vs MPC vs passive on HFM-RB with actuator lag")
-        doc.paragraph("Time domain, same road; passive = P-HFM-RB, LQR = A-HFM-RB-AD1 (continuous design, emulated), "
-                      "MPC on the ZOH model with the actuator state.")
-        rows = {name: {**stats.indicators(), "force_rms_N": stats.force_rms,
-                       "force_peak_N": stats.extra.get("force_peak", 0.0), "J_u_N2s": stats.extra.get("J_u", 0.0)}
-                for name, stats in result.controllers.items()}
+        doc.paragraph(
+            "Time domain, same road; passive = P-HFM-RB, LQR = A-HFM-RB-AD1 (continuous design, emulated), "
+            "MPC on the ZOH model with the actuator state."
+        )
+        rows = {
+            name: {
+                **stats.indicators(),
+                "force_rms_N": stats.force_rms,
+                "force_peak_N": stats.extra.get("force_peak", 0.0),
+                "J_u_N2s": stats.extra.get("J_u", 0.0),
+            }
+            for name, stats in result.controllers.items()
+        }
         doc.table(pd.DataFrame(rows).T, "controllers_hfm_rb_ad1.csv")
         m = result.mpc_solves
-        text = (f"MPC: horizon {s.mpc_horizon}, |u| <= {s.force_limit_n:g} N; {m['qp_solves']} QP solves and "
-                f"{m['shortcut_periods']} periods whose unconstrained optimum met the bound (exact, no solve needed); "
-                f"{m['failures']} solver failures.")
+        text = (
+            f"MPC: horizon {s.mpc_horizon}, |u| <= {s.force_limit_n:g} N; {m['qp_solves']} QP solves and "
+            f"{m['shortcut_periods']} periods whose unconstrained optimum met the bound (exact, no solve needed); "
+            f"{m['failures']} solver failures."
+        )
         if m["qp_solves"]:
-            text += (f" Solve time p50 {m['solve_time_p50_s'] * 1e6:.0f} us, p99 {m['solve_time_p99_s'] * 1e6:.0f} us,"
-                     f" max {m['solve_time_max_s'] * 1e6:.0f} us against the {m['control_period_s'] * 1e3:g} ms period.")
+            text += (
+                f" Solve time p50 {m['solve_time_p50_s'] * 1e6:.0f} us, p99 {m['solve_time_p99_s'] * 1e6:.0f} us,"
+                f" max {m['solve_time_max_s'] * 1e6:.0f} us against the {m['control_period_s'] * 1e3:g} ms period."
+            )
         doc.paragraph(text)
 
     if result.control_rate is not None:
@@ -113,15 +158,24 @@ def write_study(result: StudyResult, out: str | Path, overwrite: bool = False, c
 
     doc.section("Settings and provenance")
     provenance = result.parameters.provenance
-    doc.key_values({**{k: v for k, v in s.to_dict().items() if k != "road"},
-                    **{f"road {k}": v for k, v in s.roughness.to_dict().items()},
-                    "parameter set": result.parameters.name, "source": provenance.source,
-                    "assumed values": ", ".join(provenance.assumed) or "none", "notes": provenance.notes,
-                    **result.environment, "command": command})
+    doc.key_values(
+        {
+            **{k: v for k, v in s.to_dict().items() if k != "road"},
+            **{f"road {k}": v for k, v in s.roughness.to_dict().items()},
+            "parameter set": result.parameters.name,
+            "source": provenance.source,
+            "assumed values": ", ".join(provenance.assumed) or "none",
+            "notes": provenance.notes,
+            **result.environment,
+            "command": command,
+        }
+    )
     save_parameters(result.parameters, out_dir.file("parameters.toml"), overwrite=True)
     out_dir.write_json("study.json", result.to_dict())
-    report = doc.write(f"Road: {s.roughness.label} at {s.roughness.speed_mps:g} m/s (G_d(n0) = {s.roughness.gd_n0:.4g} m^3, "
-                       f"n_min = {s.roughness.n_min:g} cycles/m). Computed in {result.runtime_s:.1f} s; the settings "
-                       "section lists everything needed to repeat the run.")
+    report = doc.write(
+        f"Road: {s.roughness.label} at {s.roughness.speed_mps:g} m/s (G_d(n0) = {s.roughness.gd_n0:.4g} m^3, "
+        f"n_min = {s.roughness.n_min:g} cycles/m). Computed in {result.runtime_s:.1f} s; the settings "
+        "section lists everything needed to repeat the run."
+    )
     out_dir.finish()
     return report

@@ -24,24 +24,39 @@ def write_validation(result: ValidationResult, out: str | Path, overwrite: bool 
     from ..plotting.figures import thin_spectrum
 
     out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
-    doc = Document(out_dir, f"Validation: {Path(result.source).name} against {result.settings.model.upper()} "
-                            f"({result.parameters.name})")
+    doc = Document(
+        out_dir,
+        f"Validation: {Path(result.source).name} against {result.settings.model.upper()} ({result.parameters.name})",
+    )
     s = result.settings
     doc.section("Fitted road roughness")
-    doc.paragraph(f"G_d(n0) = {result.fitted_gd_n0:.4g} m^3 (nearest ISO 8608 class {result.equivalent_class}), "
-                  f"fitted by least squares on the log wheel PSD over {s.fit_band_hz[0]:g}-{s.fit_band_hz[1]:g} Hz at "
-                  f"{s.speed_kmh:g} km/h (closed form: the model PSD is proportional to G_d(n0)).")
+    doc.paragraph(
+        f"G_d(n0) = {result.fitted_gd_n0:.4g} m^3 (nearest ISO 8608 class {result.equivalent_class}), "
+        f"fitted by least squares on the log wheel PSD over {s.fit_band_hz[0]:g}-{s.fit_band_hz[1]:g} Hz at "
+        f"{s.speed_kmh:g} km/h (closed form: the model PSD is proportional to G_d(n0))."
+    )
     doc.section("Spectra")
     f = result.measured.frequency_hz
     for channel in ("wheel", "body"):
         fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
         sel = f > 0
         lower, upper = result.confidence["lower"][channel][sel], result.confidence["upper"][channel][sel]
-        ax.fill_between(f[sel], lower, upper, color="#999999", alpha=0.3, lw=0,
-                        label=f"measured, {result.confidence['confidence']:.0%} confidence")
+        ax.fill_between(
+            f[sel],
+            lower,
+            upper,
+            color="#999999",
+            alpha=0.3,
+            lw=0,
+            label=f"measured, {result.confidence['confidence']:.0%} confidence",
+        )
         ax.loglog(*thin_spectrum(f[sel], result.measured.psd[channel][sel]), color="black", lw=1.0, label="measured")
-        ax.loglog(*thin_spectrum(f[sel], result.simulated.psd[channel][sel]), color="#d62728", lw=1.0,
-                  label="simulated (fitted road)")
+        ax.loglog(
+            *thin_spectrum(f[sel], result.simulated.psd[channel][sel]),
+            color="#d62728",
+            lw=1.0,
+            label="simulated (fitted road)",
+        )
         fa, pa = result.analytic[channel]
         ax.loglog(fa, pa, color="#d62728", lw=0.8, ls="--", label="model, analytic")
         for band, (f1, f2) in VALIDATION_BANDS.items():
@@ -52,21 +67,35 @@ def write_validation(result: ValidationResult, out: str | Path, overwrite: bool 
         ax.set_title(f"{channel.capitalize()} acceleration: measured against simulated")
         ax.grid(True, which="major", color="#cccccc", lw=0.5)
         ax.legend(fontsize=8)
-        doc.figure(fig, f"validation_{channel}", f"{channel.capitalize()} acceleration PSD, bands shaded "
-                                                 "(0-20, 20-50, 50-100, 100-500 Hz)")
+        doc.figure(
+            fig,
+            f"validation_{channel}",
+            f"{channel.capitalize()} acceleration PSD, bands shaded (0-20, 20-50, 50-100, 100-500 Hz)",
+        )
     doc.section("Agreement per band")
-    doc.paragraph("Mean log-PSD error 10 log10(P_sim / P_meas) over each band's bins [dB]: positive where the model "
-                  "gives more vibration than measured. The model form is not fitted away.")
+    doc.paragraph(
+        "Mean log-PSD error 10 log10(P_sim / P_meas) over each band's bins [dB]: positive where the model "
+        "gives more vibration than measured. The model form is not fitted away."
+    )
     doc.table(result.metrics_frame().set_index(["channel", "band"]), "validation_metrics.csv")
     peaks = pd.DataFrame(result.peaks).T
     peaks.index.name = "peak"
     doc.table(peaks, "validation_peaks.csv")
     doc.section("Settings")
-    doc.key_values({**{k: v for k, v in result.to_dict()["settings"].items()}, "parameter set": result.parameters.name,
-                    "measured file": result.source, "record [s]": f"{result.extra['duration_s']:.1f}",
-                    "Welch segments": result.confidence["segments"], "command": command})
+    doc.key_values(
+        {
+            **{k: v for k, v in result.to_dict()["settings"].items()},
+            "parameter set": result.parameters.name,
+            "measured file": result.source,
+            "record [s]": f"{result.extra['duration_s']:.1f}",
+            "Welch segments": result.confidence["segments"],
+            "command": command,
+        }
+    )
     out_dir.write_json("validation.json", result.to_dict())
-    report = doc.write("Wheel-centre and body accelerations compared with a simulation of the same vehicle on a road "
-                       "of equivalent roughness (SPEC section 13).")
+    report = doc.write(
+        "Wheel-centre and body accelerations compared with a simulation of the same vehicle on a road "
+        "of equivalent roughness (SPEC section 13)."
+    )
     out_dir.finish()
     return report

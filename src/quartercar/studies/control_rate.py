@@ -18,18 +18,31 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 
-
 from ..case import Case
 from ..errors import InputError
 from ..evaluation import BandStatistics
 from ..execution import map_cases
 from ..parameters import ParameterSet, resolve_parameters
+from ..specs import (
+    DEFAULT_BANDWIDTH_RAD_S,
+    DEFAULT_WEIGHTS,
+    ActuatorSpec,
+    LoopSettings,
+    LqrSpec,
+    LqrWeights,
+    RoadSpec,
+    RunSpec,
+)
 from ..spectra import Spectrum, find_peaks, welch_psd
-from ..specs import (DEFAULT_BANDWIDTH_RAD_S, DEFAULT_WEIGHTS, ActuatorSpec, LoopSettings, LqrSpec, LqrWeights,
-                     RoadSpec, RunSpec)
 
-__all__ = ["ControlRateSettings", "ControlRateResult", "predicted_lines", "match_peaks", "recommend_rates",
-           "run_control_rate_study"]
+__all__ = [
+    "ControlRateSettings",
+    "ControlRateResult",
+    "predicted_lines",
+    "match_peaks",
+    "recommend_rates",
+    "run_control_rate_study",
+]
 
 
 @dataclass(frozen=True)
@@ -74,12 +87,19 @@ class ControlRateSettings:
         """The road's :class:`~quartercar.road.RoadRoughness`."""
         return self.road.roughness()
 
-    def case(self, parameters: ParameterSet, actuator: str = "ideal", rate_hz: float = 1000.0,
-             delay_s: float = 0.0) -> Case:
+    def case(
+        self, parameters: ParameterSet, actuator: str = "ideal", rate_hz: float = 1000.0, delay_s: float = 0.0
+    ) -> Case:
         """The LQR :class:`~quartercar.case.Case` of one rate, delay and actuator (passive for modes)."""
-        return Case(self.model, parameters, road=self.road, actuator=ActuatorSpec(actuator, self.actuator_bandwidth_rad_s),
-                    controller=LqrSpec(weights=self.weights.as_tuple(), command_weight=self.weights.command_weight),
-                    loop=LoopSettings(rate_hz, delay_s), run=RunSpec(self.duration_s, self.transient_s, self.seed))
+        return Case(
+            self.model,
+            parameters,
+            road=self.road,
+            actuator=ActuatorSpec(actuator, self.actuator_bandwidth_rad_s),
+            controller=LqrSpec(weights=self.weights.as_tuple(), command_weight=self.weights.command_weight),
+            loop=LoopSettings(rate_hz, delay_s),
+            run=RunSpec(self.duration_s, self.transient_s, self.seed),
+        )
 
     def to_dict(self) -> dict:
         data = asdict(self)
@@ -121,16 +141,18 @@ def predicted_lines(rate_hz: float, modes_hz: dict[str, float], f_max_hz: float 
     k_max = int((f_max_hz + max(modes_hz.values())) // rate_hz) + 1
     for mode, f_m in modes_hz.items():
         for k in range(k_max + 1):
-            for sign in ((+1,) if k == 0 else (-1, +1)):
+            for sign in (+1,) if k == 0 else (-1, +1):
                 f = abs(k * rate_hz + sign * f_m)
                 if f <= f_max_hz:
-                    lines.append({"frequency_hz": f, "k": k, "sign": "+" if sign > 0 else "-", "mode": mode,
-                                  "mode_hz": f_m})
+                    lines.append(
+                        {"frequency_hz": f, "k": k, "sign": "+" if sign > 0 else "-", "mode": mode, "mode_hz": f_m}
+                    )
     return sorted(lines, key=lambda line: line["frequency_hz"])
 
 
-def match_peaks(peaks: list[dict], lines: list[dict], tolerance_hz: float = 2.0,
-                relative_tolerance: float = 0.03) -> list[dict]:
+def match_peaks(
+    peaks: list[dict], lines: list[dict], tolerance_hz: float = 2.0, relative_tolerance: float = 0.03
+) -> list[dict]:
     """Each detected peak with the nearest predicted line within ``max(tolerance_hz, relative x f)``.
 
     Returns
@@ -147,14 +169,23 @@ def match_peaks(peaks: list[dict], lines: list[dict], tolerance_hz: float = 2.0,
             nearest = min(lines, key=lambda line: abs(line["frequency_hz"] - f))
             error = f - nearest["frequency_hz"]
             if abs(error) <= max(tolerance_hz, relative_tolerance * f):
-                row.update({"matched": True, "k": nearest["k"], "sign": nearest["sign"], "mode": nearest["mode"],
-                            "predicted_hz": nearest["frequency_hz"], "error_hz": error})
+                row.update(
+                    {
+                        "matched": True,
+                        "k": nearest["k"],
+                        "sign": nearest["sign"],
+                        "mode": nearest["mode"],
+                        "predicted_hz": nearest["frequency_hz"],
+                        "error_hz": error,
+                    }
+                )
         out.append(row)
     return out
 
 
-def recommend_rates(rates_hz, modes: dict[str, tuple[float, float]], f_max_hz: float = 500.0,
-                    widths: float = 3.0) -> list[dict]:
+def recommend_rates(
+    rates_hz, modes: dict[str, tuple[float, float]], f_max_hz: float = 500.0, widths: float = 3.0
+) -> list[dict]:
     """Which rates keep their lines (k >= 1) clear of the structural modes.
 
     Parameters
@@ -178,8 +209,10 @@ def recommend_rates(rates_hz, modes: dict[str, tuple[float, float]], f_max_hz: f
                 continue
             for label, (f_m, zeta) in modes.items():
                 if abs(line["frequency_hz"] - f_m) < widths * zeta * f_m:
-                    conflicts.append(f"{line['k']} f_c {line['sign']} f_{line['mode']} = {line['frequency_hz']:.1f} Hz "
-                                     f"lies {abs(line['frequency_hz'] - f_m):.1f} Hz from the {label} mode ({f_m:.1f} Hz)")
+                    conflicts.append(
+                        f"{line['k']} f_c {line['sign']} f_{line['mode']} = {line['frequency_hz']:.1f} Hz "
+                        f"lies {abs(line['frequency_hz'] - f_m):.1f} Hz from the {label} mode ({f_m:.1f} Hz)"
+                    )
         above = rate - max(freqs.values()) > f_max_hz
         if conflicts:
             reason = "; ".join(conflicts)
@@ -187,8 +220,15 @@ def recommend_rates(rates_hz, modes: dict[str, tuple[float, float]], f_max_hz: f
             reason = f"all modulation lines lie above {f_max_hz:g} Hz (f_c - f_max mode > {f_max_hz:g} Hz)"
         else:
             reason = "every in-band line with k >= 1 stays clear of the modes by more than 3 half-power half-widths"
-        out.append({"rate_hz": rate, "recommended": not conflicts, "above_band": above, "conflicts": conflicts,
-                    "reason": reason})
+        out.append(
+            {
+                "rate_hz": rate,
+                "recommended": not conflicts,
+                "above_band": above,
+                "conflicts": conflicts,
+                "reason": reason,
+            }
+        )
     return out
 
 
@@ -218,25 +258,61 @@ class ControlRateResult:
     def metrics_frame(self):
         import pandas as pd
 
-        rows = [{"actuator": c.actuator, "rate_hz": c.rate_hz, "delay": c.delay, "delay_s": c.delay_s,
-                 **c.statistics.indicators(), "force_rms": c.statistics.force_rms} for c in self.cases]
+        rows = [
+            {
+                "actuator": c.actuator,
+                "rate_hz": c.rate_hz,
+                "delay": c.delay,
+                "delay_s": c.delay_s,
+                **c.statistics.indicators(),
+                "force_rms": c.statistics.force_rms,
+            }
+            for c in self.cases
+        ]
         return pd.DataFrame(rows)
 
     def peaks_frame(self):
         import pandas as pd
 
-        rows = [{"actuator": c.actuator, "rate_hz": c.rate_hz, "delay_s": c.delay_s, **m} for c in self.cases
-                for m in c.matches]
-        columns = ["actuator", "rate_hz", "delay_s", "frequency_hz", "prominence_db", "matched", "k", "sign", "mode",
-                   "predicted_hz", "error_hz"]
+        rows = [
+            {"actuator": c.actuator, "rate_hz": c.rate_hz, "delay_s": c.delay_s, **m}
+            for c in self.cases
+            for m in c.matches
+        ]
+        columns = [
+            "actuator",
+            "rate_hz",
+            "delay_s",
+            "frequency_hz",
+            "prominence_db",
+            "matched",
+            "k",
+            "sign",
+            "mode",
+            "predicted_hz",
+            "error_hz",
+        ]
         return pd.DataFrame(rows, columns=columns)
 
     def to_dict(self) -> dict:
-        return {"settings": self.settings.to_dict(), "parameters": self.parameters.name, "modes": self.modes,
-                "cases": [{"actuator": c.actuator, "rate_hz": c.rate_hz, "delay": c.delay, "delay_s": c.delay_s,
-                           "statistics": c.statistics.to_dict(), "peaks": c.matches,
-                           "predicted_lines": c.lines} for c in self.cases],
-                "recommendation": self.recommendation}
+        return {
+            "settings": self.settings.to_dict(),
+            "parameters": self.parameters.name,
+            "modes": self.modes,
+            "cases": [
+                {
+                    "actuator": c.actuator,
+                    "rate_hz": c.rate_hz,
+                    "delay": c.delay,
+                    "delay_s": c.delay_s,
+                    "statistics": c.statistics.to_dict(),
+                    "peaks": c.matches,
+                    "predicted_lines": c.lines,
+                }
+                for c in self.cases
+            ],
+            "recommendation": self.recommendation,
+        }
 
 
 def _run_case(job: tuple) -> tuple:
@@ -247,8 +323,12 @@ def _run_case(job: tuple) -> tuple:
     return run.metrics(), spectrum
 
 
-def run_control_rate_study(parameters: ParameterSet | str = "c-class", settings: ControlRateSettings | None = None,
-                           executor=None, progress: bool | None = False) -> ControlRateResult:
+def run_control_rate_study(
+    parameters: ParameterSet | str = "c-class",
+    settings: ControlRateSettings | None = None,
+    executor=None,
+    progress: bool | None = False,
+) -> ControlRateResult:
     """Run the study; independent cases go to ``executor`` (e.g. :func:`quartercar.execution.local_executor`)."""
     s = settings or ControlRateSettings()
     p = resolve_parameters(parameters)
@@ -263,7 +343,23 @@ def run_control_rate_study(parameters: ParameterSet | str = "c-class", settings:
         peaks = find_peaks(spectrum, "body_acc", f_min=20.0, f_max=s.f_max_hz, prominence_db=s.prominence_db)
         lines = predicted_lines(rate, freqs, s.f_max_hz)
         tolerance = 2.0 * spectrum.resolution_hz
-        results.append(RateCase(actuator, rate, case.loop.delay_s, s.delay_label(delay), stats, spectrum, peaks, lines,
-                                match_peaks(peaks, lines, tolerance_hz=max(2.0, tolerance))))
-    return ControlRateResult(p, s, {k: {"frequency_hz": f, "damping_ratio": z} for k, (f, z) in modes.items()},
-                             results, recommend_rates(s.rates_hz, modes, s.f_max_hz))
+        results.append(
+            RateCase(
+                actuator,
+                rate,
+                case.loop.delay_s,
+                s.delay_label(delay),
+                stats,
+                spectrum,
+                peaks,
+                lines,
+                match_peaks(peaks, lines, tolerance_hz=max(2.0, tolerance)),
+            )
+        )
+    return ControlRateResult(
+        p,
+        s,
+        {k: {"frequency_hz": f, "damping_ratio": z} for k, (f, z) in modes.items()},
+        results,
+        recommend_rates(s.rates_hz, modes, s.f_max_hz),
+    )

@@ -12,6 +12,7 @@ from __future__ import annotations
 import platform
 import time
 from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -25,9 +26,20 @@ from ..evaluation import BandStatistics
 from ..execution import map_cases
 from ..metrics import Comparison, compare_variants
 from ..parameters import ParameterSet, resolve_parameters
+from ..specs import (
+    DEFAULT_BANDWIDTH_RAD_S,
+    DEFAULT_FORCE_LIMIT_N,
+    DEFAULT_WEIGHTS,
+    ActuatorSpec,
+    ControllerSpec,
+    LoopSettings,
+    LqrSpec,
+    LqrWeights,
+    MpcSpec,
+    RoadSpec,
+    RunSpec,
+)
 from ..spectra import Spectrum, welch_psd
-from ..specs import (DEFAULT_BANDWIDTH_RAD_S, DEFAULT_FORCE_LIMIT_N, DEFAULT_WEIGHTS, ActuatorSpec, ControllerSpec,
-                     LoopSettings, LqrSpec, LqrWeights, MpcSpec, RoadSpec, RunSpec)
 
 __all__ = ["StudySettings", "StudyResult", "run_published_study", "REFERENCE_MODELS"]
 
@@ -86,13 +98,23 @@ class StudySettings:
 
     def case(self, parameters: ParameterSet, model: str, controller: str = "passive", actuator: str = "ideal") -> Case:
         """The :class:`~quartercar.case.Case` of one variant: ``controller`` passive, lqr or mpc."""
-        weights = dict(weights=self.weights.as_tuple(), command_weight=self.weights.command_weight)
-        specs = {"passive": ControllerSpec, "lqr": lambda: LqrSpec(**weights),
-                 "mpc": lambda: MpcSpec(**weights, horizon=self.mpc_horizon, force_limit_n=self.force_limit_n)}
-        return Case(model, parameters, road=self.road, actuator=ActuatorSpec(actuator, self.actuator_bandwidth_rad_s),
-                    controller=specs[controller](), loop=LoopSettings(self.control_rate_hz, self.delay_s,
-                                                                      self.plant_step_s),
-                    run=RunSpec(self.duration_s, self.transient_s, self.seed))
+        rho, extra = self.weights.as_tuple(), self.weights.command_weight
+        spec: ControllerSpec = ControllerSpec()
+        if controller == "lqr":
+            spec = LqrSpec(weights=rho, command_weight=extra)
+        elif controller == "mpc":
+            spec = MpcSpec(
+                weights=rho, command_weight=extra, horizon=self.mpc_horizon, force_limit_n=self.force_limit_n
+            )
+        return Case(
+            model,
+            parameters,
+            road=self.road,
+            actuator=ActuatorSpec(actuator, self.actuator_bandwidth_rad_s),
+            controller=spec,
+            loop=LoopSettings(self.control_rate_hz, self.delay_s, self.plant_step_s),
+            run=RunSpec(self.duration_s, self.transient_s, self.seed),
+        )
 
 
 @dataclass
@@ -117,13 +139,14 @@ class StudyResult:
     force_window: dict[str, tuple] = field(default_factory=dict)
     controllers: dict[str, BandStatistics] = field(default_factory=dict)
     mpc_solves: dict = field(default_factory=dict)
-    control_rate: object = None
+    control_rate: Any = None
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         data = {
-            "settings": self.settings.to_dict(), "environment": self.environment,
+            "settings": self.settings.to_dict(),
+            "environment": self.environment,
             "parameters": self.parameters.to_dict(),
             "modal": {k: v.to_dict() for k, v in self.modal.items()},
             "modal_deviation": self.modal_deviation,
@@ -133,7 +156,7 @@ class StudyResult:
             "statistics_analytic": {k: v.to_dict() for k, v in self.analytic.items()},
             "runtime_s": self.runtime_s,
         }
-        if self.time_domain:
+        if self.time_domain and self.passive_time is not None and self.active_time is not None:
             data["bands_passive_time"] = self.passive_time.to_dict()
             data["bands_active_time"] = self.active_time.to_dict()
             data["statistics_time"] = {k: v.to_dict() for k, v in self.time_domain.items()}
@@ -144,8 +167,13 @@ class StudyResult:
         return data
 
 
-def run_published_study(parameters: ParameterSet | str = "c-class", settings: StudySettings | None = None,
-                        control_rate=None, executor=None, progress: bool | None = False) -> StudyResult:
+def run_published_study(
+    parameters: ParameterSet | str = "c-class",
+    settings: StudySettings | None = None,
+    control_rate=None,
+    executor=None,
+    progress: bool | None = False,
+) -> StudyResult:
     """Run the published study for one vehicle.
 
     Parameters
@@ -172,8 +200,18 @@ def run_published_study(parameters: ParameterSet | str = "c-class", settings: St
 
     bode = [variants[n].frequency_response("body_acc") for n in PASSIVE]
     bode_active = [variants[n].frequency_response("body_acc") for n in ACTIVE]
-    result = StudyResult(p, s, modal, deviation, bode, bode_active, lqr, analytic,
-                         comparison(analytic, PASSIVE), comparison(analytic, ACTIVE))
+    result = StudyResult(
+        p,
+        s,
+        modal,
+        deviation,
+        bode,
+        bode_active,
+        lqr,
+        analytic,
+        comparison(analytic, PASSIVE),
+        comparison(analytic, ACTIVE),
+    )
     if s.time_domain:
         _time_domain(result, variants, executor, progress)
     if control_rate is not None:
@@ -184,9 +222,15 @@ def run_published_study(parameters: ParameterSet | str = "c-class", settings: St
     import osqp
     import scipy
 
-    result.environment = {"quartercar": __version__, "python": platform.python_version(), "numpy": np.__version__,
-                          "scipy": scipy.__version__, "osqp": osqp.__version__, "platform": platform.platform(),
-                          "runtime_s": result.runtime_s}
+    result.environment = {
+        "quartercar": __version__,
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "osqp": osqp.__version__,
+        "platform": platform.platform(),
+        "runtime_s": result.runtime_s,
+    }
     return result
 
 
@@ -195,8 +239,7 @@ def _simulate_variant(variant: tuple) -> dict:
     name, case = variant
     plant, controller = case.prepare()
     run = case.simulate(prepared=(plant, controller))
-    out = {"statistics": run.metrics(),
-           "spectrum": welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz)}
+    out = {"statistics": run.metrics(), "spectrum": welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz)}
     if case.controller.kind != "passive":
         t0 = case.run.transient_s
         i0, i1 = (int(round(t * run.sample_rate_hz)) for t in (t0 + 1.0, t0 + 1.1))
@@ -215,11 +258,17 @@ def _time_domain(result: StudyResult, variants: dict[str, Case], executor, progr
     for name, case in variants.items():
         result.time_domain[name] = runs[name]["statistics"]
         result.spectra[name] = runs[name]["spectrum"]
-        result.analytic_spectra[name] = (grid, analytic_psd(case.system(), case.roughness, grid, ["body_acc"])["body_acc"])
+        result.analytic_spectra[name] = (
+            grid,
+            analytic_psd(case.system(), case.roughness, grid, ["body_acc"])["body_acc"],
+        )
         if "force_window" in runs[name]:
             result.force_window[name] = runs[name]["force_window"]
     result.passive_time = compare_variants({n: result.time_domain[n].indicators() for n in PASSIVE})
     result.active_time = compare_variants({n: result.time_domain[n].indicators() for n in ACTIVE})
-    result.controllers = {"passive": result.time_domain["P-HFM-RB"], "LQR": result.time_domain["A-HFM-RB-AD1"],
-                          "MPC": runs["MPC"]["statistics"]}
+    result.controllers = {
+        "passive": result.time_domain["P-HFM-RB"],
+        "LQR": result.time_domain["A-HFM-RB-AD1"],
+        "MPC": runs["MPC"]["statistics"],
+    }
     result.mpc_solves = runs["MPC"]["mpc_solves"]

@@ -27,7 +27,6 @@ does not stop the others.
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import itertools
 import json
@@ -35,9 +34,10 @@ import sys
 import time
 import traceback
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -67,18 +67,22 @@ class Axis:
         if self.values is not None:
             return list(self.values)
         if self.num is None:
-            raise InputError(f"axis '{self.path}': a grid needs num (how many values from {self.low:g} to {self.high:g})")
+            raise InputError(
+                f"axis '{self.path}': a grid needs num (how many values from {self.low:g} to {self.high:g})"
+            )
+        low, high = float(self.low or 0.0), float(self.high or 0.0)  # a range axis has both
         if self.scale == "log":
-            return [float(v) for v in np.geomspace(self.low, self.high, self.num)]
-        return [float(v) for v in np.linspace(self.low, self.high, self.num)]
+            return [float(v) for v in np.geomspace(low, high, self.num)]
+        return [float(v) for v in np.linspace(low, high, self.num)]
 
     def at(self, u: float):
         """The value at the unit coordinate ``u`` in [0, 1) (random and Latin-hypercube sampling)."""
         if self.values is not None:
             return self.values[min(int(u * len(self.values)), len(self.values) - 1)]
+        low, high = float(self.low or 0.0), float(self.high or 0.0)
         if self.scale == "log":
-            return float(np.exp(np.log(self.low) + u * (np.log(self.high) - np.log(self.low))))
-        return float(self.low + u * (self.high - self.low))
+            return float(np.exp(np.log(low) + u * (np.log(high) - np.log(low))))
+        return float(low + u * (high - low))
 
 
 @dataclass(frozen=True)
@@ -161,7 +165,7 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
         raise InputError(f"{where}: base must be a case file name or [base.*] tables")
     axes_spec = data.get("axes", {})
     if not isinstance(axes_spec, Mapping) or not axes_spec:
-        raise InputError(f"{where}: [axes] must list at least one \"table.key\" = [values] or {{ from, to, num }}")
+        raise InputError(f'{where}: [axes] must list at least one "table.key" = [values] or {{ from, to, num }}')
     axes = tuple(_axis(p, spec, where) for p, spec in axes_spec.items())
     sampling = dict(data.get("sampling", {}))
     for key in sampling:
@@ -175,7 +179,7 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
     else:
         n = sampling.get("samples")
         if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise InputError(f"{where}: [sampling] method = \"{method}\" needs samples = N (a whole number >= 1)")
+            raise InputError(f'{where}: [sampling] method = "{method}" needs samples = N (a whole number >= 1)')
         rng_seed = int(sampling.get("seed", 0))
         if method == "random":
             unit = np.random.default_rng(rng_seed).random((n, len(axes)))
@@ -211,8 +215,11 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
             cases.append((point, seed, case))
     if notices:  # once for the sweep, not once per case
         example = sorted(notices)[0]
-        warnings.warn(f"{len(notices)} distinct parameter warnings in the cases of {where}, e.g. {example}",
-                      ParameterWarning, stacklevel=2)
+        warnings.warn(
+            f"{len(notices)} distinct parameter warnings in the cases of {where}, e.g. {example}",
+            ParameterWarning,
+            stacklevel=2,
+        )
     return Sweep(base_case, axes, tuple(cases), where)
 
 
@@ -248,13 +255,18 @@ def run_case(job: tuple) -> dict:
             stats = case.simulate(prepared=_prepared(case)).metrics()
         record["warnings"] = "; ".join(sorted({str(w.message) for w in caught}))
         record.update(stats.indicators())
-        record.update({"force_rms": stats.force_rms,
-                       **{k: v for k, v in stats.extra.items() if isinstance(v, (int, float)) and k != "segment_s"}})
+        record.update(
+            {
+                "force_rms": stats.force_rms,
+                **{k: v for k, v in stats.extra.items() if isinstance(v, (int, float)) and k != "segment_s"},
+            }
+        )
         record["status"], record["error"] = "ok", ""
     except Exception as exc:  # a failing case is recorded, never stops the sweep
         record["status"] = "error"
-        record["error"] = f"{type(exc).__name__}: {exc}" + ("" if isinstance(exc, InputError) else
-                                                            "\n" + traceback.format_exc(limit=3))
+        record["error"] = f"{type(exc).__name__}: {exc}" + (
+            "" if isinstance(exc, InputError) else "\n" + traceback.format_exc(limit=3)
+        )
     record["runtime_s"] = time.perf_counter() - start
     return record
 
@@ -287,9 +299,18 @@ def run_sweep(sweep: Sweep, out: str | Path, executor=None, resume: bool = False
     if cases_dir.exists() and any(cases_dir.iterdir()) and not resume:
         raise InputError(f"'{out}' already holds sweep results; pass --resume to finish them or choose another --out")
     cases_dir.mkdir(parents=True, exist_ok=True)
-    (out / "sweep.json").write_text(json.dumps({"source": sweep.source, "base": sweep.base.to_dict(),
-                                                "axes": [a.__dict__ for a in sweep.axes],
-                                                "cases": len(sweep.cases)}, indent=2, default=str))
+    (out / "sweep.json").write_text(
+        json.dumps(
+            {
+                "source": sweep.source,
+                "base": sweep.base.to_dict(),
+                "axes": [a.__dict__ for a in sweep.axes],
+                "cases": len(sweep.cases),
+            },
+            indent=2,
+            default=str,
+        )
+    )
     todo = [i for i in range(len(sweep.cases)) if not (cases_dir / f"{sweep.case_id(i)}.json").is_file()]
     bar = None
     if progress or (progress is None and sys.stderr.isatty()):

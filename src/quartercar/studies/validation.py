@@ -25,8 +25,8 @@ from ..errors import InputError
 from ..measurements import Measurement, psd_with_confidence, resample
 from ..parameters import ParameterSet, resolve_parameters
 from ..road import ISO8608_CLASSES, RoadRoughness
-from ..spectra import Spectrum
 from ..specs import DEFAULT_N_MIN, RoadSpec, RunSpec
+from ..spectra import Spectrum
 
 __all__ = ["ValidationSettings", "ValidationResult", "fit_roughness", "validate"]
 
@@ -85,25 +85,45 @@ class ValidationResult:
     extra: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
-        return {"source": self.source, "settings": asdict(self.settings), "parameters": self.parameters.to_dict(),
-                "fitted_gd_n0": self.fitted_gd_n0, "fitted_gd_n0_unit": "m^3",
-                "equivalent_iso8608_class": self.equivalent_class, "band_errors_db": self.band_errors_db,
-                "peaks": self.peaks, "welch": {"resolution_hz": self.measured.resolution_hz,
-                                               "segments": self.confidence["segments"],
-                                               "dof": self.confidence["dof"],
-                                               "confidence": self.confidence["confidence"]}, **self.extra}
+        return {
+            "source": self.source,
+            "settings": asdict(self.settings),
+            "parameters": self.parameters.to_dict(),
+            "fitted_gd_n0": self.fitted_gd_n0,
+            "fitted_gd_n0_unit": "m^3",
+            "equivalent_iso8608_class": self.equivalent_class,
+            "band_errors_db": self.band_errors_db,
+            "peaks": self.peaks,
+            "welch": {
+                "resolution_hz": self.measured.resolution_hz,
+                "segments": self.confidence["segments"],
+                "dof": self.confidence["dof"],
+                "confidence": self.confidence["confidence"],
+            },
+            **self.extra,
+        }
 
     def metrics_frame(self):
         import pandas as pd
 
-        rows = [{"channel": ch, "band": band, "mean_log_psd_error_db": err}
-                for ch, bands in self.band_errors_db.items() for band, err in bands.items()]
+        rows = [
+            {"channel": ch, "band": band, "mean_log_psd_error_db": err}
+            for ch, bands in self.band_errors_db.items()
+            for band, err in bands.items()
+        ]
         return pd.DataFrame(rows)
 
 
-def fit_roughness(frequency_hz: np.ndarray, wheel_psd: np.ndarray, model_name: str, parameters: ParameterSet,
-                  speed_mps: float, band_hz: tuple = (5.0, 50.0), n_min: float = DEFAULT_N_MIN,
-                  dof: float | None = None) -> float:
+def fit_roughness(
+    frequency_hz: np.ndarray,
+    wheel_psd: np.ndarray,
+    model_name: str,
+    parameters: ParameterSet,
+    speed_mps: float,
+    band_hz: tuple = (5.0, 50.0),
+    n_min: float = DEFAULT_N_MIN,
+    dof: float | None = None,
+) -> float:
     """``G_d(n0)`` [m^3] that best matches the measured wheel PSD in log over ``band_hz`` (closed form).
 
     ``dof``: degrees of freedom of the Welch estimate. The log of a chi-square estimate is biased,
@@ -138,8 +158,11 @@ def _nearest_class(gd_n0: float) -> str:
     return min(ISO8608_CLASSES, key=lambda c: abs(np.log(ISO8608_CLASSES[c] / gd_n0)))
 
 
-def validate(measurement: Measurement, parameters: ParameterSet | str = "test-vehicle-front",
-             settings: ValidationSettings | None = None) -> ValidationResult:
+def validate(
+    measurement: Measurement,
+    parameters: ParameterSet | str = "test-vehicle-front",
+    settings: ValidationSettings | None = None,
+) -> ValidationResult:
     """Fit the roughness on the wheel PSD and compare measured and simulated PSDs per channel and band.
 
     Parameters
@@ -157,24 +180,51 @@ def validate(measurement: Measurement, parameters: ParameterSet | str = "test-ve
     f = spectrum.frequency_hz
     gd = fit_roughness(f, spectrum.psd["wheel"], s.model, p, s.speed_mps, s.fit_band_hz, s.n_min, confidence["dof"])
     # time-domain simulation of the same length, resampled and estimated exactly like the measurement
-    case = Case(s.model, p, road=RoadSpec(road_class=None, gd_n0=gd, speed_mps=s.speed_mps, n_min=s.n_min),
-                run=RunSpec(measurement.duration_s, 0.0, s.seed, tuple(CHANNELS.values())))
+    case = Case(
+        s.model,
+        p,
+        road=RoadSpec(road_class=None, gd_n0=gd, speed_mps=s.speed_mps, n_min=s.n_min),
+        run=RunSpec(measurement.duration_s, 0.0, s.seed, tuple(CHANNELS.values())),
+    )
     road_level = case.roughness
     run = case.simulate()
     skip = int(round(min(2.0, 0.1 * measurement.duration_s) * run.sample_rate_hz))  # start-up transient
-    simulated_record = Measurement({ch: run.signals[out][skip:] for ch, out in CHANNELS.items()},
-                                   run.sample_rate_hz, "simulation")
+    simulated_record = Measurement(
+        {ch: run.signals[out][skip:] for ch, out in CHANNELS.items()}, run.sample_rate_hz, "simulation"
+    )
     simulated_record = resample(simulated_record, s.analysis_rate_hz)
     sim_spectrum = welch_psd_like(simulated_record, spectrum)
-    analytic = analytic_psd(case.system(), road_level, f[f > 0], list(CHANNELS.values()))
-    analytic = {ch: (f[f > 0], analytic[out]) for ch, out in CHANNELS.items()}
-    errors = {ch: {band: _band_error_db(f, sim_spectrum.psd[ch], spectrum.psd[ch], edges)
-                   for band, edges in VALIDATION_BANDS.items() if edges[0] < s.analysis_rate_hz / 2}
-              for ch in CHANNELS}
-    peaks = {ch: {"measured_hz": _peak(f, spectrum.psd[ch], PEAK_RANGES[ch]),
-                  "simulated_hz": _peak(f, sim_spectrum.psd[ch], PEAK_RANGES[ch])} for ch in CHANNELS}
-    return ValidationResult(p, s, gd, _nearest_class(gd), spectrum, confidence, sim_spectrum, analytic, errors, peaks,
-                            measurement.source, {"duration_s": measurement.duration_s})
+    psd = analytic_psd(case.system(), road_level, f[f > 0], list(CHANNELS.values()))
+    analytic = {ch: (f[f > 0], psd[out]) for ch, out in CHANNELS.items()}
+    errors = {
+        ch: {
+            band: _band_error_db(f, sim_spectrum.psd[ch], spectrum.psd[ch], edges)
+            for band, edges in VALIDATION_BANDS.items()
+            if edges[0] < s.analysis_rate_hz / 2
+        }
+        for ch in CHANNELS
+    }
+    peaks = {
+        ch: {
+            "measured_hz": _peak(f, spectrum.psd[ch], PEAK_RANGES[ch]),
+            "simulated_hz": _peak(f, sim_spectrum.psd[ch], PEAK_RANGES[ch]),
+        }
+        for ch in CHANNELS
+    }
+    return ValidationResult(
+        p,
+        s,
+        gd,
+        _nearest_class(gd),
+        spectrum,
+        confidence,
+        sim_spectrum,
+        analytic,
+        errors,
+        peaks,
+        measurement.source,
+        {"duration_s": measurement.duration_s},
+    )
 
 
 def welch_psd_like(record: Measurement, reference: Spectrum) -> Spectrum:

@@ -1,0 +1,486 @@
+"""Command-line flags from the spec dataclasses and the controller registry.
+
+Each spec field that declares a ``flag`` (:func:`quartercar.specs.option`) becomes an argparse
+option whose default, unit and help come from the field; each registered controller kind's
+flagged options become options of ``--controller`` commands. Every value is checked by argparse
+(``type=``) or by the spec, before any work starts. Imports no numpy.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import warnings
+from collections.abc import Sequence
+from typing import Any
+
+from .control.registry import _REGISTRY, get_kind, kind_names
+from .errors import InputError, ParameterWarning
+from .outputs import describe as describe_outputs
+from .parameters import resolve_parameters
+from .specs import ActuatorSpec, LoopSettings, RoadSpec, RunSpec, Spec, model_name
+
+__all__ = [
+    "typed",
+    "numbers",
+    "models",
+    "parameter_set",
+    "add_spec",
+    "spec_from",
+    "add_controller",
+    "controller_from",
+    "model",
+    "parameters",
+    "out",
+    "output_format",
+    "weights",
+    "workers",
+    "rate_study",
+]
+
+
+# -- argument types: every flag is checked by argparse before any work starts ---------------------------------
+def typed(convert):
+    def parse(text: str):
+        try:
+            return convert(text)
+        except InputError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    parse.__name__ = convert.__name__
+    return parse
+
+
+def numbers(flag: str, count: int | None = None, what: str = "numbers"):
+    def numbers(text: str) -> tuple:
+        try:
+            values = tuple(float(v) for v in text.split(","))
+        except ValueError:
+            raise InputError(
+                f"{flag} needs {count or ''} comma-separated {what}, got '{text}'".replace("  ", " ")
+            ) from None
+        if count is not None and len(values) != count:
+            raise InputError(f"{flag} needs {count} values, got {len(values)}: '{text}'")
+        return values
+
+    return typed(numbers)
+
+
+def models(many: bool):
+    def models(text: str) -> list[str]:
+        names = [n.strip() for n in text.split(",") if n.strip()]
+        if not names or (len(names) > 1 and not many):
+            raise InputError(
+                f"--model needs {'one or more comma-separated' if many else 'one'} of lfm, hfm-rt, "
+                f"hfm-rb, hfm-rb-dual-path, got '{text}'"
+            )
+        return [model_name(n, "--model") for n in names]
+
+    return typed(models)
+
+
+def _kind(text: str) -> str:
+    return get_kind(text, "--controller").name
+
+
+parameter_set = typed(lambda text: resolve_parameters(text, "--parameters"))
+
+
+def _flag_type(spec: type[Spec], f: dataclasses.Field):
+    default = spec.default_of(f.name)
+    if isinstance(default, tuple):
+        return numbers(f.metadata["flag"], len(default))
+    if isinstance(default, bool):
+        return None
+    if isinstance(default, int):
+        return int
+    if isinstance(default, str) or f.name == "road_class":
+        return str
+    return float
+
+
+def _metavar(f: dataclasses.Field, default: Any) -> str:
+    if isinstance(default, tuple):
+        return ",".join(f"R{i + 1}" for i in range(len(default)))
+    if f.name == "road_class":
+        return "A-H"
+    unit = f.metadata.get("unit") or f.name
+    return "".join(c if c.isalnum() else "_" for c in unit.replace("^", "")).strip("_").upper()
+
+
+def _flag_help(spec: type[Spec], f: dataclasses.Field, default: Any, extra: str = "") -> str:
+    unit = f" [{f.metadata['unit']}]" if f.metadata.get("unit") not in ("", "-", None) else ""
+    shown = ",".join(f"{v:g}" for v in default) if isinstance(default, tuple) else default
+    return f"{f.metadata.get('help', '')}{unit}{extra} (default: {shown})"
+
+
+def add_spec(p, spec: type[Spec], names: Sequence[str] | None = None, **defaults) -> None:
+    """The flags of ``spec``'s fields that declare one (only ``names`` when given), defaults from the spec."""
+    for f in dataclasses.fields(spec):
+        flag = f.metadata.get("flag")
+        if not flag or (names is not None and f.name not in names):
+            continue
+        default = defaults.get(f.name, spec.default_of(f.name))
+        p.add_argument(
+            flag,
+            dest=f"{spec.TABLE}_{f.name}",
+            type=_flag_type(spec, f),
+            default=default,
+            metavar=_metavar(f, default),
+            help=_flag_help(spec, f, default),
+        )
+
+
+def spec_from(args, spec: type[Spec], **values):
+    """The spec from the flags that ``add_spec`` added (and ``values``)."""
+    prefix = f"{spec.TABLE}_"
+    given = {k[len(prefix) :]: v for k, v in vars(args).items() if k.startswith(prefix)}
+    if spec is RoadSpec and given.get("gd_n0") is not None:
+        given["road_class"] = None  # --gd-n0 overrides --road-class
+    return spec(**{**given, **values})
+
+
+def _controller_flags() -> dict[str, tuple[type[Spec], dataclasses.Field, list[str]]]:
+    """Flag -> (spec, field, kinds) of every registered kind's options that declare a flag."""
+    for name in kind_names():  # installed plug-ins too
+        try:
+            get_kind(name)
+        except Exception as exc:  # a broken plug-in must not break the command line
+            warnings.warn(f"controller kind '{name}' could not be loaded: {exc}", ParameterWarning, stacklevel=2)
+    flags: dict[str, tuple[type[Spec], dataclasses.Field, list[str]]] = {}
+    for kind in _REGISTRY.values():
+        for f in dataclasses.fields(kind.spec):
+            if f.metadata.get("flag") and f.name != "kind":
+                flags.setdefault(f.metadata["flag"], (kind.spec, f, []))[2].append(kind.name)
+    return flags
+
+
+def add_controller(p, analytic_note: bool = True) -> None:
+    p.add_argument(
+        "--controller",
+        type=typed(_kind),
+        default="passive",
+        metavar="KIND",
+        help=f"controller kind: {', '.join(_REGISTRY)} or an installed plug-in"
+        + ("; only passive and lqr have an analytic (LTI) form" if analytic_note else "")
+        + " (default: passive)",
+    )
+    for flag, (spec, f, kinds) in _controller_flags().items():
+        default = spec.default_of(f.name)
+        p.add_argument(
+            flag,
+            dest=f"controller_{f.name}",
+            type=_flag_type(spec, f),
+            default=None,
+            metavar=_metavar(f, default),
+            help=_flag_help(spec, f, default, f"; for {', '.join(kinds)}"),
+        )
+    add_spec(p, ActuatorSpec, ["kind", "bandwidth_rad_s"])
+
+
+def controller_from(args):
+    """The controller spec: ``--controller`` with the options given as flags (a flag of another kind warns)."""
+    from .case import controller_spec
+
+    kind = get_kind(args.controller)
+    table: dict[str, Any] = {"kind": kind.name}
+    for dest, value in vars(args).items():
+        if dest.startswith("controller_") and value is not None:
+            name = dest[len("controller_") :]
+            if name in kind.spec.keys():
+                table[name] = list(value) if isinstance(value, tuple) else value
+            else:
+                warnings.warn(
+                    f"--{name.replace('_', '-')} does not apply to --controller {kind.name} (ignored)",
+                    ParameterWarning,
+                    stacklevel=2,
+                )
+    return controller_spec(table, "flags")
+
+
+# -- flag groups shared by the commands ---------------------------------------------------------------------------
+def model(p, many: bool = False, default: list[str] | None = None) -> None:
+    names = "lfm, hfm-rt, hfm-rb or hfm-rb-dual-path (case-insensitive)"
+    what = f"comma-separated models: {names}" if many else f"model: {names}"
+    shown = f" (default: {','.join(default)})" if default else ""
+    p.add_argument("--model", type=models(many), default=default, required=default is None, help=what + shown)
+
+
+def parameters(p, default: str = "c-class") -> None:
+    p.add_argument(
+        "--parameters",
+        type=parameter_set,
+        default=default,
+        metavar="NAME|FILE",
+        help="built-in parameter set (c-class, test-vehicle-front) or a parameter TOML file (start one "
+        f"with 'quartercar parameters show c-class --format toml'; default: {default})",
+    )
+
+
+def out(p, what: str = "DIR") -> None:
+    p.add_argument("--out", required=True, metavar=what, help="output folder" if what == "DIR" else "figure file")
+    p.add_argument(
+        "--overwrite", action="store_true", help="replace or write into an output that quartercar did not write"
+    )
+
+
+def output_format(p, choices=("table", "json", "csv")) -> None:
+    p.add_argument("--format", choices=choices, default=choices[0], help=f"output format (default: {choices[0]})")
+
+
+def weights(p) -> None:
+    from .specs import LqrSpec
+
+    p.add_argument(
+        "--weights",
+        dest="controller_weights",
+        type=numbers("--weights", 4),
+        default=LqrSpec.default_of("weights"),
+        metavar="R1,R2,R3,R4",
+        help="LQR weights rho1..rho4 on susp_defl, tire_defl, body_vel, hub_vel (default: 40,100,40,16)",
+    )
+
+
+def workers(p) -> None:
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="processes for independent runs (default: every core; 1: none)",
+    )
+
+
+def rate_study(p) -> None:
+    """The flags of the control-rate study (``control-rate`` and ``study``)."""
+    from .specs import RunSpec
+
+    p.add_argument(
+        "--rates",
+        type=numbers("--rates", what="rates in Hz"),
+        metavar="HZ,HZ,...",
+        default=(100.0, 200.0, 250.0, 500.0, 1000.0, 2000.0),
+        help="control rates of the control-rate study [Hz] (default: 100,200,250,500,1000,2000)",
+    )
+    p.add_argument(
+        "--delays",
+        type=lambda t: tuple(d.strip() for d in t.split(",")),
+        default=("0", "period"),
+        metavar="D,D,...",
+        help="delays: 0, period (one control period) or seconds (default: 0,period)",
+    )
+    p.add_argument(
+        "--rate-duration", type=float, default=60.0, metavar="S", help="record per control-rate case [s] (default: 60)"
+    )
+    workers(p)
+    add_spec(p, RoadSpec)
+    add_spec(p, RunSpec, ["seed"])
+    weights(p)
+    add_spec(p, ActuatorSpec, ["bandwidth_rad_s"])
+
+
+# -- the commands' flags --------------------------------------------------------------------------------
+def _modal_flags(p) -> None:
+    model(p)
+    parameters(p)
+    add_controller(p)
+    output_format(p)
+
+
+def _lqr_flags(p) -> None:
+    model(p, many=True)
+    parameters(p)
+    weights(p)
+    output_format(p)
+
+
+def _simulate_flags(p) -> None:
+    p.add_argument("scenario", metavar="SCENARIO.toml", help="case file (keys: docs/scenario.md)")
+    out(p)
+
+
+def _bode_flags(p) -> None:
+    model(p, many=True, default=["lfm", "hfm-rt", "hfm-rb"])
+    p.add_argument("--output", default="body_acc", help=f"output: {describe_outputs()} (default: body_acc)")
+    parameters(p)
+    out(p, "FILE")
+    add_controller(p)
+    p.add_argument("--f-min", type=float, default=0.1, help="lowest frequency [Hz] (default: 0.1)")
+    p.add_argument("--f-max", type=float, default=500.0, help="highest frequency [Hz] (default: 500)")
+
+
+def _bands_flags(p) -> None:
+    model(p)
+    parameters(p)
+    add_controller(p)
+    add_spec(p, RoadSpec)
+    p.add_argument(
+        "--method",
+        choices=("analytic", "time"),
+        default="analytic",
+        help="exact analytic integrals of the continuous loop (default) or the sampled-data simulation",
+    )
+    add_spec(p, LoopSettings, ["control_rate_hz", "delay_s"])
+    add_spec(p, RunSpec, ["duration_s", "transient_s", "seed"], duration_s=200.0)
+    output_format(p)
+
+
+def _study_flags(p) -> None:
+    out(p)
+    parameters(p)
+    rate_study(p)
+    add_spec(p, LoopSettings, ["control_rate_hz"])
+    add_spec(p, RunSpec, ["duration_s"])
+    p.add_argument(
+        "--force-limit",
+        dest="controller_force_limit_n",
+        type=float,
+        default=1500.0,
+        metavar="N",
+        help="force bound of the MPC in the controller comparison [N] (default: 1500)",
+    )
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="short records (12 s) and two control rates (100, 1000 Hz): a smoke test in seconds",
+    )
+    p.add_argument("--analytic-only", action="store_true", help="skip the time-domain simulations")
+    p.add_argument(
+        "--validation",
+        metavar="PATH",
+        default=None,
+        help="link a validation report (quartercar validate) from the study",
+    )
+
+
+def _sweep_flags(p) -> None:
+    p.add_argument("sweep", metavar="SWEEP.toml", help="sweep file (keys: docs/sweep.md)")
+    out(p)
+    p.add_argument(
+        "--executor",
+        choices=("local", "dask"),
+        default="local",
+        help="local process pool (default) or Dask distributed",
+    )
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        default=None,
+        help="Dask scheduler address (with --executor dask; without: a local Dask cluster)",
+    )
+    workers(p)
+    p.add_argument("--resume", action="store_true", help="run only the cases not yet recorded in --out")
+    p.add_argument(
+        "--plot",
+        action="append",
+        metavar="METRIC",
+        help="metric to plot against the first one or two axes (repeatable; default body_acc 0-20 and body_acc 50-500)",
+    )
+
+
+def _validate_flags(p) -> None:
+    p.add_argument("--measured", required=True, metavar="FILE", help="CSV (header line) or MATLAB .mat file")
+    for channel in ("wheel", "body"):
+        p.add_argument(
+            f"--{channel}-column",
+            required=True,
+            metavar="NAME",
+            help=f"column / variable of the {channel} acceleration",
+        )
+    p.add_argument("--time-column", metavar="NAME", default=None, help="time column [s] (default: 'time')")
+    p.add_argument("--sample-rate", type=float, metavar="HZ", default=None, help="sample rate without a time column")
+    p.add_argument("--units", choices=("g", "m/s2"), default="m/s2", help="units of the acceleration columns")
+    p.add_argument("--speed-kmh", type=float, default=30.0, help="measured speed [km/h] (default: 30)")
+    parameters(p, "test-vehicle-front")
+    out(p)
+    model(p, default=["hfm-rb"])
+    p.add_argument(
+        "--fit-band",
+        type=numbers("--fit-band", 2, "frequencies in Hz, e.g. 5,50"),
+        default=(5.0, 50.0),
+        metavar="F1,F2",
+        help="roughness fit band [Hz] (default: 5,50)",
+    )
+    p.add_argument("--resolution", type=float, default=0.25, metavar="HZ", help="PSD resolution [Hz] (default: 0.25)")
+    p.add_argument("--seed", type=int, default=1, help="seed of the simulated road (default: 1)")
+
+
+def _control_rate_flags(p) -> None:
+    parameters(p)
+    out(p)
+    model(p, default=["hfm-rb"])
+    rate_study(p)
+    p.add_argument(
+        "--actuator",
+        choices=("ideal", "first-order", "both"),
+        default="both",
+        help="actuator of the loop (default: both)",
+    )
+
+
+def _parameters_flags(p) -> None:
+    show = p.add_subparsers(dest="action", metavar="ACTION", required=True).add_parser(
+        "show", help="print a parameter set", description="Print a parameter set (table, TOML or JSON)."
+    )
+    show.add_argument("name", type=parameter_set, metavar="NAME|FILE", help="built-in set or parameter TOML file")
+    output_format(show, ("table", "toml", "json"))
+
+
+#: command -> (its flags, help, description); :mod:`quartercar.cli` says what each one does
+COMMANDS: dict[str, tuple] = {
+    "modal": (
+        _modal_flags,
+        "complex modal analysis: modes, damping, real poles",
+        "Complex modal analysis of a model (passive, or closed loop with --controller lqr).",
+    ),
+    "bode": (
+        _bode_flags,
+        "Bode plot from road velocity to an output",
+        "Bode plot of one output per road velocity for one or more models.",
+    ),
+    "lqr": (
+        _lqr_flags,
+        "LQR gains of the unified objective",
+        "Continuous LQR gains (u = -K x) of the unified objective, by state.",
+    ),
+    "bands": (
+        _bands_flags,
+        "frequency-banded RMS metrics on an ISO 8608 road",
+        "Band RMS values (0-20 Hz: body_acc [m/s^2], susp_defl [m], tire_load [N]; 20-50 and 50-500 Hz: "
+        "body_acc [m/s^2]) and RMS force [N], in SI units.",
+    ),
+    "simulate": (
+        _simulate_flags,
+        "run a case file through the sampled-data loop",
+        "Simulate a case (scenario) TOML file and write signals.npz, metrics.json, psd.csv and a PSD figure.",
+    ),
+    "study": (
+        _study_flags,
+        "the published full-band study, written as a report",
+        "Run the published study and write tables (CSV/JSON), figures (PNG/SVG) and index.html to a folder.",
+    ),
+    "sweep": (
+        _sweep_flags,
+        "parameter and control-rate sweeps on every core (or a Dask cluster)",
+        "Run every case of a sweep file (a base case and axes over case keys); results go to "
+        "DIR/results.parquet and results.csv, one row per case.",
+    ),
+    "validate": (
+        _validate_flags,
+        "compare measured wheel and body accelerations with the model",
+        "Load measured accelerations (CSV or .mat), fit the road roughness on the wheel PSD and compare "
+        "measured and simulated PSDs per band.",
+    ),
+    "control-rate": (
+        _control_rate_flags,
+        "modulation lines of the sampled loop against control rate",
+        "Simulate LQR at several control rates (and delays), detect the PSD peaks above 20 Hz, match them "
+        "to the predicted lines |k f_c +- f_m| and recommend rates.",
+    ),
+    "parameters": (
+        _parameters_flags,
+        "show a parameter set (the start of your own vehicle's file)",
+        "Print a built-in or file parameter set with its provenance. Its --format toml output, saved to a "
+        "file, is a valid --parameters FILE.",
+    ),
+}
