@@ -201,3 +201,38 @@ def test_simulate_bad_scenario(capsys, tmp_path):
     scenario.write_text("[loop]\ncontrol_rate_hz = 3000\n")
     code, _, err = run(capsys, "simulate", str(scenario), "--out", str(tmp_path / "o"))
     assert code == 2 and "case.toml" in err and "nearest valid" in err and not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("name", ["c-class", "test-vehicle-front"])
+def test_parameters_show_toml_is_a_parameter_file_with_identical_results(capsys, tmp_path, name):
+    code, toml_text, _ = run(capsys, "parameters", "show", name, "--format", "toml")
+    assert code == 0
+    path = tmp_path / "mine.toml"
+    path.write_text(toml_text)
+    argv = ["bands", "--model", "hfm-rb", "--controller", "lqr", "--actuator", "first-order", "--format", "json"]
+    _, built_in, _ = run(capsys, *argv, "--parameters", name)
+    code, from_file, err = run(capsys, *argv, "--parameters", str(path))
+    assert code == 0 and err == ""
+    assert json.loads(from_file) == json.loads(built_in)
+    code, table, _ = run(capsys, "parameters", "show", str(path))
+    assert code == 0 and "bushing_stiffness" in table and "N/m" in table
+
+
+def test_parameters_show_json_and_errors(capsys):
+    code, out, _ = run(capsys, "parameters", "show", "c-class", "--format", "json")
+    assert code == 0 and json.loads(out)["parameters"]["sprung_mass"] == 300.0
+    code, _, err = run(capsys, "parameters", "show", "c-clas")
+    assert code == 2 and "did you mean 'c-class'" in err
+
+
+def test_model_names_are_case_insensitive(capsys):
+    code, out, _ = run(capsys, "modal", "--model", "HFM-RB", "--format", "json")
+    assert code == 0 and json.loads(out)["model"] == "P-HFM-RB"
+
+
+def test_the_recorded_command_is_the_argv_main_received(capsys, tmp_path):
+    scenario = tmp_path / "case.toml"
+    scenario.write_text("[model]\nname = 'lfm'\n[run]\nduration_s = 3\n")
+    assert main(["simulate", str(scenario), "--out", str(tmp_path / "o")]) == 0
+    manifest = json.loads((tmp_path / "o" / "quartercar-manifest.json").read_text())
+    assert manifest["command"] == f"quartercar simulate {scenario} --out {tmp_path / 'o'}"

@@ -1,4 +1,4 @@
-"""Actuator dynamics as part of the continuous plant (``SPEC.md`` section 6).
+"""Actuator dynamics as part of the continuous plant (``docs/model.md``, "Actuator").
 
 An ideal actuator applies the command as force; the model is used as built. A
 first-order lag ``F' = w_a (u - F)``, ``G(s) = w_a / (s + w_a)``, adds the state

@@ -1,5 +1,5 @@
-"""The frequency-banded evaluation framework (``SPEC.md`` section 9): bands, indicators and the
-container of their values, shared by the analytic and the time-domain methods."""
+"""The frequency-banded evaluation framework: bands, indicators and the container of their values,
+shared by the analytic and the time-domain methods (``docs/model.md``, "Bands, indicators and comparisons")."""
 
 from __future__ import annotations
 

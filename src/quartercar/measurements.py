@@ -1,5 +1,5 @@
 """Measured accelerations: loading (CSV, MATLAB .mat), checks, resampling and PSDs with
-confidence intervals (``SPEC.md`` section 13).
+confidence intervals (``docs/model.md``, "Validation against measurements").
 
 A bad file never crashes with a traceback and never yields numbers silently: every problem is an
 :class:`~quartercar.errors.InputError` naming the file, the column and (for CSV) the line.

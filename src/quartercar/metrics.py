@@ -1,5 +1,5 @@
-"""What the signals and statistics mean (``SPEC.md`` section 9): band statistics of recorded
-signals, and comparisons between model variants.
+"""What the signals and statistics mean: band statistics of recorded signals, and comparisons
+between model variants (``docs/model.md``, "Bands, indicators and comparisons").
 
 For variants ``X_0, X_1, ..., X_m`` of one indicator (e.g. LFM, HFM-RT, HFM-RB), the
 change each modelling step adds, relative to the first variant, is

@@ -1,4 +1,4 @@
-"""The reference quarter-vehicle models (``SPEC.md`` section 3), built with the network assembler.
+"""The reference quarter-vehicle models (``docs/model.md``, "Topologies"), built with the network assembler.
 
 * ``"lfm"``: body - suspension (k_s || c_s || actuator) - unsprung mass - tire - road.
 * ``"hfm-rt"``: the unsprung mass split into hub and rigid ring: body - suspension - hub -
@@ -11,7 +11,7 @@
 
 Variants without equations: ``tire_damping`` > 0 adds a damper parallel to the tire
 (LFM) or contact (HFM) spring; ``top_mount_mass`` > 0 gives the node ``z_0`` a mass.
-Every model provides the outputs of ``SPEC.md`` section 4 by name.
+Every model provides the outputs of ``docs/model.md`` ("Outputs") by name.
 """
 
 from __future__ import annotations

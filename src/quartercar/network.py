@@ -3,7 +3,7 @@
 A :class:`Network` is a list of :class:`Node` (with mass, or massless) and
 :class:`Link` (a spring, a damper or both in parallel: Kelvin-Voigt) between two
 nodes or between a node and the road, plus one :class:`Actuator`. It assembles
-the state-space equations in the convention of ``SPEC.md`` section 2 and
+the state-space equations in the convention of ``docs/model.md`` ("State convention") and
 provides output rows (displacement, velocity, acceleration, deflection, link
 force) from which a :class:`~quartercar.statespace.Model` is made.
 

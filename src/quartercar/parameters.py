@@ -191,7 +191,7 @@ class ParameterSet:
         -------
         dict
             ``{identity: (left-hand side, right-hand side)}`` for the identities of
-            ``SPEC.md`` section 3: ``m_ta + m_tb = m_u``, ``1/k_b + 1/k_ct = 1/k_t``,
+            ``docs/model.md`` ("Parameter sets"): ``m_ta + m_tb = m_u``, ``1/k_b + 1/k_ct = 1/k_t``,
             ``1/k_sr + 1/k_sb = 1/k_s``, ``1/c_sr + 1/c_sb = 1/c_s``, each side as
             the equivalent mass [kg], stiffness [N/m] or damping [N s/m].
         """

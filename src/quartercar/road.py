@@ -1,4 +1,4 @@
-"""Road inputs (``SPEC.md`` section 5): ISO 8608 roughness levels, seeded random synthesis,
+"""Road inputs (``docs/model.md``, "Road inputs"): ISO 8608 roughness levels, seeded random synthesis,
 deterministic events and measured profiles, all as road velocity held per plant step.
 
 Displacement PSD ``G_d(n) = G_d(n0) (n / n0)^-2`` with ``n0 = 0.1`` cycles/m. At a
@@ -219,7 +219,7 @@ def harmonic_road(
         As in :func:`white_velocity_road`.
     n_max : float, optional
         Highest spatial frequency [cycles/m]; default ``1.1 f_max_hz / v`` so that the
-        temporal band reaches the analysis limit (SPEC: ``n_max >= 500 / v``).
+        temporal band reaches the analysis limit (``n_max >= 500 / v``).
     f_max_hz : float
         Analysis limit [Hz] used for the default ``n_max``.
 

@@ -1,4 +1,4 @@
-"""The sampled-data engine (``SPEC.md`` section 8): continuous plant, digital controller.
+"""The sampled-data engine (``docs/model.md``, "The sampled-data engine"): continuous plant, digital controller.
 
 The plant ``x' = A x + B_u u + B_w w`` (with the actuator state when the model has one)
 is discretised exactly at the plant step ``h`` with zero-order-held inputs (matrix

@@ -1,4 +1,4 @@
-"""Analytic stationary band statistics (``SPEC.md`` sections 9 and 11).
+"""Analytic stationary band statistics (``docs/model.md``, "Analytic band statistics").
 
 For a stable linear system driven by white road velocity of one-sided PSD
 ``G_w`` [m^2/s^2/Hz], the band-limited RMS of an output is
@@ -136,7 +136,7 @@ def analytic_band_statistics(
     indicators: dict[str, tuple[str, ...]] | None = None,
     bands: dict[str, tuple[float, float]] | None = None,
 ) -> BandStatistics:
-    """Analytic band RMS values of ``system`` on a random road (``SPEC.md`` section 9).
+    """Analytic band RMS values of ``system`` on a random road (``docs/model.md``, "Bands, indicators and comparisons").
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Frequency responses from road velocity to named outputs (``SPEC.md`` section 11)."""
+"""Frequency responses from road velocity to named outputs (``docs/model.md``, "Analytic band statistics")."""
 
 from __future__ import annotations
 

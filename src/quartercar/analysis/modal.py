@@ -1,4 +1,4 @@
-"""Complex modal analysis (``SPEC.md`` section 10).
+"""Complex modal analysis (``docs/model.md``, "Mode labels").
 
 For each complex pole pair ``l`` of the system matrix: damped natural frequency
 ``|Im l| / 2 pi`` [Hz], undamped ``|l| / 2 pi`` [Hz], damping ratio ``-Re l / |l|``,

@@ -1,4 +1,4 @@
-"""LQR with the published "unified objective" (``SPEC.md`` section 7).
+"""LQR with the published "unified objective" (``docs/model.md``, "LQR").
 
 .. math:: J = \\int a_s^2 + \\rho_1 d_{susp}^2 + \\rho_2 d_{tire}^2 + \\rho_3 v_s^2 + \\rho_4 v_{hub}^2 \\, dt
 

@@ -1,4 +1,4 @@
-"""Linear MPC at the control rate, solved with OSQP (``SPEC.md`` section 7).
+"""Linear MPC at the control rate, solved with OSQP (``docs/model.md``, "Controllers beyond LQR").
 
 Design model: the simulated plant (with its actuator state when it has one), ZOH-discretised
 at the control period T, with the unified objective sampled exactly over each period

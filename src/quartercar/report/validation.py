@@ -95,7 +95,7 @@ def write_validation(result: ValidationResult, out: str | Path, overwrite: bool 
     out_dir.write_json("validation.json", result.to_dict())
     report = doc.write(
         "Wheel-centre and body accelerations compared with a simulation of the same vehicle on a road "
-        "of equivalent roughness (SPEC section 13)."
+        "of equivalent roughness (quartercar docs/model.md, 'Validation against measurements')."
     )
     out_dir.finish()
     return report

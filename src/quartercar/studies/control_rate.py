@@ -8,7 +8,7 @@ lines ``|k f_c +- f_m|`` (k = 0, 1, 2, ...; ``f_m`` the passive body, wheel and 
 0-500 Hz, matches detected to predicted peaks, tabulates the band metrics against ``f_c`` and
 recommends the rates whose lines (k >= 1) stay clear of the structural modes.
 
-Clearance (a choice where SPEC is silent): a line is too close to a mode when it falls within
+Clearance (a choice of ours: the published framework is silent): a line is too close to a mode when it falls within
 three half-power half-widths, ``3 zeta_m f_m``, of it (the mode would amplify it); a rate is
 recommended when none of its in-band lines with k >= 1 is too close to any mode, and flagged
 "above the band" when even its first lines ``f_c - f_m`` lie above the analysis band.
