@@ -38,6 +38,7 @@ from typing import Any
 
 from .control.registry import ControllerKind, get_kind
 from .errors import InputError, ParameterWarning, unknown_name_error
+from .outputs import DAMPER_OUTPUTS, DEFAULT_OUTPUTS
 from .parameters import ParameterSet, resolve_parameters
 from .specs import (
     MODEL_NAMES,
@@ -58,9 +59,6 @@ __all__ = ["Case", "MODEL_NAMES", "TABLES", "DEFAULT_OUTPUTS", "DAMPER_OUTPUTS"]
 
 #: The tables of a case file and their specs ([model] and [controller] are handled by Case).
 TABLES: dict[str, type[Spec]] = {"road": RoadSpec, "actuator": ActuatorSpec, "loop": LoopSettings, "run": RunSpec}
-#: Signals recorded by default at the plant rate (force controllers, semi-active dampers).
-DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force")
-DAMPER_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel")
 _MODEL_KEYS = ("name", "parameters")
 #: Keys of the flat ``[controller]`` table of earlier versions: accepted for any built-in kind (a key that
 #: belongs to another kind is ignored with a warning), so that every earlier scenario file still runs.

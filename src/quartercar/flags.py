@@ -19,6 +19,7 @@ from .errors import InputError, ParameterWarning
 from .outputs import describe as describe_outputs
 from .parameters import resolve_parameters
 from .specs import ActuatorSpec, LoopSettings, RoadSpec, RunSpec, Spec, model_name
+from .studies.settings import ControlRateSettings, StudySettings, ValidationSettings
 
 __all__ = [
     "typed",
@@ -114,21 +115,24 @@ def _flag_help(spec: type[Spec], f: dataclasses.Field, default: Any, extra: str 
     return f"{f.metadata.get('help', '')}{unit}{extra} (default: {shown})"
 
 
+def _field_flag(p, spec: type[Spec], f: dataclasses.Field, default: Any, shown: Any, extra: str = "") -> None:
+    """One flag for a spec field: dest ``<table>_<field>``, type, metavar and help from the field."""
+    p.add_argument(
+        f.metadata["flag"],
+        dest=f"{spec.TABLE}_{f.name}",
+        type=_flag_type(spec, f),
+        default=default,
+        metavar=_metavar(f, shown),
+        help=_flag_help(spec, f, shown, extra),
+    )
+
+
 def add_spec(p, spec: type[Spec], names: Sequence[str] | None = None, **defaults) -> None:
     """The flags of ``spec``'s fields that declare one (only ``names`` when given), defaults from the spec."""
     for f in dataclasses.fields(spec):
-        flag = f.metadata.get("flag")
-        if not flag or (names is not None and f.name not in names):
-            continue
-        default = defaults.get(f.name, spec.default_of(f.name))
-        p.add_argument(
-            flag,
-            dest=f"{spec.TABLE}_{f.name}",
-            type=_flag_type(spec, f),
-            default=default,
-            metavar=_metavar(f, default),
-            help=_flag_help(spec, f, default),
-        )
+        if f.metadata.get("flag") and (names is None or f.name in names):
+            default = defaults.get(f.name, spec.default_of(f.name))
+            _field_flag(p, spec, f, default, default)
 
 
 def spec_from(args, spec: type[Spec], **values):
@@ -165,16 +169,8 @@ def add_controller(p, analytic_note: bool = True) -> None:
         + ("; only passive and lqr have an analytic (LTI) form" if analytic_note else "")
         + " (default: passive)",
     )
-    for flag, (spec, f, kinds) in _controller_flags().items():
-        default = spec.default_of(f.name)
-        p.add_argument(
-            flag,
-            dest=f"controller_{f.name}",
-            type=_flag_type(spec, f),
-            default=None,
-            metavar=_metavar(f, default),
-            help=_flag_help(spec, f, default, f"; for {', '.join(kinds)}"),
-        )
+    for spec, f, kinds in _controller_flags().values():
+        _field_flag(p, spec, f, None, spec.default_of(f.name), f"; for {', '.join(kinds)}")  # None: not given
     add_spec(p, ActuatorSpec, ["kind", "bandwidth_rad_s"])
 
 
@@ -255,22 +251,27 @@ def rate_study(p) -> None:
     """The flags of the control-rate study (``control-rate`` and ``study``)."""
     from .specs import RunSpec
 
+    s = ControlRateSettings
     p.add_argument(
         "--rates",
         type=numbers("--rates", what="rates in Hz"),
         metavar="HZ,HZ,...",
-        default=(100.0, 200.0, 250.0, 500.0, 1000.0, 2000.0),
-        help="control rates of the control-rate study [Hz] (default: 100,200,250,500,1000,2000)",
+        default=s.rates_hz,
+        help=f"control rates of the control-rate study [Hz] (default: {','.join(f'{r:g}' for r in s.rates_hz)})",
     )
     p.add_argument(
         "--delays",
         type=lambda t: tuple(d.strip() for d in t.split(",")),
-        default=("0", "period"),
+        default=s.delays,
         metavar="D,D,...",
-        help="delays: 0, period (one control period) or seconds (default: 0,period)",
+        help=f"delays: 0, period (one control period) or seconds (default: {','.join(s.delays)})",
     )
     p.add_argument(
-        "--rate-duration", type=float, default=60.0, metavar="S", help="record per control-rate case [s] (default: 60)"
+        "--rate-duration",
+        type=float,
+        default=s.duration_s,
+        metavar="S",
+        help=f"record per control-rate case [s] (default: {s.duration_s:g})",
     )
     workers(p)
     add_spec(p, RoadSpec)
@@ -335,9 +336,9 @@ def _study_flags(p) -> None:
         "--force-limit",
         dest="controller_force_limit_n",
         type=float,
-        default=1500.0,
+        default=StudySettings.force_limit_n,
         metavar="N",
-        help="force bound of the MPC in the controller comparison [N] (default: 1500)",
+        help=f"force bound of the MPC in the controller comparison [N] (default: {StudySettings.force_limit_n:g})",
     )
     p.add_argument(
         "--quick",
@@ -390,19 +391,28 @@ def _validate_flags(p) -> None:
     p.add_argument("--time-column", metavar="NAME", default=None, help="time column [s] (default: 'time')")
     p.add_argument("--sample-rate", type=float, metavar="HZ", default=None, help="sample rate without a time column")
     p.add_argument("--units", choices=("g", "m/s2"), default="m/s2", help="units of the acceleration columns")
-    p.add_argument("--speed-kmh", type=float, default=30.0, help="measured speed [km/h] (default: 30)")
+    s = ValidationSettings
+    p.add_argument(
+        "--speed-kmh", type=float, default=s.speed_kmh, help=f"measured speed [km/h] (default: {s.speed_kmh:g})"
+    )
     parameters(p, "test-vehicle-front")
     out(p)
     model(p, default=["hfm-rb"])
     p.add_argument(
         "--fit-band",
         type=numbers("--fit-band", 2, "frequencies in Hz, e.g. 5,50"),
-        default=(5.0, 50.0),
+        default=s.fit_band_hz,
         metavar="F1,F2",
-        help="roughness fit band [Hz] (default: 5,50)",
+        help=f"roughness fit band [Hz] (default: {s.fit_band_hz[0]:g},{s.fit_band_hz[1]:g})",
     )
-    p.add_argument("--resolution", type=float, default=0.25, metavar="HZ", help="PSD resolution [Hz] (default: 0.25)")
-    p.add_argument("--seed", type=int, default=1, help="seed of the simulated road (default: 1)")
+    p.add_argument(
+        "--resolution",
+        type=float,
+        default=s.resolution_hz,
+        metavar="HZ",
+        help=f"PSD resolution [Hz] (default: {s.resolution_hz:g})",
+    )
+    p.add_argument("--seed", type=int, default=s.seed, help=f"seed of the simulated road (default: {s.seed})")
 
 
 def _control_rate_flags(p) -> None:

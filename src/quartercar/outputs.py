@@ -5,7 +5,11 @@ One table for the CLI help, figure labels and report headers. Imports nothing he
 
 from __future__ import annotations
 
-__all__ = ["OUTPUTS", "unit", "psd_unit", "per_road_velocity_unit", "describe"]
+__all__ = ["OUTPUTS", "DEFAULT_OUTPUTS", "DAMPER_OUTPUTS", "unit", "psd_unit", "per_road_velocity_unit", "describe"]
+
+#: Signals recorded by default at the plant rate: for force controllers, and for semi-active dampers.
+DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force")
+DAMPER_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel")
 
 #: name -> (unit, meaning)
 OUTPUTS: dict[str, tuple[str, str]] = {

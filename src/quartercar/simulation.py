@@ -33,6 +33,7 @@ import numpy as np
 import scipy.linalg
 
 from .errors import InputError, check_finite_number, unknown_name_error
+from .outputs import DAMPER_OUTPUTS, DEFAULT_OUTPUTS
 from .road import RoadInput
 from .specs import _REL, LoopSettings
 from .statespace import Model
@@ -47,9 +48,6 @@ __all__ = [
     "simulate_switched_loop",
     "DEFAULT_OUTPUTS",
 ]
-
-#: Signals recorded by default at the plant rate.
-DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force")
 
 
 @dataclass(frozen=True)
@@ -404,7 +402,7 @@ def simulate_switched_loop(
     controller,
     road: RoadInput,
     loop: LoopSettings,
-    outputs: Sequence[str] = ("body_acc", "susp_defl", "tire_load", "damper_force"),
+    outputs: Sequence[str] = DAMPER_OUTPUTS,
     transient_s: float = 2.0,
     progress: bool | None = False,
     settings: dict | None = None,

@@ -5,16 +5,13 @@ import os
 import subprocess
 import sys
 import textwrap
-from dataclasses import dataclass
+import types
 
-import numpy as np
 import pytest
 
 from quartercar import Case, InputError
 from quartercar.cli import main
 from quartercar.control import get_kind, kind_names, register, unregister
-from quartercar.specs import ControllerSpec, option
-from quartercar.statespace import StateFeedback
 
 #: A body-velocity damper ("skyhook" force), written as a plug-in author would.
 PLUGIN = '''
@@ -58,31 +55,21 @@ KIND = ControllerKind("body-damper", lambda spec, case: BodyDamper(spec.body_gai
 '''
 
 
-@dataclass(frozen=True)
-class BodyDamperSpec(ControllerSpec):
-    kind: str = "body-damper"
-    body_gain: float = option(1500.0, "N s/m", "force per body velocity", flag="--body-gain")
+def _plugin_module():
+    """The plug-in's module, made in this process (as ``register`` in a user's script would)."""
+    module = types.ModuleType("qc_body_damper_in_process")
+    sys.modules[module.__name__] = module  # dataclasses look their module up
+    exec(PLUGIN, module.__dict__)
+    return module
 
 
-class BodyDamper:
-    def __init__(self, gain):
-        self.gain = gain
-
-    def reset(self, plant, control_period_s):
-        self._index = plant.state_names.index("body_vel")
-
-    def command(self, time_s, state):
-        return -self.gain * state[self._index]
+PLUGIN_MODULE = _plugin_module()
+BodyDamperSpec = PLUGIN_MODULE.BodyDamperSpec
 
 
 @pytest.fixture
 def body_damper():
-    register(
-        "body-damper",
-        lambda spec, case: BodyDamper(spec.body_gain),
-        spec=BodyDamperSpec,
-        feedback=lambda spec, case: StateFeedback(np.array([spec.body_gain]), ("body_vel",)),
-    )
+    register(PLUGIN_MODULE.KIND)
     yield
     unregister("body-damper")
 

@@ -1,5 +1,15 @@
-"""Studies compose the library into the analyses an engineer runs."""
+"""Studies compose the library into the analyses an engineer runs (imported lazily)."""
 
-from .published import StudyResult, run_published_study
+from __future__ import annotations
 
-__all__ = ["StudyResult", "run_published_study"]
+import importlib
+from typing import Any
+
+_LAZY = {"StudyResult": "published", "run_published_study": "published"}
+__all__ = list(_LAZY)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -16,24 +16,14 @@ recommended when none of its in-band lines with k >= 1 is too close to any mode,
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 
 from ..case import Case
-from ..errors import InputError
 from ..evaluation import BandStatistics
 from ..execution import map_cases
 from ..parameters import ParameterSet, resolve_parameters
-from ..specs import (
-    DEFAULT_BANDWIDTH_RAD_S,
-    DEFAULT_WEIGHTS,
-    ActuatorSpec,
-    LoopSettings,
-    LqrSpec,
-    LqrWeights,
-    RoadSpec,
-    RunSpec,
-)
 from ..spectra import Spectrum, find_peaks, welch_psd
+from .settings import ControlRateSettings
 
 __all__ = [
     "ControlRateSettings",
@@ -43,85 +33,6 @@ __all__ = [
     "recommend_rates",
     "run_control_rate_study",
 ]
-
-
-@dataclass(frozen=True)
-class ControlRateSettings:
-    """What the control-rate study sweeps.
-
-    Attributes
-    ----------
-    model : str
-    actuators : tuple of str
-        ``"ideal"`` and/or ``"first-order"``.
-    rates_hz : tuple of float
-    delays : tuple of str or float
-        Each ``"0"``, ``"period"`` (one control period) or a delay in seconds.
-    road : RoadSpec
-    duration_s, transient_s : float
-    seed : int
-    f_max_hz : float
-        Analysis limit for lines and peaks [Hz].
-    peak_segment_s : float
-        Welch segment of the peak spectra [s] (short: many averages, smooth peaks).
-    prominence_db : float
-        Peak prominence threshold [dB].
-    """
-
-    model: str = "hfm-rb"
-    actuators: tuple = ("ideal", "first-order")
-    rates_hz: tuple = (100.0, 200.0, 250.0, 500.0, 1000.0, 2000.0)
-    delays: tuple = ("0", "period")
-    road: RoadSpec = field(default_factory=RoadSpec)
-    weights: LqrWeights = DEFAULT_WEIGHTS
-    actuator_bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S
-    duration_s: float = 60.0
-    transient_s: float = 2.0
-    seed: int = 1
-    f_max_hz: float = 500.0
-    peak_segment_s: float = 1.0
-    prominence_db: float = 6.0
-
-    @property
-    def roughness(self):
-        """The road's :class:`~quartercar.road.RoadRoughness`."""
-        return self.road.roughness()
-
-    def case(
-        self, parameters: ParameterSet, actuator: str = "ideal", rate_hz: float = 1000.0, delay_s: float = 0.0
-    ) -> Case:
-        """The LQR :class:`~quartercar.case.Case` of one rate, delay and actuator (passive for modes)."""
-        return Case(
-            self.model,
-            parameters,
-            road=self.road,
-            actuator=ActuatorSpec(actuator, self.actuator_bandwidth_rad_s),
-            controller=LqrSpec(weights=self.weights.as_tuple(), command_weight=self.weights.command_weight),
-            loop=LoopSettings(rate_hz, delay_s),
-            run=RunSpec(self.duration_s, self.transient_s, self.seed),
-        )
-
-    def to_dict(self) -> dict:
-        data = asdict(self)
-        data["road"] = self.roughness.to_dict()
-        data["weights"] = list(self.weights.as_tuple())
-        return data
-
-    @staticmethod
-    def delay_label(delay) -> str:
-        if delay == "period":
-            return "1 period"
-        return "0" if delay in ("0", 0, 0.0) else f"{float(delay):g} s"
-
-    def delay_s(self, delay, rate_hz: float) -> float:
-        if delay in ("0", 0, 0.0):
-            return 0.0
-        if delay == "period":
-            return 1.0 / rate_hz
-        try:
-            return float(delay)
-        except (TypeError, ValueError):
-            raise InputError(f"a delay is '0', 'period' or seconds, got {delay!r}") from None
 
 
 def predicted_lines(rate_hz: float, modes_hz: dict[str, float], f_max_hz: float = 500.0) -> list[dict]:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import platform
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -26,20 +26,8 @@ from ..evaluation import BandStatistics
 from ..execution import map_cases
 from ..metrics import Comparison, compare_variants
 from ..parameters import ParameterSet, resolve_parameters
-from ..specs import (
-    DEFAULT_BANDWIDTH_RAD_S,
-    DEFAULT_FORCE_LIMIT_N,
-    DEFAULT_WEIGHTS,
-    ActuatorSpec,
-    ControllerSpec,
-    LoopSettings,
-    LqrSpec,
-    LqrWeights,
-    MpcSpec,
-    RoadSpec,
-    RunSpec,
-)
 from ..spectra import Spectrum, welch_psd
+from .settings import StudySettings
 
 __all__ = ["StudySettings", "StudyResult", "run_published_study", "REFERENCE_MODELS"]
 
@@ -47,74 +35,6 @@ REFERENCE_MODELS = ("lfm", "hfm-rt", "hfm-rb")
 _LABEL = {"lfm": "LFM", "hfm-rt": "HFM-RT", "hfm-rb": "HFM-RB"}
 PASSIVE = tuple(f"P-{_LABEL[n]}" for n in REFERENCE_MODELS)
 ACTIVE = tuple(f"A-{_LABEL[n]}" for n in REFERENCE_MODELS) + ("A-HFM-RB-AD1",)
-
-
-@dataclass(frozen=True)
-class StudySettings:
-    """Everything that defines a study run (written into the report).
-
-    Attributes
-    ----------
-    road : RoadSpec
-        Default ISO 8608 class C at 20 m/s, ``n_min`` = 0.011 cycles/m.
-    weights : LqrWeights
-    actuator_bandwidth_rad_s : float
-        Of the AD1 first-order actuator [rad/s].
-    control_rate_hz, delay_s, plant_step_s : float
-        The sampled-data loop.
-    duration_s, transient_s : float
-        Record and discarded start-up [s].
-    seed : int
-        Of the road (one road for all variants).
-    mpc_horizon, force_limit_n
-        The MPC of the controller comparison (horizon [periods], bound [N]).
-    time_domain : bool
-        False: analytic results only.
-    """
-
-    road: RoadSpec = field(default_factory=RoadSpec)
-    weights: LqrWeights = DEFAULT_WEIGHTS
-    actuator_bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S
-    control_rate_hz: float = 1000.0
-    delay_s: float = 0.0
-    plant_step_s: float = 1e-4
-    duration_s: float = 100.0
-    transient_s: float = 2.0
-    seed: int = 1
-    mpc_horizon: int = 20
-    force_limit_n: float = DEFAULT_FORCE_LIMIT_N
-    time_domain: bool = True
-
-    @property
-    def roughness(self):
-        """The road's :class:`~quartercar.road.RoadRoughness`."""
-        return self.road.roughness()
-
-    def to_dict(self) -> dict:
-        data = asdict(self)
-        data["road"] = self.roughness.to_dict()
-        data["weights"] = list(self.weights.as_tuple())
-        return data
-
-    def case(self, parameters: ParameterSet, model: str, controller: str = "passive", actuator: str = "ideal") -> Case:
-        """The :class:`~quartercar.case.Case` of one variant: ``controller`` passive, lqr or mpc."""
-        rho, extra = self.weights.as_tuple(), self.weights.command_weight
-        spec: ControllerSpec = ControllerSpec()
-        if controller == "lqr":
-            spec = LqrSpec(weights=rho, command_weight=extra)
-        elif controller == "mpc":
-            spec = MpcSpec(
-                weights=rho, command_weight=extra, horizon=self.mpc_horizon, force_limit_n=self.force_limit_n
-            )
-        return Case(
-            model,
-            parameters,
-            road=self.road,
-            actuator=ActuatorSpec(actuator, self.actuator_bandwidth_rad_s),
-            controller=spec,
-            loop=LoopSettings(self.control_rate_hz, self.delay_s, self.plant_step_s),
-            run=RunSpec(self.duration_s, self.transient_s, self.seed),
-        )
 
 
 @dataclass

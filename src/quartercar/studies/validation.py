@@ -27,46 +27,13 @@ from ..parameters import ParameterSet, resolve_parameters
 from ..road import ISO8608_CLASSES, RoadRoughness
 from ..specs import DEFAULT_N_MIN, RoadSpec, RunSpec
 from ..spectra import Spectrum
+from .settings import ValidationSettings
 
 __all__ = ["ValidationSettings", "ValidationResult", "fit_roughness", "validate"]
 
 VALIDATION_BANDS = {"0-20": (0.0, 20.0), "20-50": (20.0, 50.0), "50-100": (50.0, 100.0), "100-500": (100.0, 500.0)}
 CHANNELS = {"wheel": "wheel_acc", "body": "body_acc"}
 PEAK_RANGES = {"body": (0.5, 4.0), "wheel": (5.0, 30.0)}
-
-
-@dataclass(frozen=True)
-class ValidationSettings:
-    """How a measurement is compared with the model.
-
-    Attributes
-    ----------
-    model : str
-    speed_kmh : float
-        Measured speed [km/h] (published case: 30 km/h on coarse asphalt).
-    fit_band_hz : tuple
-        Band of the roughness fit on the wheel PSD [Hz].
-    resolution_hz : float
-        Welch resolution of the compared PSDs [Hz].
-    analysis_rate_hz : float
-        Both records are resampled to it [Hz].
-    n_min : float
-        Road cut-off [cycles/m].
-    seed : int
-        Of the simulated road.
-    """
-
-    model: str = "hfm-rb"
-    speed_kmh: float = 30.0
-    fit_band_hz: tuple = (5.0, 50.0)
-    resolution_hz: float = 0.25
-    analysis_rate_hz: float = 1024.0
-    n_min: float = DEFAULT_N_MIN
-    seed: int = 1
-
-    @property
-    def speed_mps(self) -> float:
-        return self.speed_kmh / 3.6
 
 
 @dataclass
