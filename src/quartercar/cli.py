@@ -74,16 +74,12 @@ def _cmd_modal(args) -> None:
 
 def _cmd_bode(args) -> None:
     from .analysis.frequency import log_frequency_grid
-    from .errors import unknown_name_error
     from .plotting import bode_plot, save_figure
 
     out = _figure_path(args.out, args.overwrite)
-    cases = [_case(args, name) for name in args.model]
-    for case in cases:
-        if args.output not in case.build_model().output_names:
-            raise unknown_name_error("output", args.output, case.build_model().output_names, f"model '{case.model}'")
     grid = log_frequency_grid(args.f_min, args.f_max)
-    axes = bode_plot([case.frequency_response(args.output, grid) for case in cases], args.output)
+    responses = [_case(args, name).frequency_response(args.output, grid) for name in args.model]  # checks --output
+    axes = bode_plot(responses, args.output)
     save_figure(axes[0].figure, out)
     print(out)
 

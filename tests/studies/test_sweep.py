@@ -192,3 +192,22 @@ def test_cli_starts_a_local_dask_cluster(tmp_path, capsys):
         _comparable(pd.read_parquet(tmp_path / "d" / "results.parquet")),
         _comparable(pd.read_parquet(local / "results.parquet")),
     )
+
+
+def test_a_parameter_file_of_the_base_is_relative_to_the_sweep_file_and_keeps_its_provenance(tmp_path, monkeypatch):
+    folder = tmp_path / "project"
+    folder.mkdir()
+    (folder / "car.toml").write_text(
+        'name = "my-car"\nbase = "c-class"\n[provenance]\nsource = "supplier sheet 2026"\n'
+        "[parameters]\nsprung_mass = 350.0\n"
+    )
+    (folder / "sweep.toml").write_text(
+        '[base.model]\nname = "lfm"\nparameters = "car.toml"\n[base.run]\nduration_s = 3.0\n'
+        '[axes]\n"model.parameters.unsprung_mass" = [36.9, 40.0]\n'
+    )
+    monkeypatch.chdir(tmp_path)  # not the sweep's folder
+    with pytest.warns(ParameterWarning, match="hub_mass \\+ ring_mass = unsprung_mass"):  # 40 kg breaks the split
+        sweep = load_sweep(folder / "sweep.toml")
+    first, second = (case.parameters for _, _, case in sweep.cases)
+    assert first.sprung_mass == 350.0 and second.unsprung_mass == 40.0
+    assert first.provenance.source == "supplier sheet 2026" == second.provenance.source
