@@ -178,3 +178,24 @@ def test_built_in_parameter_sets_are_package_data_read_by_the_user_loader(tmp_pa
         path = tmp_path / f"{name}.toml"
         path.write_text((files("quartercar") / "data" / f"{name}.toml").read_text())
         assert load_parameters(path) == get_parameter_set(name)
+
+
+def test_modes_outside_the_road_vehicle_ranges_warn_where_the_model_is_built():
+    from quartercar import ParameterWarning
+
+    with pytest.warns(ParameterWarning) as caught:  # the parameter checks: 35 N/m, and the strut identity
+        soft = get_parameter_set("c-class").replace(suspension_stiffness=35.0)
+    assert any("suspension_stiffness = 35 N/m is outside" in str(w.message) for w in caught)
+    case = Case("lfm", soft)  # c_s = 1500 N s/m on 35 N/m: the body poles are real (0.0014 Hz)
+    with pytest.warns(ParameterWarning, match=r"no oscillatory body mode \(its poles are real\)"):
+        case.build_model()
+    stiff = Case("lfm", {"base": "c-class", "tire_stiffness": 5e4, "unsprung_mass": 200.0})
+    with pytest.warns(ParameterWarning, match=r"the wheel mode at 2.\d* Hz is outside .*\(5-25 Hz\)"):
+        stiff.bands()
+
+
+def test_a_speed_in_kmh_warns():
+    from quartercar import ParameterWarning
+
+    with pytest.warns(ParameterWarning, match=r"speed_mps = 90 m/s \(324 km/h\).*90 km/h = 25 m/s"):
+        RoadSpec(speed_mps=90.0)

@@ -130,10 +130,13 @@ def test_bad_parameter_file(capsys, tmp_path):
 
 def test_identity_warning_is_printed_not_raised(capsys, tmp_path):
     path = tmp_path / "soft.toml"
-    path.write_text("base = 'c-class'\n[parameters]\nbushing_stiffness = 2e5\n")
+    path.write_text(
+        "base = 'c-class'\n[parameters]\nsuspension_stiffness = 2e4\nbushing_stiffness = 2e5\n"
+        "strut_stiffness = 20548.0\n"
+    )
     code, out, err = run(capsys, "bands", "--model", "hfm-rb", "--parameters", str(path), "--format", "json")
     assert code == 0 and json.loads(out)["bands"]
-    assert "warning: parameter set" in err and "does not hold" in err
+    assert "warning: parameter set" in err and "does not hold" in err and "set strut_stiffness = 22222.2" in err
 
 
 @pytest.mark.parametrize("argv", [["modal"], ["frobnicate"], ["bands", "--model", "lfm", "--format", "xml"], []])

@@ -2,12 +2,21 @@
 
 import math
 import warnings
+from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from quartercar import InputError, ParameterSet, ParameterWarning, get_parameter_set, load_parameters, save_parameters
+from quartercar import (
+    InputError,
+    ParameterSet,
+    ParameterWarning,
+    build_model,
+    get_parameter_set,
+    load_parameters,
+    save_parameters,
+)
 from quartercar.parameters import SYMBOLS, resolve_parameters
 
 
@@ -132,3 +141,99 @@ def test_any_valid_set_round_trips_exactly(tmp_path_factory, values):
         p = ParameterSet.from_mapping(values, name="random")
         path = save_parameters(p, tmp_path_factory.mktemp("rt") / "p.toml")
         assert load_parameters(path).values() == p.values()
+
+
+SUV = Path(__file__).parents[1] / "examples" / "suv_corner.toml"
+
+
+def test_derivation_rebuilds_the_test_vehicle_from_its_published_values(tmp_path):
+    """Oracle: test-vehicle-front was made from the C-class ratios; giving only its published values
+    (m_s, m_u, k_s, k_t) on the C-class base derives every other value to rounding."""
+    path = tmp_path / "tv.toml"
+    path.write_text(
+        'base = "c-class"\n[parameters]\nsprung_mass = 559.0\nunsprung_mass = 72.6\n'
+        "suspension_stiffness = 36000.0\ntire_stiffness = 307000.0\n"
+    )
+    derived, shipped = load_parameters(path), get_parameter_set("test-vehicle-front")
+    for name, value in shipped.values().items():
+        assert derived.values()[name] == pytest.approx(value, rel=1e-12), name
+    assert set(derived.provenance.derived) == set(shipped.provenance.assumed) - {"tire_damping", "top_mount_mass"}
+
+
+def test_the_suv_corner_keeps_its_lfm_modes_in_every_model():
+    from quartercar.analysis import modal_analysis, modal_deviation
+
+    p = load_parameters(SUV)
+    assert p.provenance.origin("sprung_mass") == "given"
+    assert p.provenance.origin("strut_stiffness") == "derived"
+    assert p.provenance.origin("top_mount_mass") == "base c-class"
+    assert not p.check_identities()
+    lfm = modal_analysis(build_model("lfm", p))
+    for model in ("hfm-rt", "hfm-rb"):
+        deviation = modal_deviation(lfm, modal_analysis(build_model(model, p)))
+        assert abs(deviation["body"]["deviation"]) < 0.03, (model, deviation)
+        assert abs(deviation["wheel"]["deviation"]) < 0.08, (model, deviation)
+
+
+def test_an_explicit_conflicting_value_wins_and_warns_with_the_value_to_set(tmp_path):
+    path = tmp_path / "suv.toml"
+    path.write_text(SUV.read_text() + "bushing_stiffness = 750000.0\nstrut_stiffness = 20548.0\n")  # C-class parts
+    fix = f"{1 / (1 / 35000 - 1 / 750000):.6g}"
+    with pytest.warns(ParameterWarning, match=rf"set strut_stiffness = {fix} to keep suspension_stiffness = 35000"):
+        p = load_parameters(path)
+    assert p.strut_stiffness == 20548.0 and p.provenance.origin("strut_stiffness") == "given"
+
+
+def test_one_given_part_fixes_the_other_by_the_identity():
+    p = resolve_parameters({"base": "c-class", "suspension_damping": 1200.0, "strut_damping": 1500.0})
+    assert p.bushing_damping == pytest.approx(6000.0) and "bushing_damping" in p.provenance.derived
+
+
+def test_values_that_allow_no_dependent_value_are_an_error():
+    with pytest.raises(
+        InputError,
+        match="strut_damping cannot be derived from suspension_damping = 1500, "
+        "bushing_damping = 1000; give strut_damping",
+    ):
+        resolve_parameters({"base": "c-class", "bushing_damping": 1000.0})
+
+
+def test_replace_moves_one_value_alone_unless_identities_are_kept(c_class):
+    with pytest.warns(ParameterWarning, match="strut_stiffness"):
+        alone = c_class.replace(bushing_stiffness=5e5)
+    assert alone.strut_stiffness == c_class.strut_stiffness
+    kept = c_class.replace(bushing_stiffness=5e5, keep_identities=True)
+    assert 1 / (1 / kept.strut_stiffness + 1 / kept.bushing_stiffness) == pytest.approx(c_class.suspension_stiffness)
+    assert kept.provenance.derived == ("strut_stiffness",) and kept.bushing_damping == c_class.bushing_damping
+
+
+def test_provenance_round_trips_through_toml(tmp_path):
+    p = load_parameters(SUV)
+    save_parameters(p, tmp_path / "copy.toml")
+    assert load_parameters(tmp_path / "copy.toml") == p
+
+
+@pytest.mark.parametrize(
+    "key, value, message",
+    [
+        ("suspension_stiffness", 35.0, r"suspension_stiffness = 35 N/m is outside .*N/mm written as N/m"),
+        ("tire_stiffness", 250.0, r"tire_stiffness = 250 N/m is outside .*250 N/mm = 250000 N/m"),
+        ("suspension_damping", 2.5, r"suspension_damping = 2.5 N s/m .*N s/mm written as N s/m"),
+        ("sprung_mass", 4000.0, r"sprung_mass = 4000 kg is outside the range of road vehicles \(50-2500 kg\)"),
+        ("unsprung_mass", 500.0, r"unsprung_mass = 500 kg"),
+    ],
+)
+def test_implausible_values_warn_and_name_the_likely_unit_slip(key, value, message):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ParameterWarning)
+        values = {**get_parameter_set("c-class").values(), key: value}
+    with pytest.warns(ParameterWarning, match=message):
+        warnings.filterwarnings("ignore", "(?!.*outside the range of road vehicles)", ParameterWarning)
+        ParameterSet.from_mapping(values, name="x")
+
+
+def test_zero_damping_is_a_choice_not_a_slip():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ParameterWarning)
+        get_parameter_set("c-class").check_plausibility()
+        assert not get_parameter_set("c-class").replace(sidewall_damping=0.0).check_plausibility()

@@ -97,6 +97,33 @@ def controller_spec(table: Mapping[str, Any], where: str = "", *, lenient: bool 
     return kind.spec.from_table(values, where)  # type: ignore[return-value]
 
 
+#: Ranges of the passive body and wheel modes of road vehicles [Hz] (``docs/model.md``, "Plausibility").
+MODE_RANGES_HZ = {"body": (0.5, 3.0), "wheel": (5.0, 25.0)}
+
+
+def _check_modes(model, parameters: str) -> None:
+    """Warn when the passive model has no oscillatory body mode, or a body or wheel mode outside its range."""
+    from .analysis.modal import modal_analysis
+
+    modes = {m.label: m for m in modal_analysis(model).modes}
+    place = f"model '{model.name}' of parameter set '{parameters}'"
+    for label, (low, high) in MODE_RANGES_HZ.items():
+        if label not in modes:
+            warnings.warn(
+                f"{place} has no oscillatory {label} mode (its poles are real): check the stiffness and mass "
+                "units (a spring in N/mm written as N/m?)",
+                ParameterWarning,
+                stacklevel=4,
+            )
+        elif not low <= modes[label].damped_frequency_hz <= high:
+            warnings.warn(
+                f"{place}: the {label} mode at {modes[label].damped_frequency_hz:.3g} Hz is outside the range of "
+                f"road vehicles ({low:g}-{high:g} Hz); check the stiffness and mass units",
+                ParameterWarning,
+                stacklevel=4,
+            )
+
+
 @dataclass(frozen=True)
 class Case:
     """A typed, immutable description of one run.
@@ -253,12 +280,14 @@ class Case:
                 raise unknown_name_error("Case field", name, names)
         return dataclasses.replace(self, **changes)
 
-    def with_value(self, key: str, value: Any) -> Case:
+    def with_value(self, key: str, value: Any, *, keep_identities: bool = False) -> Case:
         """A copy with one dotted key set, as sweeps name them.
 
         ``"loop.control_rate_hz"``, ``"road.class"``, ``"controller.kind"`` (the options the new
         kind shares with the old one are kept), ``"model.name"``, ``"model.parameters"`` (a set) or
-        ``"model.parameters.bushing_stiffness"`` (one value; the provenance records it).
+        ``"model.parameters.bushing_stiffness"`` (one value; the provenance records it; with
+        ``keep_identities`` the dependent values are re-derived, see
+        :meth:`~quartercar.parameters.ParameterSet.replace`).
 
         Raises
         ------
@@ -276,7 +305,8 @@ class Case:
             if parts[1:] == ["parameters"]:
                 return self.replace(parameters=value)
             if len(parts) == 3 and parts[1] == "parameters":
-                return self.replace(parameters=self.parameters.replace(**{parts[2]: value}))
+                changed = self.parameters.replace(keep_identities=keep_identities, **{parts[2]: value})
+                return self.replace(parameters=changed)
             raise unknown_name_error("key", str(key), self.keys(), "with_value")
         if len(parts) != 2:
             raise unknown_name_error("key", str(key), self.keys(), "with_value")
@@ -347,10 +377,15 @@ class Case:
         return DAMPER_OUTPUTS if self.kind.semi_active else DEFAULT_OUTPUTS
 
     def build_model(self):
-        """The :class:`~quartercar.statespace.Model` (no actuator dynamics)."""
+        """The :class:`~quartercar.statespace.Model` (no actuator dynamics); its modes are checked once."""
         from .models import build_model
 
-        return self._cached("model", lambda: build_model(self.model, self.parameters))
+        def build():
+            model = build_model(self.model, self.parameters)
+            _check_modes(model, self.parameters.name)
+            return model
+
+        return self._cached("model", build)
 
     def plant(self):
         """The simulated plant: the model with its actuator."""

@@ -28,6 +28,8 @@ from .errors import InputError, ParameterWarning, check_finite_number, unknown_n
 from .tomlfile import read_toml, tomllib
 
 __all__ = [
+    "derive_values",
+    "IDENTITIES",
     "ParameterSet",
     "Provenance",
     "SYMBOLS",
@@ -78,6 +80,16 @@ _POSITIVE = (
 )
 _OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0}
 
+#: Values of road vehicles, per corner (``docs/model.md``, "Plausibility"): name -> (low, high, hint).
+#: A value outside gives a :class:`ParameterWarning`, never an error: a test rig or a truck may need it.
+PLAUSIBLE_RANGES: dict[str, tuple[float, float, str]] = {
+    "sprung_mass": (50.0, 2500.0, "per corner: a quarter of the vehicle's sprung mass, in kg"),
+    "unsprung_mass": (8.0, 300.0, "per corner, in kg"),
+    "suspension_stiffness": (5e3, 5e5, "a value this low is usually N/mm written as N/m: 35 N/mm = 35000 N/m"),
+    "suspension_damping": (100.0, 3e4, "a value this low is usually N s/mm written as N s/m: 2.5 N s/mm = 2500 N s/m"),
+    "tire_stiffness": (5e4, 3e6, "a value this low is usually N/mm written as N/m: 250 N/mm = 250000 N/m"),
+}
+
 
 def _check_value(key: str, value: object, where: str) -> float:
     """Masses and stiffnesses > 0, damping and optional masses >= 0, all finite numbers."""
@@ -96,11 +108,29 @@ class Provenance:
         Names of the values that are not from the source but derived or assumed.
     notes : str
         How the assumed values were obtained.
+    base : str
+        The built-in set that filled in the values not given ("" when every value was given).
+    given : tuple of str
+        Names of the values given explicitly (in the file, table or overrides).
+    derived : tuple of str
+        Names of the values derived by the identities from the base set's ratios
+        (:func:`derive_values`).
     """
 
     source: str = "user"
     assumed: tuple[str, ...] = ()
     notes: str = ""
+    base: str = ""
+    given: tuple[str, ...] = ()
+    derived: tuple[str, ...] = ()
+
+    def origin(self, name: str) -> str:
+        """Where the value of ``name`` came from: ``given``, ``derived`` or ``base <set>``."""
+        if name in self.derived:
+            return "derived"
+        if self.base and name not in self.given:
+            return f"base {self.base}"
+        return "given"
 
 
 @dataclass(frozen=True)
@@ -158,24 +188,40 @@ class ParameterSet:
         clean = {k: _check_value(k, v, where) for k, v in values.items()}
         result = cls(**clean, name=name, provenance=provenance or Provenance())
         result.check_identities()
+        result.check_plausibility()
         return result
 
-    def replace(self, **changes: float) -> ParameterSet:
+    def replace(self, *, keep_identities: bool = False, **changes: float) -> ParameterSet:
         """Return a validated copy with ``changes`` applied (full names).
 
-        The copy's provenance records the changed keys.
+        By default each value moves alone (as in a sensitivity study). ``keep_identities`` re-derives
+        the dependent values that are not in ``changes`` from this set's ratios (:func:`derive_values`):
+        a stiffer bushing then keeps the static suspension stiffness. The copy's provenance records
+        the changed and the derived keys.
         """
-        values = self.values()
+        where = f"overrides of '{self.name}'"
         for key in changes:
             if key not in SYMBOLS:
-                raise unknown_name_error("parameter", key, SYMBOLS, f"overrides of '{self.name}'")
-        values.update(changes)
+                raise unknown_name_error("parameter", key, SYMBOLS, where)
+        clean = {k: _check_value(k, v, where) for k, v in changes.items()}
+        values, derived = (
+            derive_values(self.values(), clean, where)
+            if keep_identities
+            else (
+                {**self.values(), **clean},
+                (),
+            )
+        )
         notes = self.provenance.notes
         changed = ", ".join(f"{k}={v}" for k, v in changes.items())
+        extra = f"; derived: {', '.join(derived)}" if derived else ""
         prov = Provenance(
             source=self.provenance.source,
             assumed=self.provenance.assumed,
-            notes=(notes + "; " if notes else "") + f"overridden: {changed}",
+            notes=(notes + "; " if notes else "") + f"overridden: {changed}{extra}",
+            base=self.provenance.base,
+            given=tuple(dict.fromkeys((*self.provenance.given, *changes))),
+            derived=tuple(d for d in (*self.provenance.derived, *derived) if d not in changes),
         )
         return ParameterSet.from_mapping(values, name=f"{self.name} (modified)", provenance=prov)
 
@@ -196,37 +242,49 @@ class ParameterSet:
             the equivalent mass [kg], stiffness [N/m] or damping [N s/m].
         """
 
-        def series(a: float, b: float) -> float:
-            return 1.0 / (1.0 / a + 1.0 / b) if a > 0 and b > 0 else 0.0
-
+        v = self.values()
         return {
-            "hub_mass + ring_mass = unsprung_mass": (self.hub_mass + self.ring_mass, self.unsprung_mass),
-            "sidewall_stiffness in series with contact_stiffness = tire_stiffness": (
-                series(self.sidewall_stiffness, self.contact_stiffness),
-                self.tire_stiffness,
-            ),
-            "strut_stiffness in series with bushing_stiffness = suspension_stiffness": (
-                series(self.strut_stiffness, self.bushing_stiffness),
-                self.suspension_stiffness,
-            ),
-            "strut_damping in series with bushing_damping = suspension_damping": (
-                series(self.strut_damping, self.bushing_damping),
-                self.suspension_damping,
-            ),
+            _identity_text(total, ratio, dependent, kind): (_combine(kind, v[ratio], v[dependent]), v[total])
+            for total, ratio, dependent, kind in IDENTITIES
         }
 
     def check_identities(self, tolerance: float = IDENTITY_TOLERANCE) -> list[str]:
         """Warn (:class:`ParameterWarning`) for every identity violated by more than ``tolerance``.
 
-        Returns the list of messages (empty when all hold).
+        Each message names the value that would satisfy the identity. Returns the list of messages
+        (empty when all hold).
         """
         messages = []
-        for identity, (lhs, rhs) in self.identity_errors().items():
+        v = self.values()
+        for total, ratio, dependent, kind in IDENTITIES:
+            lhs, rhs = _combine(kind, v[ratio], v[dependent]), v[total]
             rel = abs(lhs - rhs) / rhs if rhs else math.inf
             if rel > tolerance:
+                fix = _remainder(kind, v[total], v[ratio])
+                hint = (
+                    f"; set {dependent} = {fix:.6g} to keep {total} = {v[total]:.6g} "
+                    f"(or leave {dependent} out of a file with a base to derive it)"
+                    if fix is not None
+                    else f"; no {dependent} can keep {total} = {v[total]:.6g} with {ratio} = {v[ratio]:.6g}"
+                )
                 messages.append(
-                    f"parameter set '{self.name}': {identity} does not hold: "
-                    f"{lhs:.6g} vs {rhs:.6g} ({rel:.2%} off, tolerance {tolerance:.1%})"
+                    f"parameter set '{self.name}': {_identity_text(total, ratio, dependent, kind)} does not hold: "
+                    f"{lhs:.6g} vs {rhs:.6g} ({rel:.2%} off, tolerance {tolerance:.1%}){hint}"
+                )
+        for message in messages:
+            warnings.warn(message, ParameterWarning, stacklevel=3)
+        return messages
+
+    def check_plausibility(self) -> list[str]:
+        """Warn (:class:`ParameterWarning`) for every value outside :data:`PLAUSIBLE_RANGES`; returns the messages."""
+        messages = []
+        for key, (low, high, hint) in PLAUSIBLE_RANGES.items():
+            value, unit = getattr(self, key), SYMBOLS[key][1]
+            if not low <= value <= high and not (value == 0 and "damping" in key):  # 0: undamped on purpose
+                side = hint if value < low else f"per corner, in {unit}"
+                messages.append(
+                    f"parameter set '{self.name}': {key} = {value:g} {unit} is outside the range of road vehicles "
+                    f"({low:g}-{high:g} {unit}); {side}"
                 )
         for message in messages:
             warnings.warn(message, ParameterWarning, stacklevel=3)
@@ -234,15 +292,16 @@ class ParameterSet:
 
     def to_dict(self) -> dict[str, Any]:
         """A TOML/JSON-ready dict: name, provenance and values."""
-        return {
-            "name": self.name,
-            "provenance": {
-                "source": self.provenance.source,
-                "assumed": list(self.provenance.assumed),
-                "notes": self.provenance.notes,
-            },
-            "parameters": self.values(),
+        p = self.provenance
+        provenance = {
+            "source": p.source,
+            "assumed": list(p.assumed),
+            "notes": p.notes,
+            "base": p.base,
+            "given": list(p.given),
+            "derived": list(p.derived),
         }
+        return {"name": self.name, "provenance": provenance, "parameters": self.values()}
 
     def to_frame(self):
         """The values as a :class:`pandas.DataFrame` with symbol, unit, meaning and provenance."""
@@ -255,11 +314,113 @@ class ParameterSet:
                 "value": getattr(self, k),
                 "unit": u,
                 "meaning": m,
+                "origin": self.provenance.origin(k),
                 "assumed": k in self.provenance.assumed,
             }
             for k, (s, u, m) in SYMBOLS.items()
         ]
         return pd.DataFrame(rows).set_index("name")
+
+
+# -- identities and derived values --------------------------------------------------------------
+#: The identities between the LFM-level totals and the HFM-level parts (``docs/model.md``,
+#: "Parameter sets"): (total, ratio part, dependent part, "sum" | "series"). Deriving, the ratio part
+#: keeps its share of the total from the base set and the dependent part follows from the identity.
+IDENTITIES = (
+    ("unsprung_mass", "ring_mass", "hub_mass", "sum"),
+    ("tire_stiffness", "sidewall_stiffness", "contact_stiffness", "series"),
+    ("suspension_stiffness", "bushing_stiffness", "strut_stiffness", "series"),
+    ("suspension_damping", "bushing_damping", "strut_damping", "series"),
+)
+
+
+def _identity_text(total: str, ratio: str, dependent: str, kind: str) -> str:
+    return f"{dependent} + {ratio} = {total}" if kind == "sum" else f"{dependent} in series with {ratio} = {total}"
+
+
+def _combine(kind: str, a: float, b: float) -> float:
+    if kind == "sum":
+        return a + b
+    return 1.0 / (1.0 / a + 1.0 / b) if a > 0 and b > 0 else 0.0
+
+
+def _remainder(kind: str, total: float, part: float) -> float | None:
+    """The other part that makes ``part`` and it add up to ``total`` (None when none can)."""
+    if kind == "sum":
+        return total - part if total > part else None
+    inverse = 1.0 / total - 1.0 / part if total > 0 and part > 0 else 0.0
+    return 1.0 / inverse if inverse > 0 else None
+
+
+def _damping_ratio(c: float, k: float, m: float) -> float:
+    return c / (2.0 * math.sqrt(k * m))
+
+
+def derive_values(base: Mapping[str, float], given: Mapping[str, float], where: str = "") -> tuple[dict, tuple]:
+    """The full set of values: ``given`` on ``base``, with the dependent values derived.
+
+    A value that is not given is derived when one of the values it depends on differs from the base
+    set, keeping the base set's dimensionless ratios (the way the built-in ``test-vehicle-front`` was
+    made from the C-class set): the suspension damping keeps its damping ratio
+    ``c_s / (2 sqrt(k_s m_s))``; per identity (:data:`IDENTITIES`) the ring mass keeps its share of
+    the unsprung mass, the sidewall and the bushing keep ``k_b / k_t``, ``k_sb / k_s`` and
+    ``c_sb / c_s``, and the hub mass, contact stiffness and residual strut follow from the identity
+    (when one part is given, the other follows from the identity instead);
+    the sidewall damping keeps the ring's damping ratio ``c_b / (2 sqrt(k_b m_tb))``. A total that is
+    not given but both of whose parts are is their sum (series). A given value always wins.
+
+    Returns
+    -------
+    values : dict
+    derived : tuple of str
+        The names derived, in order.
+
+    Raises
+    ------
+    InputError
+        When given values leave no valid dependent value (e.g. ``suspension_damping >= bushing_damping``).
+    """
+    values = {**base, **given}
+    changed = {k for k, v in given.items() if v != base.get(k)}
+    derived: list[str] = []
+
+    def derive(name: str, inputs: tuple[str, ...], make) -> None:
+        if name in given or not changed.intersection(inputs):
+            return
+        value = make()
+        if value is None:
+            raise InputError(
+                f"{where}: {name} cannot be derived from "
+                + ", ".join(f"{i} = {values[i]:.6g}" for i in inputs)
+                + f"; give {name} (or values that allow it)"
+            )
+        values[name] = value
+        derived.append(name)
+        changed.add(name)
+
+    for total, ratio, dependent, kind in IDENTITIES:  # a total from two given parts
+        if total not in given and ratio in given and dependent in given:
+            derive(total, (ratio, dependent), lambda k=kind, a=ratio, b=dependent: _combine(k, values[a], values[b]))
+    zeta_s = _damping_ratio(base["suspension_damping"], base["suspension_stiffness"], base["sprung_mass"])
+    derive(
+        "suspension_damping",
+        ("sprung_mass", "suspension_stiffness"),
+        lambda: zeta_s * 2.0 * math.sqrt(values["suspension_stiffness"] * values["sprung_mass"]),
+    )
+    for total, ratio, dependent, kind in IDENTITIES:
+        if dependent in given and ratio not in given:  # one part given: the other follows from the identity
+            ratio, dependent = dependent, ratio
+        elif ratio not in given:  # no part given: the ratio part keeps its share of the total
+            share = base[ratio] / base[total]
+            derive(ratio, (total,), lambda s=share, t=total: s * values[t])
+        derive(dependent, (total, ratio), lambda k=kind, t=total, a=ratio: _remainder(k, values[t], values[a]))
+    zeta_b = _damping_ratio(base["sidewall_damping"], base["sidewall_stiffness"], base["ring_mass"])
+    derive(
+        "sidewall_damping",
+        ("sidewall_stiffness", "ring_mass"),
+        lambda: zeta_b * 2.0 * math.sqrt(values["sidewall_stiffness"] * values["ring_mass"]),
+    )
+    return values, tuple(derived)
 
 
 # -- built-in sets ------------------------------------------------------------------------------
@@ -286,7 +447,7 @@ def get_parameter_set(name: str) -> ParameterSet:
 
 # -- TOML ---------------------------------------------------------------------------------------
 _TOP_KEYS = {"name", "base", "provenance", "parameters"}
-_PROVENANCE_KEYS = {"source", "assumed", "notes"}
+_PROVENANCE_KEYS = {"source", "assumed", "notes", "base", "given", "derived"}
 
 
 def parameters_from_dict(data: Mapping[str, Any], where: str) -> ParameterSet:
@@ -304,27 +465,41 @@ def parameters_from_dict(data: Mapping[str, Any], where: str) -> ParameterSet:
         if key not in _PROVENANCE_KEYS:
             raise unknown_name_error("provenance key", key, _PROVENANCE_KEYS, where)
     name = str(data.get("name", Path(where).stem))
+    for key in values:
+        if key not in SYMBOLS:
+            raise unknown_name_error("parameter", key, SYMBOLS, where)
+    lists = {}
+    for key in ("assumed", "given", "derived"):
+        names = prov_data.get(key, [])
+        if not isinstance(names, list) or not all(isinstance(a, str) and a in SYMBOLS for a in names):
+            raise InputError(f"provenance.{key} in {where} must be a list of parameter names, got {names!r}")
+        lists[key] = tuple(names)
+    given = tuple(k for k in SYMBOLS if k in values)
     base = data.get("base")
+    derived: tuple[str, ...] = ()
     if base is not None:
         if not isinstance(base, str):
             raise InputError(f"base in {where} must be the name of a built-in set, got {base!r}")
         base_set = get_parameter_set(base)
-        merged = base_set.values()
-        for key in values:
-            if key not in SYMBOLS:
-                raise unknown_name_error("parameter", key, SYMBOLS, where)
-        merged.update(values)
-        values = merged
+        clean = {k: _check_value(k, v, where) for k, v in values.items()}
+        values, derived = derive_values(base_set.values(), clean, where)
         default_source = f"{base_set.provenance.source}; modified in {where}"
     else:
         default_source = where
-    assumed = prov_data.get("assumed", [])
-    if not isinstance(assumed, list) or not all(isinstance(a, str) for a in assumed):
-        raise InputError(f"provenance.assumed in {where} must be a list of parameter names")
+    notes = str(prov_data.get("notes", ""))
+    if derived and "derived" not in notes:
+        notes = (
+            (notes + "; " if notes else "")
+            + "derived by the identities from the base set's ratios: "
+            + ", ".join(derived)
+        )
     provenance = Provenance(
         source=str(prov_data.get("source", default_source)),
-        assumed=tuple(assumed),
-        notes=str(prov_data.get("notes", "")),
+        assumed=lists["assumed"],
+        notes=notes,
+        base=str(prov_data.get("base", base or "")),
+        given=lists["given"] if "given" in prov_data else given,
+        derived=lists["derived"] if "derived" in prov_data else derived,
     )
     return ParameterSet.from_mapping(values, name=name, provenance=provenance, where=where)
 

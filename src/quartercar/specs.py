@@ -13,11 +13,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, TypeVar
 
-from .errors import InputError, check_finite_number, unknown_name_error
+from .errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
 
 __all__ = [
     "Spec",
@@ -57,6 +58,8 @@ DEFAULT_FORCE_LIMIT_N = 1500.0
 #: Names of the reference models (``docs/model.md``, "Topologies"); case-insensitive on input.
 MODEL_NAMES = ("lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path")
 ROAD_CLASSES = tuple("ABCDEFGH")
+#: Above this speed [m/s] (252 km/h) a road speed gives a ParameterWarning (a value in km/h?).
+MAX_PLAUSIBLE_SPEED_MPS = 70.0
 ROAD_METHODS = ("white-velocity", "harmonic", "event", "profile")
 EVENT_KINDS = ("bump", "pothole", "step", "sine", "swept-sine")
 ACTUATOR_KINDS = ("ideal", "first-order")
@@ -235,6 +238,14 @@ class RoadSpec(Spec):
     def __post_init__(self) -> None:
         self._choice("method", ROAD_METHODS)
         self._number("speed_mps")
+        if self.speed_mps > MAX_PLAUSIBLE_SPEED_MPS:
+            warnings.warn(
+                f"[road] speed_mps = {self.speed_mps:g} m/s ({self.speed_mps * 3.6:g} km/h) is above road-vehicle "
+                f"speeds ({MAX_PLAUSIBLE_SPEED_MPS:g} m/s); a speed in km/h? {self.speed_mps:g} km/h = "
+                f"{self.speed_mps / 3.6:.4g} m/s",
+                ParameterWarning,
+                stacklevel=3,
+            )
         if self.method in ("white-velocity", "harmonic"):
             if self.road_class is not None and self.gd_n0 is not None:
                 raise InputError("[road] has both class and gd_n0; give one")

@@ -211,3 +211,14 @@ def test_a_parameter_file_of_the_base_is_relative_to_the_sweep_file_and_keeps_it
     first, second = (case.parameters for _, _, case in sweep.cases)
     assert first.sprung_mass == 350.0 and second.unsprung_mass == 40.0
     assert first.provenance.source == "supplier sheet 2026" == second.provenance.source
+
+
+def test_keep_identities_rederives_the_strut_per_case():
+    spec = {"axes": {"model.parameters.bushing_stiffness": [3e5, 3e6]}, "keep_identities": True}
+    sweep = load_sweep(spec)  # no identity warning: each case keeps k_s
+    for _, _, case in sweep.cases:
+        p = case.parameters
+        assert 1 / (1 / p.strut_stiffness + 1 / p.bushing_stiffness) == pytest.approx(p.suspension_stiffness)
+        assert p.provenance.derived == ("strut_stiffness",)
+    with pytest.raises(InputError, match="keep_identities must be true or false"):
+        load_sweep({**spec, "keep_identities": "yes"})

@@ -95,6 +95,8 @@ def sweep_reference() -> str:
             "| table | key | meaning |",
             "| --- | --- | --- |",
             "| (top) | `base` | a case file (relative to the sweep file) instead of `[base.*]` tables |",
+            "| (top) | `keep_identities` | `true`: re-derive the dependent parameters per case (a swept bushing "
+            "keeps the static suspension stiffness); default `false`: each swept parameter moves alone |",
             "| `[base.*]` | the tables of a case file | the base case (`docs/scenario.md`) |",
             '| `[axes]` | `"table.key" = [values]` | explicit values of one dotted key |',
             '| `[axes]` | `"table.key" = { from, to, num, scale }` | a range; `scale = "linear"` or `"log"`; '

@@ -14,6 +14,10 @@ A sweep file (the full reference is ``docs/sweep.md``)::
     [seeds]
     count = 2                    # seeds per case: run.seed, run.seed + 1, ... (or values = [1, 7])
 
+A top-level ``keep_identities = true`` re-derives the dependent parameters of each case (a swept
+bushing stiffness then keeps the static suspension stiffness; see
+:meth:`~quartercar.parameters.ParameterSet.replace`); by default each swept parameter moves alone.
+
 Each case is the base :class:`~quartercar.case.Case` with :meth:`~quartercar.case.Case.with_value`
 applied per axis (``model.name`` and ``controller.kind`` first, so that the other keys apply to the
 new model or kind), and every case is built, hence checked, before anything runs. A parameter file
@@ -49,7 +53,7 @@ from ..tomlfile import read_toml
 __all__ = ["Sweep", "load_sweep", "run_sweep", "run_case", "merge_records", "SAMPLING_METHODS"]
 
 SAMPLING_METHODS = ("grid", "random", "latin-hypercube")
-_TOP = {"base", "axes", "sampling", "seeds"}
+_TOP = {"base", "axes", "sampling", "seeds", "keep_identities"}
 
 
 @dataclass(frozen=True)
@@ -104,7 +108,7 @@ class Sweep:
 _FIRST = ("model.name", "controller.kind")
 
 
-def _apply(case: Case, point: dict, where: str) -> Case:
+def _apply(case: Case, point: dict, keep_identities: bool = False) -> Case:
     for path in sorted(point, key=lambda p: (p not in _FIRST, _FIRST.index(p) if p in _FIRST else 0)):
         value = _plain(point[path])
         if path == "road.gd_n0":  # a level given as G_d(n0) replaces the class, and the other way round
@@ -112,7 +116,7 @@ def _apply(case: Case, point: dict, where: str) -> Case:
         elif path == "road.class":
             case = case.replace(road=case.road.replace(road_class=value, gd_n0=None))
         else:
-            case = case.with_value(path, value)
+            case = case.with_value(path, value, keep_identities=keep_identities)
     return case
 
 
@@ -155,6 +159,9 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
     for key in data:
         if key not in _TOP:
             raise unknown_name_error("table", key, _TOP, where)
+    keep_identities = data.get("keep_identities", False)
+    if not isinstance(keep_identities, bool):
+        raise InputError(f"{where}: keep_identities must be true or false, got {keep_identities!r}")
     base = data.get("base", {})
     if isinstance(base, str):
         base_path = Path(base) if Path(base).is_absolute() else folder / base
@@ -207,7 +214,7 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
             try:
                 with warnings.catch_warnings(record=True) as caught:
                     warnings.simplefilter("always")
-                    case = _apply(base_case, {**point, "run.seed": seed}, where)
+                    case = _apply(base_case, {**point, "run.seed": seed}, keep_identities)
                 notices.update(str(w.message) for w in caught)
             except InputError as exc:
                 shown = ", ".join(f"{k} = {v!r}" for k, v in point.items())
