@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import scipy.io
 
-from quartercar import InputError
+from quartercar import InputError, ParameterWarning
 from quartercar.measurements import G, load_measurement, psd_with_confidence, resample
 
 COLUMNS = {"wheel": "w", "body": "b"}
@@ -22,14 +22,14 @@ def test_csv_with_time_and_units(tmp_path):
     m = load_measurement(path, COLUMNS, time_column="t", units="g")
     assert m.sample_rate_hz == pytest.approx(100.0)
     np.testing.assert_allclose(m.channels["wheel"], 0.5 * np.sin(t) * G)
-    m2 = load_measurement(path, COLUMNS, sample_rate_hz=100.0)
+    m2 = load_measurement(path, COLUMNS, sample_rate_hz=100.0, units="m/s2")
     np.testing.assert_allclose(m2.channels["body"], 0.1)
 
 
 def test_semicolon_csv_and_comment_lines(tmp_path):
     path = tmp_path / "m.csv"
     path.write_text("# exported by a logger\nt;w;b\n0;1;2\n0.01;1;2\n0.02;1;2\n")
-    assert load_measurement(path, COLUMNS, time_column="t").sample_rate_hz == pytest.approx(100.0)
+    assert load_measurement(path, COLUMNS, time_column="t", units="m/s2").sample_rate_hz == pytest.approx(100.0)
 
 
 @pytest.mark.parametrize(
@@ -47,47 +47,47 @@ def test_semicolon_csv_and_comment_lines(tmp_path):
 def test_bad_csv_files_name_file_line_and_column(tmp_path, rows, message):
     path = _csv(tmp_path, rows)
     with pytest.raises(InputError, match=message) as info:
-        load_measurement(path, COLUMNS, time_column="t")
+        load_measurement(path, COLUMNS, time_column="t", units="m/s2")
     assert str(path) in str(info.value)
 
 
 def test_missing_column_suggests(tmp_path):
     path = _csv(tmp_path, ["0,1,2", "0.01,1,2"], header="time,wheel_acc,body_acc")
     with pytest.raises(InputError, match="unknown column 'wheel_ac'.*did you mean 'wheel_acc'"):
-        load_measurement(path, {"wheel": "wheel_ac", "body": "body_acc"}, time_column="time")
+        load_measurement(path, {"wheel": "wheel_ac", "body": "body_acc"}, time_column="time", units="m/s2")
 
 
 def test_other_errors(tmp_path):
     with pytest.raises(InputError, match="does not exist"):
-        load_measurement(tmp_path / "none.csv", COLUMNS, time_column="t")
+        load_measurement(tmp_path / "none.csv", COLUMNS, time_column="t", units="m/s2")
     path = _csv(tmp_path, ["0,1,2", "0.01,1,2"])
     with pytest.raises(InputError, match="exactly one of a time column and a sample rate"):
-        load_measurement(path, COLUMNS)
+        load_measurement(path, COLUMNS, units="m/s2")
     with pytest.raises(InputError, match="did you mean 'g'"):
         load_measurement(path, COLUMNS, time_column="t", units="gs")
     (tmp_path / "empty.csv").write_text("")
     with pytest.raises(InputError, match="empty"):
-        load_measurement(tmp_path / "empty.csv", COLUMNS, sample_rate_hz=10.0)
+        load_measurement(tmp_path / "empty.csv", COLUMNS, sample_rate_hz=10.0, units="m/s2")
     (tmp_path / "bin.csv").write_bytes(b"\xff\xfe\x00\x01")
     with pytest.raises(InputError, match="not a text"):
-        load_measurement(tmp_path / "bin.csv", COLUMNS, sample_rate_hz=10.0)
+        load_measurement(tmp_path / "bin.csv", COLUMNS, sample_rate_hz=10.0, units="m/s2")
 
 
 def test_mat_files(tmp_path):
     t = np.arange(500) / 250.0
     path = tmp_path / "m.mat"
     scipy.io.savemat(path, {"t": t, "w": np.sin(t), "b": np.cos(t)})
-    m = load_measurement(path, COLUMNS, time_column="t")
+    m = load_measurement(path, COLUMNS, time_column="t", units="m/s2")
     assert m.sample_rate_hz == pytest.approx(250.0) and m.channels["wheel"].size == 500
     scipy.io.savemat(path, {"t": t, "w": np.r_[np.sin(t[:-1]), np.nan], "b": np.cos(t)})
     with pytest.raises(InputError, match="variable 'w', element 500"):
-        load_measurement(path, COLUMNS, time_column="t")
+        load_measurement(path, COLUMNS, time_column="t", units="m/s2")
     scipy.io.savemat(path, {"t": t, "wheel": np.sin(t), "b": np.cos(t)})
     with pytest.raises(InputError, match="unknown variable 'w' in .*allowed: b, t, wheel"):
-        load_measurement(path, COLUMNS, time_column="t")
+        load_measurement(path, COLUMNS, time_column="t", units="m/s2")
     (tmp_path / "bad.mat").write_text("not matlab")
     with pytest.raises(InputError, match="not a readable MATLAB file"):
-        load_measurement(tmp_path / "bad.mat", COLUMNS, sample_rate_hz=10.0)
+        load_measurement(tmp_path / "bad.mat", COLUMNS, sample_rate_hz=10.0, units="m/s2")
 
 
 def test_resampling_keeps_a_sine(rng):
@@ -113,3 +113,17 @@ def test_confidence_bounds_cover_the_truth(rng):
     assert spectrum.resolution_hz == pytest.approx(0.5)
     with pytest.raises(InputError, match="only .* Welch segments"):
         psd_with_confidence({"x": x[:2048]}, fs, resolution_hz=0.25)
+
+
+def test_units_come_from_the_column_suffix_or_the_flag(tmp_path):
+    path = tmp_path / "m.csv"
+    path.write_text("t,wheel_g,body_ms2\n0,1,1\n0.01,1,1\n0.02,1,1\n")
+    m = load_measurement(path, {"wheel": "wheel_g", "body": "body_ms2"}, time_column="t")
+    assert m.units == {"wheel": "g", "body": "m/s2"}
+    assert m.channels["wheel"][0] == pytest.approx(9.80665) and m.channels["body"][0] == 1.0
+    with pytest.warns(ParameterWarning, match="column 'body_ms2' says m/s2 by its name, but --units g was given"):
+        explicit = load_measurement(path, {"wheel": "wheel_g", "body": "body_ms2"}, time_column="t", units="g")
+    assert explicit.channels["body"][0] == pytest.approx(9.80665)
+    path.write_text("t,wheel,body\n0,1,1\n0.01,1,1\n0.02,1,1\n")
+    with pytest.raises(InputError, match=r"m.csv: the unit of column 'wheel' is not known: pass --units g"):
+        load_measurement(path, {"wheel": "wheel", "body": "body"}, time_column="t")

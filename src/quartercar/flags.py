@@ -390,7 +390,13 @@ def _validate_flags(p) -> None:
         )
     p.add_argument("--time-column", metavar="NAME", default=None, help="time column [s] (default: 'time')")
     p.add_argument("--sample-rate", type=float, metavar="HZ", default=None, help="sample rate without a time column")
-    p.add_argument("--units", choices=("g", "m/s2"), default="m/s2", help="units of the acceleration columns")
+    p.add_argument(
+        "--units",
+        choices=("g", "m/s2"),
+        default=None,
+        help="units of the acceleration columns (default: from the column names' suffix _g or _ms2; "
+        "required when a column has none; an explicit value wins over a suffix)",
+    )
     s = ValidationSettings
     p.add_argument(
         "--speed-kmh", type=float, default=s.speed_kmh, help=f"measured speed [km/h] (default: {s.speed_kmh:g})"

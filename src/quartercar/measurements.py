@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import csv
 import math
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 
@@ -17,14 +18,25 @@ import numpy as np
 from scipy import signal as sps
 from scipy import stats
 
-from .errors import InputError, check_finite_number, unknown_name_error
+from .errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
 from .spectra import Spectrum, welch_psd
 
-__all__ = ["G", "Measurement", "load_measurement", "resample", "psd_with_confidence", "UNITS"]
+__all__ = [
+    "G",
+    "Measurement",
+    "load_measurement",
+    "resample",
+    "psd_with_confidence",
+    "UNITS",
+    "UNIT_SUFFIXES",
+    "column_units",
+]
 
 #: Standard gravity [m/s^2].
 G = 9.80665
 UNITS = {"m/s2": 1.0, "m/s^2": 1.0, "g": G}
+#: Column-name suffixes that state a unit (``wheel_g``, ``body_ms2``).
+UNIT_SUFFIXES = {"_g": "g", "_ms2": "m/s2", "_mps2": "m/s2"}
 #: Sampling is "regular" when every time step is within this fraction of the median step.
 IRREGULAR_TOLERANCE = 0.01
 
@@ -39,11 +51,22 @@ class Measurement:
         Name -> acceleration [m/s^2].
     sample_rate_hz : float
     source : str
+    units : dict
+        Name -> the unit the file gave the channel in (``"g"`` or ``"m/s2"``), before conversion.
+    comments : tuple of str
+        The file's comment lines (``#`` in CSV), e.g. a note that a record is synthetic.
     """
 
     channels: dict
     sample_rate_hz: float
     source: str
+    units: dict = field(default_factory=dict)
+    comments: tuple = ()
+
+    @property
+    def is_synthetic(self) -> bool:
+        """True when the file says it is a synthetic record (a comment with the word SYNTHETIC)."""
+        return any("SYNTHETIC" in c for c in self.comments)
 
     @property
     def duration_s(self) -> float:
@@ -71,12 +94,39 @@ def _check_time(time: np.ndarray, where: str, lines: list[int], unit: str = "lin
     return 1.0 / median
 
 
+def column_units(columns: dict[str, str], units: str | None, where: str) -> dict[str, str]:
+    """The unit of each channel: ``units`` when given, else the column's unit suffix (``_g``, ``_ms2``).
+
+    An explicit unit wins over a suffix that says otherwise, with a :class:`ParameterWarning`; a column
+    without a suffix and no ``units`` is an :class:`InputError` (a record in g read as m/s^2 fits a road
+    96 times too smooth).
+    """
+    if units is not None and units not in UNITS:
+        raise unknown_name_error("units", units, UNITS, where)
+    out = {}
+    for channel, column in columns.items():
+        suffix = next((u for s, u in UNIT_SUFFIXES.items() if column.lower().endswith(s)), None)
+        if units is None and suffix is None:
+            raise InputError(
+                f"{where}: the unit of column '{column}' is not known: pass --units g or --units m/s2 "
+                f"(or name the column with a unit suffix: {', '.join(UNIT_SUFFIXES)})"
+            )
+        if units is not None and suffix is not None and UNITS[units] != UNITS[suffix]:
+            warnings.warn(
+                f"{where}: column '{column}' says {suffix} by its name, but --units {units} was given: using {units}",
+                ParameterWarning,
+                stacklevel=3,
+            )
+        out[channel] = units if units is not None else suffix
+    return {k: ("m/s2" if v == "m/s^2" else v) for k, v in out.items()}
+
+
 def load_measurement(
     path: str | Path,
     columns: dict[str, str],
     time_column: str | None = None,
     sample_rate_hz: float | None = None,
-    units: str = "m/s2",
+    units: str | None = None,
 ) -> Measurement:
     """Load measured accelerations from a CSV or a MATLAB ``.mat`` file.
 
@@ -88,8 +138,9 @@ def load_measurement(
     time_column : str, optional
         Column / variable with the time [s]; or give ``sample_rate_hz``.
     sample_rate_hz : float, optional
-    units : {"m/s2", "g"}
-        Units of the acceleration columns.
+    units : {"m/s2", "g"}, optional
+        Units of the acceleration columns; default: from each column's unit suffix
+        (:func:`column_units`), an error when a column has none.
 
     Raises
     ------
@@ -100,21 +151,29 @@ def load_measurement(
     path = Path(path)
     if not path.is_file():
         raise InputError(f"measured file '{path}' does not exist")
-    if units not in UNITS:
+    if units is not None and units not in UNITS:
         raise unknown_name_error("units", units, UNITS, f"'{path}'")
     if (time_column is None) == (sample_rate_hz is None):
         raise InputError(f"{path}: give exactly one of a time column and a sample rate")
     if sample_rate_hz is not None:
         check_finite_number(sample_rate_hz, "sample rate [Hz]", strictly_positive=True)
     wanted = list(columns.values()) + ([time_column] if time_column else [])
+    comments: tuple = ()
     if path.suffix.lower() == ".mat":
         data = _read_mat(path, wanted)
         lines, unit = list(range(1, len(data[wanted[0]]) + 1)), "element"
     else:
         (data, lines), unit = _read_csv(path, wanted), "line"
+        comments = _comments(path)
     rate = _check_time(data[time_column], str(path), lines, unit) if time_column else float(sample_rate_hz or 0.0)
-    scale = UNITS[units]
-    return Measurement({name: data[col] * scale for name, col in columns.items()}, rate, str(path))
+    channel_units = column_units(columns, units, str(path))  # after the columns are found: a typo is named first
+    channels = {name: data[col] * UNITS[channel_units[name]] for name, col in columns.items()}
+    return Measurement(channels, rate, str(path), channel_units, comments)
+
+
+def _comments(path: Path) -> tuple:
+    text = path.read_text(encoding="utf-8-sig")
+    return tuple(line.strip().lstrip("#").strip() for line in text.splitlines() if line.lstrip().startswith("#"))
 
 
 def _read_csv(path: Path, wanted: list[str]) -> tuple[dict[str, np.ndarray], list[int]]:
@@ -195,7 +254,7 @@ def resample(measurement: Measurement, rate_hz: float = 1024.0) -> Measurement:
     for name, x in measurement.channels.items():
         x = sps.detrend(x, type="linear")
         channels[name] = x if ratio == 1 else sps.resample_poly(x, ratio.numerator, ratio.denominator)
-    return Measurement(channels, float(rate_hz), measurement.source)
+    return Measurement(channels, float(rate_hz), measurement.source, measurement.units, measurement.comments)
 
 
 def psd_with_confidence(

@@ -118,3 +118,25 @@ def test_cli_validate(tmp_path, capsys):
 def test_study_links_the_validation(tmp_path):
     assert main(["study", "--analytic-only", "--out", str(tmp_path / "s"), "--validation", "../val/report.html"]) == 0
     assert "../val/report.html" in (tmp_path / "s" / "report.html").read_text()
+
+
+def test_units_from_the_column_names_give_the_same_fit_and_are_recorded(tmp_path, capsys):
+    """The shipped record's columns are wheel_g and body_g: without --units the suffix gives g, and the
+    fit is the one of the test with --units g (within its 10 % tolerance of the true roughness)."""
+    argv = ["validate", "--measured", str(DATA), "--wheel-column", "wheel_g", "--body-column", "body_g"]
+    argv += ["--time-column", "time_s"]
+    assert main([*argv, "--out", str(tmp_path / "a")]) == 0
+    data = json.loads((tmp_path / "a" / "validation.json").read_text())
+    assert data["units"] == {"wheel": "g", "body": "g"}
+    assert data["fitted_gd_n0"] == pytest.approx(TRUE_GD_N0, rel=0.1)
+    assert data["synthetic_record"] is True
+    assert data["sensor_noise_floor_psd"]["body"]["unit"] == "(m/s^2)^2/Hz"
+    report = (tmp_path / "a" / "report.md").read_text()
+    assert "This record is SYNTHETIC" in report and "sensor-noise floor" in report
+    metrics = (tmp_path / "a" / "validation_metrics.csv").read_text().splitlines()
+    assert any(line.startswith("body,100-500") and line.endswith("True") for line in metrics)  # noise, not model
+    renamed = tmp_path / "plain.csv"
+    renamed.write_text(DATA.read_text().replace("wheel_g,body_g", "wheel,body"))
+    argv = ["validate", "--measured", str(renamed), "--wheel-column", "wheel", "--body-column", "body"]
+    assert main([*argv, "--time-column", "time_s", "--out", str(tmp_path / "b")]) == 2
+    assert "pass --units g or --units m/s2" in capsys.readouterr().err

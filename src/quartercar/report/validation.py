@@ -29,11 +29,18 @@ def write_validation(result: ValidationResult, out: str | Path, overwrite: bool 
         f"Validation: {Path(result.source).name} against {result.settings.model.upper()} ({result.parameters.name})",
     )
     s = result.settings
+    if result.synthetic:
+        doc.paragraph(
+            "This record is SYNTHETIC (its file says so): a simulation with noise, not a measurement. "
+            "The comparison shows what the method recovers, not how well the model fits a real vehicle."
+        )
+    units = ", ".join(f"{ch} in {u}" for ch, u in result.units.items()) or "m/s^2"
     doc.section("Fitted road roughness")
     doc.paragraph(
         f"G_d(n0) = {result.fitted_gd_n0:.4g} m^3 (nearest ISO 8608 class {result.equivalent_class}), "
         f"fitted by least squares on the log wheel PSD over {s.fit_band_hz[0]:g}-{s.fit_band_hz[1]:g} Hz at "
-        f"{s.speed_kmh:g} km/h (closed form: the model PSD is proportional to G_d(n0))."
+        f"{s.speed_kmh:g} km/h (closed form: the model PSD is proportional to G_d(n0)). Units of the record: "
+        f"{units} (converted to m/s^2)."
     )
     doc.section("Spectra")
     f = result.measured.frequency_hz
@@ -59,6 +66,14 @@ def write_validation(result: ValidationResult, out: str | Path, overwrite: bool 
         )
         fa, pa = result.analytic[channel]
         ax.loglog(fa, pa, color="#d62728", lw=0.8, ls="--", label="model, analytic")
+        rms = s.wheel_noise_rms_g if channel == "wheel" else s.body_noise_rms_g
+        ax.axhline(
+            result.noise_floor[channel],
+            color="#555555",
+            lw=0.8,
+            ls=":",
+            label=f"sensor-noise floor ({rms * 1e3:g} mg rms)",
+        )
         for band, (f1, f2) in VALIDATION_BANDS.items():
             ax.axvspan(max(f1, f[1]), f2, color=_COLOURS[band], zorder=0, lw=0)
         ax.set_xlim(f[1], s.analysis_rate_hz / 2)
@@ -75,7 +90,9 @@ def write_validation(result: ValidationResult, out: str | Path, overwrite: bool 
     doc.section("Agreement per band")
     doc.paragraph(
         "Mean log-PSD error 10 log10(P_sim / P_meas) over each band's bins [dB]: positive where the model "
-        "gives more vibration than measured. The model form is not fitted away."
+        "gives more vibration than measured. The model form is not fitted away. noise_limited: the measured "
+        "PSD lies within 3 dB of the sensor-noise floor there (the accelerometers' rms noise, white over the "
+        "record's band), so the record holds noise, not vibration, and a negative error says nothing of the model."
     )
     doc.table(result.metrics_frame().set_index(["channel", "band"]), "validation_metrics.csv")
     peaks = pd.DataFrame(result.peaks).T

@@ -195,6 +195,9 @@ class ValidationSettings:
         Road cut-off [cycles/m].
     seed : int
         Of the simulated road.
+    wheel_noise_rms_g, body_noise_rms_g : float
+        RMS noise of the wheel and body accelerometers [g] (the source's test vehicle: 9.8 mg and
+        1.47 mg); white over the record's band, they set the floor below which a measured PSD is noise.
     """
 
     model: str = "hfm-rb"
@@ -204,6 +207,8 @@ class ValidationSettings:
     analysis_rate_hz: float = 1024.0
     n_min: float = DEFAULT_N_MIN
     seed: int = 1
+    wheel_noise_rms_g: float = 9.8e-3
+    body_noise_rms_g: float = 1.47e-3
 
     @property
     def speed_mps(self) -> float:

@@ -22,7 +22,7 @@ import numpy as np
 from ..analysis.bands import analytic_psd
 from ..case import Case
 from ..errors import InputError
-from ..measurements import Measurement, psd_with_confidence, resample
+from ..measurements import G, Measurement, psd_with_confidence, resample
 from ..parameters import ParameterSet, resolve_parameters
 from ..road import ISO8608_CLASSES, RoadRoughness
 from ..specs import DEFAULT_N_MIN, RoadSpec, RunSpec
@@ -50,6 +50,16 @@ class ValidationResult:
     peaks: dict
     source: str
     extra: dict = field(default_factory=dict)
+    units: dict = field(default_factory=dict)
+    synthetic: bool = False
+    noise_floor: dict = field(default_factory=dict)
+
+    def noise_limited(self, channel: str, band: str) -> bool:
+        """True when the measured PSD of ``channel`` is within 3 dB of the sensor-noise floor over ``band``."""
+        f, p = self.measured.frequency_hz, self.measured.psd[channel]
+        f1, f2 = VALIDATION_BANDS[band]
+        sel = (f >= max(f1, f[1])) & (f <= f2)
+        return bool(sel.any() and np.median(p[sel]) < 2.0 * self.noise_floor[channel])
 
     def to_dict(self) -> dict:
         return {
@@ -61,6 +71,9 @@ class ValidationResult:
             "equivalent_iso8608_class": self.equivalent_class,
             "band_errors_db": self.band_errors_db,
             "peaks": self.peaks,
+            "units": self.units,
+            "synthetic_record": self.synthetic,
+            "sensor_noise_floor_psd": {ch: {"value": v, "unit": "(m/s^2)^2/Hz"} for ch, v in self.noise_floor.items()},
             "welch": {
                 "resolution_hz": self.measured.resolution_hz,
                 "segments": self.confidence["segments"],
@@ -74,7 +87,7 @@ class ValidationResult:
         import pandas as pd
 
         rows = [
-            {"channel": ch, "band": band, "mean_log_psd_error_db": err}
+            {"channel": ch, "band": band, "mean_log_psd_error_db": err, "noise_limited": self.noise_limited(ch, band)}
             for ch, bands in self.band_errors_db.items()
             for band, err in bands.items()
         ]
@@ -178,6 +191,8 @@ def validate(
         }
         for ch in CHANNELS
     }
+    noise = {"wheel": s.wheel_noise_rms_g, "body": s.body_noise_rms_g}
+    floor = {ch: (rms * G) ** 2 / (measurement.sample_rate_hz / 2) for ch, rms in noise.items()}
     return ValidationResult(
         p,
         s,
@@ -191,6 +206,9 @@ def validate(
         peaks,
         measurement.source,
         {"duration_s": measurement.duration_s},
+        dict(measurement.units),
+        measurement.is_synthetic,
+        floor,
     )
 
 
