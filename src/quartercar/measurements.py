@@ -103,7 +103,7 @@ def column_units(columns: dict[str, str], units: str | None, where: str) -> dict
     """
     if units is not None and units not in UNITS:
         raise unknown_name_error("units", units, UNITS, where)
-    out = {}
+    out: dict[str, str] = {}
     for channel, column in columns.items():
         suffix = next((u for s, u in UNIT_SUFFIXES.items() if column.lower().endswith(s)), None)
         if units is None and suffix is None:
@@ -117,8 +117,9 @@ def column_units(columns: dict[str, str], units: str | None, where: str) -> dict
                 ParameterWarning,
                 stacklevel=3,
             )
-        out[channel] = units if units is not None else suffix
-    return {k: ("m/s2" if v == "m/s^2" else v) for k, v in out.items()}
+        chosen = units if units is not None else str(suffix)
+        out[channel] = "m/s2" if chosen == "m/s^2" else chosen
+    return out
 
 
 def load_measurement(
