@@ -199,3 +199,11 @@ def test_a_speed_in_kmh_warns():
 
     with pytest.warns(ParameterWarning, match=r"speed_mps = 90 m/s \(324 km/h\).*90 km/h = 25 m/s"):
         RoadSpec(speed_mps=90.0)
+
+
+def test_names_are_case_insensitive_and_suggestions_ignore_case():
+    from quartercar.control import get_kind
+
+    assert get_kind("LQR").name == "lqr" and get_parameter_set("C-Class").name == "c-class"
+    with pytest.raises(InputError, match="did you mean 'skyhook'"):
+        get_kind("SKYHOK")

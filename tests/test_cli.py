@@ -6,11 +6,13 @@ import sys
 
 import pytest
 
+from quartercar import Case as qc_case
 from quartercar import build_model, closed_loop
 from quartercar.analysis import analytic_band_statistics, modal_analysis
 from quartercar.cli import main
 from quartercar.control import design_lqr
 from quartercar.road import RoadRoughness
+from quartercar.specs import LqrSpec
 
 
 def run(capsys, *argv):
@@ -59,7 +61,8 @@ def test_bands_json_shape_and_values(capsys):
     )
     assert code == 0
     data = json.loads(out)
-    assert set(data) == {"bands", "force_rms", "body_acc_wk_rms", "settings"}
+    assert set(data) == {"bands", "force_rms", "body_acc_wk_rms", "units", "settings"}
+    assert data["units"]["body_acc 0-20"] == "m/s^2" and data["units"]["tire_load 0-20"] == "N"
     assert set(data["bands"]) == {"0-20", "20-50", "50-500"}
     assert set(data["bands"]["0-20"]) == {"body_acc", "susp_defl", "tire_load"}
     assert set(data["bands"]["50-500"]) == {"body_acc"}
@@ -239,3 +242,48 @@ def test_the_recorded_command_is_the_argv_main_received(capsys, tmp_path):
     assert main(["simulate", str(scenario), "--out", str(tmp_path / "o")]) == 0
     manifest = json.loads((tmp_path / "o" / "quartercar-manifest.json").read_text())
     assert manifest["command"] == f"quartercar simulate {scenario} --out {tmp_path / 'o'}"
+
+
+def test_bands_side_by_side_is_analytic_when_every_controller_is_lti(capsys):
+    code, out, _ = run(capsys, "bands", "--model", "HFM-RB", "--controller", "passive,lqr", "--weights", "10,100,40,16")
+    assert code == 0
+    header, columns = out.splitlines()[:2]
+    assert "model hfm-rb, parameters c-class, road ISO 8608 class C at 20 m/s" in header and "analytic" in header
+    assert columns.split() == ["unit", "passive", "lqr"]
+    lqr = qc_case("hfm-rb", controller=LqrSpec(weights=(10, 100, 40, 16))).bands()
+    row = next(line for line in out.splitlines() if line.startswith("body_acc 50-500"))
+    cells = row.split()  # metric (two words), unit, passive, lqr
+    assert cells[2] == "m/s^2" and float(cells[4]) == pytest.approx(lqr.value("50-500", "body_acc"), rel=1e-5)
+    code, out, _ = run(capsys, "bands", "--model", "lfm", "--controller", "passive,lqr", "--format", "json")
+    data = json.loads(out)
+    assert set(data["controllers"]) == {"passive", "lqr"} and data["settings"]["controller"] == ["passive", "lqr"]
+    code, out, _ = run(capsys, "bands", "--model", "lfm", "--controller", "passive,lqr", "--format", "csv")
+    assert out.splitlines()[0] == "metric,unit,passive,lqr"
+
+
+def test_bands_side_by_side_with_a_non_lti_controller_is_all_time_domain(capsys):
+    argv = ["bands", "--model", "lfm", "--controller", "lqr,skyhook", "--duration", "6", "--c-max", "3000"]
+    code, out, err = run(capsys, *argv)
+    assert code == 0, err
+    assert "time domain: the sampled loop at 1000 Hz" in out.splitlines()[0] and "6 s record" in out.splitlines()[0]
+    assert out.splitlines()[1].split() == ["unit", "lqr", "skyhook"]
+    assert "damper_force_rms" in out and err == ""  # --c-max goes to skyhook only, no warning
+    code, _, err = run(capsys, "bands", "--model", "lfm", "--controller", "lqr,skyhook", "--method", "analytic")
+    assert code == 2 and "controller 'skyhook' is not a linear time-invariant loop" in err
+
+
+def test_a_damper_range_below_the_passive_damping_warns(capsys):
+    code, _, err = run(
+        capsys, "bands", "--model", "hfm-rb", "--controller", "skyhook", "--c-max", "1000", "--duration", "4"
+    )
+    assert code == 0 and "c_max = 1000 N s/m lies below the passive strut_damping = 2000 N s/m" in err
+
+
+def test_simulate_prints_the_band_table_it_wrote(capsys, tmp_path):
+    scenario = tmp_path / "case.toml"
+    scenario.write_text("[model]\nname = 'lfm'\n[run]\nduration_s = 4\n")
+    code, out, _ = run(capsys, "simulate", str(scenario), "--out", str(tmp_path / "o"))
+    metrics = json.loads((tmp_path / "o" / "metrics.json").read_text())
+    row = next(line for line in out.splitlines() if line.startswith("body_acc 0-20"))
+    assert code == 0 and "time domain" in out.splitlines()[0]
+    assert float(row.split()[3]) == pytest.approx(metrics["bands"]["0-20"]["body_acc"], rel=1e-5)

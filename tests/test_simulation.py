@@ -13,6 +13,7 @@ from quartercar.analysis.bands import with_road_shape
 from quartercar.control import PassiveController, StateFeedbackController, design_lqr
 from quartercar.road import RoadInput, RoadRoughness, white_velocity_road
 from quartercar.simulation import ActuatorLimits, LoopSettings, discretize, simulate_loop
+from quartercar.specs import RunSpec
 
 ALL_OUTPUTS = ["body_acc", "susp_defl", "tire_load", "force", "ring_acc", "hub_vel"]
 
@@ -312,3 +313,19 @@ def test_memory_holds_only_requested_outputs():
     result = simulate_loop(model, PassiveController(), road, LoopSettings(), outputs=["body_acc"])
     assert list(result.signals) == ["body_acc"] and result.signals["body_acc"].size == 100_000
     assert result.commands.size == 10_000
+
+
+def test_result_psd_is_the_welch_spectrum_of_the_steady_signals():
+    """Parseval: the PSD integrated over 0..Nyquist is the signal's variance after the transient (Welch with
+    Hann windows and the mean removed per segment: within a few percent for a 20 s record)."""
+    from quartercar import Case
+
+    result = Case("lfm", run=RunSpec(duration_s=20.0, seed=4)).simulate()
+    spectrum = result.psd()
+    assert set(spectrum.psd) == set(result.signals)
+    f, p = spectrum.frequency_hz, spectrum.psd["body_acc"]
+    variance = np.var(result.steady("body_acc"))
+    assert np.trapezoid(p, f) == pytest.approx(variance, rel=0.05)
+    assert set(result.psd("force").psd) == {"force"}
+    with pytest.raises(InputError, match="did you mean 'body_acc'"):
+        result.psd(["body_ac"])

@@ -184,6 +184,8 @@ class Case:
                 f"{where}: a semi-active damper ({kind.name}) has no force actuator; "
                 'remove [actuator] or set kind = "ideal"'
             )
+        if kind.semi_active:
+            self._check_damper_range(where)
         if self.road.is_random and self.roughness is None:  # building the roughness checks the level
             raise InputError(f"{where}: [road] needs a level")
         if round(self.run.duration_s / self.loop.plant_step_s) < 2:
@@ -193,6 +195,21 @@ class Case:
             for name in self.run.outputs:
                 if name not in available:
                     raise unknown_name_error("output in [run] outputs", str(name), available, where)
+
+    def _check_damper_range(self, where: str) -> None:
+        """Warn when the controlled damper cannot reach the passive setting of the damper it replaces."""
+        from .models import DAMPERS
+
+        key = DAMPERS[self.model][1]
+        passive, spec = getattr(self.parameters, key), self.controller
+        if spec.c_max < passive:  # type: ignore[attr-defined]
+            warnings.warn(
+                f"{where}: [controller] c_max = {spec.c_max:g} N s/m lies below the passive {key} = {passive:g} N s/m "  # type: ignore[attr-defined]
+                f"of parameter set '{self.parameters.name}': the {spec.kind} damper is always softer than the passive "
+                "one; raise c_max (--c-max)",
+                ParameterWarning,
+                stacklevel=4,
+            )
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)

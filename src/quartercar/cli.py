@@ -23,15 +23,11 @@ __all__ = ["main", "build_parser"]
 
 
 def _case(args, model: str, **specs):
+    """The Case of the flags for ``model`` (``specs`` replace what the flags give)."""
     from .case import Case
 
-    return Case(
-        model,
-        args.parameters,
-        actuator=flags.spec_from(args, ActuatorSpec),
-        controller=flags.controller_from(args),
-        **specs,
-    )
+    specs = {"actuator": flags.spec_from(args, ActuatorSpec), "controller": flags.controller_from(args), **specs}
+    return Case(model, args.parameters, **specs)
 
 
 def _emit(data, fmt: str) -> None:
@@ -43,7 +39,7 @@ def _emit(data, fmt: str) -> None:
     elif fmt == "csv":
         sys.stdout.write(data.to_csv(float_format="%.10g"))
     else:
-        print(data.to_string(float_format=lambda x: f"{x:.6g}"))
+        print(data.to_string(float_format=lambda x: f"{x:.6g}", na_rep="-"))
 
 
 def _figure_path(out: str, overwrite: bool) -> Path:
@@ -69,6 +65,8 @@ def _cmd_modal(args) -> None:
             "json",
         )
     else:
+        if args.format == "table":
+            print(f"quartercar modal: {case.label}, parameters {case.parameters.name} (frequencies [Hz])")
         _emit(result.to_frame().drop(columns="model"), args.format)
 
 
@@ -96,47 +94,99 @@ def _cmd_lqr(args) -> None:
     else:
         import pandas as pd
 
-        _emit(pd.concat([d.to_frame() for d in designs], axis=1), args.format)
+        frame = pd.concat([d.to_frame() for d in designs], axis=1)
+        frame.insert(
+            0, "unit", ["N s/m" if s.endswith("_vel") else "N/m" if s.endswith("_disp") else "-" for s in frame.index]
+        )
+        if args.format == "table":
+            weights = ",".join(f"{w:g}" for w in args.controller_weights)
+            print(f"quartercar lqr: u = -K x, gains by state; parameters {args.parameters.name}, weights {weights}")
+        _emit(frame, args.format)
+
+
+_EXTRA = ("J_u", "force_peak", "body_acc_wk_rms", "damper_force_rms")
+
+
+def _describe(case, method: str, stats) -> str:
+    """One line that echoes the model, parameters, road and method of a band table."""
+    road = case.roughness
+    text = (
+        f"model {case.model}, parameters {case.parameters.name}, road {road.label} at {road.speed_mps:g} m/s "
+        f"(G_d(n0) = {road.gd_n0:.4g} m^3, n_min = {road.n_min:g} cycles/m), actuator {case.actuator.kind}; "
+    )
+    if method == "analytic":
+        return text + "analytic: exact integrals of the continuous loop"
+    return text + (
+        f"time domain: the sampled loop at {case.loop.control_rate_hz:g} Hz, delay {case.loop.delay_s * 1e3:g} ms, "
+        f"{case.run.duration_s:g} s record ({case.run.transient_s:g} s discarded), seed {case.run.seed}, "
+        f"Welch segment {stats.extra['segment_s']:.3g} s"
+    )
+
+
+def _band_values(stats) -> dict:
+    return {**stats.indicators(), "force_rms": stats.force_rms, **{k: v for k, v in stats.extra.items() if k in _EXTRA}}
+
+
+def _band_table(columns: dict, fmt: str, header: str) -> None:
+    """Metrics (rows, with their unit) by column (a controller, or "value"), as a table or CSV."""
+    import pandas as pd
+
+    from .outputs import metric_unit
+
+    frame = pd.DataFrame({name: _band_values(stats) for name, stats in columns.items()})
+    frame.insert(0, "unit", [metric_unit(m) for m in frame.index])
+    frame.index.name = "metric"
+    if fmt == "table":
+        print(header)
+    _emit(frame, fmt)
 
 
 def _cmd_bands(args) -> None:
-    case = _case(
-        args,
-        args.model[0],
-        road=flags.spec_from(args, RoadSpec),
-        loop=flags.spec_from(args, LoopSettings),
-        run=flags.spec_from(args, RunSpec),
-    )
-    stats = case.bands(args.method)
+    specs = flags.controllers_from(args)
+    road, loop, run = (flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec))
+    cases = [_case(args, args.model[0], road=road, loop=loop, run=run, controller=spec) for spec in specs]
+    method = args.method
+    if method == "auto":
+        method = "analytic" if all(case.is_lti for case in cases) else "time"
+    results = {case.controller.kind: case.bands(method) for case in cases}
+    first, stats = cases[0], results[cases[0].controller.kind]
+    if args.format != "json":
+        names = list(results) if len(results) > 1 else ["value"]
+        _band_table(
+            dict(zip(names, results.values())), args.format, f"quartercar bands: {_describe(first, method, stats)}"
+        )
+        return
+    from .outputs import metric_unit
+
     settings = {
-        "model": case.model,
-        "parameters": case.parameters.name,
-        "controller": case.controller.kind,
-        "actuator": case.actuator.kind,
-        "method": args.method,
-        "road": case.roughness.to_dict(),
+        "model": first.model,
+        "parameters": first.parameters.name,
+        "controller": first.controller.kind if len(cases) == 1 else [c.controller.kind for c in cases],
+        "actuator": first.actuator.kind,
+        "method": method,
+        "road": first.roughness.to_dict(),
     }
-    if hasattr(case.controller, "weights"):
-        settings["lqr_weights"] = list(case.controller.weights)
-    if args.method == "time":
+    weighted = [c for c in cases if hasattr(c.controller, "weights")]
+    if weighted:
+        settings["lqr_weights"] = list(weighted[0].controller.weights)
+    if method == "time":
         settings.update(
             {
-                "control_rate_hz": case.loop.control_rate_hz,
-                "delay_s": case.loop.delay_s,
-                "duration_s": case.run.duration_s,
-                "transient_s": case.run.transient_s,
-                "seed": case.run.seed,
+                "control_rate_hz": loop.control_rate_hz,
+                "delay_s": loop.delay_s,
+                "duration_s": run.duration_s,
+                "transient_s": run.transient_s,
+                "seed": run.seed,
                 "welch_segment_s": stats.extra["segment_s"],
             }
         )
-    extra = {k: v for k, v in stats.extra.items() if k in ("J_u", "force_peak", "body_acc_wk_rms", "damper_force_rms")}
-    if args.format == "json":
-        _emit({"bands": stats.bands, "force_rms": stats.force_rms, **extra, "settings": settings}, "json")
-    else:
-        import pandas as pd
-
-        frame = pd.DataFrame({"value": {**stats.indicators(), "force_rms": stats.force_rms, **extra}})
-        _emit(frame, args.format)
+    per_kind = {
+        kind: {"bands": s.bands, "force_rms": s.force_rms, **{k: v for k, v in s.extra.items() if k in _EXTRA}}
+        for kind, s in results.items()
+    }
+    data = per_kind[first.controller.kind] if len(cases) == 1 else {"controllers": per_kind}
+    units = {m: metric_unit(m) for m in _band_values(stats)}
+    _emit({**data, "units": units, "settings": settings}, "json")
 
 
 def _cmd_simulate(args) -> None:
@@ -149,6 +199,9 @@ def _cmd_simulate(args) -> None:
     OutputDirectory(args.out, overwrite=args.overwrite)  # refuse a foreign folder before simulating
     result = case.simulate(progress=None)
     folder = write_simulation(case, result, args.out, args.overwrite, args.command_line)
+    stats = result.metrics()
+    header = f"quartercar simulate {args.scenario}: {_describe(case, 'time', stats)}" if case.roughness else ""
+    _band_table({"value": stats}, "table", header or f"quartercar simulate {args.scenario}: {case.road.method} road")
     print(f"simulated {result.n_samples / result.sample_rate_hz:g} s; results in {folder}")
 
 

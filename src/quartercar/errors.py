@@ -31,8 +31,10 @@ def did_you_mean(name: str, allowed: Iterable[str]) -> str:
     >>> did_you_mean("hfm_rb", ["lfm", "hfm-rt", "hfm-rb"])
     " (did you mean 'hfm-rb'?)"
     """
-    matches = difflib.get_close_matches(str(name), list(allowed), n=1, cutoff=0.5)
-    return f" (did you mean '{matches[0]}'?)" if matches else ""
+    allowed = list(allowed)
+    lowered = {str(a).lower(): a for a in allowed}
+    matches = difflib.get_close_matches(str(name).lower(), list(lowered), n=1, cutoff=0.5)
+    return f" (did you mean '{lowered[matches[0]]}'?)" if matches else ""
 
 
 def unknown_name_error(what: str, name: str, allowed: Iterable[str], where: str = "") -> InputError:

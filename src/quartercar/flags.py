@@ -159,39 +159,57 @@ def _controller_flags() -> dict[str, tuple[type[Spec], dataclasses.Field, list[s
     return flags
 
 
-def add_controller(p, analytic_note: bool = True) -> None:
+def _kinds(text: str) -> list[str]:
+    kinds = [get_kind(t.strip(), "--controller").name for t in text.split(",") if t.strip()]
+    if not kinds:
+        raise InputError(f"--controller needs one or more comma-separated kinds, got '{text}'")
+    return kinds
+
+
+def add_controller(p, many: bool = False) -> None:
+    """``--controller`` (one kind, or with ``many`` a comma-separated list) and every kind's flagged options."""
+    what = "controller kinds, comma-separated, side by side" if many else "controller kind"
     p.add_argument(
         "--controller",
-        type=typed(_kind),
-        default="passive",
-        metavar="KIND",
-        help=f"controller kind: {', '.join(_REGISTRY)} or an installed plug-in"
-        + ("; only passive and lqr have an analytic (LTI) form" if analytic_note else "")
-        + " (default: passive)",
+        type=typed(_kinds) if many else typed(_kind),
+        default=["passive"] if many else "passive",
+        metavar="KIND,KIND,..." if many else "KIND",
+        help=f"{what}: {', '.join(_REGISTRY)} or an installed plug-in; passive and lqr have an analytic "
+        "(LTI) form (default: passive)",
     )
     for spec, f, kinds in _controller_flags().values():
         _field_flag(p, spec, f, None, spec.default_of(f.name), f"; for {', '.join(kinds)}")  # None: not given
     add_spec(p, ActuatorSpec, ["kind", "bandwidth_rad_s"])
 
 
-def controller_from(args):
-    """The controller spec: ``--controller`` with the options given as flags (a flag of another kind warns)."""
+def controllers_from(args) -> list:
+    """The controller specs of ``--controller`` with the options given as flags; each option goes to the
+    kinds that have it, and an option that none of them has warns."""
     from .case import controller_spec
 
-    kind = get_kind(args.controller)
-    table: dict[str, Any] = {"kind": kind.name}
-    for dest, value in vars(args).items():
-        if dest.startswith("controller_") and value is not None:
-            name = dest[len("controller_") :]
-            if name in kind.spec.keys():
-                table[name] = list(value) if isinstance(value, tuple) else value
-            else:
-                warnings.warn(
-                    f"--{name.replace('_', '-')} does not apply to --controller {kind.name} (ignored)",
-                    ParameterWarning,
-                    stacklevel=2,
-                )
-    return controller_spec(table, "flags")
+    names = args.controller if isinstance(args.controller, list) else [args.controller]
+    kinds = [get_kind(name) for name in names]
+    given = {
+        dest[len("controller_") :]: list(value) if isinstance(value, tuple) else value
+        for dest, value in vars(args).items()
+        if dest.startswith("controller_") and value is not None
+    }
+    for name in given:
+        if not any(name in kind.spec.keys() for kind in kinds):
+            warnings.warn(
+                f"--{name.replace('_', '-')} does not apply to --controller {','.join(names)} (ignored)",
+                ParameterWarning,
+                stacklevel=2,
+            )
+    return [
+        controller_spec({"kind": kind.name, **{k: v for k, v in given.items() if k in kind.spec.keys()}}, "flags")
+        for kind in kinds
+    ]
+
+
+def controller_from(args):
+    """The one controller spec of ``--controller`` (see :func:`controllers_from`)."""
+    return controllers_from(args)[0]
 
 
 # -- flag groups shared by the commands ---------------------------------------------------------------------------
@@ -313,13 +331,14 @@ def _bode_flags(p) -> None:
 def _bands_flags(p) -> None:
     model(p)
     parameters(p)
-    add_controller(p)
+    add_controller(p, many=True)
     add_spec(p, RoadSpec)
     p.add_argument(
         "--method",
-        choices=("analytic", "time"),
-        default="analytic",
-        help="exact analytic integrals of the continuous loop (default) or the sampled-data simulation",
+        choices=("auto", "analytic", "time"),
+        default="auto",
+        help="analytic: exact integrals of the continuous loop; time: the sampled-data simulation; auto (default): "
+        "analytic when every controller has an LTI form, else the whole table from the time domain",
     )
     add_spec(p, LoopSettings, ["control_rate_hz", "delay_s"])
     add_spec(p, RunSpec, ["duration_s", "transient_s", "seed"], duration_s=200.0)

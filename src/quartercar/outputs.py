@@ -5,7 +5,17 @@ One table for the CLI help, figure labels and report headers. Imports nothing he
 
 from __future__ import annotations
 
-__all__ = ["OUTPUTS", "DEFAULT_OUTPUTS", "DAMPER_OUTPUTS", "unit", "psd_unit", "per_road_velocity_unit", "describe"]
+__all__ = [
+    "OUTPUTS",
+    "DEFAULT_OUTPUTS",
+    "DAMPER_OUTPUTS",
+    "METRIC_UNITS",
+    "unit",
+    "metric_unit",
+    "psd_unit",
+    "per_road_velocity_unit",
+    "describe",
+]
 
 #: Signals recorded by default at the plant rate: for force controllers, and for semi-active dampers.
 DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force")
@@ -26,6 +36,24 @@ OUTPUTS: dict[str, tuple[str, str]] = {
     "damper_vel": ("m/s", "extension rate of the (controllable) damper"),
     "damper_force": ("N", "damper tension c x damper_vel"),
 }
+
+
+#: Units of the figures beside the band indicators.
+METRIC_UNITS = {
+    "force_rms": "N",
+    "force_peak": "N",
+    "J_u": "N^2 s",
+    "body_acc_wk_rms": "m/s^2",
+    "damper_force_rms": "N",
+    "damper_force_peak": "N",
+    "record_s": "s",
+    "runtime_s": "s",
+}
+
+
+def metric_unit(name: str) -> str:
+    """Unit of a metric: ``"body_acc 0-20"`` -> ``m/s^2``, ``"force_rms"`` -> ``N``."""
+    return METRIC_UNITS.get(name) or unit(name.split(" ")[0])
 
 
 def _bracket(text: str) -> str:

@@ -437,6 +437,7 @@ def get_parameter_set(name: str) -> ParameterSet:
     >>> get_parameter_set("c-class").sprung_mass
     300.0
     """
+    name = name.lower() if name.lower() in BUILT_IN else name  # names are case-insensitive
     if name not in BUILT_IN:
         raise unknown_name_error("parameter set", name, BUILT_IN)
     from importlib.resources import files
@@ -573,7 +574,7 @@ def resolve_parameters(
             f"{where or 'parameters'}: a built-in name, a .toml path, a table or a ParameterSet, got {spec!r}"
         )
     text = str(spec)
-    if text in BUILT_IN:
+    if text.lower() in BUILT_IN:
         return get_parameter_set(text)
     path = Path(text)
     if base_dir is not None and not path.is_absolute():

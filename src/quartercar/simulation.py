@@ -329,6 +329,30 @@ class SimulationResult:
             {**self.settings, "decimated_to_hz": self.sample_rate_hz / q, "anti_alias": anti_alias},
         )
 
+    def psd(self, names=None, segment_s: float | None = None):
+        """One-sided Welch PSDs of the recorded signals after the transient.
+
+        Parameters
+        ----------
+        names : sequence of str, optional
+            Signals to estimate; default every recorded one.
+        segment_s : float, optional
+            Welch segment [s]; default :data:`quartercar.spectra.DEFAULT_SEGMENT_S` (Hann, 50 % overlap).
+
+        Returns
+        -------
+        Spectrum
+            ``frequency_hz`` [Hz] and ``psd[name]`` [unit^2/Hz] (e.g. ``(m/s^2)^2/Hz`` for ``body_acc``,
+            see :func:`quartercar.outputs.psd_unit`); integrating it over a band gives the band's mean square.
+        """
+        from .spectra import DEFAULT_SEGMENT_S, welch_psd
+
+        names = list(self.signals) if names is None else [names] if isinstance(names, str) else list(names)
+        for name in names:
+            if name not in self.signals:
+                raise unknown_name_error("recorded signal", name, self.signals)
+        return welch_psd({n: self.steady(n) for n in names}, self.sample_rate_hz, segment_s or DEFAULT_SEGMENT_S)
+
     def to_frame(self):
         """Signals as a :class:`pandas.DataFrame` indexed by time [s]."""
         import pandas as pd

@@ -141,6 +141,8 @@ def get_kind(kind: str, where: str = "") -> ControllerKind:
     """The kind registered as ``kind`` (or installed through an entry point), else an error naming the nearest."""
     if kind in _REGISTRY:
         return _REGISTRY[kind]
+    if str(kind).lower() in _REGISTRY:  # names are case-insensitive: "LQR" is "lqr"
+        return _REGISTRY[str(kind).lower()]
     points = _entry_points()
     if kind in points:
         loaded = points[kind].load()

@@ -20,15 +20,13 @@ def write_simulation(case, result, out: str | Path, overwrite: bool = False, com
     """
     import numpy as np
 
-    from ..spectra import welch_psd
-
     folder = OutputDirectory(out, overwrite=overwrite, command=command)
     stats = result.metrics()
     np.savez(folder.file("signals.npz"), time_s=result.time, **result.signals)
     folder.write_json(
         "metrics.json", {"bands": stats.bands, "force_rms": stats.force_rms, **stats.extra, "settings": case.to_dict()}
     )
-    spectrum = welch_psd({n: result.steady(n) for n in result.signals}, result.sample_rate_hz)
+    spectrum = result.psd()
     folder.write_csv("psd.csv", spectrum.to_frame())
     if "body_acc" in result.signals:
         import matplotlib
