@@ -11,6 +11,7 @@ import argparse
 import json
 import os
 import sys
+import time
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
@@ -104,44 +105,9 @@ def _cmd_lqr(args) -> None:
         _emit(frame, args.format)
 
 
-_EXTRA = ("J_u", "force_peak", "body_acc_wk_rms", "damper_force_rms")
-
-
-def _describe(case, method: str, stats) -> str:
-    """One line that echoes the model, parameters, road and method of a band table."""
-    road = case.roughness
-    text = (
-        f"model {case.model}, parameters {case.parameters.name}, road {road.label} at {road.speed_mps:g} m/s "
-        f"(G_d(n0) = {road.gd_n0:.4g} m^3, n_min = {road.n_min:g} cycles/m), actuator {case.actuator.kind}; "
-    )
-    if method == "analytic":
-        return text + "analytic: exact integrals of the continuous loop"
-    return text + (
-        f"time domain: the sampled loop at {case.loop.control_rate_hz:g} Hz, delay {case.loop.delay_s * 1e3:g} ms, "
-        f"{case.run.duration_s:g} s record ({case.run.transient_s:g} s discarded), seed {case.run.seed}, "
-        f"Welch segment {stats.extra['segment_s']:.3g} s"
-    )
-
-
-def _band_values(stats) -> dict:
-    return {**stats.indicators(), "force_rms": stats.force_rms, **{k: v for k, v in stats.extra.items() if k in _EXTRA}}
-
-
-def _band_table(columns: dict, fmt: str, header: str) -> None:
-    """Metrics (rows, with their unit) by column (a controller, or "value"), as a table or CSV."""
-    import pandas as pd
-
-    from .outputs import metric_unit
-
-    frame = pd.DataFrame({name: _band_values(stats) for name, stats in columns.items()})
-    frame.insert(0, "unit", [metric_unit(m) for m in frame.index])
-    frame.index.name = "metric"
-    if fmt == "table":
-        print(header)
-    _emit(frame, fmt)
-
-
 def _cmd_bands(args) -> None:
+    from .report.bands import band_frame, bands_document, describe_bands
+
     specs = flags.controllers_from(args)
     road, loop, run = (flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec))
     cases = [_case(args, args.model[0], road=road, loop=loop, run=run, controller=spec) for spec in specs]
@@ -149,44 +115,12 @@ def _cmd_bands(args) -> None:
     if method == "auto":
         method = "analytic" if all(case.is_lti for case in cases) else "time"
     results = {case.controller.kind: case.bands(method) for case in cases}
-    first, stats = cases[0], results[cases[0].controller.kind]
-    if args.format != "json":
-        names = list(results) if len(results) > 1 else ["value"]
-        _band_table(
-            dict(zip(names, results.values())), args.format, f"quartercar bands: {_describe(first, method, stats)}"
-        )
+    if args.format == "json":
+        _emit(bands_document(cases, results, method), "json")
         return
-    from .outputs import metric_unit
-
-    settings = {
-        "model": first.model,
-        "parameters": first.parameters.name,
-        "controller": first.controller.kind if len(cases) == 1 else [c.controller.kind for c in cases],
-        "actuator": first.actuator.kind,
-        "method": method,
-        "road": first.roughness.to_dict(),
-    }
-    weighted = [c for c in cases if hasattr(c.controller, "weights")]
-    if weighted:
-        settings["lqr_weights"] = list(weighted[0].controller.weights)
-    if method == "time":
-        settings.update(
-            {
-                "control_rate_hz": loop.control_rate_hz,
-                "delay_s": loop.delay_s,
-                "duration_s": run.duration_s,
-                "transient_s": run.transient_s,
-                "seed": run.seed,
-                "welch_segment_s": stats.extra["segment_s"],
-            }
-        )
-    per_kind = {
-        kind: {"bands": s.bands, "force_rms": s.force_rms, **{k: v for k, v in s.extra.items() if k in _EXTRA}}
-        for kind, s in results.items()
-    }
-    data = per_kind[first.controller.kind] if len(cases) == 1 else {"controllers": per_kind}
-    units = {m: metric_unit(m) for m in _band_values(stats)}
-    _emit({**data, "units": units, "settings": settings}, "json")
+    if args.format == "table":
+        print(f"quartercar bands: {describe_bands(cases[0], method, results[cases[0].controller.kind])}")
+    _emit(band_frame(results if len(results) > 1 else {"value": next(iter(results.values()))}), args.format)
 
 
 def _cmd_simulate(args) -> None:
@@ -199,9 +133,12 @@ def _cmd_simulate(args) -> None:
     OutputDirectory(args.out, overwrite=args.overwrite)  # refuse a foreign folder before simulating
     result = case.simulate(progress=None)
     folder = write_simulation(case, result, args.out, args.overwrite, args.command_line)
+    from .report.bands import band_frame, describe_bands
+
     stats = result.metrics()
-    header = f"quartercar simulate {args.scenario}: {_describe(case, 'time', stats)}" if case.roughness else ""
-    _band_table({"value": stats}, "table", header or f"quartercar simulate {args.scenario}: {case.road.method} road")
+    what = describe_bands(case, "time", stats) if case.roughness else f"{case.road.method} road"
+    print(f"quartercar simulate {args.scenario}: {what}")
+    _emit(band_frame({"value": stats}), "table")
     print(f"simulated {result.n_samples / result.sample_rate_hz:g} s; results in {folder}")
 
 
@@ -242,12 +179,15 @@ def _cmd_study(args) -> None:
         time_domain=not args.analytic_only,
     )
     rates = None if args.analytic_only else _rate_settings(args, args.quick)
+
+    def log(text: str) -> None:
+        print(f"quartercar study: {time.perf_counter() - args.started:5.1f} s  {text}", file=sys.stderr, flush=True)
+
     with executor_for(args.workers) as executor:
-        result = run_published_study(args.parameters, settings, rates, executor, progress=None)
-    report = write_study(
-        result, args.out, overwrite=args.overwrite, command=args.command_line, validation_link=args.validation
-    )
-    print(f"study written to {report.parent} in {result.runtime_s:.1f} s (open {report})")
+        result = run_published_study(args.parameters, settings, rates, executor, progress=None, log=log)
+    log("writing the report (tables and figures)")
+    report = write_study(result, args.out, args.overwrite, args.command_line, args.validation, args.started)
+    print(f"study written to {report.parent} in {time.perf_counter() - args.started:.1f} s (open {report})")
 
 
 def _cmd_control_rate(args) -> None:
@@ -258,8 +198,9 @@ def _cmd_control_rate(args) -> None:
     with executor_for(args.workers) as executor:
         result = run_control_rate_study(args.parameters, _rate_settings(args), executor, progress=None)
     report = write_control_rate(result, args.out, overwrite=args.overwrite, command=args.command_line)
-    good = [f"{r['rate_hz']:g}" for r in result.recommendation if r["recommended"]]
-    print(f"control-rate study written to {report.parent}; recommended rates [Hz]: {', '.join(good) or 'none'}")
+    from .report.control_rate import recommendation_sentence
+
+    print(f"control-rate study written to {report.parent}. {recommendation_sentence(result).split('. ')[0]}.")
 
 
 def _cmd_sweep(args) -> None:
@@ -363,6 +304,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
+    started = time.perf_counter()
     argv = list(sys.argv[1:] if argv is None else argv)
     os.environ.setdefault("MPLBACKEND", "Agg")  # figures go to files
     code, error = 0, ""
@@ -373,6 +315,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         except SystemExit as exc:  # --help, --version, or a flag that failed its check (message printed)
             return int(exc.code or 0)
         args.command_line = " ".join(["quartercar", *argv])
+        args.started = started
         try:
             args.run(args)
         except InputError as exc:

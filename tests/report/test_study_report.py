@@ -11,6 +11,7 @@ import pytest
 from quartercar.cli import main
 
 SECTIONS = [
+    "Key findings",
     "Complex modal analysis",
     "Frequency response",
     "LQR gains",
@@ -61,6 +62,49 @@ def test_numbers_equal_the_json(report):
     rates = pd.read_csv(report / "control_rate_metrics.csv")
     assert len(rates) == len(data["control_rate"]["cases"])
     assert data["settings"]["seed"] == 1 and "numpy" in data["environment"]
+
+
+def _findings(report) -> list[str]:
+    markdown = (report / "report.md").read_text()
+    block = markdown.split("## Key findings", 1)[1].split("\n## ", 1)[0]
+    return [line[2:] for line in block.splitlines() if line.startswith("- ")]
+
+
+def test_the_report_opens_with_key_findings_that_state_the_tables_numbers(report):
+    markdown = (report / "report.md").read_text()
+    assert markdown.index("## Key findings") < markdown.index("## Complex modal analysis")
+    findings = _findings(report)
+    assert 5 <= len(findings) <= 8
+    passive = pd.read_csv(report / "bands_passive_analytic.csv", index_col=0)
+    ring = next(f for f in findings if f.startswith("The rigid-ring tire"))
+    bushing = next(f for f in findings if f.startswith("The top-mount bushing"))
+    for finding, variant in ((ring, "P-HFM-RT"), (bushing, "P-HFM-RB")):
+        for band in ("20-50", "50-500"):
+            assert f"{100 * passive.loc[f'body_acc {band}', f'dX {variant}']:+.1f} %" in finding
+    active = pd.read_csv(report / "bands_active_analytic.csv", index_col=0)
+    lag = next(f for f in findings if f.startswith("The 300 rad/s actuator lag"))
+    for variant in ("A-HFM-RB", "A-HFM-RB-AD1"):
+        assert f"{active.loc['body_acc 50-500', variant]:.3g}" in lag.split("20-50 Hz and")[1]
+    deviation = pd.read_csv(report / "modal_deviation.csv", index_col=[0, 1])["deviation"]
+    modes = findings[0]
+    assert f"{100 * deviation.loc[('hfm-rb', 'wheel')]:+.1f} %" in modes and "does not hold" in modes
+    timed = pd.read_csv(report / "controllers_hfm_rb_ad1.csv", index_col=0)
+    mpc = next(f for f in findings if f.startswith("MPC on HFM-RB-AD1"))
+    assert f"{timed.loc['MPC', 'body_acc 0-20']:.3g} m/s^2" in mpc and f"{timed.loc['LQR', 'force_rms_N']:.0f} N" in mpc
+    recommended = pd.read_csv(report / "control_rate_recommendation.csv", index_col=0)["every delay"]
+    rates = next(f for f in findings if f.startswith("Recommended for every delay studied"))
+    for rate in recommended[recommended].index:
+        assert f"{rate:g}" in rates
+
+
+def test_the_page_explains_its_tables_and_reports_the_wall_time(report):
+    page = (report / "report.md").read_text()
+    assert "dX = -0.038 means that step lowers X by 3.8 %" in page and "C_i = dX_i / sum_j |dX_j|" in page
+    assert "the command took" in page and "wall time" in page
+    assert "prominence_db" not in page and (report / "control_rate_peaks.csv").is_file()  # the long table: CSV only
+    assert "delay none" in page
+    units = pd.read_csv(report / "bands_active_time.csv", index_col=0)["unit"]
+    assert units["body_acc 0-20"] == "m/s^2" and units["tire_load 0-20"] == "N"
 
 
 def _chromium():

@@ -58,23 +58,46 @@ def study():
 
 
 def test_detected_peaks_lie_on_predicted_lines(study):
-    low = [c for c in study.cases if c.rate_hz == 100.0 and c.delay == "0"][0]
+    low = [c for c in study.cases if c.rate_hz == 100.0 and c.delay == "none"][0]
     assert len(low.matches) >= 5
     matched = [m for m in low.matches if m["matched"]]
     assert len(matched) >= 0.8 * len(low.matches)
     assert any(m["k"] >= 2 for m in matched)  # images beyond the first
-    high = [c for c in study.cases if c.rate_hz == 1000.0 and c.delay == "0"][0]
+    high = [c for c in study.cases if c.rate_hz == 1000.0 and c.delay == "none"][0]
     assert all(m["k"] == 0 for m in high.matches if m["matched"])  # only the ring itself in band
 
 
 def test_band_metrics_fall_with_rate(study):
     frame = study.metrics_frame()
-    ideal = frame[(frame.actuator == "ideal") & (frame.delay == "0")].sort_values("rate_hz")
+    ideal = frame[(frame.actuator == "ideal") & (frame.delay == "none")].sort_values("rate_hz")
     values = ideal["body_acc 50-500"].tolist()
     assert values[0] > values[1] > values[2]
-    assert set(frame["delay"]) == {"0", "1 period"}
+    assert set(frame["delay"]) == {"none", "1 period"}
     delayed = frame[(frame.delay == "1 period") & (frame.rate_hz == 1000.0)]["delay_s"].iloc[0]
     assert delayed == pytest.approx(1e-3)
+
+
+def test_the_recommendation_agrees_with_the_measured_table_at_every_delay(study):
+    """A rate with clear lines but a delay that makes it the worst of the table (250 Hz, one period) is not
+    recommended at that delay; every rate recommended at a delay has less 20-50 and 50-500 Hz body
+    acceleration there than every rate the measured check refused."""
+    rows = {r["rate_hz"]: r for r in study.recommendation}
+    assert rows[250.0]["lines_clear"] and not rows[250.0]["per_delay"]["1 period"]["recommended"]
+    frame = study.metrics_frame()
+    for delay in ("none", "1 period"):
+        table = frame[frame.delay == delay].set_index("rate_hz")
+        good = study.recommended(delay)
+        refused = [r for r, row in rows.items() if row["lines_clear"] and r not in good]
+        limits = {band: study.settings.max_excess * study.continuous["ideal"][band] for band in ("20-50", "50-500")}
+        for r in good:
+            assert all(table.loc[r, f"body_acc {band}"] <= limit for band, limit in limits.items())
+        for r in refused:
+            assert any(table.loc[r, f"body_acc {band}"] > limit for band, limit in limits.items())
+        if good and refused:
+            assert max(table.loc[r, "body_acc 50-500"] for r in good) < min(
+                table.loc[r, "body_acc 50-500"] for r in refused
+            )
+    assert study.recommended() == [r for r in rows if all(v["recommended"] for v in rows[r]["per_delay"].values())]
 
 
 def test_invalid_rates_fail_before_running():
@@ -104,7 +127,7 @@ def test_cli_control_rate(tmp_path, capsys):
         ]
     )
     assert code == 0
-    assert "recommended rates" in capsys.readouterr().out
+    assert "Recommended for every delay studied:" in capsys.readouterr().out
     for name in (
         "report.html",
         "report.md",
@@ -113,7 +136,7 @@ def test_cli_control_rate(tmp_path, capsys):
         "control_rate_metrics.csv",
         "control_rate_recommendation.csv",
         "control_rate_metrics.png",
-        "control_rate_psd_first_order_0.svg",
+        "control_rate_psd_first_order_none.svg",
     ):
         assert (out / name).is_file(), name
     assert main(["control-rate", "--rates", "100,abc", "--out", str(tmp_path / "x")]) == 2

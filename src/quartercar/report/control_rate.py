@@ -4,11 +4,28 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..outputs import metric_unit
 from ..studies.control_rate import ControlRateResult
 from .document import Document
 from .output import OutputDirectory
 
-__all__ = ["add_control_rate", "write_control_rate"]
+__all__ = ["add_control_rate", "write_control_rate", "recommendation_sentence"]
+
+
+def _rates(rates) -> str:
+    return ", ".join(f"{r:g}" for r in rates) + " Hz" if rates else "none of the rates studied"
+
+
+def recommendation_sentence(result: ControlRateResult) -> str:
+    """Which rates are recommended, for every delay and per delay, in one sentence."""
+    delays = list(dict.fromkeys(c.delay for c in result.cases))
+    text = f"Recommended for every delay studied: {_rates(result.recommended())}"
+    if len(delays) > 1:
+        text += "; per delay: " + "; ".join(f"delay {d}: {_rates(result.recommended(d))}" for d in delays)
+    return text + (
+        ". Rates whose images k f_c +- f_m land on a structural mode (integer relations between f_c and the "
+        "modal frequencies) are avoided, and so are rates whose measured vibration the delay raises."
+    )
 
 
 def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "control_rate") -> None:
@@ -48,26 +65,45 @@ def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "co
     peaks = result.peaks_frame()
     doc.heading("Detected against predicted peaks (above 20 Hz)")
     matched = int(peaks["matched"].sum()) if len(peaks) else 0
+    result.peaks_frame().to_csv(doc.out.file(f"{prefix}_peaks.csv"), index=False, float_format="%.10g")
     doc.paragraph(
         f"{matched} of {len(peaks)} detected peaks lie on a predicted line |k f_c +- f_m| (tolerance "
-        "max(2 Hz, 3 %, 2 bins))."
+        f"max(2 Hz, 3 %, 2 bins)); every peak with its line: {prefix}_peaks.csv."
     )
-    doc.table(peaks.set_index(["actuator", "rate_hz", "delay_s"]), f"{prefix}_peaks.csv")
-    metrics = result.metrics_frame()
+    metrics = result.metrics_frame().drop(columns="delay_s")
+    metrics = metrics.rename(
+        columns={c: f"{c} [{metric_unit(c)}]" for c in metrics.columns if " " in c or c == "force_rms"}
+    )
     doc.heading("Band metrics against control rate")
-    doc.table(metrics.set_index(["actuator", "rate_hz", "delay"]), f"{prefix}_metrics.csv")
-    axes = metrics_vs_rate_plot(metrics, title="Body acceleration in the structure-borne bands against control rate")
+    doc.table(
+        metrics.rename(columns={"rate_hz": "rate [Hz]"}).set_index(["actuator", "rate [Hz]", "delay"]),
+        f"{prefix}_metrics.csv",
+    )
+    axes = metrics_vs_rate_plot(
+        result.metrics_frame(), title="Body acceleration in the structure-borne bands against control rate"
+    )
     doc.figure(axes[0].figure, f"{prefix}_metrics", "Body acceleration RMS in 20-50 and 50-500 Hz against control rate")
     doc.heading("Recommended control rates")
-    recommendation = pd.DataFrame(result.recommendation).set_index("rate_hz")[["recommended", "above_band", "reason"]]
-    doc.table(recommendation, f"{prefix}_recommendation.csv")
-    good = [f"{r['rate_hz']:g} Hz" for r in result.recommendation if r["recommended"]]
-    doc.paragraph(
-        "Recommended: "
-        + (", ".join(good) if good else "none of the rates studied")
-        + ". Avoid rates whose images k f_c +- f_m land on a structural mode (integer relations between "
-        "f_c and the modal frequencies), or go well above the band of interest."
+    reference = ", ".join(
+        f"{a} actuator {v['20-50']:.3g} and {v['50-500']:.3g} m/s^2" for a, v in result.continuous.items()
     )
+    doc.paragraph(
+        "A rate is recommended at a delay when its modulation lines k f_c +- f_m (k >= 1) stay clear of the "
+        f"structural modes (three half-power half-widths) and its measured 20-50 and 50-500 Hz body acceleration "
+        f"is at most x{s.max_excess:g} the continuous loop's ({reference} in 20-50 and 50-500 Hz) with every "
+        "actuator studied. The table gives, per delay, the worst ratio to the continuous loop."
+    )
+    rows = {}
+    for r in result.recommendation:
+        row = {"lines clear": r["lines_clear"]}
+        for delay, v in r["per_delay"].items():
+            row[f"delay {delay}"] = f"{'yes' if v['recommended'] else 'no'} (x{v['worst_ratio']:.2f})"
+        rows[r["rate_hz"]] = {**row, "every delay": r["recommended"], "reason": r["reason"]}
+    table = pd.DataFrame(rows).T
+    table.index.name = "rate [Hz]"
+    doc.table(table.drop(columns="reason"), f"{prefix}_recommendation.csv")
+    table[["reason"]].to_csv(doc.out.file(f"{prefix}_recommendation_reasons.csv"))
+    doc.paragraph(recommendation_sentence(result))
     plt.close("all")
 
 

@@ -58,6 +58,12 @@ class Document:
     def paragraph(self, text: str) -> None:
         self._add(f"<p>{html.escape(text)}</p>", text)
 
+    def bullets(self, items) -> None:
+        """A bulleted list of sentences."""
+        self._add(
+            "<ul>" + "".join(f"<li>{html.escape(t)}</li>" for t in items) + "</ul>", "\n".join(f"- {t}" for t in items)
+        )
+
     def heading(self, text: str) -> None:
         self._add(f"<h3>{html.escape(text)}</h3>", f"### {text}")
 

@@ -3,20 +3,38 @@ table, ``study.json`` with everything, and every figure as PNG and SVG."""
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
+from ..outputs import metric_unit
 from ..studies.published import ACTIVE, PASSIVE, StudyResult
 from .control_rate import add_control_rate
 from .document import Document
+from .findings import key_findings
 from .output import OutputDirectory
 
 __all__ = ["write_study"]
 
 
+def _with_units(frame):
+    """The frame with a unit column after the indicator (dX and C are dimensionless and in %)."""
+    frame = frame.copy()
+    frame.insert(0, "unit", [metric_unit(i) for i in frame.index])
+    return frame
+
+
 def write_study(
-    result: StudyResult, out: str | Path, overwrite: bool = False, command: str = "", validation_link: str | None = None
+    result: StudyResult,
+    out: str | Path,
+    overwrite: bool = False,
+    command: str = "",
+    validation_link: str | None = None,
+    started: float | None = None,
 ) -> Path:
-    """Write the study; returns the path of ``report.html``."""
+    """Write the study; returns the path of ``report.html``.
+
+    ``started``: the :func:`time.perf_counter` value when the command started, to report its wall time.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -29,6 +47,9 @@ def write_study(
     out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
     s = result.settings
     doc = Document(out_dir, f"Full-band quarter-vehicle study: {result.parameters.name}")
+
+    doc.section("Key findings")
+    doc.bullets([finding.text for finding in key_findings(result)])
 
     doc.section("Complex modal analysis")
     doc.table(
@@ -73,18 +94,21 @@ def write_study(
         ("active", ACTIVE, result.active, result.active_time, "Active (LQR) comparison"),
     ):
         doc.section(title)
+        first, second, third = names[0], names[1], names[2]
         doc.paragraph(
-            "Band RMS: body_acc [m/s^2], susp_defl [m], tire_load [N]; each dX is a variant's change from "
-            "the previous one relative to the first; C in % of the summed |dX|."
+            f"Band RMS values in the unit of each row. dX of a variant is its change from the variant before it, "
+            f"relative to the first: dX {third} = (X_{third} - X_{second}) / X_{first}, so dX = -0.038 means that "
+            f"step lowers X by 3.8 % of the {first} value. C is that step's share of all the steps' changes, "
+            "C_i = dX_i / sum_j |dX_j| x 100 % (signed)."
         )
         doc.heading("Analytic (continuous loop, exact)")
-        doc.table(analytic.to_frame(), f"bands_{key}_analytic.csv")
+        doc.table(_with_units(analytic.to_frame()), f"bands_{key}_analytic.csv")
         fig = plt.figure(figsize=(6.5, 6), constrained_layout=True)
         radar_chart(analytic, ax=fig.add_subplot(projection="polar"), title=f"{title}, analytic")
         doc.figure(fig, f"radar_{key}_analytic", f"Radar chart, {title.lower()}, analytic")
         if timed is not None:
             doc.heading(f"Time domain (sampled loop at {s.control_rate_hz:g} Hz, {s.duration_s:g} s, seed {s.seed})")
-            doc.table(timed.to_frame(), f"bands_{key}_time.csv")
+            doc.table(_with_units(timed.to_frame()), f"bands_{key}_time.csv")
             fig = plt.figure(figsize=(6.5, 6), constrained_layout=True)
             radar_chart(timed, ax=fig.add_subplot(projection="polar"), title=f"{title}, time domain")
             doc.figure(fig, f"radar_{key}_time", f"Radar chart, {title.lower()}, time domain")
@@ -172,10 +196,15 @@ def write_study(
     )
     save_parameters(result.parameters, out_dir.file("parameters.toml"), overwrite=True)
     out_dir.write_json("study.json", result.to_dict())
+    took = (
+        f"the command took {time.perf_counter() - started:.1f} s (wall time, figures included)"
+        if started
+        else (f"computed in {result.runtime_s:.1f} s")
+    )
     report = doc.write(
         f"Road: {s.roughness.label} at {s.roughness.speed_mps:g} m/s (G_d(n0) = {s.roughness.gd_n0:.4g} m^3, "
-        f"n_min = {s.roughness.n_min:g} cycles/m). Computed in {result.runtime_s:.1f} s; the settings "
-        "section lists everything needed to repeat the run."
+        f"n_min = {s.roughness.n_min:g} cycles/m); {took}. The settings section lists everything needed to "
+        "repeat the run."
     )
     out_dir.finish()
     return report

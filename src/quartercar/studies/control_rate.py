@@ -6,7 +6,9 @@ For each control rate (and delay, and actuator) the study simulates the LQR loop
 estimates the body-acceleration PSD, detects its peaks above 20 Hz, predicts the modulation
 lines ``|k f_c +- f_m|`` (k = 0, 1, 2, ...; ``f_m`` the passive body, wheel and ring modes) inside
 0-500 Hz, matches detected to predicted peaks, tabulates the band metrics against ``f_c`` and
-recommends the rates whose lines (k >= 1) stay clear of the structural modes.
+recommends the rates whose lines (k >= 1) stay clear of the structural modes and whose measured
+20-50 and 50-500 Hz body acceleration stays within ``max_excess`` (1.5) times the continuous loop's at
+every actuator, per delay (:func:`check_measured`).
 
 Clearance (a choice of ours: the published framework is silent): a line is too close to a mode when it falls within
 three half-power half-widths, ``3 zeta_m f_m``, of it (the mode would amplify it); a rate is
@@ -16,7 +18,7 @@ recommended when none of its in-band lines with k >= 1 is too close to any mode,
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..case import Case
 from ..evaluation import BandStatistics
@@ -26,6 +28,7 @@ from ..spectra import Spectrum, find_peaks, welch_psd
 from .settings import ControlRateSettings
 
 __all__ = [
+    "check_measured",
     "ControlRateSettings",
     "ControlRateResult",
     "predicted_lines",
@@ -91,6 +94,52 @@ def match_peaks(
                     }
                 )
         out.append(row)
+    return out
+
+
+def check_measured(recommendation: list[dict], cases: list, continuous: dict, max_excess: float) -> list[dict]:
+    """Add the measured check to the line-clearance ``recommendation`` (:func:`recommend_rates`), per delay.
+
+    At each delay a rate passes when, with every actuator, its 20-50 and 50-500 Hz body acceleration is at
+    most ``max_excess`` times the continuous loop's (``continuous[actuator][band]``). A rate is recommended
+    at a delay when its lines are clear and it passes there; ``recommended`` holds for every delay studied.
+    Each row gains ``lines_clear``, ``per_delay`` (delay label -> ``{"recommended", "worst_ratio", "worst"}``)
+    and a reason in those terms.
+    """
+    out = []
+    for row in recommendation:
+        per_delay = {}
+        for delay in dict.fromkeys(c.delay for c in cases):
+            ratios = {
+                f"{c.actuator} actuator, {band} Hz": c.statistics.value(band, "body_acc") / continuous[c.actuator][band]
+                for c in cases
+                if c.rate_hz == row["rate_hz"] and c.delay == delay
+                for band in ("20-50", "50-500")
+            }
+            worst = max(ratios, key=lambda k: ratios[k])
+            per_delay[delay] = {
+                "recommended": row["recommended"] and ratios[worst] <= max_excess,
+                "worst_ratio": ratios[worst],
+                "worst": worst,
+            }
+        measured = "; ".join(
+            f"delay {d}: at most x{v['worst_ratio']:.2f} the continuous loop ({v['worst']})"
+            for d, v in per_delay.items()
+        )
+        verdict = (
+            f"lines clear and within x{max_excess:g} of the continuous loop at every delay"
+            if all(v["recommended"] for v in per_delay.values())
+            else "not recommended at every delay"
+        )
+        out.append(
+            {
+                **row,
+                "lines_clear": row["recommended"],
+                "recommended": all(v["recommended"] for v in per_delay.values()),
+                "per_delay": per_delay,
+                "reason": f"{verdict}. Lines: {row['reason']}. Measured body acceleration: {measured}",
+            }
+        )
     return out
 
 
@@ -165,6 +214,13 @@ class ControlRateResult:
     modes: dict
     cases: list
     recommendation: list
+    continuous: dict = field(default_factory=dict)
+
+    def recommended(self, delay: str | None = None) -> list[float]:
+        """The recommended rates [Hz]: at every delay studied, or at the delay with this label."""
+        if delay is None:
+            return [r["rate_hz"] for r in self.recommendation if r["recommended"]]
+        return [r["rate_hz"] for r in self.recommendation if r["per_delay"][delay]["recommended"]]
 
     def metrics_frame(self):
         import pandas as pd
@@ -223,6 +279,7 @@ class ControlRateResult:
                 for c in self.cases
             ],
             "recommendation": self.recommendation,
+            "continuous_loop_body_acc": self.continuous,
         }
 
 
@@ -267,10 +324,16 @@ def run_control_rate_study(
                 match_peaks(peaks, lines, tolerance_hz=max(2.0, tolerance)),
             )
         )
+    continuous = {}
+    for actuator in s.actuators:  # the reference of the measured check: the continuous (analytic) loop
+        bands = s.case(p, actuator).bands().bands
+        continuous[actuator] = {band: bands[band]["body_acc"] for band in ("20-50", "50-500")}
+    recommendation = check_measured(recommend_rates(s.rates_hz, modes, s.f_max_hz), results, continuous, s.max_excess)
     return ControlRateResult(
         p,
         s,
         {k: {"frequency_hz": f, "damping_ratio": z} for k, (f, z) in modes.items()},
         results,
-        recommend_rates(s.rates_hz, modes, s.f_max_hz),
+        recommendation,
+        continuous,
     )

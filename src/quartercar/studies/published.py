@@ -93,6 +93,7 @@ def run_published_study(
     control_rate=None,
     executor=None,
     progress: bool | None = False,
+    log=None,
 ) -> StudyResult:
     """Run the published study for one vehicle.
 
@@ -103,8 +104,12 @@ def run_published_study(
     settings : StudySettings, optional
     control_rate : ControlRateSettings, optional
         Also run the control-rate study with these settings (its cases go to ``executor``).
+    log : callable, optional
+        Called with a line of text as each stage starts (the CLI prints them as progress).
     """
     start = time.perf_counter()
+    note = log or (lambda text: None)
+    note("modes, frequency responses, LQR and exact band statistics")
     s = settings or StudySettings()
     p = resolve_parameters(parameters)
     variants = {f"P-{_LABEL[n]}": s.case(p, n) for n in REFERENCE_MODELS}
@@ -133,10 +138,13 @@ def run_published_study(
         comparison(analytic, ACTIVE),
     )
     if s.time_domain:
+        note(f"{len(variants) + 1} time-domain runs of {s.duration_s:g} s (sampled loop at {s.control_rate_hz:g} Hz)")
         _time_domain(result, variants, executor, progress)
     if control_rate is not None:
         from .control_rate import run_control_rate_study
 
+        runs = len(control_rate.rates_hz) * len(control_rate.delays) * len(control_rate.actuators)
+        note(f"control-rate study: {runs} runs of {control_rate.duration_s:g} s")
         result.control_rate = run_control_rate_study(p, control_rate, executor, progress)
     result.runtime_s = time.perf_counter() - start
     import osqp

@@ -118,6 +118,9 @@ class ControlRateSettings:
         Welch segment of the peak spectra [s] (short: many averages, smooth peaks).
     prominence_db : float
         Peak prominence threshold [dB].
+    max_excess : float
+        A rate is recommended at a delay when the sampled loop's 20-50 and 50-500 Hz body acceleration
+        is at most this many times the continuous loop's (with every actuator studied).
     """
 
     model: str = "hfm-rb"
@@ -133,6 +136,7 @@ class ControlRateSettings:
     f_max_hz: float = 500.0
     peak_segment_s: float = 1.0
     prominence_db: float = 6.0
+    max_excess: float = 1.5
 
     @property
     def roughness(self):
@@ -163,7 +167,7 @@ class ControlRateSettings:
     def delay_label(delay) -> str:
         if delay == "period":
             return "1 period"
-        return "0" if delay in ("0", 0, 0.0) else f"{float(delay):g} s"
+        return "none" if delay in ("0", 0, 0.0) else f"{float(delay) * 1e3:g} ms"
 
     def delay_s(self, delay, rate_hz: float) -> float:
         if delay in ("0", 0, 0.0):

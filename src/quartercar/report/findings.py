@@ -1,0 +1,179 @@
+"""The "Key findings" of the published study: sentences generated from its own numbers.
+
+Each finding is a :class:`Finding`: the sentence and the numbers it states, taken from the study's
+tables (a test checks that they are the tables' numbers), so that a reader who stops after the first
+screen has the answer with the evidence.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..studies.published import StudyResult
+
+__all__ = ["Finding", "key_findings"]
+
+
+@dataclass(frozen=True)
+class Finding:
+    """A sentence and the numbers it states (name -> value, in the units of the sentence)."""
+
+    text: str
+    numbers: dict = field(default_factory=dict)
+
+
+def _value(comparison, variant: str, indicator: str) -> float:
+    return float(comparison.values[comparison.variants.index(variant), comparison.indicators.index(indicator)])
+
+
+def _change(comparison, variant: str, indicator: str) -> float:
+    """dX of ``variant`` [%]."""
+    return 100.0 * float(
+        comparison.changes[comparison.variants.index(variant) - 1, comparison.indicators.index(indicator)]
+    )
+
+
+def _modes(result: StudyResult) -> Finding:
+    lfm = {m.label: m.damped_frequency_hz for m in result.modal["lfm"].modes}
+    worst = {
+        label: max(
+            ((model, dev[label]["deviation"]) for model, dev in result.modal_deviation.items()), key=lambda x: abs(x[1])
+        )
+        for label in ("body", "wheel")
+    }
+    broken = [
+        f"the {label} mode of {model.upper()} ({100 * d:+.1f} %)"
+        for label, (model, d) in worst.items()
+        if abs(d) >= 0.03
+    ]
+    verdict = (
+        "the published 'below 3 %' holds"
+        if not broken
+        else "the published 'below 3 %' does not hold for " + " and ".join(broken)
+    )
+    text = (
+        f"In the LFM the body mode is at {lfm['body']:.3g} Hz and the wheel mode at {lfm['wheel']:.3g} Hz; the "
+        f"rigid ring and the bushing move them by at most {100 * worst['body'][1]:+.1f} % and "
+        f"{100 * worst['wheel'][1]:+.1f} %: {verdict}."
+    )
+    return Finding(
+        text,
+        {
+            "body_hz": lfm["body"],
+            "wheel_hz": lfm["wheel"],
+            "body_deviation_percent": 100 * worst["body"][1],
+            "wheel_deviation_percent": 100 * worst["wheel"][1],
+        },
+    )
+
+
+def _structure(result: StudyResult, variant: str, what: str, against: str) -> Finding:
+    c = result.passive
+    mid, high = _change(c, variant, "body_acc 20-50"), _change(c, variant, "body_acc 50-500")
+    worst = max((i for i in c.indicators if i.endswith("0-20")), key=lambda i: abs(_change(c, variant, i)))
+    low = abs(_change(c, variant, worst))
+    text = (
+        f"{what} ({variant} against {against}, passive, exact) changes the body acceleration by {mid:+.1f} % in "
+        f"20-50 Hz and {high:+.1f} % in 50-500 Hz (dX, relative to P-LFM), and the 0-20 Hz indicators by at most "
+        f"{low:.1f} % ({worst.split()[0]})."
+    )
+    return Finding(text, {"dX 20-50 [%]": mid, "dX 50-500 [%]": high, "max |dX| 0-20 [%]": low})
+
+
+def _percent(new: float, old: float) -> float:
+    return 100.0 * (new - old) / old
+
+
+def _control(result: StudyResult) -> Finding:
+    p, a = result.analytic["P-HFM-RB"], result.analytic["A-HFM-RB"]
+    low = (p.value("0-20", "body_acc"), a.value("0-20", "body_acc"))
+    high = (p.value("50-500", "body_acc"), a.value("50-500", "body_acc"))
+    text = (
+        f"LQR with an ideal actuator (A-HFM-RB against P-HFM-RB, exact) takes the 0-20 Hz body acceleration from "
+        f"{low[0]:.3g} to {low[1]:.3g} m/s^2 ({_percent(low[1], low[0]):+.0f} %) and the 50-500 Hz from "
+        f"{high[0]:.3g} to {high[1]:.3g} m/s^2 ({_percent(high[1], high[0]):+.0f} %)."
+    )
+    return Finding(text, {"passive 0-20": low[0], "lqr 0-20": low[1], "passive 50-500": high[0], "lqr 50-500": high[1]})
+
+
+def _lag(result: StudyResult) -> Finding:
+    a, d = result.analytic["A-HFM-RB"], result.analytic["A-HFM-RB-AD1"]
+    mid = (a.value("20-50", "body_acc"), d.value("20-50", "body_acc"))
+    high = (a.value("50-500", "body_acc"), d.value("50-500", "body_acc"))
+    bandwidth = result.settings.actuator_bandwidth_rad_s
+    text = (
+        f"The {bandwidth:g} rad/s actuator lag (A-HFM-RB-AD1 against A-HFM-RB, exact) takes the body acceleration "
+        f"from {mid[0]:.3g} to {mid[1]:.3g} m/s^2 in 20-50 Hz and from {high[0]:.3g} to {high[1]:.3g} m/s^2 in "
+        f"50-500 Hz ({_percent(high[1], high[0]):+.0f} %), at an RMS force of {d.force_rms:.0f} N."
+    )
+    return Finding(
+        text,
+        {
+            "lqr 20-50": mid[0],
+            "ad1 20-50": mid[1],
+            "lqr 50-500": high[0],
+            "ad1 50-500": high[1],
+            "ad1 force_rms": d.force_rms,
+        },
+    )
+
+
+def _sampled(result: StudyResult) -> Finding:
+    exact, timed = result.analytic["A-HFM-RB-AD1"], result.time_domain["A-HFM-RB-AD1"]
+    values = (exact.value("50-500", "body_acc"), timed.value("50-500", "body_acc"))
+    s = result.settings
+    text = (
+        f"Sampled at {s.control_rate_hz:g} Hz with held commands, A-HFM-RB-AD1 has {values[1]:.3g} m/s^2 of "
+        f"50-500 Hz body acceleration against {values[0]:.3g} m/s^2 for the continuous loop "
+        f"({_percent(values[1], values[0]):+.0f} %; {s.duration_s:g} s record, seed {s.seed})."
+    )
+    return Finding(text, {"continuous 50-500": values[0], "sampled 50-500": values[1]})
+
+
+def _mpc(result: StudyResult) -> Finding:
+    lqr, mpc = result.controllers["LQR"], result.controllers["MPC"]
+    text = (
+        f"MPC on HFM-RB-AD1 gives {mpc.value('0-20', 'body_acc'):.3g} m/s^2 in 0-20 Hz and "
+        f"{mpc.value('50-500', 'body_acc'):.3g} m/s^2 in 50-500 Hz against {lqr.value('0-20', 'body_acc'):.3g} and "
+        f"{lqr.value('50-500', 'body_acc'):.3g} m/s^2 for the emulated LQR, at an RMS force of {mpc.force_rms:.0f} N "
+        f"against {lqr.force_rms:.0f} N (time domain)."
+    )
+    return Finding(
+        text,
+        {
+            "mpc 0-20": mpc.value("0-20", "body_acc"),
+            "mpc 50-500": mpc.value("50-500", "body_acc"),
+            "lqr 0-20": lqr.value("0-20", "body_acc"),
+            "lqr 50-500": lqr.value("50-500", "body_acc"),
+            "mpc force_rms": mpc.force_rms,
+            "lqr force_rms": lqr.force_rms,
+        },
+    )
+
+
+def _rates(result: StudyResult) -> Finding:
+    from .control_rate import recommendation_sentence
+
+    rate = result.control_rate
+    text = recommendation_sentence(rate).split(". ")[0] + (
+        f" (modulation lines clear of the modes and at most x{rate.settings.max_excess:g} the continuous loop's "
+        "20-50 and 50-500 Hz body acceleration)."
+    )
+    return Finding(text, {"recommended_hz": rate.recommended()})
+
+
+def key_findings(result: StudyResult) -> list[Finding]:
+    """5-8 findings of the study, each with the numbers it states."""
+    findings = [
+        _modes(result),
+        _structure(result, "P-HFM-RT", "The rigid-ring tire", "P-LFM"),
+        _structure(result, "P-HFM-RB", "The top-mount bushing", "P-HFM-RT"),
+        _control(result),
+        _lag(result),
+    ]
+    if result.time_domain:
+        findings.append(_sampled(result))
+        findings.append(_mpc(result))
+    if result.control_rate is not None:
+        findings.append(_rates(result))
+    return findings
