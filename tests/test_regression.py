@@ -4,8 +4,9 @@ Origin of ``data/study_quick_reference.json``: ``quartercar study --quick``, its
 without the environment, the run time and the MPC solve times. Frozen at commit 5c1dc7b (before the
 ``Case`` refactoring); regenerated once since, when the control-rate advice became delay-aware (new
 labels "none" for no delay and the recommendation's reasons and fields; every number of the first
-fixture unchanged to 1e-12, checked before replacing it). Every number must agree to 1e-12 relative (same seeds). A change that
-alters the numbers on purpose regenerates the fixture in its own commit and says why.
+fixture unchanged to 1e-12, checked before replacing it). Every number must agree to 1e-12 relative
+(same seeds). A change that alters the numbers on purpose regenerates the fixture in its own commit and
+says why.
 """
 
 import json
