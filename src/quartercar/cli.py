@@ -253,6 +253,20 @@ def _cmd_validate(args) -> None:
     print(f"fitted G_d(n0) = {result.fitted_gd_n0:.4g} m^3 (ISO class {result.equivalent_class}); report: {report}")
 
 
+def _cmd_reproduce(args) -> None:
+    from .execution import executor_for
+    from .report.reproduction import write_reproduction
+    from .studies.reproduction import reproduce
+
+    with executor_for(args.workers) as executor:
+        result = reproduce(
+            args.quick, executor, log=lambda text: print(f"quartercar reproduce: {text}", file=sys.stderr)
+        )
+    report = write_reproduction(result, args.out, args.overwrite, args.command_line)
+    counts = {v: sum(c.verdict == v for c in result.claims) for v in dict.fromkeys(c.verdict for c in result.claims)}
+    print(f"{len(result.claims)} claims: {', '.join(f'{n} {v}' for v, n in counts.items())}; report: {report}")
+
+
 def _cmd_parameters(args) -> None:
     p = args.name
     if args.format == "toml":
@@ -277,6 +291,7 @@ RUN = {
     "sweep": _cmd_sweep,
     "validate": _cmd_validate,
     "control-rate": _cmd_control_rate,
+    "reproduce": _cmd_reproduce,
     "parameters": _cmd_parameters,
 }
 

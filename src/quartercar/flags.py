@@ -453,6 +453,12 @@ def _control_rate_flags(p) -> None:
     )
 
 
+def _reproduce_flags(p) -> None:
+    out(p)
+    p.add_argument("--quick", action="store_true", help="20 s records (100 s otherwise) and 12 s for the sampled axes")
+    workers(p)
+
+
 def _parameters_flags(p) -> None:
     show = p.add_subparsers(dest="action", metavar="ACTION", required=True).add_parser(
         "show", help="print a parameter set", description="Print a parameter set (table, TOML or JSON)."
@@ -511,6 +517,12 @@ COMMANDS: dict[str, tuple] = {
         "modulation lines of the sampled loop against control rate",
         "Simulate LQR at several control rates (and delays), detect the PSD peaks above 20 Hz, match them "
         "to the predicted lines |k f_c +- f_m| and recommend rates.",
+    ),
+    "reproduce": (
+        _reproduce_flags,
+        "the published results claim by claim, with the sensitivity that explains each difference",
+        "Evaluate every published claim under the published settings, give a verdict, and vary every choice the "
+        "source leaves open for each claim that is not reproduced; writes report.html, reproduction.json and .csv.",
     ),
     "parameters": (
         _parameters_flags,

@@ -2,8 +2,6 @@
 
 import json
 import re
-import shutil
-import subprocess
 
 import pandas as pd
 import pytest
@@ -107,51 +105,6 @@ def test_the_page_explains_its_tables_and_reports_the_wall_time(report):
     assert units["body_acc 0-20"] == "m/s^2" and units["tire_load 0-20"] == "N"
 
 
-def _chromium():
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        if shutil.which(name):
-            return shutil.which(name)
-    return None
-
-
-@pytest.mark.skipif(_chromium() is None, reason="no Chromium on this machine (.ci/run installs Debian's chromium)")
-def test_report_renders_in_a_headless_browser(report, tmp_path):
-    probe = """<script>
-window.__errors = [];
-window.addEventListener('error', e => window.__errors.push(String(e.message || (e.target && e.target.src) || e)), true);
-const original = console.error; console.error = (...a) => { window.__errors.push(a.join(' ')); original(...a); };
-window.addEventListener('load', () => {
-  const images = [...document.images];
-  const broken = images.filter(i => !(i.complete && i.naturalWidth > 0 && i.naturalHeight > 0)).length;
-  document.documentElement.setAttribute('data-check', JSON.stringify({images: images.length, broken,
-                                                                      errors: window.__errors}));
-});
-</script>"""
-    page = (report / "report.html").read_text().replace("<head>", "<head>" + probe, 1)
-    checked = tmp_path / "checked.html"
-    checked.write_text(page)
-    result = subprocess.run(
-        [
-            _chromium(),
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            f"--user-data-dir={tmp_path / 'profile'}",
-            "--virtual-time-budget=15000",
-            "--dump-dom",
-            checked.as_uri(),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    match = re.search(r"data-check=\"([^\"]+)\"", result.stdout)
-    assert match, result.stderr[-2000:]
-    check = json.loads(match.group(1).replace("&quot;", '"'))
+def test_report_renders_in_a_headless_browser(report, rendered):
+    check = rendered(report / "report.html")
     assert check["images"] >= 12 and check["broken"] == 0 and check["errors"] == []
-    assert "Uncaught" not in result.stderr

@@ -176,6 +176,15 @@ def write_study(
     if result.control_rate is not None:
         add_control_rate(doc, result.control_rate)
 
+    if result.reproduction:
+        doc.section("Reproduction")
+        doc.paragraph(
+            "The published claims against this study's numbers (its settings: the analysis at the plant rate; "
+            "'quartercar reproduce' evaluates them at the published analysis rate of 1000 Hz, with the force peak, "
+            "the 100 Hz control rate and the sensitivity of every claim that is not reproduced)."
+        )
+        doc.table(pd.DataFrame(result.reproduction).set_index("id"), "reproduction.csv")
+
     if validation_link:
         doc.section("Validation against measurements")
         doc.paragraph(f"See {validation_link}.")

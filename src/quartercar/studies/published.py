@@ -60,6 +60,7 @@ class StudyResult:
     controllers: dict[str, BandStatistics] = field(default_factory=dict)
     mpc_solves: dict = field(default_factory=dict)
     control_rate: Any = None
+    reproduction: list = field(default_factory=list)
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
 
@@ -84,6 +85,8 @@ class StudyResult:
             data["mpc_solves"] = self.mpc_solves
         if self.control_rate is not None:
             data["control_rate"] = self.control_rate.to_dict()
+        if self.reproduction:
+            data["reproduction"] = self.reproduction
         return data
 
 
@@ -140,6 +143,10 @@ def run_published_study(
     if s.time_domain:
         note(f"{len(variants) + 1} time-domain runs of {s.duration_s:g} s (sampled loop at {s.control_rate_hz:g} Hz)")
         _time_domain(result, variants, executor, progress)
+    if s.time_domain:
+        from .reproduction import claims_from_study
+
+        result.reproduction = claims_from_study(result)
     if control_rate is not None:
         from .control_rate import run_control_rate_study
 
