@@ -168,7 +168,11 @@ class Case:
         set_ = object.__setattr__
         set_(self, "model", model_name(self.model, f"{where} [model] name"))
         if not isinstance(self.parameters, ParameterSet):
-            set_(self, "parameters", resolve_parameters(self.parameters, f"{where} [model] parameters", self.base_dir))
+            try:
+                resolved = resolve_parameters(self.parameters, f"{where} [model] parameters", self.base_dir)
+            except InputError as exc:  # a parameter file's own error names that file: say which case named it
+                raise InputError(str(exc) if where in str(exc) else f"{where} [model] parameters: {exc}") from None
+            set_(self, "parameters", resolved)
         for name, spec in (
             ("road", RoadSpec),
             ("actuator", ActuatorSpec),
@@ -186,6 +190,10 @@ class Case:
             )
         if kind.semi_active:
             self._check_damper_range(where)
+        if isinstance(self.controller, PythonSpec):
+            from .control.user import check_code_allowed
+
+            check_code_allowed(str(self.controller.path), self.source)
         if self.road.is_random and self.roughness is None:  # building the roughness checks the level
             raise InputError(f"{where}: [road] needs a level")
         if round(self.run.duration_s / self.loop.plant_step_s) < 2:

@@ -331,12 +331,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             return int(exc.code or 0)
         args.command_line = " ".join(["quartercar", *argv])
         args.started = started
+        allow = getattr(args, "allow_code", False) and "QUARTERCAR_ALLOW_CODE" not in os.environ
+        if allow:  # workers (spawned processes, a local Dask cluster) inherit it
+            os.environ["QUARTERCAR_ALLOW_CODE"] = "1"
         try:
             args.run(args)
         except InputError as exc:
             error, code = f"quartercar {args.command}: error: {exc}", 2
         except BrokenPipeError:  # e.g. piped into head
             return 0
+        finally:
+            if allow:
+                os.environ.pop("QUARTERCAR_ALLOW_CODE", None)
     for warning in caught:
         if issubclass(warning.category, ParameterWarning):
             print(f"quartercar {args.command}: warning: {warning.message}", file=sys.stderr)

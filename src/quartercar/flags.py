@@ -313,9 +313,18 @@ def _lqr_flags(p) -> None:
     output_format(p)
 
 
+def allow_code(p) -> None:
+    p.add_argument(
+        "--allow-code",
+        action="store_true",
+        help='let the file run its own controller code (kind = "python"); only for files you trust',
+    )
+
+
 def _simulate_flags(p) -> None:
     p.add_argument("scenario", metavar="SCENARIO.toml", help="case file (keys: docs/scenario.md)")
     out(p)
+    allow_code(p)
 
 
 def _bode_flags(p) -> None:
@@ -376,6 +385,7 @@ def _study_flags(p) -> None:
 def _sweep_flags(p) -> None:
     p.add_argument("sweep", metavar="SWEEP.toml", help="sweep file (keys: docs/sweep.md)")
     out(p)
+    allow_code(p)
     p.add_argument(
         "--executor",
         choices=("local", "dask"),

@@ -224,8 +224,10 @@ def _read_mat(path: Path, wanted: list[str]) -> dict[str, np.ndarray]:
 
     try:
         content = scipy.io.loadmat(path, squeeze_me=True)
-    except (ValueError, NotImplementedError, OSError, scipy.io.matlab.MatReadError) as exc:
-        raise InputError(f"{path}: not a readable MATLAB file ({exc}); v7.3 files are HDF5: save with -v7") from None
+    except Exception as exc:  # the MAT reader fails in many ways on a corrupt file (IndexError, struct.error, ...)
+        raise InputError(
+            f"{path}: not a readable MATLAB file ({type(exc).__name__}: {exc}); v7.3 files are HDF5: save with -v7"
+        ) from None
     names = [k for k in content if not k.startswith("__")]
     data = {}
     for w in wanted:

@@ -481,7 +481,10 @@ def parameters_from_dict(data: Mapping[str, Any], where: str) -> ParameterSet:
     if base is not None:
         if not isinstance(base, str):
             raise InputError(f"base in {where} must be the name of a built-in set, got {base!r}")
-        base_set = get_parameter_set(base)
+        try:
+            base_set = get_parameter_set(base)
+        except InputError as exc:
+            raise InputError(f"{where}: base: {exc}") from None
         clean = {k: _check_value(k, v, where) for k, v in values.items()}
         values, derived = derive_values(base_set.values(), clean, where)
         default_source = f"{base_set.provenance.source}; modified in {where}"
@@ -579,7 +582,7 @@ def resolve_parameters(
     path = Path(text)
     if base_dir is not None and not path.is_absolute():
         path = Path(base_dir) / path
-    if text.endswith(".toml") or path.exists():
+    if text.endswith(".toml") or path.is_file():
         return load_parameters(path)
     error = unknown_name_error("parameter set", text, BUILT_IN, where)
     raise InputError(f"{error}; or give the path of a parameter .toml file")

@@ -383,7 +383,11 @@ def load_profile_csv(path, n_steps: int, step_s: float, speed_mps: float) -> Roa
     if not path.is_file():
         raise InputError(f"road profile '{path}' does not exist")
     rows: list[tuple[float, float]] = []
-    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise InputError(f"road profile '{path}' is not a text (UTF-8) CSV file") from None
+    for number, line in enumerate(text.splitlines(), start=1):
         cells = [c.strip() for c in line.replace(";", ",").split(",") if c.strip()]
         if not cells or line.lstrip().startswith("#"):
             continue

@@ -260,6 +260,8 @@ class RoadSpec(Spec):
             self._choice("event", EVENT_KINDS)
         elif self.profile is None:
             raise InputError('[road] method = "profile" needs profile = "path/to/profile.csv"')
+        if self.profile is not None and not isinstance(self.profile, str):
+            raise InputError(f"[road] profile must be the path of a CSV file, got {self.profile!r}")
 
     @classmethod
     def from_table(cls: type[_S], table: Mapping[str, Any], where: str = "") -> _S:

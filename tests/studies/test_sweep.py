@@ -109,7 +109,8 @@ def test_identical_results_in_process_on_a_pool_and_on_dask(tmp_path):
     assert pd.read_parquet(tmp_path / "serial" / "results.parquet").shape == serial.shape
 
 
-def test_failing_case_is_recorded_and_others_run(tmp_path):
+def test_failing_case_is_recorded_and_others_run(tmp_path, monkeypatch):
+    monkeypatch.setenv("QUARTERCAR_ALLOW_CODE", "1")  # the sweep names code to run
     good = f"{EXAMPLES / 'user_controllers.py'}:make_pd"
     sweep = load_sweep(
         {

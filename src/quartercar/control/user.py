@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Mapping
 from pathlib import Path
@@ -9,7 +10,29 @@ from typing import Any
 
 from ..errors import InputError, unknown_name_error
 
-__all__ = ["load_user_controller"]
+__all__ = ["load_user_controller", "ALLOW_CODE_ENV", "code_allowed", "check_code_allowed"]
+
+#: Set to 1 to let case and sweep files run their ``kind = "python"`` code (``--allow-code`` sets it).
+ALLOW_CODE_ENV = "QUARTERCAR_ALLOW_CODE"
+
+
+def code_allowed() -> bool:
+    """True when the user said that files may run their own code (``--allow-code`` or the environment)."""
+    return os.environ.get(ALLOW_CODE_ENV, "").strip() not in ("", "0")
+
+
+def check_code_allowed(path: str, source: str) -> None:
+    """Refuse, with a clean error, to import code named by a file unless the user allowed it.
+
+    A case or sweep file with ``kind = "python"`` makes quartercar import and run a module (on every
+    worker too): a file from someone else could run anything.
+    """
+    if source != "dict" and not code_allowed():
+        module = str(path).partition(":")[0]
+        raise InputError(
+            f"{source}: [controller] kind = \"python\" would import and run '{module}'; run code from a file only "
+            f"if you trust it: pass --allow-code (or set {ALLOW_CODE_ENV}=1 for batch use)"
+        )
 
 
 def load_user_controller(path: str, options: Mapping[str, Any] | None = None, source: str = "dict"):
@@ -34,7 +57,7 @@ def load_user_controller(path: str, options: Mapping[str, Any] | None = None, so
             module = importlib.util.module_from_spec(spec)
             spec.loader.exec_module(module)
         else:
-            sys.path.insert(0, str(base))
+            sys.path.append(str(base))  # after the standard library and the installed packages, never before
             try:
                 module = importlib.import_module(module_name)
             finally:

@@ -120,4 +120,4 @@ def write_control_rate(result: ControlRateResult, out: str | Path, overwrite: bo
     out_dir.write_json("control_rate.json", result.to_dict())
     report = doc.write("Modulation lines of the sampled-data loop and the rates that keep them off the structure.")
     out_dir.finish()
-    return report
+    return out_dir.path / report.name

@@ -127,4 +127,4 @@ def write_reproduction(result: ReproductionResult, out: str | Path, overwrite: b
         f"{result.runtime_s:.1f} s."
     )
     folder.finish()
-    return report
+    return folder.path / report.name

@@ -216,4 +216,4 @@ def write_study(
         "repeat the run."
     )
     out_dir.finish()
-    return report
+    return out_dir.path / report.name

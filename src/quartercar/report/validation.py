@@ -115,4 +115,4 @@ def write_validation(result: ValidationResult, out: str | Path, overwrite: bool 
         "of equivalent roughness (quartercar docs/model.md, 'Validation against measurements')."
     )
     out_dir.finish()
-    return report
+    return out_dir.path / report.name

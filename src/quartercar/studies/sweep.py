@@ -34,6 +34,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import os
 import sys
 import time
 import traceback
@@ -288,8 +289,13 @@ def merge_records(out: Path, sweep: Sweep):
         if path.is_file():
             rows.append({"case": index, **json.loads(path.read_text())})
     table = pd.DataFrame(rows)
-    table.to_parquet(out / "results.parquet", index=False)
-    table.to_csv(out / "results.csv", index=False, float_format="%.10g")
+    for name, write in (
+        ("results.parquet", lambda p: table.to_parquet(p, index=False)),
+        ("results.csv", lambda p: table.to_csv(p, index=False, float_format="%.10g")),
+    ):
+        partial = out / f".{name}.partial"
+        write(partial)
+        os.replace(partial, out / name)  # atomic: a kill never leaves half a table
     return table
 
 
