@@ -19,9 +19,31 @@ OUTPUTS = ["body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel"]
 def test_damper_force_is_dissipative_at_every_step(model, kind):
     ctl = SemiActiveDamperController(kind, levels=8)
     result = simulate_switched_loop(ctl.plants(model, P), ctl, ROAD, LoopSettings(500), OUTPUTS)
-    power = result.signals["damper_force"] * result.signals["damper_vel"]
-    assert power.min() >= 0.0
+    assert np.all(np.isin(result.commands, np.arange(8)))  # levels of [c_min, c_max]: no negative coefficient
     assert len(set(result.commands)) > 1  # it does switch
+
+
+@pytest.mark.parametrize("model", ["lfm", "hfm-rt"])
+@pytest.mark.parametrize("kind", ["skyhook", "groundhook", "hybrid"])
+def test_the_damper_dissipates_by_the_body_s_equation_of_motion(model, kind):
+    """Measured, not defined: the force the damper puts on the body follows from the body's motion,
+    F = -(m_s a_s + k_s d_susp) (tension positive; the actuator is idle), and its power against the
+    simulated relative velocity is >= 0 at every plant step (to the rounding of the outputs)."""
+    ctl = SemiActiveDamperController(kind, levels=8)
+    outputs = ["body_acc", "susp_defl", "damper_vel"]
+    result = simulate_switched_loop(ctl.plants(model, P), ctl, ROAD, LoopSettings(500), outputs)
+    tension = -(P.sprung_mass * result.signals["body_acc"] + P.suspension_stiffness * result.signals["susp_defl"])
+    power = tension * result.signals["damper_vel"]
+    scale = np.abs(tension).max() * np.abs(result.signals["damper_vel"]).max()
+    assert power.min() >= -1e-9 * scale
+    coefficient = np.divide(
+        tension,
+        result.signals["damper_vel"],
+        where=np.abs(result.signals["damper_vel"]) > 1e-4,
+        out=np.full(tension.size, np.nan),
+    )
+    finite = coefficient[np.isfinite(coefficient)]
+    assert finite.min() >= ctl.coefficients[0] * (1 - 1e-6) and finite.max() <= ctl.coefficients[-1] * (1 + 1e-6)
 
 
 @pytest.mark.parametrize("model, key", [("lfm", "suspension_damping"), ("hfm-rb", "strut_damping")])
