@@ -139,3 +139,12 @@ def test_synthesis_errors():
         white_velocity_road(level, 1, H, 1)
     with pytest.raises(InputError, match="n_min .* must be >= 0"):
         RoadRoughness.from_class("C", 20.0, n_min=-1.0)
+
+
+def test_the_compiled_ar1_is_lfilter_bit_for_bit():
+    from scipy.signal import lfilter
+
+    from quartercar.road import _ar1
+
+    x = np.random.default_rng(3).standard_normal(10_000)
+    np.testing.assert_array_equal(_ar1(x, 0.99986, 0.0123), lfilter([0.0123], [1.0, -0.99986], x))

@@ -132,7 +132,11 @@ def _cmd_simulate(args) -> None:
 
     OutputDirectory(args.out, overwrite=args.overwrite)  # refuse a foreign folder before simulating
     result = case.simulate(progress=None)
-    folder = write_simulation(case, result, args.out, args.overwrite, args.command_line)
+    formats = tuple(f for f in args.figures if f != "none")
+    for fmt in formats:
+        if fmt not in ("png", "svg", "pdf"):
+            raise InputError(f"--figures takes png, svg, pdf or none, got '{fmt}'")
+    folder = write_simulation(case, result, args.out, args.overwrite, args.command_line, formats)
     from .report.bands import band_frame, describe_bands
 
     stats = result.metrics()

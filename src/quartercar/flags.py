@@ -325,6 +325,13 @@ def _simulate_flags(p) -> None:
     p.add_argument("scenario", metavar="SCENARIO.toml", help="case file (keys: docs/scenario.md)")
     out(p)
     allow_code(p)
+    p.add_argument(
+        "--figures",
+        default="png",
+        type=lambda t: tuple(f for f in t.split(",") if f),
+        metavar="png,svg",
+        help="formats of the PSD figure, comma-separated, or none (default: png)",
+    )
 
 
 def _bode_flags(p) -> None:

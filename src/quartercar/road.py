@@ -192,13 +192,35 @@ def white_velocity_road(roughness: RoadRoughness, n_steps: int, step_s: float, s
     if w0 == 0:
         z = np.concatenate([[0.0], np.cumsum(np.sqrt(beta2 * step_s) * e[1:])])
     else:
-        from scipy.signal import lfilter
-
         a = np.exp(-w0 * step_s)
         s = np.sqrt(beta2 * (1 - a * a) / (2 * w0))
         e[0] *= np.sqrt(beta2 / (2 * w0)) / s  # start in the stationary distribution
-        z = lfilter([s], [1.0, -a], e)
+        z = _ar1(e, float(a), float(s))
     return _from_displacement(z, step_s, {"method": "white-velocity", "seed": seed, **roughness.to_dict()})
+
+
+_AR1 = None
+
+
+def _ar1(x: np.ndarray, a: float, s: float) -> np.ndarray:
+    """``z_k = s x_k + a z_(k-1)`` (``z_-1 = 0``): the recursion ``scipy.signal.lfilter([s], [1, -a], x)``
+    computes, with the same operations in the same order (tested equal), compiled with numba (cached on
+    disk) so that a run does not import scipy.signal (0.3-0.6 s of start-up)."""
+    global _AR1
+    if _AR1 is None:
+        from numba import njit
+
+        @njit(cache=True)
+        def ar1(x, a, s):
+            z = np.empty_like(x)
+            previous = 0.0
+            for k in range(x.size):
+                previous = s * x[k] + a * previous
+                z[k] = previous
+            return z
+
+        _AR1 = ar1
+    return _AR1(np.ascontiguousarray(x, dtype=np.float64), a, s)
 
 
 def harmonic_road(

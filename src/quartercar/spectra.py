@@ -22,8 +22,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.fft
-from scipy import signal as sps
 
 from .errors import InputError, check_finite_number
 
@@ -107,8 +105,10 @@ def welch_psd(signals: dict, sample_rate_hz: float, segment_s: float = DEFAULT_S
     step = nperseg // 2
     n_segments = (data.shape[1] - nperseg) // step + 1
     segments = np.lib.stride_tricks.sliding_window_view(data, nperseg, axis=-1)[:, ::step][:, :n_segments]
-    window = sps.get_window("hann", nperseg)
+    window = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(nperseg) / nperseg)  # periodic Hann (scipy's "hann")
     w32 = window.astype(np.float32)
+    import scipy.fft
+
     spectra = scipy.fft.rfft(segments.astype(np.float32) * w32, axis=-1, workers=FFT_WORKERS, overwrite_x=True)
     spectra -= segments.mean(axis=-1, keepdims=True).astype(np.float32) * scipy.fft.rfft(w32)
     power = spectra.real**2 + spectra.imag**2
@@ -159,7 +159,9 @@ def find_peaks(
     f_max = f[-1] if f_max is None else f_max
     sel = (f >= f_min) & (f <= f_max) & (p > 0)
     db = 10 * np.log10(p[sel])
-    idx, props = sps.find_peaks(db, prominence=prominence_db)
+    from scipy.signal import find_peaks as peaks_of
+
+    idx, props = peaks_of(db, prominence=prominence_db)
     fs = f[sel]
     return [
         {"frequency_hz": float(fs[i]), "psd": float(p[sel][i]), "prominence_db": float(pr)}
@@ -197,6 +199,16 @@ def wk_weighting(frequency_hz: np.ndarray) -> np.ndarray:
     return np.abs(h)
 
 
+def _second_order_ss(num: np.ndarray, den: np.ndarray):
+    """Controllable canonical form of ``num(s) / den(s)`` with a monic second-order ``den`` (as
+    :func:`scipy.signal.tf2ss` builds it): ``A = [[-a1, -a2], [1, 0]]``, ``B = [1, 0]'``,
+    ``C = b[1:] - b0 a[1:]``, ``D = b0``."""
+    b = np.concatenate([np.zeros(3 - len(num)), num])
+    a = np.asarray(den, dtype=float)
+    A = np.array([[-a[1], -a[2]], [1.0, 0.0]])
+    return A, np.array([[1.0], [0.0]]), (b[1:] - b[0] * a[1:])[None, :], np.array([[b[0]]])
+
+
 def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``W_k`` as a state-space filter ``(A, B, C, D)``: the four second-order factors in series.
 
@@ -208,7 +220,7 @@ def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     C = np.zeros((1, 0))
     D = np.ones((1, 1))
     for num, den in _wk_sections():
-        a, b, c, d = sps.tf2ss(num, den)
+        a, b, c, d = _second_order_ss(num, den)
         n0, n1 = A.shape[0], a.shape[0]
         # series: this section's input is the previous output y = C x + D u
         A = np.block([[A, np.zeros((n0, n1))], [b @ C, a]])

@@ -21,7 +21,6 @@ adaptive quadrature split at the modal frequencies.
 from __future__ import annotations
 
 import numpy as np
-import scipy.integrate
 import scipy.linalg
 
 from ..errors import InputError
@@ -68,6 +67,8 @@ def _modal_integral(A, B, C, D, w1, w2):
 
 
 def _quadrature_integral(A, B, C, D, w1, w2):
+    import scipy.integrate
+
     n = A.shape[0]
     breaks = np.abs(np.linalg.eigvals(A))
     breaks = np.sort(breaks[(breaks > w1) & (breaks < w2)])

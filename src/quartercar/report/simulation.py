@@ -9,8 +9,9 @@ from .output import OutputDirectory
 __all__ = ["write_simulation"]
 
 
-def write_simulation(case, result, out: str | Path, overwrite: bool = False, command: str = ""):
-    """Write ``signals.npz``, ``metrics.json``, ``psd.csv`` and ``psd_body_acc.png/.svg``; returns the folder.
+def write_simulation(case, result, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)):
+    """Write ``signals.npz``, ``metrics.json``, ``psd.csv`` and the figure ``psd_body_acc`` in ``figures``
+    (formats; empty: no figure, the fastest); returns the folder.
 
     Parameters
     ----------
@@ -27,8 +28,17 @@ def write_simulation(case, result, out: str | Path, overwrite: bool = False, com
         "metrics.json", {"bands": stats.bands, "force_rms": stats.force_rms, **stats.extra, "settings": case.to_dict()}
     )
     spectrum = result.psd()
-    folder.write_csv("psd.csv", spectrum.to_frame())
-    if "body_acc" in result.signals:
+    names = list(spectrum.psd)
+    table = np.column_stack([spectrum.frequency_hz, *(spectrum.psd[n] for n in names)])
+    np.savetxt(
+        folder.file("psd.csv"),
+        table,
+        fmt="%.10g",
+        delimiter=",",
+        header=",".join(["frequency_hz", *names]),
+        comments="",
+    )  # numpy, not pandas: a run need not import pandas
+    if "body_acc" in result.signals and figures:
         import matplotlib
 
         matplotlib.use("Agg")
@@ -38,6 +48,6 @@ def write_simulation(case, result, out: str | Path, overwrite: bool = False, com
 
         fig, axes = plt.subplots(1, 3, figsize=(12, 4), constrained_layout=True)
         psd_band_panels({case.model: spectrum}, "body_acc", axes=axes, title=f"Body acceleration PSD: {case.source}")
-        folder.save_figure("psd_body_acc", fig)
+        folder.save_figure("psd_body_acc", fig, figures)
     folder.finish()
     return folder.path
