@@ -132,11 +132,7 @@ def _cmd_simulate(args) -> None:
 
     OutputDirectory(args.out, overwrite=args.overwrite)  # refuse a foreign folder before simulating
     result = case.simulate(progress=None)
-    formats = tuple(f for f in args.figures if f != "none")
-    for fmt in formats:
-        if fmt not in ("png", "svg", "pdf"):
-            raise InputError(f"--figures takes png, svg, pdf or none, got '{fmt}'")
-    folder = write_simulation(case, result, args.out, args.overwrite, args.command_line, formats)
+    folder = write_simulation(case, result, args.out, args.overwrite, args.command_line, args.figures)
     from .report.bands import band_frame, describe_bands
 
     stats = result.metrics()
@@ -190,7 +186,9 @@ def _cmd_study(args) -> None:
     with executor_for(args.workers) as executor:
         result = run_published_study(args.parameters, settings, rates, executor, progress=None, log=log)
     log("writing the report (tables and figures)")
-    report = write_study(result, args.out, args.overwrite, args.command_line, args.validation, args.started)
+    report = write_study(
+        result, args.out, args.overwrite, args.command_line, args.validation, args.started, args.figures
+    )
     print(f"study written to {report.parent} in {time.perf_counter() - args.started:.1f} s (open {report})")
 
 
@@ -201,7 +199,7 @@ def _cmd_control_rate(args) -> None:
 
     with executor_for(args.workers) as executor:
         result = run_control_rate_study(args.parameters, _rate_settings(args), executor, progress=None)
-    report = write_control_rate(result, args.out, overwrite=args.overwrite, command=args.command_line)
+    report = write_control_rate(result, args.out, args.overwrite, args.command_line, args.figures)
     from .report.control_rate import recommendation_sentence
 
     print(f"control-rate study written to {report.parent}. {recommendation_sentence(result).split('. ')[0]}.")
@@ -253,7 +251,7 @@ def _cmd_validate(args) -> None:
         units=args.units,
     )
     result = validate(measurement, args.parameters, settings)
-    report = write_validation(result, args.out, overwrite=args.overwrite, command=args.command_line)
+    report = write_validation(result, args.out, args.overwrite, args.command_line, args.figures)
     print(f"fitted G_d(n0) = {result.fitted_gd_n0:.4g} m^3 (ISO class {result.equivalent_class}); report: {report}")
 
 
@@ -266,7 +264,7 @@ def _cmd_reproduce(args) -> None:
         result = reproduce(
             args.quick, executor, log=lambda text: print(f"quartercar reproduce: {text}", file=sys.stderr)
         )
-    report = write_reproduction(result, args.out, args.overwrite, args.command_line)
+    report = write_reproduction(result, args.out, args.overwrite, args.command_line, args.figures)
     counts = {v: sum(c.verdict == v for c in result.claims) for v in dict.fromkeys(c.verdict for c in result.claims)}
     print(f"{len(result.claims)} claims: {', '.join(f'{n} {v}' for v, n in counts.items())}; report: {report}")
 

@@ -313,6 +313,24 @@ def _lqr_flags(p) -> None:
     output_format(p)
 
 
+def _formats(text: str) -> tuple:
+    formats = tuple(f.strip().lower() for f in text.split(",") if f.strip() and f.strip().lower() != "none")
+    for fmt in formats:
+        if fmt not in ("png", "svg", "pdf"):
+            raise InputError(f"--figures takes png, svg, pdf or none, got '{fmt}'")
+    return formats
+
+
+def figures(p, default: str = "png") -> None:
+    p.add_argument(
+        "--figures",
+        default=default,
+        type=typed(_formats),
+        metavar="png,svg",
+        help=f"figure formats, comma-separated (png, svg, pdf) or none; reports always embed PNG (default: {default})",
+    )
+
+
 def allow_code(p) -> None:
     p.add_argument(
         "--allow-code",
@@ -325,13 +343,7 @@ def _simulate_flags(p) -> None:
     p.add_argument("scenario", metavar="SCENARIO.toml", help="case file (keys: docs/scenario.md)")
     out(p)
     allow_code(p)
-    p.add_argument(
-        "--figures",
-        default="png",
-        type=lambda t: tuple(f for f in t.split(",") if f),
-        metavar="png,svg",
-        help="formats of the PSD figure, comma-separated, or none (default: png)",
-    )
+    figures(p)
 
 
 def _bode_flags(p) -> None:
@@ -362,6 +374,7 @@ def _bands_flags(p) -> None:
 
 
 def _study_flags(p) -> None:
+    figures(p)
     out(p)
     parameters(p)
     rate_study(p)
@@ -416,6 +429,7 @@ def _sweep_flags(p) -> None:
 
 
 def _validate_flags(p) -> None:
+    figures(p)
     p.add_argument("--measured", required=True, metavar="FILE", help="CSV (header line) or MATLAB .mat file")
     for channel in ("wheel", "body"):
         p.add_argument(
@@ -458,6 +472,7 @@ def _validate_flags(p) -> None:
 
 
 def _control_rate_flags(p) -> None:
+    figures(p)
     parameters(p)
     out(p)
     model(p, default=["hfm-rb"])
@@ -471,6 +486,7 @@ def _control_rate_flags(p) -> None:
 
 
 def _reproduce_flags(p) -> None:
+    figures(p)
     out(p)
     p.add_argument("--quick", action="store_true", help="20 s records (100 s otherwise) and 12 s for the sampled axes")
     workers(p)

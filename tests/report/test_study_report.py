@@ -24,7 +24,7 @@ SECTIONS = [
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("study")
-    assert main(["study", "--quick", "--out", str(out), "--overwrite", "--workers", "2"]) == 0
+    assert main(["study", "--quick", "--out", str(out), "--overwrite", "--workers", "2", "--figures", "png,svg"]) == 0
     return out
 
 

@@ -136,7 +136,7 @@ def test_cli_control_rate(tmp_path, capsys):
         "control_rate_metrics.csv",
         "control_rate_recommendation.csv",
         "control_rate_metrics.png",
-        "control_rate_psd_first_order_none.svg",
+        "control_rate_psd_first_order_none.png",
     ):
         assert (out / name).is_file(), name
     assert main(["control-rate", "--rates", "100,abc", "--out", str(tmp_path / "x")]) == 2

@@ -89,11 +89,10 @@ def test_cli_study_writes_report(tmp_path, study):
         "bands_active_time.csv",
         "control_effort.csv",
         "bode_passive.png",
-        "bode_passive.svg",
         "radar_passive_analytic.png",
         "radar_active_time.png",
         "psd_passive.png",
-        "psd_active.svg",
+        "psd_active.png",
         "force_history.png",
         "parameters.toml",
         "quartercar-manifest.json",
@@ -153,3 +152,12 @@ def test_study_with_other_vehicle_and_road(tmp_path):
     data = json.loads((tmp_path / "tv" / "study.json").read_text())
     assert data["parameters"]["name"] == "test-vehicle-front"
     assert data["settings"]["road"]["gd_n0_m3"] == pytest.approx(1e-4)
+
+
+def test_svg_figures_only_when_asked(tmp_path):
+    out = tmp_path / "s"
+    assert main(["study", "--out", str(out), "--analytic-only"]) == 0
+    assert (out / "bode_passive.png").is_file() and not list(out.glob("*.svg"))
+    assert main(["study", "--out", str(out), "--analytic-only", "--figures", "png,svg"]) == 0
+    assert (out / "bode_passive.svg").is_file()
+    assert main(["study", "--out", str(tmp_path / "t"), "--figures", "jpg"]) == 2

@@ -77,7 +77,7 @@ def test_cli_validate(tmp_path, capsys):
     data = json.loads((out / "validation.json").read_text())
     assert data["fitted_gd_n0"] == pytest.approx(TRUE_GD_N0, rel=0.1) and data["fitted_gd_n0_unit"] == "m^3"
     assert set(data["band_errors_db"]["wheel"]) == {"0-20", "20-50", "50-100", "100-500"}
-    for name in ("report.html", "report.md", "validation_metrics.csv", "validation_wheel.png", "validation_body.svg"):
+    for name in ("report.html", "report.md", "validation_metrics.csv", "validation_wheel.png", "validation_body.png"):
         assert (out / name).is_file()
     code = main(
         [

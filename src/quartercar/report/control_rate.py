@@ -107,13 +107,15 @@ def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "co
     plt.close("all")
 
 
-def write_control_rate(result: ControlRateResult, out: str | Path, overwrite: bool = False, command: str = "") -> Path:
+def write_control_rate(
+    result: ControlRateResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+) -> Path:
     """The control-rate study as its own report folder."""
     import matplotlib
 
     matplotlib.use("Agg")
     out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
-    doc = Document(out_dir, f"Control-rate study: {result.settings.model.upper()} ({result.parameters.name})")
+    doc = Document(out_dir, f"Control-rate study: {result.settings.model.upper()} ({result.parameters.name})", figures)
     add_control_rate(doc, result)
     doc.section("Settings")
     doc.key_values({**{k: v for k, v in result.settings.to_dict().items()}, "parameter set": result.parameters.name})

@@ -41,9 +41,10 @@ def markdown_table(frame, digits: int = 4) -> str:
 class Document:
     """Collects sections; :meth:`write` produces ``report.html`` and ``report.md``."""
 
-    def __init__(self, out: OutputDirectory, title: str):
+    def __init__(self, out: OutputDirectory, title: str, figures=("png",)):
         self.out = out
         self.title = title
+        self.figures = tuple(dict.fromkeys(("png", *figures)))  # PNG always: the page embeds it
         self.sections: list[tuple[str, list[tuple[str, str]]]] = []  # (title, [(html, markdown)])
         self.figure_count = 0
 
@@ -88,14 +89,15 @@ class Document:
         self._add(f"<table>{body}</table>", md)
 
     def figure(self, figure, stem: str, caption: str) -> Path:
-        """Save ``figure`` as PNG and SVG and place it with its caption."""
-        paths = self.out.save_figure(stem, figure)
+        """Save ``figure`` as PNG (and the other formats asked for) and place it with its caption."""
+        paths = self.out.save_figure(stem, figure, self.figures)
+        files = ", ".join(f"<code>{p.name}</code>" for p in paths.values())
         data = base64.b64encode(paths["png"].read_bytes()).decode("ascii")
         self.figure_count += 1
         self._add(
             f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">'
             f"<figcaption>Figure {self.figure_count}: {html.escape(caption)} "
-            f"(<code>{paths['png'].name}</code>, <code>{paths['svg'].name}</code>)</figcaption></figure>",
+            f"({files})</figcaption></figure>",
             f"![{caption}]({paths['png'].name})\n\n*Figure {self.figure_count}: {caption}*",
         )
         return paths["png"]

@@ -41,7 +41,9 @@ def _figure(doc: Document, claim_result, stem: str) -> None:
     doc.figure(fig, stem, f"{c.id}: sensitivity to the choices the source leaves open")
 
 
-def write_reproduction(result: ReproductionResult, out: str | Path, overwrite: bool = False, command: str = "") -> Path:
+def write_reproduction(
+    result: ReproductionResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+) -> Path:
     """Write ``report.html`` / ``report.md``, ``reproduction.json`` and ``reproduction.csv``."""
     import matplotlib
 
@@ -49,7 +51,7 @@ def write_reproduction(result: ReproductionResult, out: str | Path, overwrite: b
     import pandas as pd
 
     folder = OutputDirectory(out, overwrite=overwrite, command=command)
-    doc = Document(folder, "Reproduction of Zhu, Zhang, Meng and Chen, claim by claim")
+    doc = Document(folder, "Reproduction of Zhu, Zhang, Meng and Chen, claim by claim", figures)
     counts = pd.Series([c.verdict for c in result.claims]).value_counts()
     doc.section("Claims")
     doc.paragraph(

@@ -30,6 +30,7 @@ def write_study(
     command: str = "",
     validation_link: str | None = None,
     started: float | None = None,
+    figures=("png",),
 ) -> Path:
     """Write the study; returns the path of ``report.html``.
 
@@ -46,7 +47,7 @@ def write_study(
 
     out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
     s = result.settings
-    doc = Document(out_dir, f"Full-band quarter-vehicle study: {result.parameters.name}")
+    doc = Document(out_dir, f"Full-band quarter-vehicle study: {result.parameters.name}", figures)
 
     doc.section("Key findings")
     doc.bullets([finding.text for finding in key_findings(result)])

@@ -13,7 +13,9 @@ __all__ = ["write_validation"]
 _COLOURS = {"0-20": "#e8f1fa", "20-50": "#fdf1e1", "50-100": "#eef7ea", "100-500": "#f4eefa"}
 
 
-def write_validation(result: ValidationResult, out: str | Path, overwrite: bool = False, command: str = "") -> Path:
+def write_validation(
+    result: ValidationResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+) -> Path:
     """Write ``report.html`` / ``report.md``, ``validation.json``, ``validation_metrics.csv`` and the figures."""
     import matplotlib
 
@@ -27,6 +29,7 @@ def write_validation(result: ValidationResult, out: str | Path, overwrite: bool 
     doc = Document(
         out_dir,
         f"Validation: {Path(result.source).name} against {result.settings.model.upper()} ({result.parameters.name})",
+        figures,
     )
     s = result.settings
     if result.synthetic:
