@@ -194,8 +194,9 @@ def test_simulate_writes_outputs(capsys, tmp_path):
     assert code == 0, err
     import numpy as np
 
-    data = np.load(out / "signals.npz")
-    assert set(data.files) == {"time_s", "body_acc", "susp_defl", "tire_load", "force"} and data["force"].size == 60_000
+    with np.load(out / "signals.npz") as data:  # closed here: an unclosed file warns at collection
+        assert set(data.files) == {"time_s", "body_acc", "susp_defl", "tire_load", "force"}
+        assert data["force"].size == 60_000
     metrics = json.loads((out / "metrics.json").read_text())
     assert {"bands", "force_rms", "J_u", "force_peak", "settings"} <= set(metrics)
     assert metrics["settings"]["run"]["seed"] == 2

@@ -142,43 +142,12 @@ def _cmd_simulate(args) -> None:
     print(f"simulated {result.n_samples / result.sample_rate_hz:g} s; results in {folder}")
 
 
-def _rate_settings(args, quick: bool = False):
-    from .specs import LqrWeights
-    from .studies.control_rate import ControlRateSettings
-
-    actuators = (args.actuator,) if getattr(args, "actuator", "both") != "both" else ("ideal", "first-order")
-    return ControlRateSettings(
-        model=getattr(args, "model", ["hfm-rb"])[0],
-        actuators=actuators,
-        rates_hz=(100.0, 1000.0) if quick else args.rates,
-        delays=("0",) if quick else args.delays,
-        road=flags.spec_from(args, RoadSpec),
-        weights=LqrWeights.from_sequence(args.controller_weights),
-        actuator_bandwidth_rad_s=args.actuator_bandwidth_rad_s,
-        duration_s=min(args.rate_duration, 12.0) if quick else args.rate_duration,
-        seed=args.run_seed,
-    )
-
-
 def _cmd_study(args) -> None:
     from .execution import executor_for
     from .report import write_study
-    from .specs import LqrWeights
     from .studies import run_published_study
-    from .studies.published import StudySettings
 
-    flags.spec_from(args, LoopSettings)  # checked before any work
-    settings = StudySettings(
-        road=flags.spec_from(args, RoadSpec),
-        weights=LqrWeights.from_sequence(args.controller_weights),
-        actuator_bandwidth_rad_s=args.actuator_bandwidth_rad_s,
-        control_rate_hz=args.loop_control_rate_hz,
-        duration_s=min(args.run_duration_s, 12.0) if args.quick else args.run_duration_s,
-        seed=args.run_seed,
-        force_limit_n=args.controller_force_limit_n,
-        time_domain=not args.analytic_only,
-    )
-    rates = None if args.analytic_only else _rate_settings(args, args.quick)
+    settings, rates = flags.study_settings(args)
 
     def log(text: str) -> None:
         print(f"quartercar study: {time.perf_counter() - args.started:5.1f} s  {text}", file=sys.stderr, flush=True)
@@ -198,7 +167,7 @@ def _cmd_control_rate(args) -> None:
     from .studies.control_rate import run_control_rate_study
 
     with executor_for(args.workers) as executor:
-        result = run_control_rate_study(args.parameters, _rate_settings(args), executor, progress=None)
+        result = run_control_rate_study(args.parameters, flags.rate_settings(args), executor, progress=None)
     report = write_control_rate(result, args.out, args.overwrite, args.command_line, args.figures)
     from .report.control_rate import recommendation_sentence
 
@@ -269,6 +238,26 @@ def _cmd_reproduce(args) -> None:
     print(f"{len(result.claims)} claims: {', '.join(f'{n} {v}' for v, n in counts.items())}; report: {report}")
 
 
+def _cmd_sensitivity(args) -> None:
+    from .execution import executor_for
+    from .report.sensitivity import write_sensitivity
+    from .studies.sensitivity import load_distributions, local_sensitivity, sobol_sensitivity
+
+    case = _case(args, args.model[0], road=flags.spec_from(args, RoadSpec))
+    common = dict(keep_identities=args.keep_identities, fixed_gains=args.fixed_gains)
+    if args.method == "local":
+        result = local_sensitivity(case, args.parameters_varied, **common)
+    else:
+        dists = load_distributions(args.distributions) if args.distributions else None
+        with executor_for(args.workers) as executor:
+            result = sobol_sensitivity(
+                case, args.parameters_varied, args.spread, args.samples, args.seed, dists, executor=executor, **common
+            )
+    report = write_sensitivity(result, args.out, args.overwrite, args.command_line, args.figures)
+    top = result.largest("body_acc 50-500", 3)
+    print(f"body_acc 50-500 is driven most by {', '.join(f'{p} ({v:+.3g})' for p, v in top)}; report: {report}")
+
+
 def _cmd_parameters(args) -> None:
     p = args.name
     if args.format == "toml":
@@ -282,20 +271,9 @@ def _cmd_parameters(args) -> None:
         _emit(p.to_frame(), "table")
 
 
-#: command -> what it does
-RUN = {
-    "modal": _cmd_modal,
-    "bode": _cmd_bode,
-    "lqr": _cmd_lqr,
-    "bands": _cmd_bands,
-    "simulate": _cmd_simulate,
-    "study": _cmd_study,
-    "sweep": _cmd_sweep,
-    "validate": _cmd_validate,
-    "control-rate": _cmd_control_rate,
-    "reproduce": _cmd_reproduce,
-    "parameters": _cmd_parameters,
-}
+def _run(name: str):
+    """The function of a command: ``_cmd_<name>``."""
+    return globals()[f"_cmd_{name.replace('-', '_')}"]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -315,7 +293,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name, (add_flags, help_text, description) in flags.COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=description)
         add_flags(p)
-        p.set_defaults(run=RUN[name])
+        p.set_defaults(run=_run(name))
     return parser
 
 

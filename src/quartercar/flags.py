@@ -485,6 +485,52 @@ def _control_rate_flags(p) -> None:
     )
 
 
+def _percent(text: str) -> float:
+    value = float(text.rstrip("%")) / (100.0 if text.endswith("%") else 1.0)
+    if not 0 < value < 1:
+        raise InputError(f"--spread must lie between 0 and 100 %, got '{text}'")
+    return value
+
+
+def _names(text: str) -> list[str]:
+    return [n.strip() for n in text.split(",") if n.strip()]
+
+
+def _sensitivity_flags(p) -> None:
+    out(p)
+    figures(p)
+    model(p)
+    parameters(p)
+    add_controller(p)
+    add_spec(p, RoadSpec)
+    p.add_argument("--method", choices=("local", "sobol"), default="local", help="local elasticities or Sobol indices")
+    p.add_argument(
+        "--spread",
+        type=typed(_percent),
+        default=0.2,
+        metavar="20%",
+        help="Sobol: uniform within +-spread of each value (default: 20%%)",
+    )
+    p.add_argument("--samples", type=int, default=1024, metavar="N", help="Sobol base samples, a power of two")
+    p.add_argument("--seed", type=int, default=1, help="Sobol sample seed (default: 1)")
+    p.add_argument(
+        "--parameters-varied",
+        type=_names,
+        default=None,
+        metavar="A,B,...",
+        help="parameters to vary (default: every one the model uses)",
+    )
+    p.add_argument(
+        "--distributions",
+        default=None,
+        metavar="FILE.toml",
+        help="per-parameter distributions (uniform, normal, lognormal, with bounds) for Sobol",
+    )
+    p.add_argument("--keep-identities", action="store_true", help="re-derive the dependent values per point")
+    p.add_argument("--fixed-gains", action="store_true", help="keep the nominal LQR gains (default: redesigned)")
+    workers(p)
+
+
 def _reproduce_flags(p) -> None:
     figures(p)
     out(p)
@@ -551,6 +597,12 @@ COMMANDS: dict[str, tuple] = {
         "Simulate LQR at several control rates (and delays), detect the PSD peaks above 20 Hz, match them "
         "to the predicted lines |k f_c +- f_m| and recommend rates.",
     ),
+    "sensitivity": (
+        _sensitivity_flags,
+        "which parameter drives which band: elasticities, Sobol indices, uncertainty",
+        "Local elasticities d ln X / d ln p, or Sobol indices (SALib) with the metrics' uncertainty, of every band "
+        "metric with respect to the parameters the model uses, from the exact analytic statistics.",
+    ),
     "reproduce": (
         _reproduce_flags,
         "the published results claim by claim, with the sensitivity that explains each difference",
@@ -564,3 +616,40 @@ COMMANDS: dict[str, tuple] = {
         "file, is a valid --parameters FILE.",
     ),
 }
+
+
+# -- the studies' settings from the flags --------------------------------------------------------------
+def rate_settings(args, quick: bool = False):
+    """The control-rate study's settings from the flags of ``control-rate`` or ``study``."""
+    from .specs import LqrWeights
+
+    actuators = (args.actuator,) if getattr(args, "actuator", "both") != "both" else ("ideal", "first-order")
+    return ControlRateSettings(
+        model=getattr(args, "model", ["hfm-rb"])[0],
+        actuators=actuators,
+        rates_hz=(100.0, 1000.0) if quick else args.rates,
+        delays=("0",) if quick else args.delays,
+        road=spec_from(args, RoadSpec),
+        weights=LqrWeights.from_sequence(args.controller_weights),
+        actuator_bandwidth_rad_s=args.actuator_bandwidth_rad_s,
+        duration_s=min(args.rate_duration, 12.0) if quick else args.rate_duration,
+        seed=args.run_seed,
+    )
+
+
+def study_settings(args) -> tuple:
+    """The published study's settings and its control-rate settings (None with ``--analytic-only``)."""
+    from .specs import LqrWeights
+
+    spec_from(args, LoopSettings)  # checked before any work
+    settings = StudySettings(
+        road=spec_from(args, RoadSpec),
+        weights=LqrWeights.from_sequence(args.controller_weights),
+        actuator_bandwidth_rad_s=args.actuator_bandwidth_rad_s,
+        control_rate_hz=args.loop_control_rate_hz,
+        duration_s=min(args.run_duration_s, 12.0) if args.quick else args.run_duration_s,
+        seed=args.run_seed,
+        force_limit_n=args.controller_force_limit_n,
+        time_domain=not args.analytic_only,
+    )
+    return settings, None if args.analytic_only else rate_settings(args, args.quick)

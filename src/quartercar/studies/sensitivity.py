@@ -1,0 +1,410 @@
+"""Which parameter drives which band: local elasticities, Sobol indices and parameter uncertainty.
+
+Every value comes from the exact analytic band statistics of the case's continuous loop (milliseconds
+a point), so the derivatives have no sampling noise and a global study of tens of thousands of
+points is affordable (``docs/model.md``, "Sensitivity").
+
+* **local**: the elasticity ``d ln X / d ln p`` of every metric X with respect to every parameter p the
+  model uses, by central differences with the relative step :data:`STEP` (a parameter whose value is
+  0 gets the absolute derivative ``dX/dp`` by a forward step instead, marked ``absolute``);
+* **sobol**: first-order, total (and second-order) Sobol indices with confidence intervals from SALib
+  (``SALib.sample.sobol`` and ``SALib.analyze.sobol``), parameters uniform within ``spread`` of their
+  value or as a distribution file gives them; the statistics of each metric over the sample give the
+  uncertainty (mean, standard deviation, 5/50/95 % quantiles).
+
+By default each parameter moves alone (as the source discusses them); ``keep_identities`` re-derives
+the dependent values (the strut with the bushing, ...). The LQR is redesigned for every point (the
+controller follows the vehicle) unless ``fixed_gains`` keeps the nominal gains.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..case import Case
+from ..errors import InputError, ParameterWarning, unknown_name_error
+from ..execution import map_cases
+from ..parameters import SYMBOLS, ParameterSet
+from ..statespace import closed_loop
+
+__all__ = [
+    "STEP",
+    "METRICS",
+    "used_parameters",
+    "metrics",
+    "local_sensitivity",
+    "sobol_sensitivity",
+    "load_distributions",
+    "SensitivityResult",
+]
+
+#: Relative step of the central differences: the analytic statistics are exact to ~1e-12, so the total
+#: error (truncation ~h^2 + rounding ~1e-12 / h) is smallest near h = 1e-12^(1/3) = 1e-4 (the step study
+#: of the tests shows the plateau).
+STEP = 1e-4
+#: Metrics reported (force_rms only for controlled cases).
+METRICS = (
+    "body_acc 0-20",
+    "susp_defl 0-20",
+    "tire_load 0-20",
+    "body_acc 20-50",
+    "body_acc 50-500",
+    "force_rms",
+    "body_acc_wk_rms",
+)
+_ABSOLUTE_STEP = {"kg": 0.01, "N s/m": 1.0, "N/m": 100.0}
+
+
+def _quiet(function, *args, **kwargs):
+    with warnings.catch_warnings():  # a perturbed set breaks the identities by design
+        warnings.simplefilter("ignore", ParameterWarning)
+        return function(*args, **kwargs)
+
+
+def used_parameters(case: Case) -> list[str]:
+    """The parameters that change the case's model (its matrices) when they change."""
+    base = case.build_model()
+    out = []
+    for name in SYMBOLS:
+        value = getattr(case.parameters, name)
+        other = _quiet(case.parameters.replace, **{name: value * 1.1 if value else 1.0})
+        try:
+            model = _quiet(case.replace(parameters=other).build_model)
+        except InputError:
+            out.append(name)  # the change is structural (e.g. a top-mount mass): it is used
+            continue
+        same = all(np.array_equal(getattr(base, m), getattr(model, m)) for m in ("A", "B_u", "B_w", "C", "D_u", "D_w"))
+        if not same or model.state_names != base.state_names:
+            out.append(name)
+    return out
+
+
+def metrics(case: Case, parameters: ParameterSet | None = None, fixed_feedback=None) -> dict[str, float]:
+    """The metrics of :data:`METRICS` of ``case`` (with other ``parameters``), exact analytic.
+
+    ``fixed_feedback``: apply these gains instead of redesigning the LQR for the new parameters.
+    """
+    from ..analysis.bands import analytic_band_statistics
+
+    c = case if parameters is None else case.replace(parameters=parameters)
+    if fixed_feedback is not None:
+        stats = analytic_band_statistics(closed_loop(c.plant(), fixed_feedback), c.roughness)
+    else:
+        stats = c.bands()
+    out = {k: v for k, v in stats.indicators().items() if k in METRICS}
+    if c.controller.kind != "passive":
+        out["force_rms"] = stats.force_rms
+    out["body_acc_wk_rms"] = stats.extra["body_acc_wk_rms"]
+    return out
+
+
+def _perturbed(p: ParameterSet, name: str, value: float, keep: bool) -> ParameterSet:
+    return _quiet(p.replace, keep_identities=keep, **{name: value})
+
+
+@dataclass
+class SensitivityResult:
+    """Indices per metric and parameter, with the settings that made them."""
+
+    method: str
+    parameters: list
+    metrics: list
+    values: dict  # metric -> parameter -> index (elasticity, derivative, S1 ...)
+    kind: dict = field(default_factory=dict)  # parameter -> "elasticity" | "absolute"
+    confidence: dict = field(default_factory=dict)  # metric -> parameter -> half-width (sobol)
+    total: dict = field(default_factory=dict)  # sobol ST
+    total_confidence: dict = field(default_factory=dict)
+    uncertainty: dict = field(default_factory=dict)  # metric -> {mean, std, q05, q50, q95}
+    nominal: dict = field(default_factory=dict)
+    settings: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        return {k: v for k, v in self.__dict__.items()}
+
+    def frame(self, which: str = "values"):
+        import pandas as pd
+
+        return pd.DataFrame(getattr(self, which)).reindex(index=self.parameters)
+
+    def largest(self, metric: str, count: int = 3) -> list[tuple[str, float]]:
+        """The ``count`` parameters with the largest magnitude of the index for ``metric``."""
+        row = self.values[metric]
+        return sorted(((p, v) for p, v in row.items() if np.isfinite(v)), key=lambda pv: -abs(pv[1]))[:count]
+
+
+def _check_varied(case: Case, varied: list[str] | None) -> list[str]:
+    used = used_parameters(case)
+    if varied is None:
+        return used
+    for name in varied:
+        if name not in SYMBOLS:
+            raise unknown_name_error("parameter", name, SYMBOLS, "--parameters-varied")
+        if name not in used:
+            raise InputError(
+                f"--parameters-varied: model '{case.model}' does not use {name}; it uses {', '.join(used)}"
+            )
+    return list(varied)
+
+
+def elasticity(evaluate, value: float, nominal: dict, step: float = STEP, absolute_step: float = 1.0) -> tuple:
+    """``("elasticity", {metric: d ln X / d ln p})`` by central differences of ``evaluate(p)`` at ``value``,
+    or, at ``value == 0``, ``("absolute", {metric: dX/dp})`` by a forward step ``absolute_step``."""
+    if value > 0:
+        up, down = evaluate(value * (1 + step)), evaluate(value * (1 - step))
+        scale = math.log1p(step) - math.log1p(-step)
+        return "elasticity", {
+            m: (math.log(up[m]) - math.log(down[m])) / scale if up[m] > 0 and down[m] > 0 else 0.0 for m in nominal
+        }
+    up = evaluate(absolute_step)
+    return "absolute", {m: (up[m] - nominal[m]) / absolute_step for m in nominal}
+
+
+def _local_row(case, p, name, nominal, keep, feedback, step) -> tuple[str, dict]:
+    def evaluate(value):
+        return metrics(case, _perturbed(p, name, value, keep), feedback)
+
+    return elasticity(evaluate, getattr(p, name), nominal, step, _ABSOLUTE_STEP.get(SYMBOLS[name][1], 1e-3))
+
+
+def local_sensitivity(
+    case: Case,
+    varied: list[str] | None = None,
+    keep_identities: bool = False,
+    fixed_gains: bool = False,
+    step: float = STEP,
+) -> SensitivityResult:
+    """Elasticities ``d ln X / d ln p`` (``dX/dp`` for a parameter at 0) by central (forward) differences."""
+    if not case.is_lti:
+        raise InputError(f"controller '{case.controller.kind}' has no analytic form: the local sensitivity needs one")
+    names = _check_varied(case, varied)
+    feedback = case.feedback() if fixed_gains and case.controller.kind != "passive" else None
+    nominal = metrics(case)
+    values: dict = {m: {} for m in nominal}
+    kind = {}
+    p = case.parameters
+    for name in names:
+        try:
+            kind[name], row = _local_row(case, p, name, nominal, keep_identities, feedback, step)
+        except InputError as exc:  # e.g. a top-mount mass takes the force out of the LQR cost
+            kind[name], row = f"not evaluated: {exc}", {m: float("nan") for m in nominal}
+        for m in nominal:
+            values[m][name] = row[m]
+    settings = {
+        "model": case.model,
+        "parameters": p.name,
+        "controller": case.controller.kind,
+        "actuator": case.actuator.kind,
+        "road": case.roughness.to_dict(),
+        "step": step,
+        "keep_identities": keep_identities,
+        "gains": "fixed (nominal)" if fixed_gains else "redesigned per point",
+    }
+    return SensitivityResult("local", names, list(nominal), values, kind, nominal=nominal, settings=settings)
+
+
+# -- global ------------------------------------------------------------------------------------------------------
+_DISTRIBUTION_KEYS = {"uniform": ("low", "high"), "normal": ("mean", "sd"), "lognormal": ("median", "sigma")}
+
+
+def load_distributions(path: str | Path) -> dict:
+    """Per-parameter distributions from TOML::
+
+    [bushing_stiffness]
+    kind = "uniform"       # low, high
+    low = 5e5
+    high = 1e6
+    [sprung_mass]
+    kind = "normal"        # mean, sd; optional low, high (a truncated normal)
+    mean = 300.0
+    sd = 15.0
+    [strut_damping]
+    kind = "lognormal"     # median, sigma (of the logarithm)
+    median = 2000.0
+    sigma = 0.1
+    """
+    from ..tomlfile import read_toml
+
+    where = str(path)
+    data = read_toml(path, "distribution file")
+    out = {}
+    for name, spec in data.items():
+        if name not in SYMBOLS:
+            raise unknown_name_error("parameter", name, SYMBOLS, where)
+        if not isinstance(spec, dict) or spec.get("kind") not in _DISTRIBUTION_KEYS:
+            raise InputError(f"{where}: [{name}] needs kind = uniform, normal or lognormal, got {spec!r}")
+        allowed = {"kind", *_DISTRIBUTION_KEYS[spec["kind"]], "low", "high"}
+        for key, value in spec.items():
+            if key not in allowed:
+                raise unknown_name_error(f"key in [{name}]", key, allowed, where)
+            if key != "kind" and (
+                isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)
+            ):
+                raise InputError(f"{where}: [{name}] {key} must be a finite number, got {value!r}")
+        for key in _DISTRIBUTION_KEYS[spec["kind"]]:
+            if key not in spec:
+                raise InputError(f"{where}: [{name}] kind = {spec['kind']} needs {key}")
+        if "low" in spec and "high" in spec and spec["low"] >= spec["high"]:
+            raise InputError(f"{where}: [{name}] low = {spec['low']:g} must be below high = {spec['high']:g}")
+        if spec["kind"] == "uniform" and "low" not in spec:
+            raise InputError(f"{where}: [{name}] kind = uniform needs low and high")
+        for key in ("sd", "sigma"):
+            if key in spec and spec[key] <= 0:
+                raise InputError(f"{where}: [{name}] {key} must be > 0, got {spec[key]:g}")
+        out[name] = dict(spec)
+    return out
+
+
+def _problem(case: Case, names: list[str], spread: float, distributions: dict | None) -> dict:
+    bounds, dists = [], []
+    for name in names:
+        d = (distributions or {}).get(name)
+        value = getattr(case.parameters, name)
+        if d is None:
+            if value == 0:
+                raise InputError(
+                    f"{name} is 0 in '{case.parameters.name}': a spread around 0 is nothing; give it a "
+                    "distribution (--distributions) or leave it out (--parameters-varied)"
+                )
+            bounds.append([value * (1 - spread), value * (1 + spread)])
+            dists.append("unif")
+        elif d["kind"] == "uniform":
+            bounds.append([d["low"], d["high"]])
+            dists.append("unif")
+        elif d["kind"] == "normal" and ("low" in d or "high" in d):
+            bounds.append([d.get("low", -np.inf), d.get("high", np.inf), d["mean"], d["sd"]])
+            dists.append("truncnorm")
+        elif d["kind"] == "normal":
+            bounds.append([d["mean"], d["sd"]])
+            dists.append("norm")
+        else:
+            bounds.append([math.log(d["median"]), d["sigma"]])
+            dists.append("lognorm")
+    return {"num_vars": len(names), "names": names, "bounds": bounds, "dists": dists}
+
+
+def _evaluate(job: tuple) -> list:
+    """Metrics of a block of samples (top level, picklable: runs in workers)."""
+    case, names, rows, keep, feedback = job
+    out: list[dict | None] = []
+    for row in rows:
+        try:
+            p = _quiet(case.parameters.replace, keep_identities=keep, **dict(zip(names, map(float, row))))
+            out.append(metrics(case, p, feedback))
+        except InputError:  # an unstable or invalid point (e.g. a negative draw): recorded as missing
+            out.append(None)
+    return out
+
+
+def sobol_indices(problem: dict, evaluate, keys: list, samples: int, seed: int = 1, second_order: bool = True):
+    """Sobol indices of each output ``keys`` of ``evaluate(x) -> [dict per row]`` on SALib's Sobol sample.
+
+    Returns ``(y, indices)``: the outputs per key over the sample, and per key ``S1``, ``S1_conf``, ``ST``,
+    ``ST_conf`` (95 % confidence half-widths) as lists in the order of ``problem["names"]``.
+    """
+    from SALib.analyze import sobol as analyze
+    from SALib.sample import sobol as sample
+
+    x = sample.sample(problem, samples, calc_second_order=second_order, seed=seed)
+    rows = evaluate(x)
+    failed = sum(r is None for r in rows)
+    if failed:
+        raise InputError(
+            f"{failed} of {len(rows)} sample points have no stationary loop (unstable or invalid): "
+            "narrow the spread or the distributions"
+        )
+    y = {k: np.array([r[k] for r in rows]) for k in keys}
+    indices = {}
+    for k in keys:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # a metric that does not move: 0 / 0 indices
+            s = analyze.analyze(problem, y[k], calc_second_order=second_order, seed=seed)
+        indices[k] = {key: [float(v) for v in np.nan_to_num(s[key])] for key in ("S1", "S1_conf", "ST", "ST_conf")}
+    return y, indices
+
+
+def sobol_sensitivity(
+    case: Case,
+    varied: list[str] | None = None,
+    spread: float = 0.2,
+    samples: int = 1024,
+    seed: int = 1,
+    distributions: dict | None = None,
+    keep_identities: bool = False,
+    fixed_gains: bool = False,
+    executor=None,
+    second_order: bool = True,
+) -> SensitivityResult:
+    """First-order and total Sobol indices (with 95 % confidence half-widths) and the metrics' uncertainty.
+
+    ``samples`` is the base sample count N (a power of two); SALib evaluates N (2 D + 2) points
+    (N (D + 2) without ``second_order``).
+    """
+    if not case.is_lti:
+        raise InputError(f"controller '{case.controller.kind}' has no analytic form: this Sobol study needs one")
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 2 or samples & (samples - 1):
+        raise InputError(f"--samples must be a power of two (Sobol' sequences), got {samples!r}")
+    if not 0 < spread < 1:
+        raise InputError(f"--spread must lie between 0 and 100 %, got {spread:.0%}")
+    names = _check_varied(case, varied)
+    for name in distributions or {}:
+        if name not in names:
+            if name not in used_parameters(case):
+                raise InputError(f"the distribution of {name}: model '{case.model}' does not use it")
+            names.append(name)
+    problem = _problem(case, names, spread, distributions)
+    feedback = case.feedback() if fixed_gains and case.controller.kind != "passive" else None
+
+    def evaluate(x):
+        blocks = np.array_split(x, max(1, min(64, len(x) // 64)))
+        jobs = [(case, names, b, keep_identities, feedback) for b in blocks]
+        return [r for block in map_cases(_evaluate, jobs, executor) for r in block]
+
+    nominal = metrics(case)
+    y, indices = sobol_indices(problem, evaluate, list(nominal), samples, seed, second_order)
+    values, conf, total, total_conf = (
+        {k: dict(zip(names, indices[k][key])) for k in nominal} for key in ("S1", "S1_conf", "ST", "ST_conf")
+    )
+    uncertainty = {}
+    for k in nominal:
+        q05, q50, q95 = np.percentile(y[k], [5, 50, 95])
+        uncertainty[k] = {
+            "mean": float(y[k].mean()),
+            "std": float(y[k].std(ddof=1)),
+            "q05": float(q05),
+            "q50": float(q50),
+            "q95": float(q95),
+        }
+    rows = len(y[next(iter(y))])
+    settings = {
+        "model": case.model,
+        "parameters": case.parameters.name,
+        "controller": case.controller.kind,
+        "actuator": case.actuator.kind,
+        "road": case.roughness.to_dict(),
+        "spread": spread,
+        "samples": samples,
+        "evaluations": rows,
+        "seed": seed,
+        "keep_identities": keep_identities,
+        "gains": "fixed (nominal)" if fixed_gains else "redesigned per point",
+        "distributions": problem["dists"],
+        "bounds": problem["bounds"],
+    }
+    return SensitivityResult(
+        "sobol",
+        names,
+        list(nominal),
+        values,
+        {n: "sobol" for n in names},
+        conf,
+        total,
+        total_conf,
+        uncertainty,
+        nominal,
+        settings,
+    )

@@ -1,0 +1,171 @@
+"""Sensitivity: closed forms, an independent finite difference, SALib's Ishigami, and the bad inputs."""
+
+import math
+
+import numpy as np
+import pytest
+
+from quartercar import Case, InputError
+from quartercar.analysis import total_variance
+from quartercar.network import ROAD, Network, Node, kelvin_voigt
+from quartercar.specs import LqrSpec
+from quartercar.statespace import LinearSystem
+from quartercar.studies.sensitivity import (
+    elasticity,
+    load_distributions,
+    local_sensitivity,
+    sobol_indices,
+    sobol_sensitivity,
+    used_parameters,
+)
+
+
+def _one_dof_rms(m, k, c):
+    """RMS of the relative displacement of a mass on a Kelvin-Voigt mount, white road velocity (n_min = 0)."""
+    net = Network([Node("body", m)], [kelvin_voigt("mount", "body", ROAD, k, c)])
+    system = LinearSystem(net.A, net.B_w, np.array([[1.0, 0.0]]), np.array([0.0]), ("y", "v"), ("y",))
+    return math.sqrt(total_variance(system, 1.0)[0])
+
+
+def test_elasticities_of_a_one_dof_oscillator_match_the_closed_form():
+    """var(y) = G_w m / (4 c) exactly (the integral of |m s / (m s^2 + c s + k)|^2): elasticities of the RMS
+    with respect to m, c and k are 1/2, -1/2 and 0."""
+    m, k, c = 300.0, 2e4, 1500.0
+    assert _one_dof_rms(m, k, c) == pytest.approx(math.sqrt(m / (4 * c)), rel=1e-9)
+    nominal = {"rms": _one_dof_rms(m, k, c)}
+    for name, expected in (("m", 0.5), ("c", -0.5), ("k", 0.0)):
+        args = {"m": m, "k": k, "c": c}
+
+        def evaluate(value, name=name, args=args):
+            return {"rms": _one_dof_rms(**{**args, name: value})}
+
+        kind, row = elasticity(evaluate, args[name], nominal)
+        assert kind == "elasticity" and row["rms"] == pytest.approx(expected, abs=1e-6)
+
+
+def test_the_step_size_study_shows_the_plateau_at_the_chosen_step():
+    """Central differences on exact statistics: truncation falls as h^2 until rounding (~1e-12 / h) takes
+    over; 1e-4 sits on the plateau (it agrees with 1e-3 and 1e-5 to 1e-6) while 3e-2 is visibly off."""
+    case = Case("hfm-rb", controller=LqrSpec())
+    p = case.parameters
+    from quartercar.studies.sensitivity import _perturbed, metrics
+
+    nominal = metrics(case)
+
+    def evaluate(value):
+        return metrics(case, _perturbed(p, "sprung_mass", value, False))
+
+    by_step = {h: elasticity(evaluate, p.sprung_mass, nominal, h)[1]["body_acc 0-20"] for h in (3e-2, 1e-3, 1e-4, 1e-5)}
+    assert by_step[1e-4] == pytest.approx(by_step[1e-3], abs=1e-6) and by_step[1e-4] == pytest.approx(
+        by_step[1e-5], abs=1e-6
+    )
+    assert abs(by_step[3e-2] - by_step[1e-4]) > 1e-5
+
+
+def test_local_elasticities_agree_with_an_independent_difference_on_hfm_rb():
+    case = Case("hfm-rb", controller=LqrSpec())
+    result = local_sensitivity(case)
+    assert set(result.parameters) == set(used_parameters(case)) and len(result.parameters) >= 11
+    p = case.parameters
+    for name in ("bushing_damping", "hub_mass", "sprung_mass"):
+        h = 1e-3  # an independent one-sided difference of the metric itself, through Case.bands
+        up = Case("hfm-rb", p.replace(**{name: getattr(p, name) * (1 + h)}), controller=LqrSpec()).bands()
+        base = case.bands()
+        independent = math.log(up.value("50-500", "body_acc") / base.value("50-500", "body_acc")) / math.log1p(h)
+        assert result.values["body_acc 50-500"][name] == pytest.approx(independent, abs=2e-3)
+    assert result.kind["tire_damping"] == "absolute"  # at 0: dX/dp
+    assert result.settings["gains"] == "redesigned per point"
+
+
+def test_keep_identities_keeps_the_static_suspension_rate():
+    """A stiffer bushing with the identities kept re-derives the strut: the body mode hardly moves, so the
+    0-20 Hz body acceleration's elasticity is smaller than when the bushing moves alone."""
+    case = Case("hfm-rb")
+    alone = local_sensitivity(case, ["bushing_stiffness"])
+    kept = local_sensitivity(case, ["bushing_stiffness"], keep_identities=True)
+    assert abs(kept.values["body_acc 0-20"]["bushing_stiffness"]) < abs(
+        alone.values["body_acc 0-20"]["bushing_stiffness"]
+    )
+
+
+def test_sobol_reproduces_the_ishigami_indices_through_the_same_code_path():
+    from SALib.test_functions import Ishigami
+
+    problem = {"num_vars": 3, "names": ["x1", "x2", "x3"], "bounds": [[-math.pi, math.pi]] * 3}
+    _, indices = sobol_indices(problem, lambda x: [{"y": v} for v in Ishigami.evaluate(x)], ["y"], 4096, seed=3)
+    s1, st = indices["y"]["S1"], indices["y"]["ST"]
+    np.testing.assert_allclose(s1, [0.3139, 0.4424, 0.0], atol=0.04)
+    np.testing.assert_allclose(st, [0.5576, 0.4424, 0.2437], atol=0.04)
+
+
+def test_sobol_on_the_model_first_order_indices_sum_to_at_most_one():
+    result = sobol_sensitivity(Case("hfm-rb"), ["bushing_damping", "strut_damping", "hub_mass"], samples=128)
+    for metric in result.metrics:
+        total = sum(result.values[metric].values())
+        slack = sum(result.confidence[metric].values())
+        assert total <= 1.0 + slack, metric
+    u = result.uncertainty["body_acc 50-500"]
+    assert u["q05"] < u["q50"] < u["q95"] and u["std"] > 0
+    assert result.settings["evaluations"] == 128 * (2 * 3 + 2)
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: local_sensitivity(Case("hfm-rb"), ["bushing_stifness"]), "did you mean 'bushing_stiffness'"),
+        (lambda: local_sensitivity(Case("lfm"), ["bushing_stiffness"]), "does not use bushing_stiffness"),
+        (lambda: sobol_sensitivity(Case("lfm"), ["sprung_mass"], spread=0.0, samples=8), "between 0 and 100"),
+        (lambda: sobol_sensitivity(Case("lfm"), ["sprung_mass"], spread=1.0, samples=8), "between 0 and 100"),
+        (lambda: sobol_sensitivity(Case("lfm"), ["sprung_mass"], samples=100), "power of two"),
+        (lambda: sobol_sensitivity(Case("lfm"), ["tire_damping"], samples=8), "is 0 in 'c-class'"),
+        (
+            lambda: local_sensitivity(
+                Case("lfm", controller=LqrSpec().replace(kind="lqr")).replace(
+                    controller=__import__("quartercar.specs", fromlist=["MpcSpec"]).MpcSpec()
+                )
+            ),
+            "no analytic form",
+        ),
+    ],
+)
+def test_bad_input_is_a_clean_error(call, message):
+    with pytest.raises(InputError, match=message):
+        call()
+
+
+def test_distribution_files(tmp_path):
+    path = tmp_path / "d.toml"
+    path.write_text(
+        '[sprung_mass]\nkind = "normal"\nmean = 300.0\nsd = 10.0\nlow = 280.0\nhigh = 320.0\n'
+        '[strut_damping]\nkind = "lognormal"\nmedian = 2000.0\nsigma = 0.05\n'
+    )
+    dists = load_distributions(path)
+    result = sobol_sensitivity(Case("hfm-rb"), ["bushing_damping"], samples=32, distributions=dists)
+    assert set(result.parameters) == {"bushing_damping", "sprung_mass", "strut_damping"}
+    assert result.settings["distributions"] == ["unif", "truncnorm", "lognorm"]
+    path.write_text('[sprung_mass]\nkind = "uniform"\nlow = 320.0\nhigh = 280.0\n')
+    with pytest.raises(InputError, match="d.toml: \\[sprung_mass\\] low = 320 must be below high = 280"):
+        load_distributions(path)
+    path.write_text('[sprung_mas]\nkind = "uniform"\nlow = 1.0\nhigh = 2.0\n')
+    with pytest.raises(InputError, match="did you mean 'sprung_mass'"):
+        load_distributions(path)
+
+
+def test_the_cli_writes_the_report(tmp_path, capsys):
+    from quartercar.cli import main
+
+    assert main(["sensitivity", "--model", "HFM-RB", "--controller", "lqr", "--out", str(tmp_path / "s")]) == 0
+    assert "body_acc 50-500 is driven most by" in capsys.readouterr().out
+    for name in (
+        "report.html",
+        "sensitivity.json",
+        "sensitivity_local.csv",
+        "sensitivity_heat_map.png",
+        "sensitivity_tornado.png",
+    ):
+        assert (tmp_path / "s" / name).is_file(), name
+    assert (
+        main(["sensitivity", "--model", "lfm", "--method", "sobol", "--samples", "6", "--out", str(tmp_path / "x")])
+        == 2
+    )
+    assert main(["sensitivity", "--model", "lfm", "--spread", "150%", "--out", str(tmp_path / "y")]) == 2
