@@ -177,6 +177,25 @@ def write_study(
     if result.control_rate is not None:
         add_control_rate(doc, result.control_rate)
 
+    if result.drivers:
+        doc.section("What drives each band")
+        doc.paragraph(
+            "The three largest elasticities d ln X / d ln p of each band's body acceleration (HFM-RB, exact, each "
+            "parameter alone, the LQR redesigned for each vehicle): +1 means X rises 1 % per 1 % of p. "
+            "'quartercar sensitivity' gives every metric and parameter, and Sobol indices."
+        )
+        import pandas as pd
+
+        drivers: dict[tuple[str, str], dict] = {}
+        for name, s_result in result.drivers.items():
+            for band in ("0-20", "20-50", "50-500"):
+                drivers[(name, f"body_acc {band}")] = {
+                    f"{i + 1}": f"{p} {v:+.2f}" for i, (p, v) in enumerate(s_result.largest(f"body_acc {band}"))
+                }
+        table = pd.DataFrame(drivers).T
+        table.index.names = ["variant", "metric"]
+        doc.table(table, "drivers.csv")
+
     if result.reproduction:
         doc.section("Reproduction")
         doc.paragraph(

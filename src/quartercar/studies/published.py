@@ -61,6 +61,7 @@ class StudyResult:
     mpc_solves: dict = field(default_factory=dict)
     control_rate: Any = None
     reproduction: list = field(default_factory=list)
+    drivers: dict = field(default_factory=dict)  # "P-HFM-RB" | "A-HFM-RB" -> local SensitivityResult
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
 
@@ -87,6 +88,8 @@ class StudyResult:
             data["control_rate"] = self.control_rate.to_dict()
         if self.reproduction:
             data["reproduction"] = self.reproduction
+        if self.drivers:
+            data["drivers"] = {k: v.to_dict() for k, v in self.drivers.items()}
         return data
 
 
@@ -143,6 +146,9 @@ def run_published_study(
     if s.time_domain:
         note(f"{len(variants) + 1} time-domain runs of {s.duration_s:g} s (sampled loop at {s.control_rate_hz:g} Hz)")
         _time_domain(result, variants, executor, progress)
+    from .sensitivity import local_sensitivity
+
+    result.drivers = {name: local_sensitivity(variants[name]) for name in ("P-HFM-RB", "A-HFM-RB")}
     if s.time_domain:
         from .reproduction import claims_from_study
 
