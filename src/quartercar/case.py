@@ -544,14 +544,12 @@ class Case:
         return analytic_band_statistics(self.system(), self.roughness)
 
     def sensitivity(self, method: str = "local", **options):
-        """Which parameter drives which band (:mod:`quartercar.studies.sensitivity`): ``method`` "local"
-        (elasticities) or "sobol" (Sobol indices and uncertainty), ``options`` those of
-        :func:`~quartercar.studies.sensitivity.local_sensitivity` or ``sobol_sensitivity``."""
-        from .studies.sensitivity import local_sensitivity, sobol_sensitivity
+        """Which parameter drives which band: :func:`quartercar.studies.sensitivity.run_sensitivity` of this case
+        (``method`` "local" elasticities or "sobol" indices; ``time_domain=True, runs=folder`` from the sampled
+        loop)."""
+        from .studies.sensitivity import run_sensitivity
 
-        if method not in ("local", "sobol"):
-            raise unknown_name_error("sensitivity method", str(method), ("local", "sobol"))
-        return (local_sensitivity if method == "local" else sobol_sensitivity)(self, **options)
+        return run_sensitivity(self, method, **options)
 
     def simulate(self, progress: bool | None = False, prepared: tuple | None = None):
         """Run the sampled-data loop (:class:`~quartercar.simulation.SimulationResult`).

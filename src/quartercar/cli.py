@@ -241,18 +241,24 @@ def _cmd_reproduce(args) -> None:
 def _cmd_sensitivity(args) -> None:
     from .execution import executor_for
     from .report.sensitivity import write_sensitivity
-    from .studies.sensitivity import load_distributions, local_sensitivity, sobol_sensitivity
+    from .studies.sensitivity import run_sensitivity
 
-    case = _case(args, args.model[0], road=flags.spec_from(args, RoadSpec))
-    common = dict(keep_identities=args.keep_identities, fixed_gains=args.fixed_gains)
-    if args.method == "local":
-        result = local_sensitivity(case, args.parameters_varied, **common)
-    else:
-        dists = load_distributions(args.distributions) if args.distributions else None
-        with executor_for(args.workers) as executor:
-            result = sobol_sensitivity(
-                case, args.parameters_varied, args.spread, args.samples, args.seed, dists, executor=executor, **common
-            )
+    specs = {spec.TABLE: flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec)}
+    case = _case(args, args.model[0], **specs)
+    runs = Path(args.out).with_name(Path(args.out).name + "-runs")  # beside --out: the report folder is swapped in
+    options = {k: getattr(args, k) for k in ("spread", "samples", "distributions", "keep_identities", "fixed_gains")}
+    with executor_for(args.workers) as executor:
+        result = run_sensitivity(
+            case,
+            args.method,
+            args.time_domain,
+            args.parameters_varied,
+            runs=runs,
+            resume=args.resume,
+            seed=args.run_seed,
+            executor=executor,
+            **options,
+        )
     report = write_sensitivity(result, args.out, args.overwrite, args.command_line, args.figures)
     top = result.largest("body_acc 50-500", 3)
     print(f"body_acc 50-500 is driven most by {', '.join(f'{p} ({v:+.3g})' for p, v in top)}; report: {report}")

@@ -512,7 +512,6 @@ def _sensitivity_flags(p) -> None:
         help="Sobol: uniform within +-spread of each value (default: 20%%)",
     )
     p.add_argument("--samples", type=int, default=1024, metavar="N", help="Sobol base samples, a power of two")
-    p.add_argument("--seed", type=int, default=1, help="Sobol sample seed (default: 1)")
     p.add_argument(
         "--parameters-varied",
         type=_names,
@@ -528,6 +527,15 @@ def _sensitivity_flags(p) -> None:
     )
     p.add_argument("--keep-identities", action="store_true", help="re-derive the dependent values per point")
     p.add_argument("--fixed-gains", action="store_true", help="keep the nominal LQR gains (default: redesigned)")
+    p.add_argument(
+        "--time-domain",
+        action="store_true",
+        help="local, from the sampled-loop simulation (needed for MPC and semi-active; records per run, "
+        "same road seed on both sides); --resume finishes an interrupted one",
+    )
+    p.add_argument("--resume", action="store_true", help="with --time-domain: run only the missing runs")
+    add_spec(p, LoopSettings, ["control_rate_hz"])
+    add_spec(p, RunSpec, ["duration_s", "seed"], duration_s=60.0)
     workers(p)
 
 

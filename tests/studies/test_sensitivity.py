@@ -169,3 +169,23 @@ def test_the_cli_writes_the_report(tmp_path, capsys):
         == 2
     )
     assert main(["sensitivity", "--model", "lfm", "--spread", "150%", "--out", str(tmp_path / "y")]) == 2
+
+
+def test_the_sampled_loop_sensitivity_uses_common_random_numbers_and_resumes(tmp_path):
+    """Semi-active: the damper's own parameter is excluded; with the same road on both sides a 5 % step gives
+    the hub mass's elasticity of the 50-500 Hz body acceleration with the sign and size of the exact passive
+    one; a second call with resume runs nothing and gives the same numbers."""
+    from quartercar.specs import RunSpec, SemiActiveSpec
+    from quartercar.studies.sensitivity import run_sensitivity
+
+    case = Case("hfm-rb", controller=SemiActiveSpec(), run=RunSpec(10.0, 2.0, 3))
+    with pytest.raises(InputError, match="does not use strut_damping"):
+        run_sensitivity(case, varied=["strut_damping"], runs=tmp_path / "r0")
+    first = case.sensitivity(varied=["hub_mass"], runs=tmp_path / "runs")
+    again = case.sensitivity(varied=["hub_mass"], runs=tmp_path / "runs", resume=True)
+    assert first.values == again.values and first.settings["runs"] == 3
+    exact = local_sensitivity(Case("hfm-rb"), ["hub_mass"]).values["body_acc 50-500"]["hub_mass"]
+    timed = first.values["body_acc 50-500"]["hub_mass"]
+    assert np.sign(timed) == np.sign(exact) and abs(timed - exact) < 0.3
+    with pytest.raises(InputError, match="Sobol needs an LTI case"):
+        run_sensitivity(case, "sobol", runs=tmp_path / "r1")

@@ -76,7 +76,13 @@ def write_sensitivity(
     road = s["road"]
     doc.paragraph(
         f"{_WHAT[result.method].capitalize()} of each metric (columns) with respect to each parameter (rows); {moves}; "
-        f"LQR gains {s['gains']}. Road {road['label']} at {road['speed_mps']:g} m/s; exact analytic statistics."
+        f"LQR gains {s['gains']}. Road {road['label']} at {road['speed_mps']:g} m/s; "
+        + (
+            f"{s['method']}, {s['runs']} runs of {s['duration_s']:g} s on the road of seed {s['seed']} "
+            f"(common random numbers), step {s['step']:g}."
+            if "method" in s
+            else "exact analytic statistics."
+        )
     )
     doc.table(result.frame(), f"sensitivity_{result.method}.csv")
     if result.method == "sobol":

@@ -33,6 +33,8 @@ from ..parameters import SYMBOLS, ParameterSet
 from ..statespace import closed_loop
 
 __all__ = [
+    "run_sensitivity",
+    "time_sensitivity",
     "STEP",
     "METRICS",
     "used_parameters",
@@ -139,6 +141,10 @@ class SensitivityResult:
 
 def _check_varied(case: Case, varied: list[str] | None) -> list[str]:
     used = used_parameters(case)
+    if case.kind.semi_active:  # the controllable damper replaces the model's damper
+        from ..models import DAMPERS
+
+        used = [u for u in used if u != DAMPERS[case.model][1]]
     if varied is None:
         return used
     for name in varied:
@@ -408,3 +414,113 @@ def sobol_sensitivity(
         nominal,
         settings,
     )
+
+
+# -- the sampled loop, through the sweep machinery --------------------------------------------------------------
+#: Relative step of the time-domain differences: large enough to stand above what is left of the
+#: estimator's scatter once both sides share the road (common random numbers), small enough to stay local.
+TIME_STEP = 0.05
+
+
+def time_sensitivity(
+    case: Case,
+    out: str | Path,
+    varied: list[str] | None = None,
+    step: float = TIME_STEP,
+    keep_identities: bool = False,
+    executor=None,
+    resume: bool = False,
+) -> SensitivityResult:
+    """Local elasticities from the sampled-data simulation (MPC, semi-active, or any case's sampled loop).
+
+    Each parameter is moved by ``+-step`` (relative; a forward step at 0); every run is a sweep case on the
+    same road seed as the nominal one (common random numbers), with its record in ``out/cases`` so that an
+    interrupted study resumes (``resume``) on the pool or Dask ``executor``.
+    """
+    from .sweep import Sweep, run_sweep
+
+    names = _check_varied(case, varied)
+    p = case.parameters
+    points: list[tuple] = [({"nominal": 0.0}, case.run.seed, case)]
+    for name in names:
+        value = getattr(p, name)
+        for sign in (+1, -1) if value > 0 else (+1,):
+            changed = value * (1 + sign * step) if value > 0 else _ABSOLUTE_STEP.get(SYMBOLS[name][1], 1e-3)
+            points.append(
+                (
+                    {f"model.parameters.{name}": changed},
+                    case.run.seed,
+                    case.replace(parameters=_perturbed(p, name, changed, keep_identities)),
+                )
+            )
+    sweep = Sweep(case, (), tuple(points), f"sensitivity of {case.model}")
+    table = run_sweep(sweep, out, executor, resume=resume)
+    failed = table[table["status"] != "ok"]
+    if len(failed):
+        raise InputError(f"{len(failed)} of {len(table)} runs failed: {failed['error'].iloc[0]}")
+    rows = [table.iloc[i] for i in range(len(table))]
+    nominal = {m: float(rows[0][m]) for m in METRICS if m in table.columns and np.isfinite(rows[0][m])}
+    values: dict = {m: {} for m in nominal}
+    kind, index = {}, 1
+    for name in names:
+        value = getattr(p, name)
+        if value > 0:
+            up, down = rows[index], rows[index + 1]
+            index += 2
+            scale = math.log1p(step) - math.log1p(-step)
+            for m in nominal:
+                values[m][name] = (math.log(up[m]) - math.log(down[m])) / scale if up[m] > 0 and down[m] > 0 else 0.0
+            kind[name] = "elasticity"
+        else:
+            up, index = rows[index], index + 1
+            h = _ABSOLUTE_STEP.get(SYMBOLS[name][1], 1e-3)
+            for m in nominal:
+                values[m][name] = (up[m] - nominal[m]) / h
+            kind[name] = "absolute"
+    settings = {
+        "model": case.model,
+        "parameters": p.name,
+        "controller": case.controller.kind,
+        "actuator": case.actuator.kind,
+        "road": case.roughness.to_dict(),
+        "step": step,
+        "keep_identities": keep_identities,
+        "gains": "redesigned per point",
+        "method": "time (sampled loop)",
+        "seed": case.run.seed,
+        "duration_s": case.run.duration_s,
+        "runs": len(table),
+    }
+    return SensitivityResult("local", names, list(nominal), values, kind, nominal=nominal, settings=settings)
+
+
+def run_sensitivity(
+    case: Case,
+    method: str = "local",
+    time_domain: bool = False,
+    varied: list[str] | None = None,
+    *,
+    runs: str | Path | None = None,
+    resume: bool = False,
+    spread: float = 0.2,
+    samples: int = 1024,
+    seed: int = 1,
+    distributions: str | Path | dict | None = None,
+    keep_identities: bool = False,
+    fixed_gains: bool = False,
+    executor=None,
+) -> SensitivityResult:
+    """One entry for every sensitivity study: ``method`` "local" or "sobol" on the exact statistics, or
+    ``time_domain`` (and every case without an LTI form) local from the sampled loop, its runs in ``runs``."""
+    if method not in ("local", "sobol"):
+        raise unknown_name_error("sensitivity method", str(method), ("local", "sobol"))
+    if time_domain or not case.is_lti:
+        if method == "sobol":
+            raise InputError("the sampled-loop sensitivity is local (--method local); Sobol needs an LTI case")
+        if runs is None:
+            raise InputError("a sampled-loop sensitivity needs a folder for its runs")
+        return time_sensitivity(case, runs, varied, keep_identities=keep_identities, executor=executor, resume=resume)
+    if method == "local":
+        return local_sensitivity(case, varied, keep_identities, fixed_gains)
+    dists = load_distributions(distributions) if isinstance(distributions, (str, Path)) else distributions
+    return sobol_sensitivity(case, varied, spread, samples, seed, dists, keep_identities, fixed_gains, executor)
