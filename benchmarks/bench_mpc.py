@@ -15,6 +15,8 @@ from __future__ import annotations
 import sys
 import time
 
+import numpy as np
+
 from quartercar import build_model
 from quartercar.actuators import with_first_order_lag
 from quartercar.control import StateFeedbackController, design_lqr
@@ -35,27 +37,28 @@ def main(quick: bool = False):
     simulate_loop(plant, lqr, road, loop)
     t_lqr = time.perf_counter() - start
     print(f"{duration:g} s at 1 kHz ({int(duration * 1000)} periods); compiled LQR loop {t_lqr * 1e3:.0f} ms")
-    print(
-        f"{'case':24s} {'run [s]':>8s} {'vs LQR':>8s} {'QPs':>7s} {'p50 [us]':>9s} {'p99 [us]':>9s} "
-        f"{'max [us]':>9s} {'iter p50':>8s} {'fail':>5s}"
-    )
+    print(f"{'case':34s} {'run [s]':>8s} {'vs LQR':>8s} {'QPs':>7s} {'fail':>5s}")
+    runs = {}
+    simulate_loop(plant, MpcController(force_limit_n=200.0), road, loop)  # compile the loop (cached on disk after)
     for label, options in (
-        ("default (1500 N)", {}),
-        ("bound active (200 N)", {"force_limit_n": 200.0}),
-        ("OSQP every period", {"shortcut": False}),
+        ("default (1500 N), compiled", {}),
+        ("bound active (200 N), compiled", {"force_limit_n": 200.0}),
+        ("bound active (200 N), OSQP", {"force_limit_n": 200.0, "compiled": False}),
     ):
         mpc = MpcController(**options)
         start = time.perf_counter()
-        simulate_loop(plant, mpc, road, loop)
+        runs[label] = simulate_loop(plant, mpc, road, loop)
         elapsed = time.perf_counter() - start
         s = mpc.stats.summary(1e-3)
-        solves = s["qp_solves"]
-        fmt = (lambda key: f"{s[key] * 1e6:9.0f}") if solves else (lambda key: f"{'-':>9s}")
-        print(
-            f"{label:24s} {elapsed:8.2f} {elapsed / t_lqr:7.0f}x {solves:7d} {fmt('solve_time_p50_s')} "
-            f"{fmt('solve_time_p99_s')} {fmt('solve_time_max_s')} "
-            f"{s.get('iterations_p50', 0):8.0f} {s['failures']:5d}"
-        )
+        runs[label + " time"] = elapsed
+        print(f"{label:34s} {elapsed:8.2f} {elapsed / t_lqr:7.0f}x {s['qp_solves']:7d} {s['failures']:5d}")
+    fast, slow = runs["bound active (200 N), compiled time"], runs["bound active (200 N), OSQP time"]
+    force = runs["bound active (200 N), compiled"].signals["force"], runs["bound active (200 N), OSQP"].signals["force"]
+    print(
+        f"200 N case: compiled {fast:.2f} s against OSQP from Python {slow:.2f} s (ratio {slow / fast:.1f}x; "
+        f"target < 4 s per 100 s); force RMS {np.sqrt(np.mean(force[0] ** 2)):.2f} N against "
+        f"{np.sqrt(np.mean(force[1] ** 2)):.2f} N (trajectories drift apart at the solvers' tolerance)"
+    )
 
 
 if __name__ == "__main__":

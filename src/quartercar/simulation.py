@@ -549,6 +549,8 @@ def simulate_loop(
     controller.reset(plant, period)
     if callable(getattr(controller, "set_road", None)):
         controller.set_road(road, loop.plant_step_s)  # controllers with road preview
+    compiled = getattr(controller, "run_compiled", None)
+    loop_result = compiled(lifted, road_force, limits) if callable(compiled) else None
     gain = controller.linear_gain() if callable(getattr(controller, "linear_gain", None)) else None
     if gain is not None:
         gain = np.asarray(gain, dtype=float)
@@ -573,6 +575,10 @@ def simulate_loop(
         )
         if not np.all(np.isfinite(X)) or np.abs(X).max() > 1e12:
             raise InputError("the closed loop diverged (saturated loop with unstable linear part)")
+    elif loop_result is not None:  # the controller runs the whole loop compiled (the bounded MPC)
+        X, U = loop_result
+        if not np.all(np.isfinite(X)) or np.abs(X).max() > 1e12:
+            raise InputError("the closed loop diverged")
     else:
         X, U = _recursion_python(lifted, road_force, controller, limits, period, progress)
     del road_force  # control-rate data no longer needed: keep the peak memory near the outputs

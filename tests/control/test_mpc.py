@@ -3,6 +3,8 @@ failures handled, preview useful."""
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from quartercar import InputError, StateFeedback, build_model
 from quartercar.actuators import with_first_order_lag
@@ -87,3 +89,62 @@ def test_bad_options():
         MpcController(fallback="holds")
     with pytest.raises(InputError, match="force_limit_n must be > 0"):
         MpcController(force_limit_n=-1)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), n=st.integers(1, 20), scale=st.floats(0.1, 50.0))
+def test_the_box_qp_meets_the_kkt_conditions(seed, n, scale):
+    """For any positive definite H and any f: free variables have zero gradient, a variable at its upper
+    bound a gradient <= 0, at its lower bound >= 0 (to 1e-8 of the data's scale)."""
+    from quartercar.control.boxqp import box_qp
+
+    rng = np.random.default_rng(seed)
+    a = rng.standard_normal((n, n))
+    H = a @ a.T + 0.1 * np.eye(n)
+    f = scale * rng.standard_normal(n)
+    v, _, status = box_qp(H, f)
+    assert status == 0 and np.all(np.abs(v) <= 1.0)
+    g = H @ v + f
+    tol = 1e-8 * (np.abs(H).max() + np.abs(f).max())
+    free = np.abs(v) < 1.0
+    assert np.all(np.abs(g[free]) <= tol)
+    assert np.all(g[v >= 1.0] <= tol) and np.all(g[v <= -1.0] >= -tol)
+
+
+def test_the_compiled_qp_equals_osqp_qp_by_qp():
+    """The same QPs (states of a bounded run, 200 N) solved by the compiled active set and by OSQP give the same
+    first command to OSQP's tolerance. OSQP stops on residuals (eps 1e-9 here), which leaves ~1e-7 in the scaled
+    variable on these QPs (100x less than at eps 1e-6: the error is OSQP's, the active set is exact to rounding),
+    so the commands agree to 1e-4 N of the 200 N bound."""
+    from quartercar.control.boxqp import box_qp
+
+    mpc = MpcController(force_limit_n=200.0, shortcut=False, eps=1e-9)
+    simulate_loop(PLANT, mpc, ROAD, LoopSettings(1000.0), ["force"])
+    assert mpc.stats.summary(1e-3)["solver"] == "compiled active set"
+    checked = 0
+    for x in _states():
+        f = mpc.G @ x
+        if np.all(np.abs(mpc._unconstrained @ f) <= 1.0):
+            continue  # the bound does not act: nothing to compare
+        v, _, status = box_qp(mpc.H, f)
+        mpc._solver.update(q=f)
+        osqp = mpc._solver.solve(raise_error=False).x
+        assert status == 0 and abs(v[0] - np.clip(osqp[0], -1, 1)) * 200.0 < 1e-4
+        checked += 1
+    assert checked >= 20
+
+
+def _states(count=200):
+    """Plant states at the control instants of the bounded case (the Python loop records them)."""
+    mpc = MpcController(force_limit_n=200.0, compiled=False)
+    seen = []
+    original = mpc.command
+
+    def record(t, x):
+        if len(seen) < count:
+            seen.append(x.copy())
+        return original(t, x)
+
+    mpc.command = record
+    simulate_loop(PLANT, mpc, ROAD, LoopSettings(1000.0), ["force"])
+    return seen

@@ -57,15 +57,27 @@ class SolveStatistics:
     iterations: list = field(default_factory=list)
     shortcut_periods: int = 0
     failures: list = field(default_factory=list)
+    compiled_time_s: float = 0.0
+    compiled_solves: int = 0
+    compiled_iterations: int = 0
 
     def summary(self, period_s: float) -> dict:
         t = np.asarray(self.solve_time_s)
-        out = {
-            "qp_solves": int(t.size),
+        out: dict = {
+            "qp_solves": int(t.size) + self.compiled_solves,
             "shortcut_periods": self.shortcut_periods,
             "failures": len(self.failures),
             "control_period_s": period_s,
         }
+        if self.compiled_time_s:
+            out.update(
+                {
+                    "solver": "compiled active set",
+                    "loop_time_s": self.compiled_time_s,
+                    "iterations_mean": self.compiled_iterations / max(self.compiled_solves, 1),
+                }
+            )
+            return out
         if t.size:
             out.update(
                 {
@@ -97,6 +109,9 @@ class MpcController:
         Skip the solver when the unconstrained optimum meets the bound (exact; see module notes).
     eps : float
         OSQP absolute and relative tolerance (on the scaled variable).
+    compiled : bool
+        Run the whole loop compiled with the exact active-set box QP (:mod:`quartercar.control.boxqp`;
+        default); False: OSQP called from Python each period (a road preview always takes this path).
     """
 
     name = "mpc"
@@ -110,6 +125,7 @@ class MpcController:
         fallback: str = "lqr",
         shortcut: bool = True,
         eps: float = 1e-6,
+        compiled: bool = True,
     ):
         if isinstance(horizon, bool) or not isinstance(horizon, (int, np.integer)) or horizon < 1:
             raise InputError(f"MPC horizon must be a whole number of periods >= 1, got {horizon!r}")
@@ -118,7 +134,7 @@ class MpcController:
         self.weights, self.horizon = weights, int(horizon)
         self.force_limit = check_finite_number(force_limit_n, "force_limit_n", strictly_positive=True)
         self.preview_s = check_finite_number(preview_s, "preview_s", minimum=0.0)
-        self.fallback, self.shortcut, self.eps = fallback, shortcut, eps
+        self.fallback, self.shortcut, self.eps, self.compiled = fallback, shortcut, eps, compiled
         self.stats = SolveStatistics()
         self._road_force = None
 
@@ -215,6 +231,41 @@ class MpcController:
             for j in range(i):
                 W[:, j * n : (j + 1) * n] += row @ Sx[i - 1 - j]
         return W * self.force_limit
+
+    def run_compiled(self, lifted, road_force: np.ndarray, limits):
+        """The whole closed loop compiled (:mod:`quartercar.control.boxqp`): ``(X, U)``, or None with a road
+        preview (the Python path then runs). Records the counts in :attr:`stats`."""
+        if self._road_force is not None or not self.compiled:
+            return None
+        from .boxqp import mpc_loop
+
+        start = time.perf_counter()
+        X, U, counts = mpc_loop(
+            lifted.phi_period,
+            lifted.g_old,
+            lifted.g_new,
+            road_force,
+            lifted.delay_periods,
+            self.G,
+            self.H,
+            self._unconstrained,
+            self.lqr_gain,
+            self.force_limit,
+            self.shortcut,
+            self.fallback == "hold",
+            200,
+            1e-10,
+            limits.force_limit_n or 0.0,
+            (limits.rate_limit_n_per_s or 0.0) * self.period,
+        )
+        self.stats = SolveStatistics(
+            shortcut_periods=int(counts[2]),
+            compiled_time_s=time.perf_counter() - start,
+            compiled_solves=int(counts[0]),
+            compiled_iterations=int(counts[1]),
+        )
+        self.stats.failures = [(float("nan"), "not converged")] * int(counts[3])
+        return X, U
 
     # -- control ---------------------------------------------------------------------------------
     def command(self, time_s: float, state: np.ndarray) -> float:

@@ -167,7 +167,12 @@ def write_study(
             f"{m['shortcut_periods']} periods whose unconstrained optimum met the bound (exact, no solve needed); "
             f"{m['failures']} solver failures."
         )
-        if m["qp_solves"]:
+        if m.get("solver") == "compiled active set":
+            text += (
+                f" The loop, QPs included, ran compiled in {m['loop_time_s']:.2f} s (compiled active-set solver, "
+                f"{m['iterations_mean']:.1f} iterations per QP on average)."
+            )
+        elif m["qp_solves"]:
             text += (
                 f" Solve time p50 {m['solve_time_p50_s'] * 1e6:.0f} us, p99 {m['solve_time_p99_s'] * 1e6:.0f} us,"
                 f" max {m['solve_time_max_s'] * 1e6:.0f} us against the {m['control_period_s'] * 1e3:g} ms period."
