@@ -48,6 +48,31 @@ def per_step_loop(plant, gain, w, N):
     return y
 
 
+def per_step_with_road(plant, gain, roughness, n, seed, N):
+    """The plain baseline of a whole run: the road drawn by its recursion and the plant stepped, per step."""
+    phi, gamma = discretize(plant.A, np.column_stack([plant.B_u, plant.B_w]), 1e-4)
+    gu, gw = gamma[:, 0], gamma[:, 1]
+    idx = [plant.output_names.index(o) for o in OUTPUTS]
+    C, Du, Dw = plant.C[idx], plant.D_u[idx], plant.D_w[idx]
+    e = np.random.default_rng(seed).standard_normal(n + 1)
+    w0, beta2 = roughness.cutoff_rad_s, roughness.velocity_psd / 2.0
+    a = np.exp(-w0 * 1e-4)
+    s = np.sqrt(beta2 * (1 - a * a) / (2 * w0))
+    z = e[0] * np.sqrt(beta2 / (2 * w0))
+    x = np.zeros(plant.n_states)
+    y = np.empty((len(idx), n))
+    u = 0.0
+    for j in range(n):
+        z_next = a * z + s * e[j + 1]
+        w = (z_next - z) / 1e-4
+        z = z_next
+        if j % N == 0:
+            u = -gain @ x
+        y[:, j] = C @ x + Du * u + Dw * w
+        x = phi @ x + gu * u + gw * w
+    return y
+
+
 def main(quick: bool = False):
     duration = 10.0 if quick else 100.0
     n = int(duration / 1e-4)
@@ -71,6 +96,14 @@ def main(quick: bool = False):
     reference = per_step_loop(plant, gain, road.velocity[:20_000], loop.steps_per_period)
     check = simulate_loop(plant, controller, type(road)(road.velocity[:20_000], 1e-4, {}), loop, OUTPUTS)
     err = max(np.abs(check.signals[o] - reference[i]).max() / np.abs(reference[i]).max() for i, o in enumerate(OUTPUTS))
+
+    from quartercar import Case
+    from quartercar.specs import ActuatorSpec, LqrSpec, RunSpec
+
+    case = Case("hfm-rb", actuator=ActuatorSpec("first-order"), controller=LqrSpec(), run=RunSpec(duration, 2.0, 1))
+    case.simulate()
+    t_case = best_of(lambda: case.simulate(), 3)
+    t_road_loop = best_of(lambda: per_step_with_road(plant, gain, case.roughness, n, 1, loop.steps_per_period), 1)
 
     result = simulate_loop(plant, controller, road, loop, OUTPUTS)
     t_metrics = best_of(lambda: time_domain_statistics(result), 5)
@@ -98,6 +131,10 @@ def main(quick: bool = False):
         f"{t_dlsim / t_passive:.1f}x (vs passive engine)"
     )
     print(f"engine vs per-step loop: max relative difference {err:.1e} (first 2 s)")
+    print(
+        f"whole case.simulate(), road included   {t_case * 1e3:9.1f} ms; per-step loop drawing its road "
+        f"{t_road_loop * 1e3:9.1f} ms: ratio {t_road_loop / t_case:5.0f}x (target >= 150x)"
+    )
     print(
         f"band metrics of {result.steady('body_acc').size} samples x 3 signals: {t_metrics * 1e3:.1f} ms "
         f"({t_metrics / 3 * 1e3:.1f} ms per signal); scipy.signal.welch baseline {t_scipy_metrics * 1e3:.1f} ms "
