@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
-
+from .._lazy import lazy_attributes
 from ..evaluation import BAND_INDICATORS, BANDS, BandStatistics
 
 _LAZY = {
@@ -23,8 +21,4 @@ _LAZY = {
 
 __all__ = [*_LAZY, "BANDS", "BAND_INDICATORS", "BandStatistics"]
 
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_attributes(__name__, _LAZY)

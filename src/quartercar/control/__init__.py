@@ -5,9 +5,7 @@ Imported lazily: ``from quartercar.control import register`` does not load numpy
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
-
+from .._lazy import lazy_attributes
 from .registry import ControllerKind, get_kind, kind_names, register, unregister
 
 _LAZY = {
@@ -25,8 +23,4 @@ _LAZY = {
 
 __all__ = ["ControllerKind", "register", "unregister", "get_kind", "kind_names", *_LAZY]
 
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_attributes(__name__, _LAZY)

@@ -593,6 +593,15 @@ def verdict(claim: Claim, value) -> tuple[str, float]:
     return _qualitative(claim, value)
 
 
+def _by_checks(checks: list) -> tuple[str, float]:
+    """All the claim's parts hold: reproduced; none: contradicted; some: differs (partly)."""
+    if all(checks):
+        return "reproduced", 0.0
+    if not any(checks):
+        return "contradicted", float(len(checks))
+    return "differs (partly)", float(len(checks) - sum(checks))
+
+
 def _qualitative(claim: Claim, value) -> tuple[str, float]:
     if claim.id == "active-ad1":
         raised = [b for b, c in value.items() if c > 0]
@@ -603,26 +612,14 @@ def _qualitative(claim: Claim, value) -> tuple[str, float]:
     if claim.id == "effort-order":
         j = value
         checks = [j["A-HFM-RT"] > j["A-LFM"], j["A-HFM-RB"] > j["A-HFM-RT"], j["A-HFM-RB-AD1"] < j["A-HFM-RB"]]
-        return (
-            ("reproduced", 0.0)
-            if all(checks)
-            else ("contradicted", 3.0)
-            if not any(checks)
-            else ("differs (partly)", float(3 - sum(checks)))
-        )
+        return _by_checks(checks)
     if claim.id == "mpc-vs-lqr":
         v = value
         better = v["body_acc 0-20"]["MPC"] < v["body_acc 0-20"]["LQR"]
         stronger = v["force_rms"]["MPC"] > v["force_rms"]["LQR"]
         similar = all(abs(v[k]["MPC"] / v[k]["LQR"] - 1) <= 0.2 for k in ("body_acc 20-50", "body_acc 50-500"))
         checks = [better, stronger, similar]
-        return (
-            ("reproduced", 0.0)
-            if all(checks)
-            else ("contradicted", 3.0)
-            if not any(checks)
-            else ("differs (partly)", float(3 - sum(checks)))
-        )
+        return _by_checks(checks)
     if claim.id == "rate-100hz":
         near = abs(value["largest_hz"] - value["ring_hz"]) <= 0.1 * value["ring_hz"]
         lines = value["peaks_above_100"] > 0 and value["matched_above_100"] >= 0.8 * value["peaks_above_100"]

@@ -458,25 +458,16 @@ def time_sensitivity(
     failed = table[table["status"] != "ok"]
     if len(failed):
         raise InputError(f"{len(failed)} of {len(table)} runs failed: {failed['error'].iloc[0]}")
-    rows = [table.iloc[i] for i in range(len(table))]
-    nominal = {m: float(rows[0][m]) for m in METRICS if m in table.columns and np.isfinite(rows[0][m])}
+    rows = iter(table.iloc[i] for i in range(1, len(table)))
+    nominal = {m: float(table.iloc[0][m]) for m in METRICS if m in table.columns and np.isfinite(table.iloc[0][m])}
     values: dict = {m: {} for m in nominal}
-    kind, index = {}, 1
-    for name in names:
-        value = getattr(p, name)
-        if value > 0:
-            up, down = rows[index], rows[index + 1]
-            index += 2
-            scale = math.log1p(step) - math.log1p(-step)
-            for m in nominal:
-                values[m][name] = (math.log(up[m]) - math.log(down[m])) / scale if up[m] > 0 and down[m] > 0 else 0.0
-            kind[name] = "elasticity"
-        else:
-            up, index = rows[index], index + 1
-            h = _ABSOLUTE_STEP.get(SYMBOLS[name][1], 1e-3)
-            for m in nominal:
-                values[m][name] = (up[m] - nominal[m]) / h
-            kind[name] = "absolute"
+    kind = {}
+    for name in names:  # the runs come in the order they were made: +step then -step (one forward step at 0)
+        kind[name], row = elasticity(
+            lambda _value: next(rows), getattr(p, name), nominal, step, _ABSOLUTE_STEP.get(SYMBOLS[name][1], 1e-3)
+        )
+        for m in nominal:
+            values[m][name] = row[m]
     settings = {
         "model": case.model,
         "parameters": p.name,
