@@ -396,13 +396,17 @@ def _reconstruct(lifted: list, active: np.ndarray, X, u_old, u_new, segments, n_
         for index, m in enumerate(lifted)
     ]
     signals = {}
+    scratch = np.empty((min(rows, K), N))
     for j, name in enumerate(outputs):
         block = np.empty((K, N))  # this allocation is the output signal itself
-        if len(lifted) == 1:
+        if len(lifted) == 1:  # products written in place: no temporary of the signal's size
             state_map, road_map, _ = maps[0]
-            block[:] = sampled @ state_map[:, j, :].T
+            np.matmul(sampled, np.ascontiguousarray(state_map[:, j, :].T), out=block)
+            road_j = np.ascontiguousarray(road_map[:, j, :].T)
             for a in range(0, K, rows):
-                block[a : a + rows] += segments[a : a + rows] @ road_map[:, j, :].T
+                b = min(a + rows, K)
+                np.matmul(segments[a:b], road_j, out=scratch[: b - a])
+                block[a:b] += scratch[: b - a]
         else:
             for state_map, road_map, periods in maps:
                 if periods.size:
