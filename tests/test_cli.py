@@ -195,7 +195,7 @@ def test_simulate_writes_outputs(capsys, tmp_path):
     import numpy as np
 
     with np.load(out / "signals.npz") as data:  # closed here: an unclosed file warns at collection
-        assert set(data.files) == {"time_s", "body_acc", "susp_defl", "tire_load", "force"}
+        assert set(data.files) == {"time_s", "body_acc", "susp_defl", "tire_load", "force", "wheel_acc"}
         assert data["force"].size == 60_000
     metrics = json.loads((out / "metrics.json").read_text())
     assert {"bands", "force_rms", "J_u", "force_peak", "settings"} <= set(metrics)

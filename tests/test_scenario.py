@@ -37,7 +37,13 @@ seed = 1
     scenario = load_scenario(path)
     assert scenario.loop.steps_per_period == 10 and scenario.roughness.gd_n0 == pytest.approx(256e-6)
     result = simulate(scenario)
-    assert result.n_samples == 40_000 and set(result.signals) == {"body_acc", "susp_defl", "tire_load", "force"}
+    assert result.n_samples == 40_000 and set(result.signals) == {
+        "body_acc",
+        "susp_defl",
+        "tire_load",
+        "force",
+        "wheel_acc",
+    }
     again = simulate(path)
     assert np.array_equal(result.signals["force"], again.signals["force"])
     assert result.settings["model"]["parameters"]["name"] == "c-class"

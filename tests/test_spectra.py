@@ -90,3 +90,32 @@ def test_errors(rng):
         welch_psd({"x": np.r_[rng.standard_normal(100), np.nan]}, FS)
     with pytest.raises(InputError, match="too short"):
         welch_psd({"x": np.zeros(8)}, FS)
+
+
+def test_coherence_is_one_for_a_linear_path_and_low_for_independent_signals():
+    """A linear filter of one input gives MSC 1 (to the estimator); two independent records give about the
+    stated bias floor 1/n_d."""
+    from scipy.signal import lfilter
+
+    from quartercar.spectra import band_coherence
+
+    x = np.random.default_rng(4).standard_normal(200_000)
+    y = lfilter([0.2, 0.3], [1.0, -0.5], x)
+    bands = {"20-50": (20.0, 50.0), "50-500": (50.0, 500.0)}
+    same, info = band_coherence(x, y, FS, bands)
+    assert min(same.values()) > 0.999
+    other = np.random.default_rng(5).standard_normal(200_000)
+    independent, info = band_coherence(x, other, FS, bands)
+    assert all(v < 3 * info["bias_floor"] for v in independent.values())
+    assert info["bias_floor"] == pytest.approx((1 + 2 * 0.167**2) / info["segments"])
+
+
+def test_the_sampled_loop_lowers_the_wheel_to_body_coherence():
+    """Passive: an LTI path from the road, coherence ~1; LQR at 100 Hz with held commands: lower above 50 Hz."""
+    from quartercar import Case
+    from quartercar.specs import LoopSettings, LqrSpec, RunSpec
+
+    passive = Case("hfm-rb", run=RunSpec(20.0)).bands("time").extra
+    held = Case("hfm-rb", controller=LqrSpec(), loop=LoopSettings(100.0), run=RunSpec(20.0)).bands("time").extra
+    assert passive["coherence 50-500"] > 0.99 and passive["coherence 20-50"] > 0.99
+    assert held["coherence 50-500"] < passive["coherence 50-500"] - 0.05

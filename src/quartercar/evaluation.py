@@ -27,6 +27,8 @@ METRIC_NAMES: tuple[str, ...] = (
     "body_acc_wk_rms",
     "damper_force_rms",
     "damper_force_peak",
+    "coherence 20-50",
+    "coherence 50-500",
     "record_s",
     "runtime_s",
 )

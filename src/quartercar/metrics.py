@@ -152,6 +152,13 @@ def time_domain_statistics(
         u = result.steady("force")
         force_rms = float(np.sqrt(np.mean(u**2)))
         extra.update({"J_u": float(np.sum(u**2) / fs), "force_peak": float(np.max(np.abs(u)))})
+    if "wheel_acc" in result.signals and "body_acc" in result.signals:  # what road-noise cancellation relies on
+        from .spectra import band_coherence
+
+        wanted = {b: bands[b] for b in ("20-50", "50-500") if b in bands and bands[b][1] <= fs / 2}
+        means, info = band_coherence(result.steady("wheel_acc"), result.steady("body_acc"), fs, wanted)
+        extra.update({f"coherence {b}": v for b, v in means.items()})
+        extra.update({"coherence_segment_s": info["segment_s"], "coherence_bias_floor": info["bias_floor"]})
     if "damper_force" in result.signals:
         f = result.steady("damper_force")
         extra.update({"damper_force_rms": float(np.sqrt(np.mean(f**2))), "damper_force_peak": float(np.max(np.abs(f)))})

@@ -18,8 +18,8 @@ __all__ = [
 ]
 
 #: Signals recorded by default at the plant rate: for force controllers, and for semi-active dampers.
-DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force")
-DAMPER_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel")
+DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force", "wheel_acc")
+DAMPER_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel", "wheel_acc")
 
 #: name -> (unit, meaning)
 OUTPUTS: dict[str, tuple[str, str]] = {
@@ -48,6 +48,8 @@ METRIC_UNITS = {
     "damper_force_peak": "N",
     "record_s": "s",
     "runtime_s": "s",
+    "coherence 20-50": "-",
+    "coherence 50-500": "-",
 }
 
 

@@ -398,8 +398,8 @@ class RunSpec(Spec):
     outputs: tuple | None = option(
         None,
         "",
-        "outputs recorded at the plant rate (default: body_acc, susp_defl, "
-        "tire_load and force, or the damper's force and velocity)",
+        "outputs recorded at the plant rate (default: body_acc, susp_defl, tire_load, force and wheel_acc; "
+        "the damper's force and velocity instead of force for semi-active kinds)",
     )
 
     def __post_init__(self) -> None:

@@ -26,6 +26,8 @@ import numpy as np
 from .errors import InputError, check_finite_number
 
 __all__ = [
+    "COHERENCE_SEGMENT_S",
+    "band_coherence",
     "DEFAULT_SEGMENT_S",
     "Spectrum",
     "segment_samples",
@@ -118,6 +120,37 @@ def welch_psd(signals: dict, sample_rate_hz: float, segment_s: float = DEFAULT_S
         psd[:, -1] /= 2.0  # the Nyquist bin is not doubled
     f = np.fft.rfftfreq(nperseg, 1.0 / sample_rate_hz)
     return Spectrum(f, {n: psd[i] for i, n in enumerate(names)}, nperseg / sample_rate_hz)
+
+
+#: Welch segment of the coherence estimate [s]: 1 Hz bins, many averages (a low bias floor).
+COHERENCE_SEGMENT_S = 1.0
+
+
+def band_coherence(
+    x: np.ndarray, y: np.ndarray, sample_rate_hz: float, bands: dict, segment_s: float = COHERENCE_SEGMENT_S
+) -> tuple[dict, dict]:
+    """The magnitude-squared coherence of ``x`` and ``y`` averaged over each band, and how it was estimated.
+
+    ``C(f) = |G_xy|^2 / (G_xx G_yy)`` from Welch estimates (:func:`scipy.signal.coherence`, Hann, 50 %
+    overlap). A linear time-invariant path from one input gives exactly 1; sampling, noise and switching
+    lower it. With ``K`` overlapping segments the estimate of two independent signals is not 0 but about
+    ``1 / n_d``, ``n_d = K / (1 + 2 x 0.167^2)`` independent averages: the bias floor returned in ``info``.
+    """
+    from scipy.signal import coherence
+
+    nperseg = segment_samples(segment_s, sample_rate_hz, len(x))
+    f, c = coherence(x, y, fs=sample_rate_hz, window="hann", nperseg=nperseg, noverlap=nperseg // 2)
+    means = {}
+    for band, (f1, f2) in bands.items():
+        sel = (f >= f1) & (f <= f2) & (f > 0)
+        means[band] = float(np.mean(c[sel])) if sel.any() else float("nan")
+    segments = max(2 * (len(x) // nperseg) - 1, 1)
+    info = {
+        "segment_s": nperseg / sample_rate_hz,
+        "segments": segments,
+        "bias_floor": float((1 + 2 * 0.167**2) / segments),
+    }
+    return means, info
 
 
 def band_power(frequency_hz: np.ndarray, psd: np.ndarray, f_low: float, f_high: float) -> float:

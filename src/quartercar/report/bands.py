@@ -7,7 +7,7 @@ from ..outputs import metric_unit
 __all__ = ["band_values", "band_frame", "describe_bands", "bands_document"]
 
 #: Figures reported beside the band indicators.
-EXTRA = ("J_u", "force_peak", "body_acc_wk_rms", "damper_force_rms")
+EXTRA = ("J_u", "force_peak", "body_acc_wk_rms", "damper_force_rms", "coherence 20-50", "coherence 50-500")
 
 
 def band_values(stats) -> dict:

@@ -157,9 +157,16 @@ def write_study(
                 "force_rms_N": stats.force_rms,
                 "force_peak_N": stats.extra.get("force_peak", 0.0),
                 "J_u_N2s": stats.extra.get("J_u", 0.0),
+                **{k: v for k, v in stats.extra.items() if k.startswith("coherence ")},
             }
             for name, stats in result.controllers.items()
         }
+        doc.paragraph(
+            "coherence: the magnitude-squared coherence of wheel and body acceleration averaged over the band, "
+            "what road-noise cancellation relies on (1 for a linear time-invariant path from the one road input; "
+            "the sampled, held force lowers it). Welch, 1 s Hann segments; bias floor for independent signals "
+            f"{next(iter(result.controllers.values())).extra.get('coherence_bias_floor', float('nan')):.3f}."
+        )
         doc.table(pd.DataFrame(rows).T, "controllers_hfm_rb_ad1.csv")
         m = result.mpc_solves
         text = (
