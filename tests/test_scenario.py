@@ -101,7 +101,7 @@ def test_event_and_gd_n0_roads():
             {"controller": {"kind": "mpc", "horizonn": 3}},
             r"unknown key in \[controller\] \(kind 'mpc'\) 'horizonn'.*'horizon'",
         ),
-        ({"controller": {"kind": "lqg"}}, r"unknown controller kind 'lqg'.*did you mean 'lqr'"),
+        ({"controller": {"kind": "lqx"}}, r"unknown controller kind 'lqx'.*did you mean 'lq[rg]'"),
         ({"loop": {"control_rate_hz": 3000}}, r"\[loop\] control period .* nearest valid"),
         ({"loop": {"delay_s": 1.5e-4}}, r"\[loop\] delay tau"),
         ({"run": {"duration_s": 1.0, "transient_s": 2.0}}, "transient_s = 2 must be shorter"),

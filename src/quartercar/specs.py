@@ -29,6 +29,8 @@ __all__ = [
     "RunSpec",
     "LqrWeights",
     "ControllerSpec",
+    "LqgSpec",
+    "SENSORS",
     "WeightedSpec",
     "LqrSpec",
     "MpcSpec",
@@ -532,6 +534,41 @@ class MpcSpec(WeightedSpec):
         self._number("force_limit_n")
         self._number("preview_s", positive=False)
         self._choice("fallback", ("lqr", "hold"))
+
+
+#: The sensors an LQG may use, by name: what each measures (``docs/model.md``, "Sensors and LQG").
+SENSORS = {
+    "body_acc": "sprung-mass accelerometer above the top mount [m/s^2]",
+    "wheel_acc": "hub (wheel-centre) accelerometer [m/s^2]",
+    "susp_defl": "suspension deflection as the model senses it (strut side of the bushing in HFM-RB) [m]",
+    "susp_defl_body": "suspension deflection between body and hub, z_s - z_hub (the body-side placement) [m]",
+    "body_vel": "body velocity [m/s] (an idealisation: no car measures it directly)",
+}
+
+
+@dataclass(frozen=True)
+class LqgSpec(WeightedSpec):
+    """Discrete LQR on a steady-state Kalman estimate from noisy sampled sensors (``docs/model.md``, "Sensors
+    and LQG")."""
+
+    kind: str = "lqg"
+    sensors: tuple = option(("body_acc", "wheel_acc", "susp_defl"), "", f"measured signals, of {', '.join(SENSORS)}")
+    noise_scale: float = option(1.0, "-", "multiplies every sensor's default noise RMS (0: noiseless, ideal)")
+    noise_seed: int = option(2, "", "seed of the measurement noise (independent of the road's)")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        sensors = (self.sensors,) if isinstance(self.sensors, str) else self.sensors
+        if not isinstance(sensors, tuple) or not sensors:
+            raise InputError(f"[controller] sensors needs a list of sensor names, of {', '.join(SENSORS)}")
+        for name in sensors:
+            if name not in SENSORS:
+                raise unknown_name_error("sensor in [controller] sensors", str(name), SENSORS)
+        if len(set(sensors)) != len(sensors):
+            raise InputError(f"[controller] sensors lists a sensor twice: {list(sensors)}")
+        object.__setattr__(self, "sensors", sensors)
+        self._number("noise_scale", positive=False)
+        self._whole("noise_seed", minimum=0)
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import InputError, unknown_name_error
-from ..specs import ControllerSpec, DamperSpec, LqrSpec, MpcSpec, PythonSpec, SemiActiveSpec
+from ..specs import ControllerSpec, DamperSpec, LqgSpec, LqrSpec, MpcSpec, PythonSpec, SemiActiveSpec
 
 __all__ = ["ControllerKind", "register", "unregister", "get_kind", "kind_names", "ENTRY_POINT_GROUP"]
 
@@ -182,6 +182,15 @@ def _mpc(spec, case):
     return MpcController(spec.lqr_weights(), spec.horizon, spec.force_limit_n, spec.preview_s, spec.fallback)
 
 
+def _lqg(spec, case):
+    from ..road import RoadRoughness
+    from .lqg import LqgController
+
+    # An event or profile road has no roughness: the filter then assumes an ISO 8608 class C road.
+    roughness = case.roughness or RoadRoughness.from_class("C", case.road.speed_mps)
+    return LqgController(spec.sensors, roughness.velocity_psd, spec.lqr_weights(), spec.noise_scale, spec.noise_seed)
+
+
 def _damper_law(spec, case):
     from .semiactive import DamperLaw
 
@@ -197,6 +206,7 @@ def _python(spec, case):
 register("passive", _passive, feedback=_no_force, description="no force")
 register("lqr", _lqr, spec=LqrSpec, feedback=_lqr_feedback, description="LQR of the unified objective")
 register("mpc", _mpc, spec=MpcSpec, description="linear MPC with a force bound (OSQP)")
+register("lqg", _lqg, spec=LqgSpec, description="discrete LQR on a Kalman estimate from noisy sampled sensors")
 for _law, _text in (
     ("skyhook", "damper to the sky on the body"),
     ("groundhook", "damper to the ground on the wheel"),

@@ -1,0 +1,151 @@
+"""LQG: the Kalman gain against the Riccati recursion, the process noise against quadrature, the closed
+loop's poles against the separation principle, white innovations of the predicted covariance, noiseless
+LQG close to the discrete LQR, and clear errors."""
+
+import numpy as np
+import pytest
+import scipy.integrate
+import scipy.optimize
+
+from quartercar import Case, InputError, build_model
+from quartercar.control.lqg import (
+    LqgController,
+    check_observable,
+    road_process_noise,
+    sensor_rows,
+)
+from quartercar.road import RoadRoughness, white_velocity_road
+from quartercar.simulation import LoopSettings, simulate_loop
+from quartercar.specs import DEFAULT_WEIGHTS, LqgSpec
+
+ROAD_PSD = RoadRoughness.from_class("C", 20.0).velocity_psd
+SENSORS = ("body_acc", "wheel_acc", "susp_defl")
+
+
+def _designed(model_name, sensors=SENSORS, noise_scale=1.0, period=1e-3):
+    plant = build_model(model_name)
+    controller = LqgController(sensors, ROAD_PSD, DEFAULT_WEIGHTS, noise_scale)
+    controller.reset(plant, period)
+    return plant, controller
+
+
+def test_kalman_gain_is_the_best_stationary_gain(rng):
+    """The error covariance of a gain G solves a Lyapunov equation (no Riccati): at the DARE gain it equals
+    the DARE's covariance, and every other gain gives a larger posterior error (the filter is optimal).
+
+    (The plain Riccati recursion is no practical oracle: its slowest mode, the whole car heaving on the
+    tire, which accelerometers and a deflection sensor see only through the tire spring, needs ~10^6 steps.)
+    """
+    plant, c = _designed("lfm")
+    W = road_process_noise(plant, 1e-3, ROAD_PSD)
+    V = np.diag(c.sigma**2)
+    eye = np.eye(plant.n_states)
+
+    def posterior(G):
+        A = c.phi @ (eye - G @ c.C)
+        prior = scipy.linalg.solve_discrete_lyapunov(A, c.phi @ G @ V @ G.T @ c.phi.T + W)
+        return prior, (eye - G @ c.C) @ prior @ (eye - G @ c.C).T + G @ V @ G.T
+
+    prior, best = posterior(c.M)
+    dare = scipy.linalg.solve_discrete_are(c.phi.T, c.C.T, W, V)
+    np.testing.assert_allclose(prior, dare, rtol=1e-6, atol=1e-9 * np.abs(dare).max())
+    for _ in range(5):
+        other = c.M * (1.0 + 1e-3 * rng.standard_normal(c.M.shape))
+        assert np.abs(np.linalg.eigvals(c.phi @ (eye - other @ c.C))).max() < 1.0  # small enough to stay stable
+        assert np.trace(posterior(other)[1]) > np.trace(best)
+
+
+def test_process_noise_equals_the_covariance_integral():
+    plant = build_model("lfm")
+    period = 2e-3
+    q = np.outer(plant.B_w, plant.B_w) * ROAD_PSD / 2.0
+
+    def integrand(s):
+        e = scipy.linalg.expm(plant.A * s)
+        return e @ q @ e.T
+
+    reference, _ = scipy.integrate.quad_vec(integrand, 0.0, period, epsabs=1e-16, epsrel=1e-12)
+    np.testing.assert_allclose(road_process_noise(plant, period, ROAD_PSD), reference, rtol=1e-9, atol=1e-16)
+
+
+@pytest.mark.parametrize("model_name", ["lfm", "hfm-rb"])
+def test_separation_of_controller_and_estimator(model_name, rng):
+    """Two samples of the controller's own update: the error ``e = x - x^`` obeys ``e+ = (I - M C) Phi e``
+    whatever the state, and the state ``x+ = (Phi - Gamma K) x + Gamma K e``, so the closed loop's poles are
+    those of the LQR and of the filter (both inside the unit circle)."""
+    plant, c = _designed(model_name, noise_scale=0.0)
+    n = plant.n_states
+    gamma_k = np.outer(c.gamma, c.K)
+    estimator = (np.eye(n) - c.M @ c.C) @ c.phi
+    for _ in range(5):
+        x = rng.standard_normal(n)
+        c.estimate, c.previous = rng.standard_normal(n), float(rng.standard_normal())
+        u = c.command(0.0, x)
+        e = x - c.estimate
+        x_next = c.phi @ x + c.gamma * u
+        np.testing.assert_allclose(
+            x_next, (c.phi - gamma_k) @ x + gamma_k @ e, rtol=1e-10, atol=1e-12 * np.abs(x_next).max()
+        )
+        c.command(1e-3, x_next)
+        e_next = x_next - c.estimate
+        np.testing.assert_allclose(e_next, estimator @ e, rtol=1e-9, atol=1e-10 * np.abs(e).max())
+    assert np.abs(np.linalg.eigvals(c.phi - gamma_k)).max() < 1.0
+    assert np.abs(np.linalg.eigvals(estimator)).max() < 1.0
+
+
+def test_innovations_are_white_with_the_predicted_covariance():
+    period = 1e-3
+    plant, c = _designed("hfm-rb", period=period)
+    road = white_velocity_road(RoadRoughness.from_class("C", 20.0), 300_000, 1e-4, seed=3)
+    simulate_loop(plant, c, road, LoopSettings(1.0 / period))
+    nu = np.array(c.innovations)[2000:]  # after the filter's transient
+    W = road_process_noise(plant, period, ROAD_PSD)
+    P = scipy.linalg.solve_discrete_are(c.phi.T, c.C.T, W, np.diag(c.sigma**2))
+    predicted = np.diag(c.C @ P @ c.C.T + np.diag(c.sigma**2))
+    # The sample variance of ~28 000 correlated-free samples is within a few per cent of the prediction.
+    np.testing.assert_allclose(nu.var(axis=0), predicted, rtol=0.06)
+    bound = 4.0 / np.sqrt(len(nu))  # 4 sigma of a white sequence's sample autocorrelation
+    for k in range(nu.shape[1]):
+        x = nu[:, k] - nu[:, k].mean()
+        rho = [x[:-lag] @ x[lag:] / (x @ x) for lag in range(1, 6)]
+        assert max(abs(r) for r in rho) < bound, (SENSORS[k], rho)
+
+
+def test_noiseless_lqg_is_close_to_the_discrete_lqr():
+    def bands(controller):
+        case = Case.from_dict({"model": {"name": "hfm-rb"}, "controller": controller, "run": {"duration_s": 12.0}})
+        return case.simulate().metrics().bands
+
+    lqg = bands({"kind": "lqg", "noise_scale": 0.0})
+    lqr = bands({"kind": "lqr", "design": "discrete"})
+    for band in ("0-20", "20-50", "50-500"):
+        assert lqg[band]["body_acc"] == pytest.approx(lqr[band]["body_acc"], rel=0.02)
+    noisy = bands({"kind": "lqg", "sensors": ["body_acc"]})
+    assert noisy["50-500"]["body_acc"] > lqg["50-500"]["body_acc"]  # one noisy sensor costs full-band
+
+
+def test_sensor_rows_of_body_side_deflection():
+    plant = build_model("hfm-rb")
+    C, D = sensor_rows(plant, ["susp_defl_body"])
+    x = np.arange(1.0, plant.n_states + 1)
+    expected = x[plant.state_names.index("body_rel_disp")] - x[plant.state_names.index("hub_rel_disp")]
+    assert C @ x == pytest.approx([expected]) and D == pytest.approx([0.0])
+
+
+def test_errors_name_the_sensor_and_the_mode():
+    with pytest.raises(InputError, match="did you mean 'body_acc'"):
+        LqgSpec(sensors=("body_ac",))
+    with pytest.raises(InputError, match="twice"):
+        LqgSpec(sensors=("body_acc", "body_acc"))
+    with pytest.raises(InputError, match="list of sensor names"):
+        LqgSpec(sensors=())
+    with pytest.raises(InputError, match="at least one sensor"):
+        sensor_rows(build_model("lfm"), [])
+    phi = np.diag([0.5, 0.9])
+    with pytest.raises(InputError, match="unobservable.*mostly b"):
+        check_observable(phi, np.array([[1.0, 0.0]]), ["a", "b"])
+    check_observable(phi, np.array([[1.0, 1.0]]), ["a", "b"])
+    with pytest.raises(InputError, match="noise"):
+        LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, noise_scale=float("nan"))
+    with pytest.raises(InputError, match=r"\[controller\] sensors"):
+        Case.from_dict({"controller": {"kind": "lqg", "sensors": ["wheel_accel"]}})
