@@ -553,7 +553,7 @@ class LqgSpec(WeightedSpec):
 
     kind: str = "lqg"
     sensors: tuple = option(("body_acc", "wheel_acc", "susp_defl"), "", f"measured signals, of {', '.join(SENSORS)}")
-    noise_scale: float = option(1.0, "-", "multiplies every sensor's default noise RMS (0: noiseless, ideal)")
+    noise_scale: float = option(1.0, "-", "multiplies every sensor's default noise RMS (0: noiseless samples)")
     noise_seed: int = option(2, "", "seed of the measurement noise (independent of the road's)")
 
     def __post_init__(self) -> None:

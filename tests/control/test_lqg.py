@@ -8,9 +8,11 @@ import scipy.integrate
 import scipy.optimize
 
 from quartercar import Case, InputError, build_model
+from quartercar.actuators import with_first_order_lag
 from quartercar.control.lqg import (
     LqgController,
     check_observable,
+    kalman_gain,
     road_process_noise,
     sensor_rows,
 )
@@ -137,6 +139,10 @@ def test_errors_name_the_sensor_and_the_mode():
         LqgSpec(sensors=("body_ac",))
     with pytest.raises(InputError, match="twice"):
         LqgSpec(sensors=("body_acc", "body_acc"))
+    with pytest.raises(InputError, match="noise_scale"):
+        LqgSpec(noise_scale=-1.0)
+    with pytest.raises(InputError, match="Riccati"):
+        kalman_gain(np.eye(2) * 1.5, np.zeros((1, 2)), np.eye(2), np.eye(1))  # unstable and unseen
     with pytest.raises(InputError, match="list of sensor names"):
         LqgSpec(sensors=())
     with pytest.raises(InputError, match="at least one sensor"):
@@ -149,3 +155,15 @@ def test_errors_name_the_sensor_and_the_mode():
         LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, noise_scale=float("nan"))
     with pytest.raises(InputError, match=r"\[controller\] sensors"):
         Case.from_dict({"controller": {"kind": "lqg", "sensors": ["wheel_accel"]}})
+
+
+def test_observability_does_not_depend_on_state_units():
+    """The actuator force [N] beside displacements [m] once fooled an unscaled PBH test: accelerometers see it."""
+    plant = with_first_order_lag(build_model("hfm-rb"))
+    phi = scipy.linalg.expm(plant.A * 1e-3)
+    C, _ = sensor_rows(plant, ["body_acc", "wheel_acc"])
+    check_observable(phi, C, plant.state_names)
+    units = np.diag([1e6, 1.0])  # an unobservable mode stays unobservable in other units
+    phi2, c2 = np.diag([0.5, 0.9]), np.array([[1.0, 0.0]])
+    with pytest.raises(InputError, match="mostly b"):
+        check_observable(np.linalg.inv(units) @ phi2 @ units, c2 @ units, ["a", "b"])

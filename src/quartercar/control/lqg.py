@@ -82,15 +82,25 @@ def road_process_noise(model: Model, period_s: float, velocity_psd: float) -> np
 
 
 def check_observable(phi: np.ndarray, C: np.ndarray, state_names, tolerance: float = 1e-9) -> None:
-    """PBH test: every eigenvalue ``z`` of ``phi`` must leave ``[z I - phi; C]`` of full rank (its smallest
-    singular value above ``tolerance`` times the matrix's norm), else an error names the mode."""
-    values, vectors = np.linalg.eig(phi)
+    """PBH test: every eigenvalue ``z`` of ``phi`` must leave ``[z I - phi; C]`` of full rank, else an error
+    names the mode.
+
+    States and sensors have different units (m, m/s, N; m/s^2, m), which a rank test must not see: the
+    states are first scaled by the diagonal balancing of ``phi - I`` (``scipy.linalg.matrix_balance``) and
+    every sensor row to unit norm, both similarity and output scalings that leave observability unchanged.
+    A mode is unobservable when the smallest singular value is below ``tolerance`` times the largest.
+    """
     n = phi.shape[0]
+    _, (scale, _) = scipy.linalg.matrix_balance(phi - np.eye(n), permute=False, separate=True)
+    phi_s = phi * scale[None, :] / scale[:, None]
+    c_s = C * scale[None, :]
+    c_s = c_s / np.maximum(np.linalg.norm(c_s, axis=1, keepdims=True), np.finfo(float).tiny)
+    values, vectors = np.linalg.eig(phi_s)
     for z, v in zip(values, vectors.T):
-        m = np.vstack([z * np.eye(n) - phi, C])
+        m = np.vstack([(z * np.eye(n) - phi_s) / max(np.linalg.norm(phi_s - np.eye(n), 2), 1e-300), c_s])
         s = np.linalg.svd(m, compute_uv=False)
         if s[-1] <= tolerance * s[0]:
-            dominant = state_names[int(np.argmax(np.abs(v)))]
+            dominant = state_names[int(np.argmax(np.abs(v * scale)))]
             raise InputError(
                 f"the sensors leave a mode unobservable (PBH test, tolerance {tolerance:g}): discrete pole "
                 f"{z.real:.6f}{z.imag:+.6f}j, mostly {dominant}; add a sensor that sees it"
@@ -99,7 +109,10 @@ def check_observable(phi: np.ndarray, C: np.ndarray, state_names, tolerance: flo
 
 def kalman_gain(phi: np.ndarray, C: np.ndarray, W: np.ndarray, V: np.ndarray) -> np.ndarray:
     """Steady-state current-estimator gain ``M = P C' (C P C' + V)^-1``, ``P`` the prior covariance (DARE)."""
-    P = scipy.linalg.solve_discrete_are(phi.T, C.T, W, V)
+    try:
+        P = scipy.linalg.solve_discrete_are(phi.T, C.T, W, V)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise InputError(f"the Kalman filter's Riccati equation has no stabilising solution ({exc})") from None
     return P @ C.T @ np.linalg.inv(C @ P @ C.T + V)
 
 
@@ -147,8 +160,9 @@ class LqgController:
         self.gamma = gamma[:, 0]
         self.C, self.D = sensor_rows(plant, self.sensors)
         check_observable(self.phi, self.C, plant.state_names)
-        # A noiseless sensor still needs a positive V for the DARE: 1e-9 of the sensor's default noise.
-        floor = 1e-9 * np.array([DEFAULT_NOISE_RMS[s] for s in self.sensors])
+        # The Riccati equation of a (nearly) noiseless sensor is singular: the filter is designed for at least
+        # 1e-3 of each sensor's default noise, whatever noise the samples carry.
+        floor = 1e-3 * np.array([DEFAULT_NOISE_RMS[s] for s in self.sensors])
         V = np.diag(np.maximum(self.sigma, floor) ** 2)
         W = road_process_noise(plant, control_period_s, self.velocity_psd)
         self.M = kalman_gain(self.phi, self.C, W, V)
