@@ -4,7 +4,7 @@ Class C at 20 m/s, 1 kHz, first-order actuator 300 rad/s, the same road for ever
 unified objective ``J`` (body_acc^2 + rho1 susp_defl^2 + rho2 tire_defl^2 + rho3 body_vel^2 + rho4
 hub_vel^2, the default weights) is the time average of the recorded plant-rate signals after the
 transient; the second table scales every sensor's noise. Prints the tables of ``docs/model.md``
-("Sensors and LQG").
+("Sensors and LQG") and the speed of the compiled LQG loop against the per-period Python loop.
 
 Run: python benchmarks/lqg_costs.py [--quick]
 """
@@ -12,10 +12,15 @@ Run: python benchmarks/lqg_costs.py [--quick]
 from __future__ import annotations
 
 import sys
+import time
 
 import numpy as np
 
-from quartercar import Case
+from quartercar import Case, build_model
+from quartercar.actuators import with_first_order_lag
+from quartercar.control.lqg import LqgController
+from quartercar.road import RoadRoughness, white_velocity_road
+from quartercar.simulation import LoopSettings, simulate_loop
 from quartercar.specs import DEFAULT_WEIGHTS
 
 WEIGHTS = DEFAULT_WEIGHTS.output_weights()
@@ -67,5 +72,27 @@ def main(quick: bool = False) -> None:
         print(f"{scale:12g} {r['0-20']:7.3f} {r['50-500']:7.4f} {r['J']:8.5f}")
 
 
+def speed(duration_s: float) -> None:
+    """The compiled LQG loop against the per-period Python loop, same run (best of 3 each)."""
+    plant = with_first_order_lag(build_model("hfm-rb"))
+    roughness = RoadRoughness.from_class("C", 20.0)
+    road = white_velocity_road(roughness, int(duration_s / 1e-4), 1e-4, seed=1)
+    sensors = ("body_acc", "wheel_acc", "susp_defl")
+    times = {}
+    for compiled in (True, False):
+        best = np.inf
+        for _ in range(3):
+            controller = LqgController(sensors, roughness.velocity_psd, DEFAULT_WEIGHTS, compiled=compiled)
+            start = time.perf_counter()
+            simulate_loop(plant, controller, road, LoopSettings(1000.0), outputs=["body_acc"])
+            best = min(best, time.perf_counter() - start)
+        times[compiled] = best
+    print(
+        f"\nsimulate_loop, {duration_s:g} s at 1 kHz: compiled LQG {times[True]:.3f} s, "
+        f"per-period Python {times[False]:.3f} s ({times[False] / times[True]:.1f}x)"
+    )
+
+
 if __name__ == "__main__":
     main(quick="--quick" in sys.argv)
+    speed(12.0 if "--quick" in sys.argv else 60.0)

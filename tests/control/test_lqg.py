@@ -70,24 +70,28 @@ def test_process_noise_equals_the_covariance_integral():
     np.testing.assert_allclose(road_process_noise(plant, period, ROAD_PSD), reference, rtol=1e-9, atol=1e-16)
 
 
-@pytest.mark.parametrize("model_name", ["lfm", "hfm-rb"])
-def test_separation_of_controller_and_estimator(model_name, rng):
+@pytest.mark.parametrize("model_name, delay_s", [("lfm", 0.0), ("hfm-rb", 0.0), ("hfm-rb", 1.5e-3)])
+def test_separation_of_controller_and_estimator(model_name, delay_s, rng):
     """Two samples of the controller's own update: the error ``e = x - x^`` obeys ``e+ = (I - M C) Phi e``
-    whatever the state, and the state ``x+ = (Phi - Gamma K) x + Gamma K e``, so the closed loop's poles are
-    those of the LQR and of the filter (both inside the unit circle)."""
-    plant, c = _designed(model_name, noise_scale=0.0)
-    n = plant.n_states
+    whatever the state and the commands (also with a delay), and without delay the state obeys
+    ``x+ = (Phi - Gamma K) x + Gamma K e``, so the closed loop's poles are those of the LQR and of the
+    filter (both inside the unit circle)."""
+    plant = build_model(model_name)
+    c = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, 0.0, 2, delay_s)
+    c.reset(plant, 1e-3)
+    n, q = plant.n_states, c.q
     gamma_k = np.outer(c.gamma, c.K)
     estimator = (np.eye(n) - c.M @ c.C) @ c.phi
     for _ in range(5):
         x = rng.standard_normal(n)
-        c.estimate, c.previous = rng.standard_normal(n), float(rng.standard_normal())
+        c.estimate, c.history = rng.standard_normal(n), rng.standard_normal(q + 2)
         u = c.command(0.0, x)
         e = x - c.estimate
-        x_next = c.phi @ x + c.gamma * u
-        np.testing.assert_allclose(
-            x_next, (c.phi - gamma_k) @ x + gamma_k @ e, rtol=1e-10, atol=1e-12 * np.abs(x_next).max()
-        )
+        x_next = c.phi @ x + c.g_old * c.history[q + 1] + c.g_new * c.history[q]  # the plant over period k
+        if q == 0 and delay_s == 0.0:
+            expected = (c.phi - gamma_k) @ x + gamma_k @ e
+            np.testing.assert_allclose(c.history[0], u)
+            np.testing.assert_allclose(x_next, expected, rtol=1e-10, atol=1e-12 * np.abs(x_next).max())
         c.command(1e-3, x_next)
         e_next = x_next - c.estimate
         np.testing.assert_allclose(e_next, estimator @ e, rtol=1e-9, atol=1e-10 * np.abs(e).max())
@@ -95,22 +99,37 @@ def test_separation_of_controller_and_estimator(model_name, rng):
     assert np.abs(np.linalg.eigvals(estimator)).max() < 1.0
 
 
-def test_innovations_are_white_with_the_predicted_covariance():
+def _innovations(delay_s, assumed_delay_s):
     period = 1e-3
-    plant, c = _designed("hfm-rb", period=period)
+    plant = build_model("hfm-rb")
+    c = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, 1.0, 2, assumed_delay_s)
     road = white_velocity_road(RoadRoughness.from_class("C", 20.0), 300_000, 1e-4, seed=3)
-    simulate_loop(plant, c, road, LoopSettings(1.0 / period))
-    nu = np.array(c.innovations)[2000:]  # after the filter's transient
+    simulate_loop(plant, c, road, LoopSettings(1.0 / period, delay_s))
     W = road_process_noise(plant, period, ROAD_PSD)
     P = scipy.linalg.solve_discrete_are(c.phi.T, c.C.T, W, np.diag(c.sigma**2))
     predicted = np.diag(c.C @ P @ c.C.T + np.diag(c.sigma**2))
-    # The sample variance of ~28 000 correlated-free samples is within a few per cent of the prediction.
+    return np.array(c.innovations)[2000:], predicted  # after the filter's transient
+
+
+@pytest.mark.parametrize("delay_s", [0.0, 1e-3, 1.5e-3])
+def test_innovations_are_white_with_the_predicted_covariance(delay_s):
+    """Also under a delay of one and of one and a half periods: the filter's exact delayed map."""
+    nu, predicted = _innovations(delay_s, delay_s)
+    # The sample variance of ~28 000 samples is within a few per cent of the prediction.
     np.testing.assert_allclose(nu.var(axis=0), predicted, rtol=0.06)
     bound = 4.0 / np.sqrt(len(nu))  # 4 sigma of a white sequence's sample autocorrelation
     for k in range(nu.shape[1]):
         x = nu[:, k] - nu[:, k].mean()
         rho = [x[:-lag] @ x[lag:] / (x @ x) for lag in range(1, 6)]
         assert max(abs(r) for r in rho) < bound, (SENSORS[k], rho)
+
+
+def test_a_filter_that_ignores_the_delay_has_coloured_innovations():
+    """The negative control of the test above: the delay left out of the filter's model shows."""
+    nu, predicted = _innovations(1e-3, 0.0)
+    assert nu[:, 0].var() > 3.0 * predicted[0]
+    x = nu[:, 0] - nu[:, 0].mean()
+    assert x[:-1] @ x[1:] / (x @ x) > 0.5
 
 
 def test_noiseless_lqg_is_close_to_the_discrete_lqr():
@@ -167,3 +186,19 @@ def test_observability_does_not_depend_on_state_units():
     phi2, c2 = np.diag([0.5, 0.9]), np.array([[1.0, 0.0]])
     with pytest.raises(InputError, match="mostly b"):
         check_observable(np.linalg.inv(units) @ phi2 @ units, c2 @ units, ["a", "b"])
+
+
+@pytest.mark.parametrize("delay_s", [0.0, 1.5e-3])
+def test_the_compiled_loop_equals_the_per_period_python_loop(delay_s):
+    plant = with_first_order_lag(build_model("hfm-rb"))
+    road = white_velocity_road(RoadRoughness.from_class("C", 20.0), 40_000, 1e-4, seed=4)
+    runs = []
+    for compiled in (True, False):
+        c = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, 1.0, 2, delay_s, compiled=compiled)
+        runs.append((simulate_loop(plant, c, road, LoopSettings(1000.0, delay_s)), np.array(c.innovations)))
+    (fast, nu_fast), (slow, nu_slow) = runs
+    scale = np.abs(slow.commands).max()
+    np.testing.assert_allclose(fast.commands, slow.commands, rtol=0, atol=1e-9 * scale)
+    spread = np.abs(nu_slow).max(axis=0)
+    np.testing.assert_allclose(nu_fast / spread, nu_slow / spread, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(fast.signals["body_acc"], slow.signals["body_acc"], rtol=0, atol=1e-9)

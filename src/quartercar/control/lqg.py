@@ -7,10 +7,17 @@ steady-state discrete Kalman filter designed on the ZOH plant (the road velocity
 its true intensity) and applies the discrete LQR gain of the unified objective to the estimate
 (``docs/model.md``, "Sensors and LQG").
 
-Filter (current-estimator form), with ``u_{k-1}`` the command held when the sample is taken:
-``x-_k = Phi x^_{k-1} + Gamma u_{k-1}``, ``x^_k = x-_k + M (y_k - C x-_k - D u_{k-1})``,
-``u_k = -K x^_k``. The estimation error evolves with ``(I - M C) Phi``, so the closed loop's poles are
-those of ``Phi - Gamma K`` together with those of ``(I - M C) Phi`` (separation; tested).
+Filter (current-estimator form). With a loop delay of ``q`` whole periods and a remainder ``delta``, the
+command ``u_j`` computed at sample ``j`` is held from ``t_(j+q) + delta``; over period ``k`` the plant
+sees ``u_(k-q-1)`` for ``delta`` and then ``u_(k-q)``, so ``x_(k+1) = Phi x_k + G_old u_(k-q-1) + G_new
+u_(k-q)`` exactly (``G_new = Gamma(T - delta)``, ``G_old = Gamma(T) - G_new``). The filter uses that map
+with the commands it remembers: ``x-_k = Phi x^_(k-1) + G_old u_(k-q-2) + G_new u_(k-q-1)``,
+``x^_k = x-_k + M (y_k - C x-_k - D u_(k-q-1))`` (``u_(k-q-1)`` is the command held when the sample is
+taken). The control is the LQR gain on the prediction of the state at ``t_(k+q)`` from the pending
+commands, ``u_k = -K x^_(k+q|k)`` (the optimal certainty-equivalent law for whole-period delays; for a
+remainder ``delta`` an approximation). The estimation error evolves with ``(I - M C) Phi`` whatever the
+commands, so the closed loop's poles are the controller's together with those of ``(I - M C) Phi``
+(separation; tested).
 """
 
 from __future__ import annotations
@@ -132,32 +139,50 @@ class LqgController:
     seed : int
         Of the measurement noise (independent of the road's).
 
-    Notes
-    -----
-    The filter assumes the command it computed at the previous sample is the one held since (no loop
-    delay); with a delay the estimate is biased by the unmodelled lag.
+    delay_s : float
+        The loop delay [s] (the case's), which the filter and the predictor account for.
+    compiled : bool
+        Run the whole loop compiled (numba; the same numbers as the per-period Python path, tested).
+        Actuator force or rate limits always take the Python path.
     """
 
     name = "lqg"
 
-    def __init__(self, sensors, velocity_psd: float, weights, noise_scale: float = 1.0, seed: int = 2):
+    def __init__(
+        self,
+        sensors,
+        velocity_psd: float,
+        weights,
+        noise_scale: float = 1.0,
+        seed: int = 2,
+        delay_s: float = 0.0,
+        compiled: bool = True,
+    ):
         self.sensors = list(sensors)
         for name in self.sensors:
             if name not in SENSORS:
                 raise unknown_name_error("sensor", name, SENSORS)
         check_finite_number(velocity_psd, "road-velocity PSD of the Kalman filter [m^2/s^2/Hz]", strictly_positive=True)
         check_finite_number(noise_scale, "sensor noise scale", minimum=0.0)
-        self.velocity_psd, self.weights, self.seed = velocity_psd, weights, seed
+        check_finite_number(delay_s, "loop delay [s]", minimum=0.0)
+        self.velocity_psd, self.weights, self.seed, self.delay_s = velocity_psd, weights, seed, delay_s
+        self.compiled = compiled
         self.sigma = noise_scale * np.array([DEFAULT_NOISE_RMS[s] for s in self.sensors])
 
     def reset(self, plant: Model, control_period_s: float) -> None:
         from dataclasses import replace
 
-        from .lqr import design_discrete_lqr, discretize_cost, unified_objective
+        from ..simulation import discretize
+        from .lqr import design_discrete_lqr, unified_objective
 
-        Q, R, N = unified_objective(plant, self.weights)
-        self.phi, gamma, *_ = discretize_cost(plant.A, plant.B_u[:, None], Q, R, N, control_period_s)
+        _, R, _ = unified_objective(plant, self.weights)
+        self.phi, gamma = discretize(plant.A, plant.B_u[:, None], control_period_s)
         self.gamma = gamma[:, 0]
+        periods = self.delay_s / control_period_s
+        self.q = int(np.floor(periods + 1e-9))
+        delta = max(self.delay_s - self.q * control_period_s, 0.0)
+        self.g_new = discretize(plant.A, plant.B_u[:, None], control_period_s - delta)[1][:, 0]
+        self.g_old = self.gamma - self.g_new
         self.C, self.D = sensor_rows(plant, self.sensors)
         check_observable(self.phi, self.C, plant.state_names)
         # The Riccati equation of a (nearly) noiseless sensor is singular: the filter is designed for at least
@@ -172,15 +197,87 @@ class LqgController:
         self.K = design_discrete_lqr(plant, control_period_s, weights).feedback.aligned(plant.state_names)
         self.rng = np.random.default_rng(self.seed)
         self.estimate = np.zeros(plant.n_states)
-        self.previous = 0.0
+        self.history = np.zeros(self.q + 2)  # history[i] = u_(k-1-i), the commands computed before sample k
         self.innovations: list[np.ndarray] = []
 
+    def step(self, x: np.ndarray, j: int) -> np.ndarray:
+        """``x`` one period on, through period ``k + j`` (``j < q`` periods after the current sample ``k``),
+        with the remembered commands ``u_(k+j-q-1)`` and ``u_(k+j-q)`` (``history[i] = u_(k-i)`` here)."""
+        return self.phi @ x + self.g_old * self.history[self.q - j + 1] + self.g_new * self.history[self.q - j]
+
     def command(self, time_s: float, state: np.ndarray) -> float:
-        """One sample: measure ``state`` with noise, update the estimate, return ``-K x^`` [N]."""
-        y = self.C @ state + self.D * self.previous + self.sigma * self.rng.standard_normal(self.sigma.size)
-        prior = self.phi @ self.estimate + self.gamma * self.previous
-        innovation = y - self.C @ prior - self.D * self.previous
+        """One sample: measure ``state`` with noise, update the estimate, return ``-K x^(k+q|k)`` [N]."""
+        held = self.history[self.q]  # u_(k-q-1), in effect when the sample is taken
+        y = self.C @ state + self.D * held + self.sigma * self.rng.standard_normal(self.sigma.size)
+        prior = self.phi @ self.estimate + self.g_old * self.history[self.q + 1] + self.g_new * held
+        innovation = y - self.C @ prior - self.D * held
         self.estimate = prior + self.M @ innovation
         self.innovations.append(innovation)
-        self.previous = float(-self.K @ self.estimate)
-        return self.previous
+        predicted = self.estimate
+        self.history = np.roll(self.history, 1)  # history[i] = u_(k-i); history[0] becomes u_k below
+        for j in range(self.q):
+            predicted = self.step(predicted, j)
+        u = float(-self.K @ predicted)
+        self.history[0] = u
+        return u
+
+    def run_compiled(self, lifted, road_force: np.ndarray, limits):
+        """The whole closed loop compiled: ``(X, U)`` as the engine's recursion gives them, or None (the
+        per-period Python path runs) when not ``compiled`` or with actuator limits."""
+        if not self.compiled or limits.active:
+            return None
+        noise = self.rng.standard_normal((road_force.shape[0], self.sigma.size)) * self.sigma
+        arrays = (lifted.phi_period, lifted.g_old, lifted.g_new, road_force)
+        mine = (self.phi, self.g_old, self.g_new)
+        sensing = (self.C, self.D, self.M, self.K, noise)
+        X, U, innovations = _loop()(
+            *map(np.ascontiguousarray, arrays),
+            lifted.delay_periods,
+            *map(np.ascontiguousarray, mine),
+            self.q,
+            *map(np.ascontiguousarray, sensing),
+        )
+        self.innovations = list(innovations)
+        return X, U
+
+
+_KERNEL: list = []
+
+
+def _loop():
+    """The numba kernel of :meth:`LqgController.run_compiled` (compiled on first use)."""
+    if _KERNEL:
+        return _KERNEL[0]
+    from numba import njit
+
+    @njit(cache=True)
+    def loop(phi_p, go_p, gn_p, road_force, q_p, phi, g_old, g_new, q, C, D, M, K, noise):
+        n_periods, n = road_force.shape
+        X = np.empty((n_periods, n))
+        U = np.zeros(n_periods)
+        innovations = np.empty((n_periods, C.shape[0]))
+        x = np.zeros(n)
+        estimate = np.zeros(n)
+        history = np.zeros(q + 2)
+        for k in range(n_periods):
+            X[k] = x
+            held = history[q]
+            prior = phi @ estimate + g_old * history[q + 1] + g_new * held
+            innovation = C @ x + noise[k] - C @ prior
+            estimate = prior + M @ innovation
+            innovations[k] = innovation
+            for i in range(q + 1, 0, -1):
+                history[i] = history[i - 1]
+            predicted = estimate
+            for j in range(q):
+                predicted = phi @ predicted + g_old * history[q - j + 1] + g_new * history[q - j]
+            u = -(K @ predicted)
+            history[0] = u
+            U[k] = u
+            u_old = U[k - q_p - 1] if k - q_p - 1 >= 0 else 0.0
+            u_new = U[k - q_p] if k - q_p >= 0 else 0.0
+            x = phi_p @ x + go_p * u_old + gn_p * u_new + road_force[k]
+        return X, U, innovations
+
+    _KERNEL.append(loop)
+    return loop

@@ -188,7 +188,14 @@ def _lqg(spec, case):
 
     # An event or profile road has no roughness: the filter then assumes an ISO 8608 class C road.
     roughness = case.roughness or RoadRoughness.from_class("C", case.road.speed_mps)
-    return LqgController(spec.sensors, roughness.velocity_psd, spec.lqr_weights(), spec.noise_scale, spec.noise_seed)
+    return LqgController(
+        spec.sensors,
+        roughness.velocity_psd,
+        spec.lqr_weights(),
+        spec.noise_scale,
+        spec.noise_seed,
+        case.loop.delay_s,
+    )
 
 
 def _damper_law(spec, case):
