@@ -138,7 +138,6 @@ class LqgController:
         Multiplies every :data:`DEFAULT_NOISE_RMS` (0: noiseless samples).
     seed : int
         Of the measurement noise (independent of the road's).
-
     delay_s : float
         The loop delay [s] (the case's), which the filter and the predictor account for.
     compiled : bool
@@ -178,8 +177,7 @@ class LqgController:
         _, R, _ = unified_objective(plant, self.weights)
         self.phi, gamma = discretize(plant.A, plant.B_u[:, None], control_period_s)
         self.gamma = gamma[:, 0]
-        periods = self.delay_s / control_period_s
-        self.q = int(np.floor(periods + 1e-9))
+        self.q = int(np.floor(self.delay_s / control_period_s + 1e-9))  # whole periods of delay
         delta = max(self.delay_s - self.q * control_period_s, 0.0)
         self.g_new = discretize(plant.A, plant.B_u[:, None], control_period_s - delta)[1][:, 0]
         self.g_old = self.gamma - self.g_new
@@ -200,7 +198,7 @@ class LqgController:
         self.history = np.zeros(self.q + 2)  # history[i] = u_(k-1-i), the commands computed before sample k
         self.innovations: list[np.ndarray] = []
 
-    def step(self, x: np.ndarray, j: int) -> np.ndarray:
+    def _step(self, x: np.ndarray, j: int) -> np.ndarray:
         """``x`` one period on, through period ``k + j`` (``j < q`` periods after the current sample ``k``),
         with the remembered commands ``u_(k+j-q-1)`` and ``u_(k+j-q)`` (``history[i] = u_(k-i)`` here)."""
         return self.phi @ x + self.g_old * self.history[self.q - j + 1] + self.g_new * self.history[self.q - j]
@@ -216,7 +214,7 @@ class LqgController:
         predicted = self.estimate
         self.history = np.roll(self.history, 1)  # history[i] = u_(k-i); history[0] becomes u_k below
         for j in range(self.q):
-            predicted = self.step(predicted, j)
+            predicted = self._step(predicted, j)
         u = float(-self.K @ predicted)
         self.history[0] = u
         return u
