@@ -170,6 +170,7 @@ def _recursion_python(lifted, road_force, controller, limits, period_s, progress
     x = np.zeros(n)
     previous = 0.0
     bar = _progress_bar(K, progress)
+    applied = getattr(controller, "applied", None) if limits.active else None  # told the limited command
     limit = 1e12
     for k in range(K):
         X[k] = x
@@ -177,6 +178,8 @@ def _recursion_python(lifted, road_force, controller, limits, period_s, progress
         if not math.isfinite(u):
             raise InputError(f"the controller returned {u!r} at t = {k * period_s:.6g} s")
         u = limits.apply(u, previous, period_s)
+        if applied is not None:
+            applied(u)
         U[k] = previous = u
         u_old = U[k - q - 1] if k - q - 1 >= 0 else 0.0
         u_new = U[k - q] if k - q >= 0 else 0.0

@@ -17,7 +17,7 @@ from quartercar.control.lqg import (
     sensor_rows,
 )
 from quartercar.road import RoadRoughness, white_velocity_road
-from quartercar.simulation import LoopSettings, simulate_loop
+from quartercar.simulation import ActuatorLimits, LoopSettings, simulate_loop
 from quartercar.specs import DEFAULT_WEIGHTS, LqgSpec
 
 ROAD_PSD = RoadRoughness.from_class("C", 20.0).velocity_psd
@@ -188,17 +188,37 @@ def test_observability_does_not_depend_on_state_units():
         check_observable(np.linalg.inv(units) @ phi2 @ units, c2 @ units, ["a", "b"])
 
 
-@pytest.mark.parametrize("delay_s", [0.0, 1.5e-3])
-def test_the_compiled_loop_equals_the_per_period_python_loop(delay_s):
+@pytest.mark.parametrize(
+    "delay_s, limits",
+    [(0.0, ActuatorLimits()), (1.5e-3, ActuatorLimits()), (1e-3, ActuatorLimits(150.0, 2e5))],
+)
+def test_the_compiled_loop_equals_the_per_period_python_loop(delay_s, limits):
     plant = with_first_order_lag(build_model("hfm-rb"))
     road = white_velocity_road(RoadRoughness.from_class("C", 20.0), 40_000, 1e-4, seed=4)
     runs = []
     for compiled in (True, False):
         c = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, 1.0, 2, delay_s, compiled=compiled)
-        runs.append((simulate_loop(plant, c, road, LoopSettings(1000.0, delay_s)), np.array(c.innovations)))
+        result = simulate_loop(plant, c, road, LoopSettings(1000.0, delay_s), limits=limits)
+        runs.append((result, np.array(c.innovations)))
     (fast, nu_fast), (slow, nu_slow) = runs
     scale = np.abs(slow.commands).max()
     np.testing.assert_allclose(fast.commands, slow.commands, rtol=0, atol=1e-9 * scale)
     spread = np.abs(nu_slow).max(axis=0)
     np.testing.assert_allclose(nu_fast / spread, nu_slow / spread, rtol=0, atol=1e-9)
     np.testing.assert_allclose(fast.signals["body_acc"], slow.signals["body_acc"], rtol=0, atol=1e-9)
+    if limits.active:
+        assert np.abs(fast.commands).max() <= 150.0 + 1e-9 and np.mean(np.abs(fast.commands) > 149.0) > 0.1
+
+
+def test_saturated_commands_keep_the_innovations_white():
+    """The filter knows the limited command, so its model stays exact while the actuator saturates."""
+    period = 1e-3
+    plant = build_model("hfm-rb")
+    c = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, 1.0, 2)
+    road = white_velocity_road(RoadRoughness.from_class("C", 20.0), 300_000, 1e-4, seed=3)
+    result = simulate_loop(plant, c, road, LoopSettings(1.0 / period), limits=ActuatorLimits(150.0))
+    assert np.mean(np.abs(result.commands) >= 150.0 - 1e-9) > 0.2  # saturated a fifth of the time or more
+    nu = np.array(c.innovations)[2000:]
+    W = road_process_noise(plant, period, ROAD_PSD)
+    P = scipy.linalg.solve_discrete_are(c.phi.T, c.C.T, W, np.diag(c.sigma**2))
+    np.testing.assert_allclose(nu.var(axis=0), np.diag(c.C @ P @ c.C.T + np.diag(c.sigma**2)), rtol=0.06)

@@ -142,7 +142,8 @@ class LqgController:
         The loop delay [s] (the case's), which the filter and the predictor account for.
     compiled : bool
         Run the whole loop compiled (numba; the same numbers as the per-period Python path, tested).
-        Actuator force or rate limits always take the Python path.
+        Under actuator force or rate limits the filter uses the limited command (the ECS knows what it
+        sent), in both paths.
     """
 
     name = "lqg"
@@ -194,6 +195,7 @@ class LqgController:
             weights = replace(weights, command_weight=1e-9)  # the force reaches the cost only through a state
         self.K = design_discrete_lqr(plant, control_period_s, weights).feedback.aligned(plant.state_names)
         self.rng = np.random.default_rng(self.seed)
+        self.period = control_period_s
         self.estimate = np.zeros(plant.n_states)
         self.history = np.zeros(self.q + 2)  # history[i] = u_(k-1-i), the commands computed before sample k
         self.innovations: list[np.ndarray] = []
@@ -219,10 +221,14 @@ class LqgController:
         self.history[0] = u
         return u
 
+    def applied(self, u: float) -> None:
+        """The command after the actuator's limits (the engine calls this when limits are active)."""
+        self.history[0] = u
+
     def run_compiled(self, lifted, road_force: np.ndarray, limits):
         """The whole closed loop compiled: ``(X, U)`` as the engine's recursion gives them, or None (the
-        per-period Python path runs) when not ``compiled`` or with actuator limits."""
-        if not self.compiled or limits.active:
+        per-period Python path runs) when not ``compiled``."""
+        if not self.compiled:
             return None
         noise = self.rng.standard_normal((road_force.shape[0], self.sigma.size)) * self.sigma
         arrays = (lifted.phi_period, lifted.g_old, lifted.g_new, road_force)
@@ -234,6 +240,8 @@ class LqgController:
             *map(np.ascontiguousarray, mine),
             self.q,
             *map(np.ascontiguousarray, sensing),
+            limits.force_limit_n or 0.0,
+            (limits.rate_limit_n_per_s or 0.0) * self.period,
         )
         self.innovations = list(innovations)
         return X, U
@@ -249,7 +257,7 @@ def _loop():
     from numba import njit
 
     @njit(cache=True)
-    def loop(phi_p, go_p, gn_p, road_force, q_p, phi, g_old, g_new, q, C, D, M, K, noise):
+    def loop(phi_p, go_p, gn_p, road_force, q_p, phi, g_old, g_new, q, C, D, M, K, noise, force_limit, rate_step):
         n_periods, n = road_force.shape
         X = np.empty((n_periods, n))
         U = np.zeros(n_periods)
@@ -270,6 +278,10 @@ def _loop():
             for j in range(q):
                 predicted = phi @ predicted + g_old * history[q - j + 1] + g_new * history[q - j]
             u = -(K @ predicted)
+            if rate_step > 0:
+                u = min(max(u, history[1] - rate_step), history[1] + rate_step)
+            if force_limit > 0:
+                u = min(max(u, -force_limit), force_limit)
             history[0] = u
             U[k] = u
             u_old = U[k - q_p - 1] if k - q_p - 1 >= 0 else 0.0
