@@ -24,13 +24,6 @@ ROAD_PSD = RoadRoughness.from_class("C", 20.0).velocity_psd
 SENSORS = ("body_acc", "wheel_acc", "susp_defl")
 
 
-def _designed(model_name, sensors=SENSORS, noise_scale=1.0, period=1e-3):
-    plant = build_model(model_name)
-    controller = LqgController(sensors, ROAD_PSD, DEFAULT_WEIGHTS, noise_scale)
-    controller.reset(plant, period)
-    return plant, controller
-
-
 def test_kalman_gain_is_the_best_stationary_gain(rng):
     """The error covariance of a gain G solves a Lyapunov equation (no Riccati): at the DARE gain it equals
     the DARE's covariance, and every other gain gives a larger posterior error (the filter is optimal).
@@ -38,7 +31,9 @@ def test_kalman_gain_is_the_best_stationary_gain(rng):
     (The plain Riccati recursion is no practical oracle: its slowest mode, the whole car heaving on the
     tire, which accelerometers and a deflection sensor see only through the tire spring, needs ~10^6 steps.)
     """
-    plant, c = _designed("lfm")
+    plant = build_model("lfm")
+    c = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS)
+    c.reset(plant, 1e-3)
     W = road_process_noise(plant, 1e-3, ROAD_PSD)
     V = np.diag(c.sigma**2)
     eye = np.eye(plant.n_states)
