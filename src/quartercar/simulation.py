@@ -215,34 +215,23 @@ def _compiled_recursion():
     if _COMPILED is None:
         from numba import njit
 
+        from ._kernels import advance, limited
+
         @njit(cache=True)
         def recursion(phi, g_old, g_new, road_force, gain, q, force_limit, rate_step):
             K, n = road_force.shape
             X = np.empty((K, n))
             U = np.zeros(K)
-            x = np.zeros(n)
-            x_new = np.empty(n)
+            x, scratch = np.zeros(n), np.empty(n)
             previous = 0.0
             for k in range(K):
                 u = 0.0
                 for i in range(n):
                     X[k, i] = x[i]
                     u -= gain[i] * x[i]
-                if rate_step > 0:
-                    u = min(max(u, previous - rate_step), previous + rate_step)
-                if force_limit > 0:
-                    u = min(max(u, -force_limit), force_limit)
-                U[k] = u
-                previous = u
-                u_old = U[k - q - 1] if k - q - 1 >= 0 else 0.0
-                u_new = U[k - q] if k - q >= 0 else 0.0
-                for i in range(n):
-                    acc = g_old[i] * u_old + g_new[i] * u_new + road_force[k, i]
-                    for j in range(n):
-                        acc += phi[i, j] * x[j]
-                    x_new[i] = acc
-                for i in range(n):
-                    x[i] = x_new[i]
+                u = limited(u, previous, force_limit, rate_step)
+                U[k] = previous = u
+                advance(phi, g_old, g_new, road_force[k], U, k, q, x, scratch)
             return X, U
 
         _COMPILED = recursion

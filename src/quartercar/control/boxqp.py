@@ -24,6 +24,8 @@ def _compile():
         return _KERNELS
     from numba import njit
 
+    from .._kernels import advance, limited
+
     @njit(cache=True)
     def solve_box(H, f, start, max_iter, tol):
         n = f.size
@@ -109,7 +111,7 @@ def _compile():
         X = np.empty((K, n))
         U = np.zeros(K)
         x = np.zeros(n)
-        x_new = np.empty(n)
+        scratch = np.empty(n)
         guess = np.zeros(N)
         counts = np.zeros(4, np.int64)  # QP solves, iterations, shortcut periods, failures
         previous = 0.0
@@ -140,21 +142,9 @@ def _compile():
                     u = v[0] * scale
                     guess[: N - 1] = v[1:]
                     guess[N - 1] = v[N - 1]
-            if rate_step > 0:
-                u = min(max(u, previous - rate_step), previous + rate_step)
-            if force_limit > 0:
-                u = min(max(u, -force_limit), force_limit)
-            U[k] = u
-            previous = u
-            u_old = U[k - q - 1] if k - q - 1 >= 0 else 0.0
-            u_new = U[k - q] if k - q >= 0 else 0.0
-            for i in range(n):
-                acc = g_old[i] * u_old + g_new[i] * u_new + road_force[k, i]
-                for j in range(n):
-                    acc += phi[i, j] * x[j]
-                x_new[i] = acc
-            for i in range(n):
-                x[i] = x_new[i]
+            u = limited(u, previous, force_limit, rate_step)
+            U[k] = previous = u
+            advance(phi, g_old, g_new, road_force[k], U, k, q, x, scratch)
         return X, U, counts
 
     _KERNELS.update(box=solve_box, loop=loop)

@@ -256,13 +256,15 @@ def _loop():
         return _KERNEL[0]
     from numba import njit
 
+    from .._kernels import advance, limited
+
     @njit(cache=True)
     def loop(phi_p, go_p, gn_p, road_force, q_p, phi, g_old, g_new, q, C, D, M, K, noise, force_limit, rate_step):
         n_periods, n = road_force.shape
         X = np.empty((n_periods, n))
         U = np.zeros(n_periods)
         innovations = np.empty((n_periods, C.shape[0]))
-        x = np.zeros(n)
+        x, scratch = np.zeros(n), np.empty(n)
         estimate = np.zeros(n)
         history = np.zeros(q + 2)
         for k in range(n_periods):
@@ -277,16 +279,9 @@ def _loop():
             predicted = estimate
             for j in range(q):
                 predicted = phi @ predicted + g_old * history[q - j + 1] + g_new * history[q - j]
-            u = -(K @ predicted)
-            if rate_step > 0:
-                u = min(max(u, history[1] - rate_step), history[1] + rate_step)
-            if force_limit > 0:
-                u = min(max(u, -force_limit), force_limit)
-            history[0] = u
-            U[k] = u
-            u_old = U[k - q_p - 1] if k - q_p - 1 >= 0 else 0.0
-            u_new = U[k - q_p] if k - q_p >= 0 else 0.0
-            x = phi_p @ x + go_p * u_old + gn_p * u_new + road_force[k]
+            u = limited(-(K @ predicted), history[1], force_limit, rate_step)
+            history[0] = U[k] = u
+            advance(phi_p, go_p, gn_p, road_force[k], U, k, q_p, x, scratch)
         return X, U, innovations
 
     _KERNEL.append(loop)

@@ -177,6 +177,17 @@ def _local_row(case, p, name, nominal, keep, feedback, step) -> tuple[str, dict]
     return elasticity(evaluate, getattr(p, name), nominal, step, _ABSOLUTE_STEP.get(SYMBOLS[name][1], 1e-3))
 
 
+def _case_settings(case: Case) -> dict:
+    """What a sensitivity result records of its case."""
+    return {
+        "model": case.model,
+        "parameters": case.parameters.name,
+        "controller": case.controller.kind,
+        "actuator": case.actuator.kind,
+        "road": case.roughness.to_dict(),
+    }
+
+
 def local_sensitivity(
     case: Case,
     varied: list[str] | None = None,
@@ -201,11 +212,7 @@ def local_sensitivity(
         for m in nominal:
             values[m][name] = row[m]
     settings = {
-        "model": case.model,
-        "parameters": p.name,
-        "controller": case.controller.kind,
-        "actuator": case.actuator.kind,
-        "road": case.roughness.to_dict(),
+        **_case_settings(case),
         "step": step,
         "keep_identities": keep_identities,
         "gains": "fixed (nominal)" if fixed_gains else "redesigned per point",
@@ -387,11 +394,7 @@ def sobol_sensitivity(
         }
     rows = len(y[next(iter(y))])
     settings = {
-        "model": case.model,
-        "parameters": case.parameters.name,
-        "controller": case.controller.kind,
-        "actuator": case.actuator.kind,
-        "road": case.roughness.to_dict(),
+        **_case_settings(case),
         "spread": spread,
         "samples": samples,
         "evaluations": rows,
@@ -469,11 +472,7 @@ def time_sensitivity(
         for m in nominal:
             values[m][name] = row[m]
     settings = {
-        "model": case.model,
-        "parameters": p.name,
-        "controller": case.controller.kind,
-        "actuator": case.actuator.kind,
-        "road": case.roughness.to_dict(),
+        **_case_settings(case),
         "step": step,
         "keep_identities": keep_identities,
         "gains": "redesigned per point",
