@@ -563,7 +563,7 @@ class LqgSpec(WeightedSpec):
             raise InputError(f"[controller] sensors needs a list of sensor names, of {', '.join(SENSORS)}")
         for name in sensors:
             if name not in SENSORS:
-                raise unknown_name_error("sensor in [controller] sensors", str(name), SENSORS)
+                raise InputError(f"[controller] sensors: {unknown_name_error('sensor', str(name), SENSORS)}")
         if len(set(sensors)) != len(sensors):
             raise InputError(f"[controller] sensors lists a sensor twice: {list(sensors)}")
         object.__setattr__(self, "sensors", sensors)
