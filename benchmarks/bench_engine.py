@@ -7,6 +7,9 @@ Baselines, measured in the same run on the same exact discrete matrices:
 * a straightforward per-step Python loop (x = Phi x + Gamma_u u + Gamma_w w, outputs every step);
 * scipy.signal.dlsim on the open loop (passive: dlsim cannot close a sampled loop).
 
+The engine target is < 30 ms for the 100 s run and the whole ``Case.simulate`` (road synthesis
+included, same four outputs) >= 150x the per-step loop that also draws its road.
+
 Also: band metrics of the 1 000 000-sample record against scipy.signal.welch + band sums,
 and the peak memory of a run against the size of its requested outputs.
 
@@ -100,9 +103,11 @@ def main(quick: bool = False):
     from quartercar import Case
     from quartercar.specs import ActuatorSpec, LqrSpec, RunSpec
 
-    case = Case("hfm-rb", actuator=ActuatorSpec("first-order"), controller=LqrSpec(), run=RunSpec(duration, 2.0, 1))
+    run = RunSpec(duration, 2.0, 1, outputs=tuple(OUTPUTS))  # the baseline's outputs: the same work
+    case = Case("hfm-rb", actuator=ActuatorSpec("first-order"), controller=LqrSpec(), run=run)
     case.simulate()
-    t_case = best_of(lambda: case.simulate(), 3)
+    t_case = best_of(lambda: case.simulate(), 5)
+    t_road = best_of(case.road_input, 5)
     t_road_loop = best_of(lambda: per_step_with_road(plant, gain, case.roughness, n, 1, loop.steps_per_period), 1)
 
     result = simulate_loop(plant, controller, road, loop, OUTPUTS)
@@ -123,7 +128,7 @@ def main(quick: bool = False):
     output_bytes = len(OUTPUTS) * n * 8
 
     print(f"case: {duration:g} s HFM-RB + actuator lag, LQR at 1 kHz, {n} plant steps, 4 outputs at 10 kHz")
-    print(f"engine (LQR, compiled)        {t_engine * 1e3:9.1f} ms")
+    print(f"engine (LQR, compiled)        {t_engine * 1e3:9.1f} ms   (target < 30 ms; road synthesis apart)")
     print(f"engine (passive)              {t_passive * 1e3:9.1f} ms")
     print(f"per-step Python loop          {t_loop * 1e3:9.1f} ms   ratio {t_loop / t_engine:7.0f}x")
     print(
@@ -132,8 +137,9 @@ def main(quick: bool = False):
     )
     print(f"engine vs per-step loop: max relative difference {err:.1e} (first 2 s)")
     print(
-        f"whole case.simulate(), road included   {t_case * 1e3:9.1f} ms; per-step loop drawing its road "
-        f"{t_road_loop * 1e3:9.1f} ms: ratio {t_road_loop / t_case:5.0f}x (target >= 150x)"
+        f"whole case.simulate(), road included   {t_case * 1e3:9.1f} ms (road synthesis {t_road * 1e3:.1f} ms); "
+        f"per-step loop drawing its road {t_road_loop * 1e3:9.1f} ms: "
+        f"ratio {t_road_loop / t_case:5.0f}x (target >= 150x)"
     )
     print(
         f"band metrics of {result.steady('body_acc').size} samples x 3 signals: {t_metrics * 1e3:.1f} ms "

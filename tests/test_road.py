@@ -141,10 +141,11 @@ def test_synthesis_errors():
         RoadRoughness.from_class("C", 20.0, n_min=-1.0)
 
 
-def test_the_compiled_ar1_is_lfilter_bit_for_bit():
+def test_the_compiled_ar1_velocity_is_lfilter_differenced_bit_for_bit():
     from scipy.signal import lfilter
 
-    from quartercar.road import _ar1
+    from quartercar.road import _ar1_velocity
 
     x = np.random.default_rng(3).standard_normal(10_000)
-    np.testing.assert_array_equal(_ar1(x, 0.99986, 0.0123), lfilter([0.0123], [1.0, -0.99986], x))
+    expected = np.diff(lfilter([0.0123], [1.0, -0.99986], x)) / 1e-4
+    np.testing.assert_array_equal(_ar1_velocity(x.copy(), 0.99986, 0.0123, 1e-4), expected)

@@ -11,8 +11,9 @@ from quartercar.actuators import with_first_order_lag
 from quartercar.analysis import analytic_band_statistics
 from quartercar.analysis.bands import with_road_shape
 from quartercar.control import PassiveController, StateFeedbackController, design_lqr
+from quartercar.parameters import get_parameter_set
 from quartercar.road import RoadInput, RoadRoughness, white_velocity_road
-from quartercar.simulation import ActuatorLimits, LoopSettings, discretize, simulate_loop
+from quartercar.simulation import ActuatorLimits, LiftedPlant, LoopSettings, discretize, simulate_loop
 from quartercar.specs import RunSpec
 
 ALL_OUTPUTS = ["body_acc", "susp_defl", "tire_load", "force", "ring_acc", "hub_vel"]
@@ -78,18 +79,32 @@ def test_python_and_compiled_paths_agree(rng):
     assert np.abs(np.diff(fast.commands)).max() <= 5e3 * 2e-3 + 1e-9  # rate-limited
 
 
-def test_limits_match_brute_force(rng):
+@pytest.mark.parametrize("rate", [1000, 10000])  # at 10 kHz 4500 periods: three blocks of the compiled loop
+def test_limits_match_brute_force(rate, rng):
     model = build_model("lfm")
     gain = design_lqr(model).feedback.aligned(model.state_names)
     limits = ActuatorLimits(force_limit_n=40.0, rate_limit_n_per_s=1e4)
-    w = rng.standard_normal(2000) * 0.5
-    loop = LoopSettings(1000, 2e-4)
+    w = rng.standard_normal(4500) * 0.5
+    loop = LoopSettings(rate, 2e-4)
     result = simulate_loop(
         model, StateFeedbackController(design_lqr(model).feedback), RoadInput(w, 1e-4, {}), loop, limits=limits
     )
     expected, commands = brute_force(model, gain, w, loop, limits)
     np.testing.assert_allclose(result.commands, commands, atol=1e-10)
     np.testing.assert_allclose(result.signals["body_acc"], expected[0], atol=1e-10)
+
+
+def test_lifted_maps_are_made_once_per_plant_loop_and_outputs():
+    model = build_model("hfm-rb")
+    loop = LoopSettings(1000)
+    first = LiftedPlant.of(model, loop, ["body_acc"])
+    assert LiftedPlant.of(build_model("hfm-rb"), loop, ["body_acc"]) is first  # equal plant: reused
+    assert LiftedPlant.of(model, LoopSettings(500), ["body_acc"]) is not first
+    assert LiftedPlant.of(model, loop, ["susp_defl"]) is not first
+    base = get_parameter_set("c-class")
+    stiffer = build_model("hfm-rb", base.replace(sprung_mass=400.0))
+    other = LiftedPlant.of(stiffer, loop, ["body_acc"])
+    assert other is not first and not np.allclose(other.phi_period, first.phi_period)
 
 
 def test_engine_equals_ode_integration():

@@ -156,8 +156,13 @@ class RoadInput:
 
 def _from_displacement(z: np.ndarray, step_s: float, description: dict) -> RoadInput:
     """Held velocity ``w_j = (z_{j+1} - z_j) / h``: the displacement is exact at every step boundary."""
-    velocity = np.diff(z) / step_s
-    if not np.all(np.isfinite(velocity)):
+    velocity = np.diff(z)
+    velocity /= step_s
+    return _checked(velocity, step_s, description)
+
+
+def _checked(velocity: np.ndarray, step_s: float, description: dict) -> RoadInput:
+    if not (math.isfinite(velocity.sum()) or np.all(np.isfinite(velocity))):  # the sum: one pass, no temporary
         raise InputError(f"road {description.get('method', '')} produced non-finite values; check its settings")
     return RoadInput(velocity, step_s, description)
 
@@ -185,6 +190,7 @@ def white_velocity_road(roughness: RoadRoughness, n_steps: int, step_s: float, s
     step shapes the PSD by ``sinc^2(f h)`` (-0.8 % at 500 Hz for h = 0.1 ms).
     """
     _check_synthesis(n_steps, step_s)
+    description = {"method": "white-velocity", "seed": seed, **roughness.to_dict()}
     rng = np.random.default_rng(seed)
     beta2 = roughness.velocity_psd / 2.0
     e = rng.standard_normal(n_steps + 1)
@@ -195,32 +201,36 @@ def white_velocity_road(roughness: RoadRoughness, n_steps: int, step_s: float, s
         a = np.exp(-w0 * step_s)
         s = np.sqrt(beta2 * (1 - a * a) / (2 * w0))
         e[0] *= np.sqrt(beta2 / (2 * w0)) / s  # start in the stationary distribution
-        z = _ar1(e, float(a), float(s))
-    return _from_displacement(z, step_s, {"method": "white-velocity", "seed": seed, **roughness.to_dict()})
+        return _checked(_ar1_velocity(e, float(a), float(s), step_s), step_s, description)
+    return _from_displacement(z, step_s, description)
 
 
 _AR1 = None
 
 
-def _ar1(x: np.ndarray, a: float, s: float) -> np.ndarray:
-    """``z_k = s x_k + a z_(k-1)`` (``z_-1 = 0``): the recursion ``scipy.signal.lfilter([s], [1, -a], x)``
-    computes, with the same operations in the same order (tested equal), compiled with numba (cached on
-    disk) so that a run does not import scipy.signal (0.3-0.6 s of start-up)."""
+def _ar1_velocity(x: np.ndarray, a: float, s: float, step_s: float) -> np.ndarray:
+    """``(z_(k+1) - z_k) / h`` of ``z_k = s x_k + a z_(k-1)`` (``z_-1 = 0``), written over ``x``.
+
+    The same operations in the same order as ``np.diff(scipy.signal.lfilter([s], [1, -a], x)) / h``
+    (tested equal bit for bit), compiled with numba (cached on disk) so that a run neither imports
+    scipy.signal (0.3-0.6 s of start-up) nor makes a displacement or difference array: sample ``k - 1``
+    of the result goes where ``x[k - 1]``, already used, was.
+    """
     global _AR1
     if _AR1 is None:
         from numba import njit
 
         @njit(cache=True)
-        def ar1(x, a, s):
-            z = np.empty_like(x)
-            previous = 0.0
-            for k in range(x.size):
-                previous = s * x[k] + a * previous
-                z[k] = previous
-            return z
+        def ar1_velocity(x, a, s, step_s):
+            previous = s * x[0]
+            for k in range(1, x.size):
+                z = s * x[k] + a * previous
+                x[k - 1] = (z - previous) / step_s
+                previous = z
 
-        _AR1 = ar1
-    return _AR1(np.ascontiguousarray(x, dtype=np.float64), a, s)
+        _AR1 = ar1_velocity
+    _AR1(x, a, s, step_s)  # x: a C-contiguous float64 array of ours (the generator's draws)
+    return x[:-1]
 
 
 def harmonic_road(

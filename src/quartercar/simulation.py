@@ -15,11 +15,13 @@ only at the control rate with the exact lifted maps
 .. math:: x_{k+1} = \\Phi^N x_k + g_{old} u_{k-q-1} + g_{new} u_{k-q} + G_w w_{[k]},
 
 where ``w_[k]`` are the ``N`` road samples of the period, and recovers every plant-rate output
-``y_{kN+i} = C x_{kN+i} + D_u u + D_w w`` afterwards with one matrix product per chunk of
-periods (the per-period output maps are precomputed). Nothing is approximated: the result
-equals stepping ``x_{j+1} = Phi x_j + Gamma_u u_j + Gamma_w w_j`` at every plant step (tested),
-in far fewer operations. Linear controllers (``linear_gain``) run the control-rate recursion
-compiled with numba; others are called once per control period from Python.
+``y_{kN+i} = C x_{kN+i} + D_u u + D_w w`` of a period as its row ``[x_k, u_old, u_new, w_[k]]``
+times a precomputed map, one matrix product per output for a block of 2048 periods. Nothing is
+approximated: the result equals stepping ``x_{j+1} = Phi x_j + Gamma_u u_j + Gamma_w w_j`` at
+every plant step (tested), in far fewer operations. Linear controllers (``linear_gain``) run the
+control-rate recursion compiled with numba, block by block between the products, so the block
+stays in the cache and no array of the record's length is made but the outputs; others are
+called once per control period from Python.
 """
 
 from __future__ import annotations
@@ -96,6 +98,9 @@ def discretize(A: np.ndarray, B: np.ndarray, step_s: float) -> tuple[np.ndarray,
     return e[:n, :n], e[:n, n:]
 
 
+_LIFTED: dict = {}
+
+
 class LiftedPlant:
     """The exact maps over one control period, for states and for plant-rate outputs.
 
@@ -139,11 +144,29 @@ class LiftedPlant:
         lag = i[:, None] - 1 - i[None, :]  # step i feels road sample l < i through Phi^(i-1-l)
         out_road = np.where((lag >= 0)[:, None, :], cq[np.clip(lag, 0, None)].transpose(0, 2, 1), 0.0)
         out_road[i, :, i] = D_w
-        self.out_state = out_state.reshape(N * p, n)
-        self.out_old, self.out_new = out_old.reshape(N * p), out_new.reshape(N * p)
-        self.out_road = out_road.reshape(N * p, N)
+        # output_maps[j]: (n + 2 + N, N); the row [x_k, u_old_k, u_new_k, w_[k]] of period k times it gives
+        # output j at the N plant steps of the period
+        maps = np.concatenate([out_state, out_old[:, :, None], out_new[:, :, None], out_road], axis=2)
+        self.output_maps = np.ascontiguousarray(maps.transpose(1, 2, 0))
         self.outputs = tuple(outputs)
         self.n_states, self.steps, self.delay_periods, self.delay_remainder = n, N, loop.delay_steps // N, r
+        self.period_s = loop.control_period_s
+
+    @classmethod
+    def of(cls, plant: Model, loop: LoopSettings, outputs: Sequence[str]) -> LiftedPlant:
+        """The lifted maps, made once per plant, loop and outputs (a small cache: sweeps and studies repeat them)."""
+        key = (
+            plant.state_names,
+            plant.output_names,
+            loop,
+            tuple(outputs),
+            *(np.asarray(a).tobytes() for a in (plant.A, plant.B_u, plant.B_w, plant.C, plant.D_u, plant.D_w)),
+        )
+        lifted = _LIFTED.pop(key, None) or cls(plant, loop, outputs)
+        _LIFTED[key] = lifted  # most recent last
+        while len(_LIFTED) > 16:
+            del _LIFTED[next(iter(_LIFTED))]
+        return lifted
 
     def closed_loop_matrix(self, gain: np.ndarray) -> np.ndarray:
         """Control-rate transition of ``[x_k, u_{k-1}, ..., u_{k-q-1}]`` under ``u_k = -K x_k``."""
@@ -210,7 +233,13 @@ _COMPILED = None
 
 
 def _compiled_recursion():
-    """The control-rate recursion of a linear state-feedback loop, compiled once (numba, cached)."""
+    """The control-rate recursion of a linear state-feedback loop, compiled once (numba, cached).
+
+    It runs the periods from ``a`` on whose road forces ``G_w w_[k]`` are given, with the state ``x``
+    carried in place and the commands written into ``U``, and fills ``rows`` with their states and held
+    commands (the first ``n + 2`` entries of the rows that :func:`_reconstruct` maps to the outputs), so
+    that no state or road-force array of the record's length is made.
+    """
     global _COMPILED
     if _COMPILED is None:
         from numba import njit
@@ -218,21 +247,21 @@ def _compiled_recursion():
         from ._kernels import advance, limited
 
         @njit(cache=True)
-        def recursion(phi, g_old, g_new, road_force, gain, q, force_limit, rate_step):
-            K, n = road_force.shape
-            X = np.empty((K, n))
-            U = np.zeros(K)
-            x, scratch = np.zeros(n), np.empty(n)
-            previous = 0.0
-            for k in range(K):
+        def recursion(phi, g_old, g_new, road_force, gain, q, force_limit, rate_step, a, x, U, rows):
+            n = phi.shape[0]
+            scratch = np.empty(n)
+            previous = U[a - 1] if a > 0 else 0.0
+            for k in range(a, a + road_force.shape[0]):
+                row = rows[k - a]
                 u = 0.0
                 for i in range(n):
-                    X[k, i] = x[i]
+                    row[i] = x[i]
                     u -= gain[i] * x[i]
                 u = limited(u, previous, force_limit, rate_step)
                 U[k] = previous = u
-                advance(phi, g_old, g_new, road_force[k], U, k, q, x, scratch)
-            return X, U
+                row[n] = U[k - q - 1] if k - q - 1 >= 0 else 0.0
+                row[n + 1] = U[k - q] if k - q >= 0 else 0.0
+                advance(phi, g_old, g_new, road_force[k - a], U, k, q, x, scratch)
 
         _COMPILED = recursion
     return _COMPILED
@@ -368,43 +397,56 @@ def _segments(w: np.ndarray, N: int) -> np.ndarray:
     return segments
 
 
-def _reconstruct(lifted: list, active: np.ndarray, X, u_old, u_new, segments, n_samples) -> dict:
-    """Every plant-rate output from the control-rate states (one matrix product per output and map).
+def _stored_rows(X: np.ndarray, U: np.ndarray, delay_periods: int, segments: np.ndarray):
+    """``fill(a, b, rows)`` for :func:`_reconstruct` from a loop already run: the rows
+    ``[x_k, u_old_k, u_new_k, w_[k]]``, with the commands held in period ``k`` ``u_(k-q-1)`` (for the delay
+    remainder) and ``u_(k-q)``."""
+    n, q = X.shape[1], delay_periods
+    held = np.concatenate([np.zeros(q + 1), U])  # held[k] = u_(k-q-1), held[k + 1] = u_(k-q)
 
-    ``active[k]`` is the index of the lifted map (plant) in force during period ``k``.
+    def fill(a: int, b: int, rows: np.ndarray) -> None:
+        rows[:, :n] = X[a:b]
+        rows[:, n] = held[a:b]
+        rows[:, n + 1] = held[a + 1 : b + 1]
+        rows[:, n + 2 :] = segments[a:b]
+
+    return fill
+
+
+_CHUNK = 2048  # periods per block of inputs: a few hundred KiB, which stay in the cache between products
+
+
+def _reconstruct(
+    lifted: list, active: np.ndarray | None, fill, n_periods: int, n_samples: int, divergence: str
+) -> dict:
+    """Every plant-rate output, a block of periods at a time: one matrix product per output and map.
+
+    ``fill(a, b, rows)`` writes the inputs ``[x_k, u_old_k, u_new_k, w_[k]]`` of periods ``a`` to ``b``
+    into ``rows``; output ``j`` at the plant steps of period ``k`` is row ``k`` times the map
+    ``lifted[active[k]].output_maps[j]`` (``active``: None for one map). Working in blocks keeps the
+    inputs in the cache and makes no array of the record's length but the outputs themselves. A state
+    beyond 1e12 (or not finite) raises an :class:`InputError` that starts with ``divergence``.
     """
-    K, N = segments.shape
-    sampled = np.column_stack([X, u_old, u_new])
-    rows = max(1, (1 << 16) // N)  # chunk of periods for the road term: small temporaries
-    outputs = lifted[0].outputs
-    p = len(outputs)
-    # per map, once: (N, p, n + 2) state maps, (N, p, N) road maps, and the periods it is in force
-    maps = [
-        (
-            np.column_stack([m.out_state, m.out_old, m.out_new]).reshape(N, p, -1),
-            m.out_road.reshape(N, p, N),
-            np.flatnonzero(active == index),
-        )
-        for index, m in enumerate(lifted)
-    ]
-    signals = {}
-    scratch = np.empty((min(rows, K), N))
-    for j, name in enumerate(outputs):
-        block = np.empty((K, N))  # this allocation is the output signal itself
-        if len(lifted) == 1:  # products written in place: no temporary of the signal's size
-            state_map, road_map, _ = maps[0]
-            np.matmul(sampled, np.ascontiguousarray(state_map[:, j, :].T), out=block)
-            road_j = np.ascontiguousarray(road_map[:, j, :].T)
-            for a in range(0, K, rows):
-                b = min(a + rows, K)
-                np.matmul(segments[a:b], road_j, out=scratch[: b - a])
-                block[a:b] += scratch[: b - a]
-        else:
-            for state_map, road_map, periods in maps:
-                if periods.size:
-                    block[periods] = sampled[periods] @ state_map[:, j, :].T + segments[periods] @ road_map[:, j, :].T
-        signals[name] = block.reshape(-1)[:n_samples]
-    return signals
+    K, first = n_periods, lifted[0]
+    n, N, p = first.n_states, first.steps, len(first.outputs)
+    blocks = np.empty((p, K, N))  # the output signals, in one allocation (cheaper than p of them)
+    buffer = np.empty((min(_CHUNK, K), n + 2 + N))
+    for a in range(0, K, _CHUNK):
+        b = min(a + _CHUNK, K)
+        rows = buffer[: b - a]
+        fill(a, b, rows)
+        states = rows[:, :n]
+        if not np.all(np.abs(states) <= 1e12):  # also catches NaN
+            raise InputError(f"{divergence}: state magnitude above 1e12 by t = {b * first.period_s:.6g} s")
+        for j in range(p):
+            if active is None:
+                np.matmul(rows, first.output_maps[j], out=blocks[j, a:b])
+            else:
+                for index, m in enumerate(lifted):
+                    chosen = np.flatnonzero(active[a:b] == index)
+                    if chosen.size:
+                        blocks[j, a + chosen] = rows[chosen] @ m.output_maps[j]
+    return {name: blocks[j].reshape(-1)[:n_samples] for j, name in enumerate(first.outputs)}
 
 
 def _check_road(road: RoadInput, loop: LoopSettings) -> np.ndarray:
@@ -455,7 +497,7 @@ def simulate_switched_loop(
     for plant in plants[1:]:
         if plant.state_names != names:
             raise InputError("all plants of a switched loop need the same states")
-    lifted = [LiftedPlant(plant, loop, outputs) for plant in plants]
+    lifted = [LiftedPlant.of(plant, loop, outputs) for plant in plants]
     N = lifted[0].steps
     segments = _segments(w, N)
     K = segments.shape[0]
@@ -483,8 +525,8 @@ def simulate_switched_loop(
             bar.update(1000)
     if bar is not None:
         bar.close()
-    zeros = np.zeros(K)
-    signals = _reconstruct(lifted, active, X, zeros, zeros, segments, w.size)
+    fill = _stored_rows(X, np.zeros(K), 0, segments)
+    signals = _reconstruct(lifted, active, fill, K, w.size, "the switched loop diverged")
     return SimulationResult(
         signals, 1.0 / loop.plant_step_s, levels.astype(float), loop.control_rate_hz, transient_s, dict(settings or {})
     )
@@ -535,18 +577,15 @@ def simulate_loop(
     for name in ("reset", "command"):
         if not callable(getattr(controller, name, None)):
             raise InputError(f"the controller {controller!r} has no {name}() method; see quartercar.control.base")
-    lifted = LiftedPlant(plant, loop, outputs)
+    lifted = LiftedPlant.of(plant, loop, outputs)
     N = lifted.steps
     n_samples = w.size
     segments = _segments(w, N)
     K = segments.shape[0]
-    road_force = segments @ lifted.g_road.T
     period = loop.control_period_s
     controller.reset(plant, period)
     if callable(getattr(controller, "set_road", None)):
         controller.set_road(road, loop.plant_step_s)  # controllers with road preview
-    compiled = getattr(controller, "run_compiled", None)
-    loop_result = compiled(lifted, road_force, limits) if callable(compiled) else None
     gain = controller.linear_gain() if callable(getattr(controller, "linear_gain", None)) else None
     if gain is not None:
         gain = np.asarray(gain, dtype=float)
@@ -559,29 +598,34 @@ def simulate_loop(
                 f"(growth x{abs(worst) ** (1 / period):.3g} per second); raise the control rate, reduce the delay "
                 "or the gains"
             )
-        X, U = _compiled_recursion()(
-            lifted.phi_period,
-            lifted.g_old,
-            lifted.g_new,
-            road_force,
+        U, x, recursion = np.empty(K), np.zeros(lifted.n_states), _compiled_recursion()
+        args = (lifted.phi_period, lifted.g_old, lifted.g_new)
+        limit_args = (
             gain,
             lifted.delay_periods,
             limits.force_limit_n or 0.0,
             (limits.rate_limit_n_per_s or 0.0) * period,
         )
-        if not np.all(np.isfinite(X)) or np.abs(X).max() > 1e12:
-            raise InputError("the closed loop diverged (saturated loop with unstable linear part)")
-    elif loop_result is not None:  # the controller runs the whole loop compiled (the bounded MPC)
-        X, U = loop_result
-        if not np.all(np.isfinite(X)) or np.abs(X).max() > 1e12:
-            raise InputError("the closed loop diverged")
+        g_road, road_force = np.ascontiguousarray(lifted.g_road.T), np.empty((min(_CHUNK, K), lifted.n_states))
+
+        def fill(a: int, b: int, rows: np.ndarray) -> None:  # the loop runs block by block, as it is rebuilt
+            force = road_force[: b - a]
+            np.matmul(segments[a:b], g_road, out=force)
+            recursion(*args, force, *limit_args, a, x, U, rows)
+            rows[:, -N:] = segments[a:b]
+
+        divergence = "the closed loop diverged (saturated loop with unstable linear part)"
     else:
-        X, U = _recursion_python(lifted, road_force, controller, limits, period, progress)
-    del road_force  # control-rate data no longer needed: keep the peak memory near the outputs
-    q = lifted.delay_periods
-    u_new = np.concatenate([np.zeros(q), U[: K - q]]) if q else U
-    u_old = np.concatenate([np.zeros(q + 1), U[: K - q - 1]])
-    signals = _reconstruct([lifted], np.zeros(K, dtype=int), X, u_old, u_new, segments, n_samples)
+        road_force = segments @ lifted.g_road.T
+        compiled = getattr(controller, "run_compiled", None)
+        loop_result = compiled(lifted, road_force, limits) if callable(compiled) else None
+        if loop_result is not None:  # the controller ran the whole loop compiled (the bounded MPC, the LQG)
+            X, U = loop_result
+        else:
+            X, U = _recursion_python(lifted, road_force, controller, limits, period, progress)
+        del road_force  # control-rate data no longer needed: keep the peak memory near the outputs
+        fill, divergence = _stored_rows(X, U, lifted.delay_periods, segments), "the closed loop diverged"
+    signals = _reconstruct([lifted], None, fill, K, n_samples, divergence)
     return SimulationResult(
         signals, 1.0 / loop.plant_step_s, U, loop.control_rate_hz, transient_s, dict(settings or {})
     )
