@@ -110,6 +110,22 @@ def test_coherence_is_one_for_a_linear_path_and_low_for_independent_signals():
     assert info["bias_floor"] == pytest.approx((1 + 2 * 0.167**2) / info["segments"])
 
 
+def test_band_coherence_is_scipys_welch_coherence():
+    from scipy.signal import coherence
+
+    from quartercar.spectra import band_coherence, segment_samples
+
+    rng = np.random.default_rng(6)
+    x = rng.standard_normal(50_001)
+    y = 0.5 * x + np.convolve(rng.standard_normal(50_001), [1.0, 0.4, 0.2], "same")
+    bands = {"a": (20.0, 50.0), "b": (50.0, 500.0), "c": (300.0, 900.0)}
+    means, _ = band_coherence(x, y, FS, bands, segment_s=0.1)
+    n = segment_samples(0.1, FS, x.size)
+    f, c = coherence(x, y, fs=FS, window="hann", nperseg=n, noverlap=n // 2)
+    for band, (f1, f2) in bands.items():
+        assert means[band] == pytest.approx(np.mean(c[(f >= f1) & (f <= f2)]), rel=1e-10)
+
+
 def test_the_sampled_loop_lowers_the_wheel_to_body_coherence():
     """Passive: an LTI path from the road, coherence ~1; LQR at 100 Hz with held commands: lower above 50 Hz."""
     from quartercar import Case

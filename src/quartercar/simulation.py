@@ -229,42 +229,11 @@ def _progress_bar(total, progress):
     return tqdm(total=total, unit="period", desc="simulating", file=sys.stderr, leave=False)
 
 
-_COMPILED = None
-
-
 def _compiled_recursion():
-    """The control-rate recursion of a linear state-feedback loop, compiled once (numba, cached).
+    """The compiled recursion of a linear state-feedback loop (:func:`quartercar._kernels.state_feedback_blocks`)."""
+    from ._kernels import state_feedback_blocks
 
-    It runs the periods from ``a`` on whose road forces ``G_w w_[k]`` are given, with the state ``x``
-    carried in place and the commands written into ``U``, and fills ``rows`` with their states and held
-    commands (the first ``n + 2`` entries of the rows that :func:`_reconstruct` maps to the outputs), so
-    that no state or road-force array of the record's length is made.
-    """
-    global _COMPILED
-    if _COMPILED is None:
-        from numba import njit
-
-        from ._kernels import advance, limited
-
-        @njit(cache=True)
-        def recursion(phi, g_old, g_new, road_force, gain, q, force_limit, rate_step, a, x, U, rows):
-            n = phi.shape[0]
-            scratch = np.empty(n)
-            previous = U[a - 1] if a > 0 else 0.0
-            for k in range(a, a + road_force.shape[0]):
-                row = rows[k - a]
-                u = 0.0
-                for i in range(n):
-                    row[i] = x[i]
-                    u -= gain[i] * x[i]
-                u = limited(u, previous, force_limit, rate_step)
-                U[k] = previous = u
-                row[n] = U[k - q - 1] if k - q - 1 >= 0 else 0.0
-                row[n + 1] = U[k - q] if k - q >= 0 else 0.0
-                advance(phi, g_old, g_new, road_force[k - a], U, k, q, x, scratch)
-
-        _COMPILED = recursion
-    return _COMPILED
+    return state_feedback_blocks
 
 
 @dataclass
@@ -430,22 +399,24 @@ def _reconstruct(
     K, first = n_periods, lifted[0]
     n, N, p = first.n_states, first.steps, len(first.outputs)
     blocks = np.empty((p, K, N))  # the output signals, in one allocation (cheaper than p of them)
-    buffer = np.empty((min(_CHUNK, K), n + 2 + N))
-    for a in range(0, K, _CHUNK):
-        b = min(a + _CHUNK, K)
+    chunk = _CHUNK if active is None else K  # switched: one block, so that each map's periods are gathered once
+    buffer = np.empty((min(chunk, K), n + 2 + N))
+    for a in range(0, K, chunk):
+        b = min(a + chunk, K)
         rows = buffer[: b - a]
         fill(a, b, rows)
-        states = rows[:, :n]
-        if not np.all(np.abs(states) <= 1e12):  # also catches NaN
+        if not np.all(np.abs(rows[:, :n]) <= 1e12):  # also catches NaN
             raise InputError(f"{divergence}: state magnitude above 1e12 by t = {b * first.period_s:.6g} s")
-        for j in range(p):
-            if active is None:
+        if active is None:
+            for j in range(p):
                 np.matmul(rows, first.output_maps[j], out=blocks[j, a:b])
-            else:
-                for index, m in enumerate(lifted):
-                    chosen = np.flatnonzero(active[a:b] == index)
-                    if chosen.size:
-                        blocks[j, a + chosen] = rows[chosen] @ m.output_maps[j]
+            continue
+        for index, m in enumerate(lifted):
+            chosen = np.flatnonzero(active == index)
+            if chosen.size:
+                inputs = rows[chosen]
+                for j in range(p):
+                    blocks[j, chosen] = inputs @ m.output_maps[j]
     return {name: blocks[j].reshape(-1)[:n_samples] for j, name in enumerate(first.outputs)}
 
 

@@ -131,15 +131,28 @@ def band_coherence(
 ) -> tuple[dict, dict]:
     """The magnitude-squared coherence of ``x`` and ``y`` averaged over each band, and how it was estimated.
 
-    ``C(f) = |G_xy|^2 / (G_xx G_yy)`` from Welch estimates (:func:`scipy.signal.coherence`, Hann, 50 %
-    overlap). A linear time-invariant path from one input gives exactly 1; sampling, noise and switching
-    lower it. With ``K`` overlapping segments the estimate of two independent signals is not 0 but about
-    ``1 / n_d``, ``n_d = K / (1 + 2 x 0.167^2)`` independent averages: the bias floor returned in ``info``.
+    ``C(f) = |G_xy|^2 / (G_xx G_yy)`` from Welch estimates (Hann, 50 % overlap, mean removed per segment:
+    what :func:`scipy.signal.coherence` computes, tested equal to 1e-10; written here in double precision
+    so that a run does not import scipy.signal, 0.4 s). A linear time-invariant path from one input gives
+    exactly 1; sampling, noise and switching lower it. With ``K`` overlapping segments the estimate of two
+    independent signals is not 0 but about ``1 / n_d``, ``n_d = K / (1 + 2 x 0.167^2)`` independent
+    averages: the bias floor returned in ``info``.
     """
-    from scipy.signal import coherence
+    import scipy.fft
 
     nperseg = segment_samples(segment_s, sample_rate_hz, len(x))
-    f, c = coherence(x, y, fs=sample_rate_hz, window="hann", nperseg=nperseg, noverlap=nperseg // 2)
+    step = nperseg // 2
+    window = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(nperseg) / nperseg)  # periodic Hann (scipy's "hann")
+    spectra = []
+    for signal in (x, y):
+        windows = np.lib.stride_tricks.sliding_window_view(np.asarray(signal, dtype=float), nperseg)[::step]
+        spectra.append(scipy.fft.rfft((windows - windows.mean(axis=1, keepdims=True)) * window, axis=-1))
+    sx, sy = spectra
+    gxy = np.mean(np.conj(sx) * sy, axis=0)
+    gxx, gyy = np.mean(np.abs(sx) ** 2, axis=0), np.mean(np.abs(sy) ** 2, axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        c = np.abs(gxy) ** 2 / (gxx * gyy)  # the one-sided scaling cancels
+    f = np.fft.rfftfreq(nperseg, 1.0 / sample_rate_hz)
     means = {}
     for band, (f1, f2) in bands.items():
         sel = (f >= f1) & (f <= f2) & (f > 0)

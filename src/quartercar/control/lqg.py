@@ -230,11 +230,13 @@ class LqgController:
         per-period Python path runs) when not ``compiled``."""
         if not self.compiled:
             return None
+        from .._kernels import lqg_loop
+
         noise = self.rng.standard_normal((road_force.shape[0], self.sigma.size)) * self.sigma
         arrays = (lifted.phi_period, lifted.g_old, lifted.g_new, road_force)
         mine = (self.phi, self.g_old, self.g_new)
         sensing = (self.C, self.D, self.M, self.K, noise)
-        X, U, innovations = _loop()(
+        X, U, innovations = lqg_loop(  # type: ignore[call-arg]  # numba types the dispatcher loosely
             *map(np.ascontiguousarray, arrays),
             lifted.delay_periods,
             *map(np.ascontiguousarray, mine),
@@ -245,44 +247,3 @@ class LqgController:
         )
         self.innovations = list(innovations)
         return X, U
-
-
-_KERNEL: list = []
-
-
-def _loop():
-    """The numba kernel of :meth:`LqgController.run_compiled` (compiled on first use)."""
-    if _KERNEL:
-        return _KERNEL[0]
-    from numba import njit
-
-    from .._kernels import advance, limited
-
-    @njit(cache=True)
-    def loop(phi_p, go_p, gn_p, road_force, q_p, phi, g_old, g_new, q, C, D, M, K, noise, force_limit, rate_step):
-        n_periods, n = road_force.shape
-        X = np.empty((n_periods, n))
-        U = np.zeros(n_periods)
-        innovations = np.empty((n_periods, C.shape[0]))
-        x, scratch = np.zeros(n), np.empty(n)
-        estimate = np.zeros(n)
-        history = np.zeros(q + 2)
-        for k in range(n_periods):
-            X[k] = x
-            held = history[q]
-            prior = phi @ estimate + g_old * history[q + 1] + g_new * held
-            innovation = C @ x + noise[k] - C @ prior
-            estimate = prior + M @ innovation
-            innovations[k] = innovation
-            for i in range(q + 1, 0, -1):
-                history[i] = history[i - 1]
-            predicted = estimate
-            for j in range(q):
-                predicted = phi @ predicted + g_old * history[q - j + 1] + g_new * history[q - j]
-            u = limited(-(K @ predicted), history[1], force_limit, rate_step)
-            history[0] = U[k] = u
-            advance(phi_p, go_p, gn_p, road_force[k], U, k, q_p, x, scratch)
-        return X, U, innovations
-
-    _KERNEL.append(loop)
-    return loop
