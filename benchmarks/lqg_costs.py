@@ -1,4 +1,5 @@
-"""What full state is worth: A-HFM-RB-AD1 with full-state LQR against LQG on real sensors, per band.
+"""What full state is worth: A-HFM-RB-AD1 with full-state LQR against LQG on real sensors, per band, and
+what the band weight of the full-band design buys (its last rows).
 
 Class C at 20 m/s, 1 kHz, first-order actuator 300 rad/s, the same road for every row (seed 1). The
 unified objective ``J`` (body_acc^2 + rho1 susp_defl^2 + rho2 tire_defl^2 + rho3 body_vel^2 + rho4
@@ -33,6 +34,8 @@ ROWS = {
         "kind": "lqg",
         "sensors": ["body_acc", "wheel_acc", "susp_defl_body"],
     },
+    "LQG, accelerometers + deflection, rho_hf = 10": {"kind": "lqg", "hf_weight": 10.0},
+    "LQG, accelerometers + deflection, rho_hf = 100": {"kind": "lqg", "hf_weight": 100.0},
 }
 
 
@@ -61,10 +64,10 @@ def run(controller: dict, duration_s: float) -> dict:
 def main(quick: bool = False) -> None:
     duration = 12.0 if quick else 60.0
     print(f"A-HFM-RB-AD1, class C at 20 m/s, 1 kHz, {duration:g} s, seed 1; body_acc RMS per band [m/s^2]")
-    print(f"{'controller':44s} {'0-20':>7s} {'20-50':>7s} {'50-500':>7s} {'F rms':>7s} {'J':>8s}")
+    print(f"{'controller':48s} {'0-20':>7s} {'20-50':>7s} {'50-500':>7s} {'F rms':>7s} {'J':>8s}")
     for label, controller in ROWS.items():
         r = run(controller, duration)
-        print(f"{label:44s} {r['0-20']:7.3f} {r['20-50']:7.3f} {r['50-500']:7.4f} {r['force']:7.1f} {r['J']:8.5f}")
+        print(f"{label:48s} {r['0-20']:7.3f} {r['20-50']:7.3f} {r['50-500']:7.4f} {r['force']:7.1f} {r['J']:8.5f}")
     print("\nLQG (accelerometers + deflection) as the sensor noise falls")
     print(f"{'noise scale':>12s} {'0-20':>7s} {'50-500':>7s} {'J':>8s}")
     for scale in (100.0, 10.0, 1.0, 0.1, 0.0):

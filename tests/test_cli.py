@@ -117,6 +117,8 @@ def test_bode_writes_and_refuses_to_overwrite(capsys, tmp_path):
         (["bode", "--model", "lfm", "--output", "ring_acc", "--out", "x.png"], "unknown output 'ring_acc'"),
         (["bode", "--model", "lfm", "--out", "x.jpg"], ".png, .svg or .pdf"),
         (["modal", "--model", "lfm", "--actuator", "first-order", "--actuator-bandwidth", "-1"], "must be > 0"),
+        (["pareto", "--out", "p", "--controllers", "lqr,lqgg"], "did you mean 'lqg'"),
+        (["pareto", "--out", "p", "--hf-weights", "0,-1"], "must be finite and >= 0"),
     ],
 )
 def test_user_errors_exit_2_with_a_message(capsys, argv, message):
@@ -288,3 +290,17 @@ def test_simulate_prints_the_band_table_it_wrote(capsys, tmp_path):
     row = next(line for line in out.splitlines() if line.startswith("body_acc 0-20"))
     assert code == 0 and "time domain" in out.splitlines()[0]
     assert float(row.split()[3]) == pytest.approx(metrics["bands"]["0-20"]["body_acc"], rel=1e-5)
+
+
+def test_pareto_writes_the_front_and_the_band_weight_lowers_the_high_band(capsys, tmp_path):
+    out = tmp_path / "front"
+    argv = ["pareto", "--hf-weights", "0,100", "--duration", "6", "--figures", "none", "--out", str(out)]
+    code, printed, _ = run(capsys, *argv)
+    assert code == 0 and "body_acc 50-500" in printed
+    data = json.loads((out / "pareto.json").read_text())
+    points = {(p["controller"], p["hf_weight"]): p for p in data["points"]}
+    assert set(points) == {("lqr", 0.0), ("lqr", 100.0), ("lqg", 0.0), ("lqg", 100.0)}
+    for controller in ("lqr", "lqg"):
+        assert points[(controller, 100.0)]["body_acc 50-500"] < points[(controller, 0.0)]["body_acc 50-500"]
+    assert (out / "pareto.csv").read_text().startswith("controller,hf_weight,")
+    assert (out / "pareto_front.png").stat().st_size > 10_000 and (out / "report.html").exists()

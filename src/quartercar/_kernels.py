@@ -63,20 +63,21 @@ def state_feedback_blocks(phi, g_old, g_new, road_force, gain, q, force_limit, r
 
 
 @njit(cache=True)
-def lqg_loop(phi_p, go_p, gn_p, road_force, q_p, phi, g_old, g_new, q, C, D, M, K, noise, force_limit, rate_step):
-    """The closed loop of :meth:`quartercar.control.lqg.LqgController.run_compiled`."""
+def lqg_loop(phi_p, go_p, gn_p, road_force, q_p, phi, g_old, g_new, q, C_x, C, M, K, noise, force_limit, rate_step):
+    """The closed loop of :meth:`quartercar.control.lqg.LqgController.run_compiled` (``C_x``: the sensors on
+    the plant's states; ``C``: on the estimate's, which may carry a weighting filter's states after them)."""
     n_periods, n = road_force.shape
     X = np.empty((n_periods, n))
     U = np.zeros(n_periods)
     innovations = np.empty((n_periods, C.shape[0]))
     x, scratch = np.zeros(n), np.empty(n)
-    estimate = np.zeros(n)
+    estimate = np.zeros(phi.shape[0])
     history = np.zeros(q + 2)
     for k in range(n_periods):
         X[k] = x
         held = history[q]
         prior = phi @ estimate + g_old * history[q + 1] + g_new * held
-        innovation = C @ x + noise[k] - C @ prior
+        innovation = C_x @ x + noise[k] - C @ prior
         estimate = prior + M @ innovation
         innovations[k] = innovation
         for i in range(q + 1, 0, -1):

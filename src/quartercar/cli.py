@@ -264,6 +264,19 @@ def _cmd_sensitivity(args) -> None:
     print(f"body_acc 50-500 is driven most by {', '.join(f'{p} ({v:+.3g})' for p, v in top)}; report: {report}")
 
 
+def _cmd_pareto(args) -> None:
+    from .case import Case
+    from .report.pareto import front_sentence, write_pareto
+    from .studies.pareto import ParetoSettings, run_pareto
+
+    specs = {spec.TABLE: flags.spec_from(args, spec) for spec in (RoadSpec, ActuatorSpec, LoopSettings, RunSpec)}
+    base = Case(args.model[0], args.parameters, **specs)
+    settings = ParetoSettings(tuple(args.controllers), tuple(args.hf_weights), base=base)
+    result = run_pareto(settings, log=lambda text: print(f"quartercar pareto: {text}", file=sys.stderr))
+    report = write_pareto(result, args.out, args.overwrite, args.command_line, args.figures)
+    print(f"{front_sentence(result)} Report: {report}")
+
+
 def _cmd_parameters(args) -> None:
     p = args.name
     if args.format == "toml":

@@ -546,6 +546,36 @@ def _reproduce_flags(p) -> None:
     workers(p)
 
 
+def _pareto_flags(p) -> None:
+    from .studies.pareto import PARETO_CONTROLLERS, ParetoSettings
+
+    figures(p)
+    out(p)
+    model(p, default=["hfm-rb"])
+    parameters(p)
+    add_spec(p, ActuatorSpec, ["kind", "bandwidth_rad_s"], kind="first-order")
+    p.add_argument(
+        "--controllers",
+        type=_names,
+        default=list(ParetoSettings.controllers),
+        metavar="A,B",
+        help=f"controllers of the front, of {', '.join(PARETO_CONTROLLERS)} (lqr: every state, noiseless; lqg: "
+        "the Kalman filter on body_acc, wheel_acc, susp_defl) (default: lqr,lqg)",
+    )
+    p.add_argument(
+        "--hf-weights",
+        type=numbers("--hf-weights", None, "band weights rho_hf >= 0"),
+        default=ParetoSettings.hf_weights,
+        metavar="W,...",
+        help="band weights rho_hf of the 50-500 Hz body acceleration (default: "
+        + ",".join(f"{w:g}" for w in ParetoSettings.hf_weights)
+        + ")",
+    )
+    add_spec(p, RoadSpec)
+    add_spec(p, LoopSettings, ["control_rate_hz", "delay_s"])
+    add_spec(p, RunSpec, ["duration_s", "seed"], duration_s=30.0)
+
+
 def _parameters_flags(p) -> None:
     show = p.add_subparsers(dest="action", metavar="ACTION", required=True).add_parser(
         "show", help="print a parameter set", description="Print a parameter set (table, TOML or JSON)."
@@ -616,6 +646,13 @@ COMMANDS: dict[str, tuple] = {
         "the published results claim by claim, with the sensitivity that explains each difference",
         "Evaluate every published claim under the published settings, give a verdict, and vary every choice the "
         "source leaves open for each claim that is not reproduced; writes report.html, reproduction.json and .csv.",
+    ),
+    "pareto": (
+        _pareto_flags,
+        "the full-band front: 0-20 Hz comfort against 50-500 Hz vibration as a band weight grows",
+        "Design LQR (full state) and LQG (production sensors) with the unified objective plus rho_hf times the "
+        "50-500 Hz body acceleration, simulate each on the same road, and write the front (report.html, "
+        "pareto.json, pareto.csv, figure).",
     ),
     "parameters": (
         _parameters_flags,

@@ -31,6 +31,7 @@ __all__ = [
     "ControllerSpec",
     "LqgSpec",
     "SENSORS",
+    "HF_BAND_HZ",
     "WeightedSpec",
     "LqrSpec",
     "MpcSpec",
@@ -100,6 +101,10 @@ def _default(f: dataclasses.Field) -> Any:
 
 def _is_int(value: object) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
 @dataclass(frozen=True)
@@ -543,7 +548,10 @@ SENSORS = {
     "susp_defl": "suspension deflection as the model senses it (strut side of the bushing in HFM-RB) [m]",
     "susp_defl_body": "suspension deflection between body and hub, z_s - z_hub (the body-side placement) [m]",
     "body_vel": "body velocity [m/s] (an idealisation: no car measures it directly)",
+    "state": "every plant state, without noise (the full-state idealisation: the LQR; alone only)",
 }
+#: The weighting band of the full-band design [Hz] (``docs/model.md``, "Full-band design").
+HF_BAND_HZ = (50.0, 500.0)
 
 
 @dataclass(frozen=True)
@@ -555,9 +563,25 @@ class LqgSpec(WeightedSpec):
     sensors: tuple = option(("body_acc", "wheel_acc", "susp_defl"), "", f"measured signals, of {', '.join(SENSORS)}")
     noise_scale: float = option(1.0, "-", "multiplies every sensor's default noise RMS (0: noiseless samples)")
     noise_seed: int = option(2, "", "seed of the measurement noise (independent of the road's)")
+    hf_weight: float = option(
+        0.0,
+        "-",
+        "rho_hf: weight of the band-passed body acceleration (hf_band_hz) in the objective",
+        flag="--hf-weight",
+    )
+    hf_band_hz: tuple = option(HF_BAND_HZ, "Hz", "pass band [f_low, f_high] of the weighting filter")
 
     def __post_init__(self) -> None:
         super().__post_init__()
+        self._number("hf_weight", positive=False)
+        band = self.hf_band_hz
+        if not (isinstance(band, tuple) and len(band) == 2 and all(_is_number(f) for f in band)) or not (
+            0 < band[0] < band[1] < math.inf
+        ):
+            raise InputError(
+                f"[controller] hf_band_hz needs [f_low, f_high] with 0 < f_low < f_high [Hz], got {band!r}"
+            )
+        object.__setattr__(self, "hf_band_hz", (float(band[0]), float(band[1])))
         sensors = (self.sensors,) if isinstance(self.sensors, str) else self.sensors
         if not isinstance(sensors, tuple) or not sensors:
             raise InputError(f"[controller] sensors needs a list of sensor names, of {', '.join(SENSORS)}")
@@ -566,6 +590,10 @@ class LqgSpec(WeightedSpec):
                 raise InputError(f"[controller] sensors: {unknown_name_error('sensor', str(name), SENSORS)}")
         if len(set(sensors)) != len(sensors):
             raise InputError(f"[controller] sensors lists a sensor twice: {list(sensors)}")
+        if "state" in sensors and len(sensors) > 1:
+            raise InputError(
+                f"[controller] sensors: 'state' (every state, noiseless) stands alone, got {list(sensors)}"
+            )
         object.__setattr__(self, "sensors", sensors)
         self._number("noise_scale", positive=False)
         self._whole("noise_seed", minimum=0)

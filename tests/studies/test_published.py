@@ -113,10 +113,11 @@ def test_cli_study_writes_report(tmp_path, study):
         "Active (LQR) comparison",
         "Control effort",
         "Control-rate study",
+        "Full-band design",
         "Settings and provenance",
     ):
         assert title in page
-    assert page.count("data:image/png;base64,") == 12  # 9 + control-rate PSDs (2 actuators) + metrics
+    assert page.count("data:image/png;base64,") == 13  # 9 + control-rate PSDs (2 actuators) + metrics + front
     assert main(["study", "--out", str(out), "--analytic-only"]) == 0  # a quartercar folder may be rewritten
 
 

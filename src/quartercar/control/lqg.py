@@ -26,7 +26,7 @@ import numpy as np
 import scipy.linalg
 
 from ..errors import InputError, check_finite_number, unknown_name_error
-from ..specs import SENSORS
+from ..specs import HF_BAND_HZ, SENSORS
 from ..statespace import Model
 
 __all__ = [
@@ -56,10 +56,14 @@ def sensor_rows(model: Model, sensors) -> tuple[np.ndarray, np.ndarray]:
     sensors = list(sensors)
     if not sensors:
         raise InputError(f"an LQG needs at least one sensor; allowed: {', '.join(SENSORS)}")
+    if sensors == ["state"]:
+        return np.eye(model.n_states), np.zeros(model.n_states)
     rows, feed = [], []
     for name in sensors:
         if name not in SENSORS:
             raise unknown_name_error("sensor", name, SENSORS)
+        if name == "state":
+            raise InputError(f"sensor 'state' (every state, noiseless) stands alone, got {sensors}")
         if name == "susp_defl_body":
             c = np.zeros(model.n_states)
             c[model.state_names.index("body_rel_disp")] = 1.0
@@ -76,12 +80,16 @@ def sensor_rows(model: Model, sensors) -> tuple[np.ndarray, np.ndarray]:
 def road_process_noise(model: Model, period_s: float, velocity_psd: float) -> np.ndarray:
     """Covariance [state units^2] over one period of the road velocity as continuous white noise of one-sided
     PSD ``velocity_psd`` [m^2/s^2/Hz] (intensity ``velocity_psd / 2``), by Van Loan's method."""
-    n = model.n_states
-    q = np.outer(model.B_w, model.B_w) * velocity_psd / 2.0
+    return _process_noise(model.A, model.B_w, period_s, velocity_psd)
+
+
+def _process_noise(A: np.ndarray, B_w: np.ndarray, period_s: float, velocity_psd: float) -> np.ndarray:
+    n = A.shape[0]
+    q = np.outer(B_w, B_w) * velocity_psd / 2.0
     block = np.zeros((2 * n, 2 * n))
-    block[:n, :n] = -model.A
+    block[:n, :n] = -A
     block[:n, n:] = q
-    block[n:, n:] = model.A.T
+    block[n:, n:] = A.T
     e = scipy.linalg.expm(block * period_s)
     phi_t = e[n:, n:]
     W = phi_t.T @ e[:n, n:]
@@ -144,6 +152,19 @@ class LqgController:
         Run the whole loop compiled (numba; the same numbers as the per-period Python path, tested).
         Under actuator force or rate limits the filter uses the limited command (the ECS knows what it
         sent), in both paths.
+    hf_weight : float
+        ``rho_hf`` of the full-band design (:mod:`quartercar.control.bandweight`); 0: the unweighted design.
+    hf_band_hz : (float, float)
+        Pass band of the weighting filter [Hz].
+
+    Notes
+    -----
+    With ``hf_weight > 0`` the design plant carries the weighting filter's state ``xi`` after the plant's;
+    the filter estimates it with them (the sensors do not see it: its modes are unobservable but stable,
+    so the Riccati equation is still solvable) and the gain acts on both. With the sensor ``state`` (every
+    state, noiseless) the plant part of the estimate is the sampled state itself and ``xi`` is propagated by
+    the model from it and the command (``M = [I; 0]``): the full-state LQR, a dynamic compensator when
+    weighted; with ``hf_weight = 0`` and no delay exactly the discrete LQR's ``u = -K x`` (tested).
     """
 
     name = "lqg"
@@ -157,6 +178,8 @@ class LqgController:
         seed: int = 2,
         delay_s: float = 0.0,
         compiled: bool = True,
+        hf_weight: float = 0.0,
+        hf_band_hz=HF_BAND_HZ,
     ):
         self.sensors = list(sensors)
         for name in self.sensors:
@@ -165,38 +188,44 @@ class LqgController:
         check_finite_number(velocity_psd, "road-velocity PSD of the Kalman filter [m^2/s^2/Hz]", strictly_positive=True)
         check_finite_number(noise_scale, "sensor noise scale", minimum=0.0)
         check_finite_number(delay_s, "loop delay [s]", minimum=0.0)
+        check_finite_number(hf_weight, "hf_weight", minimum=0.0)
         self.velocity_psd, self.weights, self.seed, self.delay_s = velocity_psd, weights, seed, delay_s
-        self.compiled = compiled
-        self.sigma = noise_scale * np.array([DEFAULT_NOISE_RMS[s] for s in self.sensors])
+        self.compiled, self.noise_scale = compiled, noise_scale
+        self.hf_weight, self.hf_band_hz = hf_weight, tuple(hf_band_hz)
+        self.full_state = self.sensors == ["state"]
 
     def reset(self, plant: Model, control_period_s: float) -> None:
-        from dataclasses import replace
-
         from ..simulation import discretize
-        from .lqr import design_discrete_lqr, unified_objective
+        from .bandweight import band_weighted_objective
+        from .lqr import discrete_lqr_gain, unified_objective
 
-        _, R, _ = unified_objective(plant, self.weights)
-        self.phi, gamma = discretize(plant.A, plant.B_u[:, None], control_period_s)
-        self.gamma = gamma[:, 0]
-        self.q = int(np.floor(self.delay_s / control_period_s + 1e-9))  # whole periods of delay
-        delta = max(self.delay_s - self.q * control_period_s, 0.0)
-        self.g_new = discretize(plant.A, plant.B_u[:, None], control_period_s - delta)[1][:, 0]
+        T = control_period_s
+        Q, R, N = unified_objective(plant, self.weights)
+        if R[0, 0] == 0:
+            R = R + 1e-9  # the force reaches the cost only through a state
+        A, B_u, B_w, Q, R, N = band_weighted_objective(plant, Q, R, N, self.hf_weight, self.hf_band_hz)
+        n, n_e = plant.n_states, A.shape[0]
+        self.K, _, self.phi, self.gamma = discrete_lqr_gain(A, B_u, Q, R, N, T)
+        self.q = int(np.floor(self.delay_s / T + 1e-9))  # whole periods of delay
+        delta = max(self.delay_s - self.q * T, 0.0)
+        self.g_new = discretize(A, B_u[:, None], T - delta)[1][:, 0]
         self.g_old = self.gamma - self.g_new
-        self.C, self.D = sensor_rows(plant, self.sensors)
-        check_observable(self.phi, self.C, plant.state_names)
-        # The Riccati equation of a (nearly) noiseless sensor is singular: the filter is designed for at least
-        # 1e-3 of each sensor's default noise, whatever noise the samples carry.
-        floor = 1e-3 * np.array([DEFAULT_NOISE_RMS[s] for s in self.sensors])
-        V = np.diag(np.maximum(self.sigma, floor) ** 2)
-        W = road_process_noise(plant, control_period_s, self.velocity_psd)
-        self.M = kalman_gain(self.phi, self.C, W, V)
-        weights = self.weights
-        if R[0, 0] == 0 and weights.command_weight == 0:
-            weights = replace(weights, command_weight=1e-9)  # the force reaches the cost only through a state
-        self.K = design_discrete_lqr(plant, control_period_s, weights).feedback.aligned(plant.state_names)
+        self.C_x, self.D = sensor_rows(plant, self.sensors)  # on the plant's states
+        self.C = np.hstack([self.C_x, np.zeros((self.C_x.shape[0], n_e - n))])  # on the estimate's
+        if self.full_state:
+            self.sigma = np.zeros(n)
+            self.M = np.vstack([np.eye(n), np.zeros((n_e - n, n))])
+        else:
+            defaults = np.array([DEFAULT_NOISE_RMS[s] for s in self.sensors])
+            self.sigma = self.noise_scale * defaults
+            check_observable(self.phi[:n, :n], self.C_x, plant.state_names)
+            # The Riccati equation of a (nearly) noiseless sensor is singular: the filter is designed for at
+            # least 1e-3 of each sensor's default noise, whatever noise the samples carry.
+            V = np.diag(np.maximum(self.sigma, 1e-3 * defaults) ** 2)
+            self.M = kalman_gain(self.phi, self.C, _process_noise(A, B_w, T, self.velocity_psd), V)
         self.rng = np.random.default_rng(self.seed)
-        self.period = control_period_s
-        self.estimate = np.zeros(plant.n_states)
+        self.period = T
+        self.estimate = np.zeros(n_e)
         self.history = np.zeros(self.q + 2)  # history[i] = u_(k-1-i), the commands computed before sample k
         self.innovations: list[np.ndarray] = []
 
@@ -208,7 +237,7 @@ class LqgController:
     def command(self, time_s: float, state: np.ndarray) -> float:
         """One sample: measure ``state`` with noise, update the estimate, return ``-K x^(k+q|k)`` [N]."""
         held = self.history[self.q]  # u_(k-q-1), in effect when the sample is taken
-        y = self.C @ state + self.D * held + self.sigma * self.rng.standard_normal(self.sigma.size)
+        y = self.C_x @ state + self.D * held + self.sigma * self.rng.standard_normal(self.sigma.size)
         prior = self.phi @ self.estimate + self.g_old * self.history[self.q + 1] + self.g_new * held
         innovation = y - self.C @ prior - self.D * held
         self.estimate = prior + self.M @ innovation
@@ -235,7 +264,7 @@ class LqgController:
         noise = self.rng.standard_normal((road_force.shape[0], self.sigma.size)) * self.sigma
         arrays = (lifted.phi_period, lifted.g_old, lifted.g_new, road_force)
         mine = (self.phi, self.g_old, self.g_new)
-        sensing = (self.C, self.D, self.M, self.K, noise)
+        sensing = (self.C_x, self.C, self.M, self.K, noise)
         X, U, innovations = lqg_loop(  # type: ignore[call-arg]  # numba types the dispatcher loosely
             *map(np.ascontiguousarray, arrays),
             lifted.delay_periods,

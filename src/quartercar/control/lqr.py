@@ -30,6 +30,7 @@ __all__ = [
     "design_lqr",
     "discretize_cost",
     "design_discrete_lqr",
+    "discrete_lqr_gain",
 ]
 
 
@@ -187,12 +188,30 @@ def design_discrete_lqr(model: Model, period_s: float, weights: LqrWeights = DEF
     """
     check_finite_number(period_s, "control period [s]", strictly_positive=True)
     Q, R, N = unified_objective(model, weights)
-    phi, gamma, q_d, r_d, n_d = discretize_cost(model.A, model.B_u[:, None], Q, R, N, period_s)
+    K, P, phi, gamma = discrete_lqr_gain(model.A, model.B_u, Q, R, N, period_s)
+    feedback = StateFeedback(K, model.state_names)
+    poles = np.log(np.linalg.eigvals(phi - np.outer(gamma, K)).astype(complex)) / period_s
+    return LqrDesign(feedback, P, weights, f"{model.name} (discrete, T = {period_s:g} s)", poles)
+
+
+def discrete_lqr_gain(
+    A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, N: np.ndarray, period_s: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``dlqr`` of a single-input plant ``x' = A x + B u`` with the exactly sampled cost of ``(Q, R, N)``.
+
+    Returns
+    -------
+    K : ndarray, shape (n,)
+        ``u_k = -K x_k``.
+    P : ndarray, shape (n, n)
+        The discrete Riccati solution.
+    Phi, Gamma : ndarray
+        The ZOH plant over ``period_s``.
+    """
+    phi, gamma, q_d, r_d, n_d = discretize_cost(A, np.reshape(B, (-1, 1)), Q, R, N, period_s)
     try:
         P = scipy.linalg.solve_discrete_are(phi, gamma, q_d, r_d, s=n_d)
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise InputError(f"the discrete Riccati equation has no stabilising solution ({exc})") from None
     K = np.linalg.solve(r_d + gamma.T @ P @ gamma, gamma.T @ P @ phi + n_d.T)
-    feedback = StateFeedback(K[0], model.state_names)
-    poles = np.log(np.linalg.eigvals(phi - gamma @ K).astype(complex)) / period_s
-    return LqrDesign(feedback, P, weights, f"{model.name} (discrete, T = {period_s:g} s)", poles)
+    return K[0], P, phi, gamma[:, 0]

@@ -184,10 +184,13 @@ def _mpc(spec, case):
 
 def _lqg(spec, case):
     from ..road import RoadRoughness
+    from .bandweight import check_weighting_band
     from .lqg import LqgController
 
     # An event or profile road has no roughness: the filter then assumes an ISO 8608 class C road.
     roughness = case.roughness or RoadRoughness.from_class("C", case.road.speed_mps)
+    if spec.hf_weight > 0:
+        check_weighting_band(spec.hf_band_hz, case.loop.control_rate_hz)
     return LqgController(
         spec.sensors,
         roughness.velocity_psd,
@@ -195,6 +198,8 @@ def _lqg(spec, case):
         spec.noise_scale,
         spec.noise_seed,
         case.loop.delay_s,
+        hf_weight=spec.hf_weight,
+        hf_band_hz=spec.hf_band_hz,
     )
 
 

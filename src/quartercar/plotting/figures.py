@@ -21,6 +21,7 @@ __all__ = [
     "time_history_plot",
     "control_rate_psd_plot",
     "metrics_vs_rate_plot",
+    "pareto_plot",
     "sweep_plot",
     "save_figure",
 ]
@@ -292,6 +293,39 @@ def metrics_vs_rate_plot(frame, indicators=("body_acc 20-50", "body_acc 50-500")
         ax.grid(True, which="both", color="#dddddd", lw=0.4)
         ax.legend(fontsize=8)
     axes[0].figure.suptitle(title or "Band metrics against control rate")
+    return axes
+
+
+def pareto_plot(frame, axes=None, title: str | None = None):
+    """The full-band front: 0-20 Hz comfort, road holding, travel and force against the 50-500 Hz body
+    acceleration, one line per controller, each point labelled with its band weight (``frame``: the front's
+    table, columns as :data:`quartercar.studies.pareto.POINT_METRICS` and ``force_rms``)."""
+    import matplotlib.pyplot as plt
+
+    panels = (
+        (("body_acc 0-20", "body_acc_wk_rms"), "0-20 Hz comfort [m/s^2]"),
+        (("tire_load 0-20",), "RMS tire load 0-20 Hz [N]"),
+        (("susp_defl 0-20",), "RMS suspension deflection 0-20 Hz [m]"),
+        (("force_rms",), "RMS actuator force [N]"),
+    )
+    if axes is None:
+        fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), constrained_layout=True)
+        axes = list(axes.ravel())
+    x = "body_acc 50-500"
+    for ax, (columns, ylabel) in zip(axes, panels):
+        for i, (controller, group) in enumerate(frame.groupby(level="controller", sort=False)):
+            for column, style in zip(columns, ("o-", "s--")):
+                label = f"{controller}" + (f", {column}" if len(columns) > 1 else "")
+                ax.plot(group[x], group[column], style, color=f"C{i}", ms=4, label=label)
+            for (_, weight), row in group.iterrows():
+                ax.annotate(
+                    f"{weight:g}", (row[x], row[columns[0]]), fontsize=7, xytext=(3, 3), textcoords="offset points"
+                )
+        ax.set_xlabel("RMS body acceleration 50-500 Hz [m/s^2]")
+        ax.set_ylabel(ylabel)
+        _light_grid(ax)
+        ax.legend(fontsize=8)
+    axes[0].figure.suptitle(title or "Full-band front: the band weight rho_hf at each point")
     return axes
 
 

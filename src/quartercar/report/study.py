@@ -12,6 +12,7 @@ from .control_rate import add_control_rate
 from .document import Document
 from .findings import key_findings
 from .output import OutputDirectory
+from .pareto import add_pareto
 
 __all__ = ["write_study"]
 
@@ -188,6 +189,9 @@ def write_study(
 
     if result.control_rate is not None:
         add_control_rate(doc, result.control_rate)
+
+    if result.pareto is not None:
+        add_pareto(doc, result.pareto)
 
     if result.drivers:
         doc.section("What drives each band")

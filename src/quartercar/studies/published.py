@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import platform
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -62,6 +62,7 @@ class StudyResult:
     control_rate: Any = None
     reproduction: list = field(default_factory=list)
     drivers: dict = field(default_factory=dict)  # "P-HFM-RB" | "A-HFM-RB" -> local SensitivityResult
+    pareto: Any = None  # the full-band front of A-HFM-RB-AD1 (ParetoResult)
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
 
@@ -90,6 +91,8 @@ class StudyResult:
             data["reproduction"] = self.reproduction
         if self.drivers:
             data["drivers"] = {k: v.to_dict() for k, v in self.drivers.items()}
+        if self.pareto is not None:
+            data["pareto"] = self.pareto.to_dict()
         return data
 
 
@@ -150,9 +153,14 @@ def run_published_study(
 
     result.drivers = {name: local_sensitivity(variants[name]) for name in ("P-HFM-RB", "A-HFM-RB")}
     if s.time_domain:
+        from .pareto import ParetoSettings, run_pareto
         from .reproduction import claims_from_study
 
         result.reproduction = claims_from_study(result)
+        ad1 = variants["A-HFM-RB-AD1"]  # its front on records of at most 30 s (budget: 3 s of the study)
+        base = replace(ad1, run=replace(ad1.run, duration_s=min(s.duration_s, 30.0)))
+        note(f"full-band front: LQR and LQG at 5 band weights, {base.run.duration_s:g} s each")
+        result.pareto = run_pareto(ParetoSettings(base=base))
     if control_rate is not None:
         from .control_rate import run_control_rate_study
 

@@ -1,0 +1,78 @@
+"""The full-band front in a report (its own command, ``quartercar pareto``, and a section of the study)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..outputs import metric_unit
+from ..studies.pareto import PARETO_CONTROLLERS, ParetoResult
+from .document import Document
+from .output import OutputDirectory
+
+__all__ = ["add_pareto", "write_pareto", "front_sentence"]
+
+
+def front_sentence(result: ParetoResult) -> str:
+    """What the largest band weight buys and costs against the unweighted design, per controller."""
+    frame = result.frame()
+    parts = []
+    for controller, group in frame.groupby(level="controller", sort=False):
+        first, last = group.iloc[0], group.iloc[-1]
+        weight = group.index[-1][1]
+
+        def change(column, first=first, last=last):
+            return f"{100 * (last[column] / first[column] - 1):+.0f} %"
+
+        parts.append(
+            f"{controller} at rho_hf = {weight:g} against {group.index[0][1]:g}: body_acc 50-500 "
+            f"{change('body_acc 50-500')}, body_acc 0-20 {change('body_acc 0-20')}, tire load 0-20 "
+            f"{change('tire_load 0-20')}, suspension deflection {change('susp_defl 0-20')}, force {change('force_rms')}"
+        )
+    return "; ".join(parts) + "."
+
+
+def add_pareto(doc: Document, result: ParetoResult, prefix: str = "pareto") -> None:
+    """Section: the front's figure, its table (CSV) and what the band weight buys and costs."""
+    import matplotlib.pyplot as plt
+
+    from ..plotting import pareto_plot
+
+    s = result.settings
+    case = s.base
+    doc.section("Full-band design: the front of comfort against structure-borne vibration")
+    doc.paragraph(
+        f"{case.model.upper()} with the {case.actuator.kind} actuator at {case.loop.control_rate_hz:g} Hz, "
+        f"{case.run.duration_s:g} s on {case.roughness.label if case.roughness else case.road.method}. "
+        f"Each controller minimises the unified objective plus rho_hf times the body acceleration through a "
+        f"{s.hf_band_hz[0]:g}-{s.hf_band_hz[1]:g} Hz Butterworth band-pass (a shaping-filter state appended to the "
+        "design plant; discrete design at the control rate). lqr: every state, noiseless; lqg: the Kalman filter on "
+        f"{', '.join(PARETO_CONTROLLERS['lqg'])} with the source's sensor noise. rho_hf = 0 is the unweighted design. "
+        "Values from the sampled-loop simulation (the same road for every point)."
+    )
+    frame = result.frame()
+    axes = pareto_plot(frame)
+    doc.figure(axes[0].figure, f"{prefix}_front", "The full-band front; numbers are rho_hf")
+    shown = frame.rename(columns={c: f"{c} [{metric_unit(c)}]" for c in frame.columns})
+    doc.table(shown, f"{prefix}.csv")
+    doc.paragraph(front_sentence(result))
+    plt.close("all")
+
+
+def write_pareto(
+    result: ParetoResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+) -> Path:
+    """The front as its own report folder: report.html/.md, pareto.csv, pareto.json and the figure."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
+    doc = Document(out_dir, f"Full-band front: {result.settings.base.model.upper()}", figures)
+    add_pareto(doc, result)
+    doc.section("Settings")
+    doc.key_values(
+        {"controllers": ", ".join(result.settings.controllers), "hf weights": str(result.settings.hf_weights)}
+    )
+    out_dir.write_json("pareto.json", result.to_dict())
+    report = doc.write("0-20 Hz comfort against 50-500 Hz body acceleration as the band weight grows.")
+    out_dir.finish()
+    return out_dir.path / report.name

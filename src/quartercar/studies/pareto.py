@@ -1,0 +1,96 @@
+"""The full-band front: 0-20 Hz comfort against 50-500 Hz body acceleration as the band weight grows.
+
+For each controller (``lqr``: the full-state discrete LQR; ``lqg``: the Kalman filter on the production
+sensors) and each band weight ``rho_hf`` (:mod:`quartercar.control.bandweight`), one sampled-loop run on
+the same road gives the band metrics, the ISO 2631-1 W_k-weighted body acceleration and the RMS force
+(``docs/model.md``, "Full-band design"). ``rho_hf = 0`` is the unweighted design.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+
+from ..case import Case
+from ..errors import InputError, unknown_name_error
+from ..specs import HF_BAND_HZ, ActuatorSpec, LqgSpec, RunSpec
+
+__all__ = ["PARETO_CONTROLLERS", "ParetoSettings", "ParetoResult", "run_pareto"]
+
+#: The controllers of the front, as LQG sensor sets: the LQR sees every state without noise.
+PARETO_CONTROLLERS = {"lqr": ("state",), "lqg": LqgSpec().sensors}
+#: Figures of every point, as ``BandStatistics`` gives them: (band, output) or an ``extra`` key.
+POINT_METRICS = {
+    "body_acc 0-20": ("0-20", "body_acc"),
+    "body_acc_wk_rms": "body_acc_wk_rms",
+    "susp_defl 0-20": ("0-20", "susp_defl"),
+    "tire_load 0-20": ("0-20", "tire_load"),
+    "body_acc 20-50": ("20-50", "body_acc"),
+    "body_acc 50-500": ("50-500", "body_acc"),
+}
+
+
+@dataclass(frozen=True)
+class ParetoSettings:
+    """What the front runs: controllers, band weights and the base case (model, actuator, road, loop, run)."""
+
+    controllers: tuple = ("lqr", "lqg")
+    hf_weights: tuple = (0.0, 0.1, 1.0, 10.0, 100.0)
+    hf_band_hz: tuple = HF_BAND_HZ
+    base: Case = field(default_factory=lambda: Case("hfm-rb", actuator=ActuatorSpec("first-order"), run=RunSpec(30.0)))
+
+    def __post_init__(self) -> None:
+        for name in self.controllers:
+            if name not in PARETO_CONTROLLERS:
+                raise unknown_name_error("controller of the front", name, PARETO_CONTROLLERS, "--controllers")
+        if not self.controllers or not self.hf_weights:
+            raise InputError("the front needs at least one controller and one band weight")
+        for w in self.hf_weights:
+            if not (isinstance(w, (int, float)) and 0 <= w < float("inf")):
+                raise InputError(f"--hf-weights must be finite and >= 0, got {w!r}")
+
+    def case(self, controller: str, hf_weight: float) -> Case:
+        spec = LqgSpec(sensors=PARETO_CONTROLLERS[controller], hf_weight=float(hf_weight), hf_band_hz=self.hf_band_hz)
+        return replace(self.base, controller=spec)
+
+    def to_dict(self) -> dict:
+        return {
+            "controllers": list(self.controllers),
+            "hf_weights": [float(w) for w in self.hf_weights],
+            "hf_band_hz": list(self.hf_band_hz),
+            "case": self.base.to_dict(),
+        }
+
+
+@dataclass(frozen=True)
+class ParetoResult:
+    """One row per (controller, weight): the metrics in :data:`POINT_METRICS` and ``force_rms`` [SI units]."""
+
+    settings: ParetoSettings
+    points: list
+    elapsed_s: float
+
+    def frame(self):
+        import pandas as pd
+
+        return pd.DataFrame(self.points).set_index(["controller", "hf_weight"])
+
+    def to_dict(self) -> dict:
+        return {"settings": self.settings.to_dict(), "points": self.points, "elapsed_s": self.elapsed_s}
+
+
+def run_pareto(settings: ParetoSettings, log=None) -> ParetoResult:
+    """Every (controller, band weight) run on the base case's road (each ~0.1 s per 30 s, compiled)."""
+    started = time.perf_counter()
+    points = []
+    for controller in settings.controllers:
+        for weight in settings.hf_weights:
+            stats = settings.case(controller, weight).simulate().metrics()
+            point = {"controller": controller, "hf_weight": float(weight)}
+            for name, where in POINT_METRICS.items():
+                point[name] = float(stats.bands[where[0]][where[1]] if isinstance(where, tuple) else stats.extra[where])
+            point["force_rms"] = float(stats.force_rms)
+            points.append(point)
+            if log:
+                log(f"{controller} rho_hf = {weight:g}: body_acc 50-500 {point['body_acc 50-500']:.4g} m/s^2")
+    return ParetoResult(settings, points, time.perf_counter() - started)
