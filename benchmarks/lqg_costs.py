@@ -96,6 +96,34 @@ def speed(duration_s: float) -> None:
     )
 
 
+def analytic_objective(controller: dict) -> tuple[float, dict]:
+    """The unified objective and the body-acceleration bands of the continuous counterpart (exact)."""
+    from quartercar.analysis.bands import total_variance, with_road_shape
+
+    case = Case.from_dict({"model": {"name": "hfm-rb"}, "actuator": {"kind": "first-order"}, "controller": controller})
+    bands = case.bands("analytic")
+    if case.is_lti:
+        inputs = [(with_road_shape(case.system(), case.roughness), case.roughness.velocity_psd)]
+    else:
+        road, noise = case.kind.analytic(case.controller, case)
+        inputs = [(with_road_shape(road, case.roughness), case.roughness.velocity_psd), *noise]
+    J = sum(w * total_variance(s.select(name), psd)[0] for name, w in WEIGHTS.items() for s, psd in inputs)
+    return J, {b: bands.bands[b]["body_acc"] for b in bands.bands}
+
+
+def analytic_table() -> None:
+    """The continuous counterpart (Kalman-Bucy + continuous LQR) as the sensor noise falls, against the LQR."""
+    print("\nContinuous counterpart (analytic, exact): LQG with accelerometers + deflection against the LQR")
+    print(f"{'controller':28s} {'0-20':>7s} {'20-50':>7s} {'50-500':>7s} {'J':>8s}")
+    J, b = analytic_objective({"kind": "lqr"})
+    print(f"{'LQR (continuous)':28s} {b['0-20']:7.3f} {b['20-50']:7.3f} {b['50-500']:7.4f} {J:8.5f}")
+    for scale in (100.0, 10.0, 1.0, 0.1, 0.0):
+        J, b = analytic_objective({"kind": "lqg", "noise_scale": scale})
+        label = f"LQG, noise x {scale:g}"
+        print(f"{label:28s} {b['0-20']:7.3f} {b['20-50']:7.3f} {b['50-500']:7.4f} {J:8.5f}")
+
+
 if __name__ == "__main__":
     main(quick="--quick" in sys.argv)
+    analytic_table()
     speed(12.0 if "--quick" in sys.argv else 60.0)

@@ -304,3 +304,8 @@ def test_pareto_writes_the_front_and_the_band_weight_lowers_the_high_band(capsys
         assert points[(controller, 100.0)]["body_acc 50-500"] < points[(controller, 0.0)]["body_acc 50-500"]
     assert (out / "pareto.csv").read_text().startswith("controller,hf_weight,")
     assert (out / "pareto_front.png").stat().st_size > 10_000 and (out / "report.html").exists()
+
+
+def test_bands_gives_the_lqg_analytic_counterpart(capsys):
+    code, out, _ = run(capsys, "bands", "--model", "hfm-rb", "--controller", "lqr,lqg", "--method", "analytic")
+    assert code == 0 and "Kalman-Bucy" in out and "lqg" in out

@@ -63,9 +63,12 @@ def state_feedback_blocks(phi, g_old, g_new, road_force, gain, q, force_limit, r
 
 
 @njit(cache=True)
-def lqg_loop(phi_p, go_p, gn_p, road_force, q_p, phi, g_old, g_new, q, C_x, C, M, K, noise, force_limit, rate_step):
+def lqg_loop(
+    phi_p, go_p, gn_p, road_force, q_p, phi, g_old, g_new, q, C_x, C, M, K, noise, c_prev, force_limit, rate_step
+):
     """The closed loop of :meth:`quartercar.control.lqg.LqgController.run_compiled` (``C_x``: the sensors on
-    the plant's states; ``C``: on the estimate's, which may carry a weighting filter's states after them)."""
+    the plant's states; ``C``: on the estimate's, which may carry a weighting filter's states after them;
+    ``c_prev``: the weight of the previous command, nonzero with the command low-pass)."""
     n_periods, n = road_force.shape
     X = np.empty((n_periods, n))
     U = np.zeros(n_periods)
@@ -85,7 +88,7 @@ def lqg_loop(phi_p, go_p, gn_p, road_force, q_p, phi, g_old, g_new, q, C_x, C, M
         predicted = estimate
         for j in range(q):
             predicted = phi @ predicted + g_old * history[q - j + 1] + g_new * history[q - j]
-        u = limited(-(K @ predicted), history[1], force_limit, rate_step)
+        u = limited(-(K @ predicted) + c_prev * history[1], history[1], force_limit, rate_step)
         history[0] = U[k] = u
         advance(phi_p, go_p, gn_p, road_force[k], U, k, q_p, x, scratch)
     return X, U, innovations

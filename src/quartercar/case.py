@@ -413,12 +413,26 @@ class Case:
         return self._cached("model", build)
 
     def plant(self):
-        """The simulated plant: the model with its actuator."""
+        """The simulated plant: the model with its actuator (and the sensors' anti-alias filters, when asked)."""
         from .actuators import with_actuator
 
-        return self._cached(
-            "plant", lambda: with_actuator(self.build_model(), self.actuator.kind, self.actuator.bandwidth_rad_s)
-        )
+        def build():
+            plant = with_actuator(self.build_model(), self.actuator.kind, self.actuator.bandwidth_rad_s)
+            corner = getattr(self.controller, "anti_alias_hz", None)
+            if corner is None:
+                return plant
+            from .control.lqg import with_anti_alias_filters
+
+            if corner > self.loop.control_rate_hz / 2:
+                warnings.warn(
+                    f"the anti-alias corner {corner:g} Hz lies above the Nyquist frequency "
+                    f"{self.loop.control_rate_hz / 2:g} Hz of the control rate: it does not keep aliases out",
+                    ParameterWarning,
+                    stacklevel=3,
+                )
+            return with_anti_alias_filters(plant, list(self.controller.sensors), corner)
+
+        return self._cached("plant", build)
 
     def design_model(self):
         """The model the controller is designed on (with the actuator only when the spec asks)."""
@@ -526,7 +540,8 @@ class Case:
     def bands(self, method: str = "analytic"):
         """Band RMS values, force RMS and W_k comfort (:class:`~quartercar.evaluation.BandStatistics`).
 
-        ``"analytic"``: exact integrals of the continuous loop on the random road (LTI kinds);
+        ``"analytic"``: exact integrals of the continuous loop on the random road (LTI kinds; for the LQG
+        its continuous counterpart with the sensor noise as further inputs, ``docs/model.md``);
         ``"time"``: the sampled-data simulation of :meth:`simulate`.
         """
         if method == "time":
@@ -535,12 +550,16 @@ class Case:
             raise unknown_name_error("band method", str(method), ("analytic", "time"))
         from .analysis.bands import analytic_band_statistics
 
-        self._require_lti("analytic band statistics")
+        if self.kind.analytic is None:
+            self._require_lti("analytic band statistics")
         if self.roughness is None:
             raise InputError(
                 f'analytic statistics need a random road; [road] method = "{self.road.method}" '
                 'is deterministic: use method="time"'
             )
+        if self.kind.analytic is not None:  # a continuous counterpart with further white inputs (the LQG's noise)
+            system, noise = self._cached("analytic", lambda: self.kind.analytic(self.controller, self))
+            return analytic_band_statistics(system, self.roughness, noise=noise)
         return analytic_band_statistics(self.system(), self.roughness)
 
     def sensitivity(self, method: str = "local", **options):

@@ -570,10 +570,18 @@ class LqgSpec(WeightedSpec):
         flag="--hf-weight",
     )
     hf_band_hz: tuple = option(HF_BAND_HZ, "Hz", "pass band [f_low, f_high] of the weighting filter")
+    command_lowpass_hz: float | None = option(
+        None, "Hz", "corner of the first-order low-pass on the designed law's commands (none: no filter)"
+    )
+    anti_alias_hz: float | None = option(
+        None, "Hz", "corner of a 2nd-order Butterworth anti-alias filter on every sensor (none: no filter)"
+    )
 
     def __post_init__(self) -> None:
         super().__post_init__()
         self._number("hf_weight", positive=False)
+        self._number("command_lowpass_hz", optional=True)
+        self._number("anti_alias_hz", optional=True)
         band = self.hf_band_hz
         if not (isinstance(band, tuple) and len(band) == 2 and all(_is_number(f) for f in band)) or not (
             0 < band[0] < band[1] < math.inf
@@ -594,6 +602,8 @@ class LqgSpec(WeightedSpec):
             raise InputError(
                 f"[controller] sensors: 'state' (every state, noiseless) stands alone, got {list(sensors)}"
             )
+        if "state" in sensors and self.anti_alias_hz is not None:
+            raise InputError("[controller] anti_alias_hz filters real sensors; the sensor 'state' is the idealisation")
         object.__setattr__(self, "sensors", sensors)
         self._number("noise_scale", positive=False)
         self._whole("noise_seed", minimum=0)

@@ -18,7 +18,7 @@ from quartercar.control.lqg import (
 )
 from quartercar.road import RoadRoughness, white_velocity_road
 from quartercar.simulation import ActuatorLimits, LoopSettings, simulate_loop
-from quartercar.specs import DEFAULT_WEIGHTS, LqgSpec
+from quartercar.specs import DEFAULT_WEIGHTS, LqgSpec, RunSpec
 
 ROAD_PSD = RoadRoughness.from_class("C", 20.0).velocity_psd
 SENSORS = ("body_acc", "wheel_acc", "susp_defl")
@@ -184,15 +184,26 @@ def test_observability_does_not_depend_on_state_units():
 
 
 @pytest.mark.parametrize(
-    "delay_s, limits",
-    [(0.0, ActuatorLimits()), (1.5e-3, ActuatorLimits()), (1e-3, ActuatorLimits(150.0, 2e5))],
+    "delay_s, limits, options",
+    [
+        (0.0, ActuatorLimits(), {}),
+        (1.5e-3, ActuatorLimits(), {}),
+        (1e-3, ActuatorLimits(150.0, 2e5), {}),
+        (1e-3, ActuatorLimits(), {"hf_weight": 10.0, "command_lowpass_hz": 100.0}),  # filter states, low-pass
+        (0.0, ActuatorLimits(), {"anti_alias_hz": 200.0}),
+    ],
 )
-def test_the_compiled_loop_equals_the_per_period_python_loop(delay_s, limits):
+def test_the_compiled_loop_equals_the_per_period_python_loop(delay_s, limits, options):
+    from quartercar.control.lqg import with_anti_alias_filters
+
     plant = with_first_order_lag(build_model("hfm-rb"))
+    options = dict(options)
+    if "anti_alias_hz" in options:
+        plant = with_anti_alias_filters(plant, list(SENSORS), options.pop("anti_alias_hz"))
     road = white_velocity_road(RoadRoughness.from_class("C", 20.0), 40_000, 1e-4, seed=4)
     runs = []
     for compiled in (True, False):
-        c = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, 1.0, 2, delay_s, compiled=compiled)
+        c = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, 1.0, 2, delay_s, compiled=compiled, **options)
         result = simulate_loop(plant, c, road, LoopSettings(1000.0, delay_s), limits=limits)
         runs.append((result, np.array(c.innovations)))
     (fast, nu_fast), (slow, nu_slow) = runs
@@ -217,3 +228,66 @@ def test_saturated_commands_keep_the_innovations_white():
     W = road_process_noise(plant, period, ROAD_PSD)
     P = scipy.linalg.solve_discrete_are(c.phi.T, c.C.T, W, np.diag(c.sigma**2))
     np.testing.assert_allclose(nu.var(axis=0), np.diag(c.C @ P @ c.C.T + np.diag(c.sigma**2)), rtol=0.06)
+
+
+def test_the_command_low_pass_filters_the_designed_law():
+    """u_k = a u_(k-1) + (1 - a) v_k with v_k the unfiltered law on the same estimate (the per-period path:
+    the same samples through a filtered and an unfiltered controller); a corner far above the control rate
+    is no filter, bit for bit."""
+    plant = with_first_order_lag(build_model("hfm-rb"))
+    filtered = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, command_lowpass_hz=100.0)
+    plain = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS)
+    for c in (filtered, plain):
+        c.reset(plant, 1e-3)
+    a = np.exp(-2 * np.pi * 100.0 * 1e-3)
+    states = np.random.default_rng(8).standard_normal((50, plant.n_states)) * 1e-3
+    previous = 0.0
+    for k, x in enumerate(states):
+        plain.estimate = filtered.estimate.copy()  # the same estimate before the sample
+        plain.history = filtered.history.copy()
+        plain.rng = np.random.default_rng(k)
+        filtered.rng = np.random.default_rng(k)
+        u, v = filtered.command(k * 1e-3, x), plain.command(k * 1e-3, x)
+        assert u == pytest.approx(a * previous + (1 - a) * v, rel=1e-12, abs=1e-12)
+        previous = u
+    far = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, command_lowpass_hz=1e12)
+    far.reset(plant, 1e-3)
+    assert far.c_prev == 0.0 and np.array_equal(far.K, plain.K)
+    with pytest.raises(InputError, match="command low-pass corner"):
+        LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, command_lowpass_hz=-5.0)
+
+
+def test_anti_alias_filters_are_butterworth_sections_between_sensor_and_sampler():
+    from scipy.signal import butter, freqs
+
+    from quartercar.control.lqg import with_anti_alias_filters
+
+    plant = build_model("hfm-rb")
+    filtered = with_anti_alias_filters(plant, list(SENSORS), 200.0)
+    f = np.array([2.0, 20.0, 150.0, 200.0, 700.0])
+    _, lp = freqs(*butter(2, 2 * np.pi * 200.0, "lowpass", analog=True), worN=2 * np.pi * f)
+
+    def response(model, output):
+        c, _, d_w = model.output(output)
+        return np.array(
+            [c @ np.linalg.solve(2j * np.pi * x * np.eye(model.n_states) - model.A, model.B_w) + d_w for x in f]
+        )
+
+    for sensor in SENSORS:
+        np.testing.assert_allclose(response(filtered, f"{sensor}_aa"), lp * response(plant, sensor), rtol=1e-9)
+    np.testing.assert_allclose(response(filtered, "tire_load"), response(plant, "tire_load"), rtol=1e-12)
+
+
+def test_anti_alias_settings_and_errors():
+    from quartercar.errors import ParameterWarning
+    from quartercar.specs import LoopSettings as Loop
+
+    case = Case("hfm-rb", controller=LqgSpec(anti_alias_hz=200.0), run=RunSpec(4.0))
+    assert case.plant().n_states == build_model("hfm-rb").n_states + 2 * len(SENSORS)
+    assert case.simulate().metrics().bands["0-20"]["body_acc"] > 0
+    with pytest.warns(ParameterWarning, match="above the Nyquist frequency 250 Hz"):
+        Case("hfm-rb", controller=LqgSpec(anti_alias_hz=300.0), loop=Loop(500.0)).plant()
+    with pytest.raises(InputError, match="anti_alias_hz must be > 0"):
+        LqgSpec(anti_alias_hz=-1.0)
+    with pytest.raises(InputError, match="the sensor 'state' is the idealisation"):
+        LqgSpec(sensors=("state",), anti_alias_hz=100.0)

@@ -136,6 +136,7 @@ def analytic_band_statistics(
     road: RoadRoughness,
     indicators: dict[str, tuple[str, ...]] | None = None,
     bands: dict[str, tuple[float, float]] | None = None,
+    noise=(),
 ) -> BandStatistics:
     """Analytic band RMS values of ``system`` on a random road (``docs/model.md``, "Bands, indicators and comparisons").
 
@@ -150,6 +151,9 @@ def analytic_band_statistics(
         Band name -> outputs; default :data:`BAND_INDICATORS`.
     bands : dict, optional
         Band name -> (f_low, f_high) [Hz]; default :data:`BANDS`.
+    noise : sequence of (LinearSystem, float), optional
+        Further independent white inputs (the LQG's sensor noise): per input, the system from it to the
+        same outputs and its one-sided PSD [unit^2/Hz]; their band variances add to the road's.
 
     Examples
     --------
@@ -162,22 +166,21 @@ def analytic_band_statistics(
     system = as_linear_system(system, "analytic_band_statistics: system")
     indicators = indicators or BAND_INDICATORS
     bands = bands or BANDS
-    system = with_road_shape(system, road)
+    inputs = [(with_road_shape(system, road), road.velocity_psd), *noise]  # independent: variances add
+    system = inputs[0][0]
     out = {}
     for band, names in indicators.items():
         if band not in bands:
             raise InputError(f"band '{band}' has no edges; known: {', '.join(bands)}")
-        sub = system.select(list(names))
-        values = np.sqrt(road.velocity_psd * band_integral(sub, *bands[band]))
-        out[band] = {name: float(v) for name, v in zip(names, values)}
+        variance = sum(psd * band_integral(s.select(list(names)), *bands[band]) for s, psd in inputs)
+        out[band] = {name: float(v) for name, v in zip(names, np.sqrt(variance))}
     force_rms = 0.0
     if "force" in system.output_names:
-        force_rms = float(np.sqrt(total_variance(system.select("force"), road.velocity_psd)[0]))
+        force_rms = float(np.sqrt(sum(total_variance(s.select("force"), psd)[0] for s, psd in inputs)))
     extra = {}
     if "body_acc" in system.output_names:
-        extra["body_acc_wk_rms"] = float(
-            np.sqrt(total_variance(wk_weighted(system.select("body_acc")), road.velocity_psd)[0])
-        )
+        wk = sum(total_variance(wk_weighted(s.select("body_acc")), psd)[0] for s, psd in inputs)
+        extra["body_acc_wk_rms"] = float(np.sqrt(wk))
     return BandStatistics(out, force_rms, {"system": system.name, "method": "analytic", "road": road.to_dict()}, extra)
 
 

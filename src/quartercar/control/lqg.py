@@ -36,6 +36,10 @@ __all__ = [
     "road_process_noise",
     "kalman_gain",
     "check_observable",
+    "with_anti_alias_filters",
+    "measured_rows",
+    "kalman_bucy_gain",
+    "continuous_lqg",
     "LqgController",
 ]
 
@@ -77,6 +81,55 @@ def sensor_rows(model: Model, sensors) -> tuple[np.ndarray, np.ndarray]:
     return np.array(rows), np.array(feed)
 
 
+def with_anti_alias_filters(plant: Model, sensors, corner_hz: float) -> Model:
+    """``plant`` with an analog anti-alias filter on every sensor: a second-order Butterworth low-pass at
+    ``corner_hz`` between the sensor and the sampler.
+
+    The filters are physical (they act on the continuous signal), so their states join the plant that the
+    loop simulates (two per sensor, ``"<sensor>_aa"`` and ``"<sensor>_aa_rate"``, in the scaled companion
+    form ``y' = w v``, ``v' = w (s - y) - sqrt2 w v``) and their outputs ``"<sensor>_aa"`` are what the LQG
+    samples. Every other output is unchanged.
+    """
+    check_finite_number(corner_hz, "anti-alias corner [Hz]", strictly_positive=True)
+    C_s, D_s = sensor_rows(plant, sensors)
+    n, p = plant.n_states, len(sensors)
+    w, r2 = 2.0 * np.pi * corner_hz, np.sqrt(2.0)
+    A = np.zeros((n + 2 * p, n + 2 * p))
+    A[:n, :n] = plant.A
+    B_u, B_w = np.concatenate([plant.B_u, np.zeros(2 * p)]), np.concatenate([plant.B_w, np.zeros(2 * p)])
+    C_aa = np.zeros((p, n + 2 * p))
+    for j in range(p):
+        y, v = n + 2 * j, n + 2 * j + 1
+        A[y, v] = w
+        A[v, :n] += w * C_s[j]
+        A[v, y], A[v, v] = -w, -r2 * w
+        B_u[v] = w * D_s[j]
+        C_aa[j, y] = 1.0
+    from dataclasses import replace
+
+    return replace(
+        plant,
+        A=A,
+        B_u=B_u,
+        B_w=B_w,
+        C=np.vstack([np.hstack([plant.C, np.zeros((plant.C.shape[0], 2 * p))]), C_aa]),
+        D_u=np.concatenate([plant.D_u, np.zeros(p)]),
+        D_w=np.concatenate([plant.D_w, np.zeros(p)]),
+        state_names=plant.state_names + tuple(f"{s}{part}" for s in sensors for part in ("_aa", "_aa_rate")),
+        output_names=plant.output_names + tuple(f"{s}_aa" for s in sensors),
+        name=f"{plant.name}+AA",
+        notes={**plant.notes, "anti_alias_hz": corner_hz},
+    )
+
+
+def measured_rows(plant: Model, sensors) -> tuple[np.ndarray, np.ndarray]:
+    """The rows the LQG samples: the anti-alias filters' outputs when ``plant`` has them, else the sensors."""
+    if not all(f"{s}_aa" in plant.output_names for s in sensors):
+        return sensor_rows(plant, sensors)
+    rows = [plant.output(f"{s}_aa") for s in sensors]
+    return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
+
+
 def road_process_noise(model: Model, period_s: float, velocity_psd: float) -> np.ndarray:
     """Covariance [state units^2] over one period of the road velocity as continuous white noise of one-sided
     PSD ``velocity_psd`` [m^2/s^2/Hz] (intensity ``velocity_psd / 2``), by Van Loan's method."""
@@ -103,7 +156,8 @@ def check_observable(phi: np.ndarray, C: np.ndarray, state_names, tolerance: flo
     States and sensors have different units (m, m/s, N; m/s^2, m), which a rank test must not see: the
     states are first scaled by the diagonal balancing of ``phi - I`` (``scipy.linalg.matrix_balance``) and
     every sensor row to unit norm, both similarity and output scalings that leave observability unchanged.
-    A mode is unobservable when the smallest singular value is below ``tolerance`` times the largest.
+    A mode is unobservable when the smallest singular value is below ``tolerance`` times the largest; modes
+    with ``|z| < 1e-6`` (gone within one period) are not tested.
     """
     n = phi.shape[0]
     _, (scale, _) = scipy.linalg.matrix_balance(phi - np.eye(n), permute=False, separate=True)
@@ -112,6 +166,8 @@ def check_observable(phi: np.ndarray, C: np.ndarray, state_names, tolerance: flo
     c_s = c_s / np.maximum(np.linalg.norm(c_s, axis=1, keepdims=True), np.finfo(float).tiny)
     values, vectors = np.linalg.eig(phi_s)
     for z, v in zip(values, vectors.T):
+        if abs(z) < 1e-6:  # dies within a period (a fast anti-alias filter): detectable whatever the sensors
+            continue
         m = np.vstack([(z * np.eye(n) - phi_s) / max(np.linalg.norm(phi_s - np.eye(n), 2), 1e-300), c_s])
         s = np.linalg.svd(m, compute_uv=False)
         if s[-1] <= tolerance * s[0]:
@@ -123,12 +179,72 @@ def check_observable(phi: np.ndarray, C: np.ndarray, state_names, tolerance: flo
 
 
 def kalman_gain(phi: np.ndarray, C: np.ndarray, W: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """Steady-state current-estimator gain ``M = P C' (C P C' + V)^-1``, ``P`` the prior covariance (DARE)."""
+    """Steady-state current-estimator gain ``M = P C' (C P C' + V)^-1``, ``P`` the prior covariance (DARE;
+    ``V`` diagonal, the sensors whitened for the solve so that their units do not condition it)."""
+    root = np.sqrt(np.diag(V))
     try:
-        P = scipy.linalg.solve_discrete_are(phi.T, C.T, W, V)
+        P = scipy.linalg.solve_discrete_are(phi.T, (C / root[:, None]).T, W, np.eye(C.shape[0]))
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise InputError(f"the Kalman filter's Riccati equation has no stabilising solution ({exc})") from None
     return P @ C.T @ np.linalg.inv(C @ P @ C.T + V)
+
+
+def kalman_bucy_gain(A: np.ndarray, C: np.ndarray, W: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """Continuous steady-state Kalman gain ``L = P C' V^-1``, ``A P + P A' - P C' V^-1 C P + W = 0`` (CARE);
+    ``W``, ``V`` (diagonal) the two-sided intensities of the process and measurement noise."""
+    # Whitened sensors (unit intensity) keep the equation well scaled when a sensor is nearly noiseless.
+    root = np.sqrt(np.diag(V))
+    try:
+        P = scipy.linalg.solve_continuous_are(A.T, (C / root[:, None]).T, W, np.eye(C.shape[0]))
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise InputError(f"the Kalman-Bucy filter's Riccati equation has no stabilising solution ({exc})") from None
+    return np.linalg.solve(V, C @ P).T
+
+
+def continuous_lqg(plant: Model, gain: np.ndarray, sensors, velocity_psd: float, noise_rms, period_s: float):
+    """The continuous counterpart of the sampled LQG, as linear systems for the analytic band statistics.
+
+    The plant as the loop runs it, ``u = -K x^`` with the continuous LQR ``gain`` on its states, and the
+    Kalman-Bucy filter with the road velocity at its intensity ``G_w / 2`` and each sensor's white noise at
+    the intensity its samples of variance ``sigma^2`` have below the Nyquist frequency, ``sigma^2 T`` (one-sided
+    PSD ``2 sigma^2 T``; floored at 1e-3 of the default as the sampled filter's design is).
+
+    Returns
+    -------
+    road : LinearSystem
+        From the road velocity to the plant's outputs, states ``[x; x^]``.
+    noise : list of (LinearSystem, float)
+        Per sensor, the system from its noise to the same outputs and that noise's one-sided PSD [unit^2/Hz].
+        Empty for the sensor ``state`` (noiseless: the continuous LQR loop itself).
+    """
+    from ..statespace import LinearSystem, StateFeedback, closed_loop
+
+    if list(sensors) == ["state"]:
+        return closed_loop(plant, StateFeedback(np.asarray(gain, dtype=float), plant.state_names)), []
+    C_x, _ = measured_rows(plant, sensors)
+    defaults = np.array([DEFAULT_NOISE_RMS[s] for s in sensors])
+    sigma = np.maximum(np.asarray(noise_rms, dtype=float), 1e-3 * defaults)
+    L = kalman_bucy_gain(
+        plant.A, C_x, np.outer(plant.B_w, plant.B_w) * velocity_psd / 2.0, np.diag(sigma**2 * period_s)
+    )
+    n = plant.n_states
+    bk = np.outer(plant.B_u, gain)
+    A = np.block([[plant.A, -bk], [L @ C_x, plant.A - bk - L @ C_x]])
+    C = np.hstack([plant.C, -np.outer(plant.D_u, gain)])
+    names = plant.state_names + tuple(f"{s}_estimate" for s in plant.state_names)
+
+    def system(B: np.ndarray, D: np.ndarray, name: str) -> LinearSystem:
+        return LinearSystem(A, B, C, D, names, plant.output_names, plant.dofs, name)
+
+    road = system(np.concatenate([plant.B_w, np.zeros(n)]), plant.D_w, f"{plant.name} + Kalman-Bucy LQG")
+    noise = [
+        (
+            system(np.concatenate([np.zeros(n), L[:, j]]), np.zeros(len(plant.output_names)), f"noise of {s}"),
+            2.0 * float(np.asarray(noise_rms, dtype=float)[j]) ** 2 * period_s,
+        )
+        for j, s in enumerate(sensors)
+    ]
+    return road, noise
 
 
 class LqgController:
@@ -156,6 +272,12 @@ class LqgController:
         ``rho_hf`` of the full-band design (:mod:`quartercar.control.bandweight`); 0: the unweighted design.
     hf_band_hz : (float, float)
         Pass band of the weighting filter [Hz].
+    command_lowpass_hz : float, optional
+        Corner of a first-order low-pass on the designed law, ``u_k = a u_(k-1) + (1 - a) v_k``, ``v_k = -K x^``,
+        ``a = exp(-2 pi f T)``: the pre-controller filter that smooths the held commands' steps. The filter knows
+        the command it sent, so the estimate stays exact. (Redesigning the LQR with the filter in the plant
+        and no weight on ``v`` would invert it: the law would be the unfiltered one, since ``v`` reaches every
+        ``u``.) None: no filter.
 
     Notes
     -----
@@ -180,6 +302,7 @@ class LqgController:
         compiled: bool = True,
         hf_weight: float = 0.0,
         hf_band_hz=HF_BAND_HZ,
+        command_lowpass_hz: float | None = None,
     ):
         self.sensors = list(sensors)
         for name in self.sensors:
@@ -192,12 +315,15 @@ class LqgController:
         self.velocity_psd, self.weights, self.seed, self.delay_s = velocity_psd, weights, seed, delay_s
         self.compiled, self.noise_scale = compiled, noise_scale
         self.hf_weight, self.hf_band_hz = hf_weight, tuple(hf_band_hz)
+        if command_lowpass_hz is not None:
+            check_finite_number(command_lowpass_hz, "command low-pass corner [Hz]", strictly_positive=True)
+        self.command_lowpass_hz = command_lowpass_hz
         self.full_state = self.sensors == ["state"]
 
     def reset(self, plant: Model, control_period_s: float) -> None:
         from ..simulation import discretize
         from .bandweight import band_weighted_objective
-        from .lqr import discrete_lqr_gain, unified_objective
+        from .lqr import discretize_cost, dlqr, unified_objective
 
         T = control_period_s
         Q, R, N = unified_objective(plant, self.weights)
@@ -205,12 +331,17 @@ class LqgController:
             R = R + 1e-9  # the force reaches the cost only through a state
         A, B_u, B_w, Q, R, N = band_weighted_objective(plant, Q, R, N, self.hf_weight, self.hf_band_hz)
         n, n_e = plant.n_states, A.shape[0]
-        self.K, _, self.phi, self.gamma = discrete_lqr_gain(A, B_u, Q, R, N, T)
+        self.phi, gamma, q_d, r_d, n_d = discretize_cost(A, B_u[:, None], Q, R, N, T)
+        self.gamma = gamma[:, 0]
+        self.K = dlqr(self.phi, gamma, q_d, r_d, n_d)[0][0]
+        # the command low-pass on the designed law: u_k = a u_(k-1) + (1 - a) (-K x^)
+        a = 0.0 if self.command_lowpass_hz is None else float(np.exp(-2 * np.pi * self.command_lowpass_hz * T))
+        self.K, self.c_prev = (1.0 - a) * self.K, a
         self.q = int(np.floor(self.delay_s / T + 1e-9))  # whole periods of delay
         delta = max(self.delay_s - self.q * T, 0.0)
         self.g_new = discretize(A, B_u[:, None], T - delta)[1][:, 0]
         self.g_old = self.gamma - self.g_new
-        self.C_x, self.D = sensor_rows(plant, self.sensors)  # on the plant's states
+        self.C_x, self.D = measured_rows(plant, self.sensors)  # on the plant's states (anti-aliased if filtered)
         self.C = np.hstack([self.C_x, np.zeros((self.C_x.shape[0], n_e - n))])  # on the estimate's
         if self.full_state:
             self.sigma = np.zeros(n)
@@ -246,7 +377,7 @@ class LqgController:
         self.history = np.roll(self.history, 1)  # history[i] = u_(k-i); history[0] becomes u_k below
         for j in range(self.q):
             predicted = self._step(predicted, j)
-        u = float(-self.K @ predicted)
+        u = float(-self.K @ predicted + self.c_prev * self.history[1])
         self.history[0] = u
         return u
 
@@ -265,12 +396,14 @@ class LqgController:
         arrays = (lifted.phi_period, lifted.g_old, lifted.g_new, road_force)
         mine = (self.phi, self.g_old, self.g_new)
         sensing = (self.C_x, self.C, self.M, self.K, noise)
+        prev = float(self.c_prev)
         X, U, innovations = lqg_loop(  # type: ignore[call-arg]  # numba types the dispatcher loosely
             *map(np.ascontiguousarray, arrays),
             lifted.delay_periods,
             *map(np.ascontiguousarray, mine),
             self.q,
             *map(np.ascontiguousarray, sensing),
+            prev,
             limits.force_limit_n or 0.0,
             (limits.rate_limit_n_per_s or 0.0) * self.period,
         )

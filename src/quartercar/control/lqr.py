@@ -31,6 +31,7 @@ __all__ = [
     "discretize_cost",
     "design_discrete_lqr",
     "discrete_lqr_gain",
+    "dlqr",
 ]
 
 
@@ -209,9 +210,16 @@ def discrete_lqr_gain(
         The ZOH plant over ``period_s``.
     """
     phi, gamma, q_d, r_d, n_d = discretize_cost(A, np.reshape(B, (-1, 1)), Q, R, N, period_s)
+    K, P = dlqr(phi, gamma, q_d, r_d, n_d)
+    return K[0], P, phi, gamma[:, 0]
+
+
+def dlqr(
+    phi: np.ndarray, gamma: np.ndarray, Q: np.ndarray, R: np.ndarray, N: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``u_k = -K x_k`` minimising ``sum x'Qx + 2 x'N u + u'R u`` for ``x_(k+1) = phi x_k + gamma u_k``; ``(K, P)``."""
     try:
-        P = scipy.linalg.solve_discrete_are(phi, gamma, q_d, r_d, s=n_d)
+        P = scipy.linalg.solve_discrete_are(phi, gamma, Q, R, s=N)
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise InputError(f"the discrete Riccati equation has no stabilising solution ({exc})") from None
-    K = np.linalg.solve(r_d + gamma.T @ P @ gamma, gamma.T @ P @ phi + n_d.T)
-    return K[0], P, phi, gamma[:, 0]
+    return np.linalg.solve(R + gamma.T @ P @ gamma, gamma.T @ P @ phi + N.T), P

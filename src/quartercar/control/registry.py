@@ -64,6 +64,10 @@ class ControllerKind:
     semi_active : bool
         The factory makes a damper law (its spec subclasses :class:`~quartercar.specs.DamperSpec`).
     description : str
+    analytic : callable, optional
+        ``analytic(spec, case)`` -> ``(road system, [(noise system, one-sided PSD), ...])``: a continuous LTI
+        counterpart with further white inputs (the LQG's sensor noise) for the analytic band statistics of a
+        kind that has no state-feedback form.
     """
 
     name: str
@@ -72,6 +76,7 @@ class ControllerKind:
     feedback: Callable[[Any, Any], Any] | None = None
     semi_active: bool = False
     description: str = ""
+    analytic: Callable[[Any, Any], Any] | None = None
 
     def __post_init__(self) -> None:
         if not (isinstance(self.spec, type) and issubclass(self.spec, ControllerSpec)):
@@ -99,6 +104,7 @@ def register(
     feedback: Callable | None = None,
     semi_active: bool = False,
     description: str = "",
+    analytic: Callable | None = None,
     replace: bool = False,
 ) -> ControllerKind:
     """Register a controller kind (see the module docstring); returns it.
@@ -113,7 +119,7 @@ def register(
     elif factory is None:
         raise TypeError(f"register('{kind}', factory): the factory is missing")
     else:
-        entry = ControllerKind(kind, factory, spec, feedback, semi_active, description)
+        entry = ControllerKind(kind, factory, spec, feedback, semi_active, description, analytic)
     if entry.name in _REGISTRY and not replace:
         raise InputError(f"controller kind '{entry.name}' is already registered; pass replace=True to replace it")
     _REGISTRY[entry.name] = entry
@@ -200,7 +206,24 @@ def _lqg(spec, case):
         case.loop.delay_s,
         hf_weight=spec.hf_weight,
         hf_band_hz=spec.hf_band_hz,
+        command_lowpass_hz=spec.command_lowpass_hz,
     )
+
+
+def _lqg_analytic(spec, case):
+    from ..road import RoadRoughness
+    from .lqg import DEFAULT_NOISE_RMS, continuous_lqg
+
+    if spec.hf_weight > 0 or spec.command_lowpass_hz is not None:
+        raise InputError(
+            "the analytic (continuous) counterpart of the band-weighted LQG or of the command low-pass is not "
+            'built; use the time domain (case.bands(method="time"), --method time)'
+        )
+    plant = case.plant()
+    roughness = case.roughness or RoadRoughness.from_class("C", case.road.speed_mps)
+    gain = case.lqr_design().feedback.aligned(plant.state_names)
+    noise = [spec.noise_scale * DEFAULT_NOISE_RMS[s] for s in spec.sensors] if spec.sensors != ("state",) else []
+    return continuous_lqg(plant, gain, list(spec.sensors), roughness.velocity_psd, noise, case.loop.control_period_s)
 
 
 def _damper_law(spec, case):
@@ -218,7 +241,13 @@ def _python(spec, case):
 register("passive", _passive, feedback=_no_force, description="no force")
 register("lqr", _lqr, spec=LqrSpec, feedback=_lqr_feedback, description="LQR of the unified objective")
 register("mpc", _mpc, spec=MpcSpec, description="linear MPC with a force bound (OSQP)")
-register("lqg", _lqg, spec=LqgSpec, description="discrete LQR on a Kalman estimate from noisy sampled sensors")
+register(
+    "lqg",
+    _lqg,
+    spec=LqgSpec,
+    description="discrete LQR on a Kalman estimate from noisy sampled sensors",
+    analytic=_lqg_analytic,
+)
 for _law, _text in (
     ("skyhook", "damper to the sky on the body"),
     ("groundhook", "damper to the ground on the wheel"),

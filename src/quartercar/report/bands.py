@@ -33,7 +33,10 @@ def describe_bands(case, method: str, stats) -> str:
         f"(G_d(n0) = {road.gd_n0:.4g} m^3, n_min = {road.n_min:g} cycles/m), actuator {case.actuator.kind}; "
     )
     if method == "analytic":
-        return text + "analytic: exact integrals of the continuous loop"
+        return text + (
+            "analytic: exact integrals of the continuous loop (an LQG: its continuous counterpart, Kalman-Bucy "
+            "filter and continuous LQR, with the sensor noise as further inputs)"
+        )
     return text + (
         f"time domain: the sampled loop at {case.loop.control_rate_hz:g} Hz, delay {case.loop.delay_s * 1e3:g} ms, "
         f"{case.run.duration_s:g} s record ({case.run.transient_s:g} s discarded), seed {case.run.seed}, "
