@@ -157,10 +157,10 @@ def run_published_study(
         from .reproduction import claims_from_study
 
         result.reproduction = claims_from_study(result)
-        ad1 = variants["A-HFM-RB-AD1"]  # its front on records of at most 30 s (budget: 3 s of the study)
+        ad1 = variants["A-HFM-RB-AD1"]  # its front: 3 weights, records of at most 30 s (budget: 1.5 s of the study)
         base = replace(ad1, run=replace(ad1.run, duration_s=min(s.duration_s, 30.0)))
-        note(f"full-band front: LQR and LQG at 5 band weights, {base.run.duration_s:g} s each")
-        result.pareto = run_pareto(ParetoSettings(base=base))
+        note(f"full-band front: LQR and LQG at 3 band weights, {base.run.duration_s:g} s each")
+        result.pareto = run_pareto(ParetoSettings(hf_weights=(0.0, 10.0, 100.0), base=base))
     if control_rate is not None:
         from .control_rate import run_control_rate_study
 
