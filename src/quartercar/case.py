@@ -200,6 +200,8 @@ class Case:
             raise InputError(f"{where}: [run] duration_s = {self.run.duration_s:g} is shorter than two plant steps")
         if self.run.outputs is not None:
             available = self.build_model().output_names
+            if kind.semi_active:  # recorded by the damper loop as built (quartercar.nonlinear)
+                available = available + ("valve_state", "stop_force")
             for name in self.run.outputs:
                 if name not in available:
                     raise unknown_name_error("output in [run] outputs", str(name), available, where)
@@ -487,6 +489,32 @@ class Case:
             return controller.plants(self.model, self.parameters), controller
         return self.plant(), controller
 
+    def damper_setup(self, coefficients):
+        """The semi-active damper as built (:class:`~quartercar.nonlinear.DamperSetup`): tables, valve, stops."""
+        from pathlib import Path
+
+        from .control.damper import DamperTables, EndStops, load_damper_tables
+        from .nonlinear import DamperSetup
+
+        spec = self.controller
+        if spec.force_table is None:
+            tables = DamperTables.linear(coefficients)
+        else:
+            path = Path(spec.force_table)
+            if not path.is_absolute() and self.base_dir is not None:
+                path = Path(self.base_dir) / path
+            tables = load_damper_tables(path, levels=len(coefficients))
+        stops = None
+        if spec.bump_clearance_m is not None or spec.rebound_clearance_m is not None:
+            k = spec.stop_stiffness_n_per_m
+            stops = EndStops(
+                spec.bump_clearance_m or 0.0,
+                spec.rebound_clearance_m or 0.0,
+                k if spec.bump_clearance_m is not None else 0.0,
+                k if spec.rebound_clearance_m is not None else 0.0,
+            )
+        return DamperSetup(tables, spec.valve_time_constant_s, spec.command, stops)
+
     @property
     def n_steps(self) -> int:
         return int(round(self.run.duration_s / self.loop.plant_step_s))
@@ -581,6 +609,13 @@ class Case:
         plant, controller = prepared or self.prepare()
         outputs, transient, settings = list(self.outputs), float(self.run.transient_s), self.to_dict()
         road = self.road_input()
+        if self.kind.semi_active and getattr(self.controller, "as_built", False):  # valve, tables, stops: nonlinear
+            from .nonlinear import simulate_damper_loop
+
+            setup = self.damper_setup(controller.coefficients)
+            return simulate_damper_loop(
+                plant, controller.coefficients, controller.law, setup, road, self.loop, outputs, transient, settings
+            )
         if self.kind.semi_active:
             return simulate_switched_loop(plant, controller, road, self.loop, outputs, transient, progress, settings)
         return simulate_loop(

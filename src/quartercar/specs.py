@@ -616,6 +616,16 @@ class DamperSpec(ControllerSpec):
     c_min: float = option(300.0, "N s/m", "lowest damper coefficient", flag="--c-min")
     c_max: float = option(4000.0, "N s/m", "highest damper coefficient", flag="--c-max")
     levels: int = option(16, "", "coefficients evenly spaced in [c_min, c_max]")
+    valve_time_constant_s: float = option(
+        0.01, "s", "first-order lag of the valve behind its command (0: the level switches at once)", flag="--valve-tau"
+    )
+    command: str = option("stepped", "", "stepped (nearest level) | continuous (any value) | on-off (c_min, c_max)")
+    force_table: str | None = option(
+        None, "", "CSV of the force-velocity table per level: velocity_m_s, then one force column [N] per level"
+    )
+    bump_clearance_m: float | None = option(None, "m", "compression travel before the bump stop (none: no stop)")
+    rebound_clearance_m: float | None = option(None, "m", "extension travel before the rebound stop (none: no stop)")
+    stop_stiffness_n_per_m: float = option(2e5, "N/m", "stiffness of the bump and rebound stops")
 
     def __post_init__(self) -> None:
         self._number("c_min", positive=False)
@@ -623,6 +633,19 @@ class DamperSpec(ControllerSpec):
         if self.c_max < self.c_min:
             raise InputError(f"[controller] c_max = {self.c_max:g} must be >= c_min = {self.c_min:g}")
         self._whole("levels")
+        self._number("valve_time_constant_s", positive=False)
+        self._choice("command", ("stepped", "continuous", "on-off"))
+        self._number("bump_clearance_m", positive=False, optional=True)
+        self._number("rebound_clearance_m", positive=False, optional=True)
+        self._number("stop_stiffness_n_per_m", positive=False)
+        if self.force_table is not None and not isinstance(self.force_table, str):
+            raise InputError(f"[controller] force_table must be a CSV path, got {self.force_table!r}")
+
+    @property
+    def as_built(self) -> bool:
+        """True when the damper needs the nonlinear loop (valve lag, commands between levels, tables, stops)."""
+        stops = self.bump_clearance_m is not None or self.rebound_clearance_m is not None
+        return self.valve_time_constant_s > 0 or self.command != "stepped" or self.force_table is not None or stops
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,145 @@
+"""Semi-active dampers as built: the nonlinear loop against the switched loop and the passive model, the
+valve lag's limit, end stops, dissipativity measured from the simulated signals, stability beyond the
+bushing's damping, and clean errors for bad tables and settings."""
+
+import numpy as np
+import pytest
+
+from quartercar import Case, InputError
+from quartercar.control.damper import DamperTables, EndStops, load_damper_tables
+from quartercar.nonlinear import DamperSetup, simulate_damper_loop
+from quartercar.specs import RunSpec, SemiActiveSpec
+
+V = np.array([-1.0, -0.3, -0.05, 0.0, 0.05, 0.3, 1.0])
+
+
+def asymmetric(c: float) -> list[float]:
+    """Rebound c v, compression 0.4 c v, both blowing off to a third of the slope above 0.3 m/s."""
+
+    def f(v):
+        side = 1.0 if v >= 0 else 0.4
+        a = abs(v)
+        return np.sign(v) * side * (c * a if a <= 0.3 else c * 0.3 + c / 3 * (a - 0.3))
+
+    return [f(v) for v in V]
+
+
+def run(spec: SemiActiveSpec, setup=None, duration=6.0, outputs=None):
+    case = Case("hfm-rb", controller=spec, run=RunSpec(duration, 1.0, 5, outputs=outputs))
+    plants, controller = case.prepare()
+    setup = setup or case.damper_setup(controller.coefficients)
+    road, outputs = case.road_input(), list(case.outputs)
+    return simulate_damper_loop(plants, controller.coefficients, controller.law, setup, road, case.loop, outputs, 1.0)
+
+
+def relative(a, b):
+    return np.abs(a - b).max() / np.abs(b).max()
+
+
+@pytest.mark.parametrize("kind", ["skyhook", "groundhook", "hybrid"])
+def test_linear_tables_at_the_levels_are_the_switched_loop(kind):
+    """Valve at once, stepped command, linear tables: the residual force is 0 and the maps are exact."""
+    spec = SemiActiveSpec(kind=kind, valve_time_constant_s=0.0)
+    switched = Case("hfm-rb", controller=spec, run=RunSpec(6.0, 1.0, 5)).simulate()
+    ours = run(spec, DamperSetup(DamperTables.linear(np.linspace(300.0, 4000.0, 16))))
+    for name, signal in switched.signals.items():
+        assert relative(ours.signals[name], signal) < 1e-12, name
+    np.testing.assert_array_equal(ours.commands, switched.commands)
+
+
+def test_a_short_valve_lag_tends_to_the_switched_loop():
+    switched = Case("hfm-rb", controller=SemiActiveSpec(valve_time_constant_s=0.0), run=RunSpec(6.0, 1.0, 5)).simulate()
+    gaps = [
+        relative(
+            run(SemiActiveSpec(valve_time_constant_s=tau)).signals["damper_force"], switched.signals["damper_force"]
+        )
+        for tau in (1e-4, 1e-5, 1e-6)
+    ]
+    assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < 1e-2  # measured 0.32, 0.18, 0.006
+
+
+def test_equal_range_is_the_passive_model():
+    """c_min = c_max = the strut's own damping: the passive HFM-RB, whatever the law and the valve do."""
+    spec = SemiActiveSpec(c_min=2000.0, c_max=2000.0, levels=1, valve_time_constant_s=0.01, command="continuous")
+    passive = Case("hfm-rb", run=RunSpec(6.0, 1.0, 5, outputs=("body_acc", "susp_defl", "tire_load"))).simulate()
+    ours = run(spec)
+    for name in ("body_acc", "susp_defl", "tire_load"):
+        assert relative(ours.signals[name], passive.signals[name]) < 1e-12, name
+
+
+def test_stops_beyond_every_stroke_change_nothing():
+    free = run(SemiActiveSpec())
+    far = run(SemiActiveSpec(bump_clearance_m=1.0, rebound_clearance_m=1.0))
+    for name, signal in free.signals.items():
+        np.testing.assert_array_equal(far.signals[name], signal)
+    near = run(SemiActiveSpec(bump_clearance_m=0.01, rebound_clearance_m=0.01), outputs=None)
+    assert not np.allclose(near.signals["susp_defl"], free.signals["susp_defl"])
+
+
+@pytest.mark.parametrize("kind", ["skyhook", "groundhook", "hybrid"])
+@pytest.mark.parametrize("command", ["stepped", "continuous", "on-off"])
+def test_the_damper_dissipates_measured_from_the_simulated_signals(kind, command):
+    """F the force the engine applied, v the plant's damper velocity output (the simulated states with the
+    applied force in it): F v >= 0 at every step and over every control period, and F = F(v; s) of the table
+    at the valve state the loop recorded (the massless node's equation solved exactly)."""
+    coefficients = np.linspace(300.0, 4000.0, 16)
+    tables = DamperTables(V, np.array([asymmetric(c) for c in coefficients]), "test")
+    setup = DamperSetup(tables, 0.01, command, EndStops(0.02, 0.03, 2e5, 2e5))
+    spec = SemiActiveSpec(kind=kind, command=command)
+    outputs = ("damper_force", "damper_vel", "valve_state", "stop_force")
+    result = run(spec, setup, outputs=outputs)
+    F, v, s = result.signals["damper_force"], result.signals["damper_vel"], result.signals["valve_state"]
+    power = F * v
+    assert power.min() >= -1e-9 * np.abs(power).max()
+    assert np.all(power.reshape(-1, 10).sum(axis=1) >= 0)
+    expected = np.array([tables.force(vi, si) for vi, si in zip(v[::97], s[::97])]).ravel()
+    np.testing.assert_allclose(F[::97], expected, rtol=1e-9, atol=1e-9 * np.abs(F).max())
+    assert np.abs(result.signals["stop_force"]).max() > 0  # the stops did engage
+
+
+def test_stable_beyond_the_bushing_damping():
+    """HFM-RB's damper sits on the massless top-mount node: with c_max = 3 c_sb the loop stays bounded."""
+    spec = SemiActiveSpec(c_min=300.0, c_max=18_000.0, command="continuous")
+    result = run(spec, duration=4.0)
+    assert np.all(np.isfinite(result.signals["body_acc"])) and np.abs(result.signals["body_acc"]).max() < 100.0
+
+
+def test_bad_tables_and_settings_are_clean_errors(tmp_path):
+    for force, match in (
+        ([[-50.0, -10.0, -20.0, 0.0, 5.0, 20.0, 40.0]], "level 0 is not monotonic: F falls from -10 N"),
+        ([[-50.0, -10.0, -1.0, 1.0, 2.0, 20.0, 40.0]], "F\\(0\\) = 1"),
+        ([[-50.0, -10.0, -1.0, 0.0, np.nan, 20.0, 40.0]], "non-finite value \\(level 0, velocity row 4\\)"),
+    ):
+        with pytest.raises(InputError, match=match):
+            DamperTables(V, np.array(force), "t.csv")
+    with pytest.raises(InputError, match="must contain 0 m/s"):
+        DamperTables(np.array([-1.0, 1.0]), np.array([[-1.0, 1.0]]), "t.csv")
+    for key, value, match in (
+        ("valve_time_constant_s", -0.01, "valve_time_constant_s must be >= 0"),
+        ("bump_clearance_m", -0.01, "bump_clearance_m must be >= 0"),
+        ("command", "half", "allowed: continuous, on-off, stepped"),
+        ("c_min", 5000.0, "c_max = 4000 must be >= c_min = 5000"),
+    ):
+        with pytest.raises(InputError, match=match):
+            SemiActiveSpec(**{key: value})
+    path = tmp_path / "map.csv"
+    path.write_text("velocity_m_s,soft,hard\n-1,-100,-300\n0,0,0\n1,oops,400\n")
+    with pytest.raises(InputError, match="map.csv', line 4: not a number"):
+        load_damper_tables(path)
+    path.write_text("speed,soft\n-1,-100\n0,0\n1,100\n")
+    with pytest.raises(InputError, match="first column must be 'velocity_m_s'"):
+        load_damper_tables(path)
+    path.write_text("velocity_m_s,soft\n-1,-100\n0,0\n1,100\n")
+    with pytest.raises(InputError, match="has 1 force columns but the damper has 16 levels"):
+        Case("hfm-rb", controller=SemiActiveSpec(force_table=str(path)), run=RunSpec(2.0, 1.0)).simulate()
+
+
+def test_a_table_file_drives_the_loop(tmp_path):
+    coefficients = np.linspace(300.0, 4000.0, 4)
+    rows = ["velocity_m_s," + ",".join(f"level{i}" for i in range(4))]
+    rows += [f"{v}," + ",".join(f"{asymmetric(c)[j]:.10g}" for c in coefficients) for j, v in enumerate(V)]
+    (tmp_path / "map.csv").write_text("\n".join(rows) + "\n")
+    spec = SemiActiveSpec(levels=4, force_table="map.csv")
+    case = Case("hfm-rb", controller=spec, run=RunSpec(3.0, 1.0), base_dir=tmp_path)
+    result = case.simulate()
+    assert result.metrics().bands["0-20"]["body_acc"] > 0
