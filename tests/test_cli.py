@@ -119,6 +119,8 @@ def test_bode_writes_and_refuses_to_overwrite(capsys, tmp_path):
         (["modal", "--model", "lfm", "--actuator", "first-order", "--actuator-bandwidth", "-1"], "must be > 0"),
         (["pareto", "--out", "p", "--controllers", "lqr,lqgg"], "did you mean 'lqg'"),
         (["pareto", "--out", "p", "--hf-weights", "0,-1"], "must be finite and >= 0"),
+        (["semiactive-study", "--out", "p", "--laws", "skyhok"], "did you mean 'skyhook'"),
+        (["semiactive-study", "--out", "p", "--valve-ms", "-5"], "must be finite and >= 0"),
     ],
 )
 def test_user_errors_exit_2_with_a_message(capsys, argv, message):
@@ -309,3 +311,17 @@ def test_pareto_writes_the_front_and_the_band_weight_lowers_the_high_band(capsys
 def test_bands_gives_the_lqg_analytic_counterpart(capsys):
     code, out, _ = run(capsys, "bands", "--model", "hfm-rb", "--controller", "lqr,lqg", "--method", "analytic")
     assert code == 0 and "Kalman-Bucy" in out and "lqg" in out
+
+
+def test_semiactive_study_shows_what_switching_adds_and_the_valve_removes(capsys, tmp_path):
+    out = tmp_path / "switching"
+    argv = ["semiactive-study", "--laws", "skyhook", "--commands", "on-off,continuous", "--valve-ms", "0,10"]
+    code, printed, _ = run(capsys, *argv, "--duration", "12", "--figures", "none", "--out", str(out))
+    assert code == 0 and "Damper force 50-500 Hz" in printed
+    runs = json.loads((out / "switching.json").read_text())["runs"]
+    assert set(runs) == {"passive", "lqr"} | {f"skyhook {c} {t} ms" for c in ("on-off", "continuous") for t in (0, 10)}
+    force = {k: v["damper_force 50-500"] for k, v in runs.items()}
+    assert force["skyhook on-off 0 ms"] > 1.5 * force["passive"]  # abrupt switching adds 50-500 Hz force
+    assert force["skyhook on-off 10 ms"] < 0.7 * force["skyhook on-off 0 ms"]  # the valve takes it out
+    assert runs["passive"]["coherence 50-500"] > 0.99 > runs["skyhook on-off 0 ms"]["coherence 50-500"]
+    assert (out / "switching_spectra.png").exists() and (out / "switching.csv").exists()

@@ -2,7 +2,6 @@
 energy the dampers dissipate plus the change of the stored energy, to a residual that falls with the plant
 step as the trapezoidal rule's order says (h^2)."""
 
-
 from quartercar.control import PassiveController
 from quartercar.models import network_for
 from quartercar.network import ROAD

@@ -200,7 +200,7 @@ class Case:
             raise InputError(f"{where}: [run] duration_s = {self.run.duration_s:g} is shorter than two plant steps")
         if self.run.outputs is not None:
             available = self.build_model().output_names
-            if kind.semi_active:  # recorded by the damper loop as built (quartercar.nonlinear)
+            if kind.semi_active or getattr(self.controller, "as_built", False):  # the damper loop's own records
                 available = available + ("valve_state", "stop_force")
             for name in self.run.outputs:
                 if name not in available:
@@ -381,8 +381,9 @@ class Case:
 
     @property
     def is_lti(self) -> bool:
-        """True when the loop is linear time-invariant (passive, LQR): it has modes and analytic statistics."""
-        return self.kind.is_lti
+        """True when the loop is linear time-invariant (passive, LQR): it has modes and analytic statistics.
+        A damper as built (a force table or end stops) is not."""
+        return self.kind.is_lti and not getattr(self.controller, "as_built", False)
 
     @property
     def roughness(self):
@@ -401,7 +402,9 @@ class Case:
         """Recorded outputs: ``[run] outputs``, or the defaults of the controller kind."""
         if self.run.outputs is not None:
             return tuple(self.run.outputs)
-        return DAMPER_OUTPUTS if self.kind.semi_active else DEFAULT_OUTPUTS
+        return (
+            DAMPER_OUTPUTS if self.kind.semi_active or getattr(self.controller, "as_built", False) else DEFAULT_OUTPUTS
+        )
 
     def build_model(self):
         """The :class:`~quartercar.statespace.Model` (no actuator dynamics); its modes are checked once."""
@@ -497,10 +500,18 @@ class Case:
         from .nonlinear import DamperSetup
 
         spec = self.controller
-        if spec.force_table is None:
+        table = spec.force_table
+        if table is None:
             tables = DamperTables.linear(coefficients)
+        elif isinstance(table, dict):
+            tables = DamperTables(table["velocity_m_s"], table["force_n"], "[controller] force_table")
+            if tables.levels != len(coefficients):
+                levels = len(coefficients)
+                raise InputError(
+                    f"[controller] force_table has {tables.levels} force rows; the damper has {levels} levels"
+                )
         else:
-            path = Path(spec.force_table)
+            path = Path(table)
             if not path.is_absolute() and self.base_dir is not None:
                 path = Path(self.base_dir) / path
             tables = load_damper_tables(path, levels=len(coefficients))
@@ -513,7 +524,9 @@ class Case:
                 k if spec.bump_clearance_m is not None else 0.0,
                 k if spec.rebound_clearance_m is not None else 0.0,
             )
-        return DamperSetup(tables, spec.valve_time_constant_s, spec.command, stops)
+        return DamperSetup(
+            tables, getattr(spec, "valve_time_constant_s", 0.0), getattr(spec, "command", "stepped"), stops
+        )
 
     @property
     def n_steps(self) -> int:
@@ -609,13 +622,17 @@ class Case:
         plant, controller = prepared or self.prepare()
         outputs, transient, settings = list(self.outputs), float(self.run.transient_s), self.to_dict()
         road = self.road_input()
-        if self.kind.semi_active and getattr(self.controller, "as_built", False):  # valve, tables, stops: nonlinear
+        if getattr(self.controller, "as_built", False):  # valve, tables, stops: the damper loop as built
             from .nonlinear import simulate_damper_loop
 
-            setup = self.damper_setup(controller.coefficients)
-            return simulate_damper_loop(
-                plant, controller.coefficients, controller.law, setup, road, self.loop, outputs, transient, settings
-            )
+            if self.kind.semi_active:
+                plants, coefficients, law = plant, controller.coefficients, controller.law
+            else:  # a passive damper as built: one level, the model's own coefficient
+                from .models import DAMPERS
+
+                plants, coefficients, law = [plant], [getattr(self.parameters, DAMPERS[self.model][1])], None
+            setup = self.damper_setup(coefficients)
+            return simulate_damper_loop(plants, coefficients, law, setup, road, self.loop, outputs, transient, settings)
         if self.kind.semi_active:
             return simulate_switched_loop(plant, controller, road, self.loop, outputs, transient, progress, settings)
         return simulate_loop(

@@ -277,6 +277,21 @@ def _cmd_pareto(args) -> None:
     print(f"{front_sentence(result)} Report: {report}")
 
 
+def _cmd_semiactive_study(args) -> None:
+    from .case import Case
+    from .report.switching import switching_sentence, write_switching
+    from .studies.switching import SwitchingSettings, run_switching_study
+
+    specs = {spec.TABLE: flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec)}
+    base = Case(args.model[0], args.parameters, **specs)
+    settings = SwitchingSettings(tuple(args.laws), tuple(args.commands), tuple(args.valve_ms), base=base)
+    result = run_switching_study(
+        settings, log=lambda text: print(f"quartercar semiactive-study: {text}", file=sys.stderr)
+    )
+    report = write_switching(result, args.out, args.overwrite, args.command_line, args.figures)
+    print(f"{switching_sentence(result)} Report: {report}")
+
+
 def _cmd_parameters(args) -> None:
     p = args.name
     if args.format == "toml":

@@ -576,6 +576,30 @@ def _pareto_flags(p) -> None:
     add_spec(p, RunSpec, ["duration_s", "seed"], duration_s=30.0)
 
 
+def _semiactive_study_flags(p) -> None:
+    from .studies.switching import SwitchingSettings
+
+    figures(p)
+    out(p)
+    model(p, default=["hfm-rb"])
+    parameters(p)
+    s = SwitchingSettings
+    p.add_argument("--laws", type=_names, default=list(s.laws), metavar="A,B", help="skyhook, groundhook, hybrid")
+    p.add_argument(
+        "--commands", type=_names, default=list(s.commands), metavar="A,B", help="on-off, stepped, continuous"
+    )
+    p.add_argument(
+        "--valve-ms",
+        type=numbers("--valve-ms", None, "valve time constants in ms"),
+        default=s.valve_ms,
+        metavar="T,...",
+        help="valve time constants [ms] (default: " + ",".join(f"{t:g}" for t in s.valve_ms) + ")",
+    )
+    add_spec(p, RoadSpec)
+    add_spec(p, LoopSettings, ["control_rate_hz"])
+    add_spec(p, RunSpec, ["duration_s", "seed"], duration_s=60.0)
+
+
 def _parameters_flags(p) -> None:
     show = p.add_subparsers(dest="action", metavar="ACTION", required=True).add_parser(
         "show", help="print a parameter set", description="Print a parameter set (table, TOML or JSON)."
@@ -653,6 +677,13 @@ COMMANDS: dict[str, tuple] = {
         "Design LQR (full state) and LQG (production sensors) with the unified objective plus rho_hf times the "
         "50-500 Hz body acceleration, simulate each on the same road, and write the front (report.html, "
         "pareto.json, pareto.csv, figure).",
+    ),
+    "semiactive-study": (
+        _semiactive_study_flags,
+        "semi-active switching: laws x commands x valve time constants, spectra and coherence",
+        "Run skyhook, groundhook and hybrid with on-off, 16-level and continuous commands and several valve time "
+        "constants through the damper loop as built, beside passive and LQR; writes report.html, switching.json, "
+        "switching.csv and the spectra figure.",
     ),
     "parameters": (
         _parameters_flags,

@@ -32,6 +32,8 @@ __all__ = [
     "LqgSpec",
     "SENSORS",
     "HF_BAND_HZ",
+    "AsBuiltSpec",
+    "PassiveSpec",
     "WeightedSpec",
     "LqrSpec",
     "MpcSpec",
@@ -610,8 +612,47 @@ class LqgSpec(WeightedSpec):
 
 
 @dataclass(frozen=True)
-class DamperSpec(ControllerSpec):
-    """A controllable damper in place of the model's damper: the range of its coefficient."""
+class AsBuiltSpec(ControllerSpec):
+    """The damper as built: its force-velocity table and the end stops (``docs/model.md``, "Semi-active
+    dampers as built")."""
+
+    force_table: Any = option(
+        None,
+        "",
+        "force-velocity table: a CSV path (velocity_m_s, then one force column [N] per level) or a table "
+        "{velocity_m_s = [...], force_n = [[...], ...]} (none: linear)",
+    )
+    bump_clearance_m: float | None = option(None, "m", "compression travel before the bump stop (none: no stop)")
+    rebound_clearance_m: float | None = option(None, "m", "extension travel before the rebound stop (none: no stop)")
+    stop_stiffness_n_per_m: float = option(2e5, "N/m", "stiffness of the bump and rebound stops")
+
+    def __post_init__(self) -> None:
+        self._number("bump_clearance_m", positive=False, optional=True)
+        self._number("rebound_clearance_m", positive=False, optional=True)
+        self._number("stop_stiffness_n_per_m", positive=False)
+        table = self.force_table
+        if table is not None and not isinstance(table, str):
+            if not (isinstance(table, dict) and set(table) == {"velocity_m_s", "force_n"}):
+                raise InputError(
+                    "[controller] force_table must be a CSV path or a table with the keys velocity_m_s and force_n, "
+                    f"got {table!r}"
+                )
+
+    @property
+    def as_built(self) -> bool:
+        """True when the damper needs the loop as built (tables, stops; for semi-active also valve and command)."""
+        stops = self.bump_clearance_m is not None or self.rebound_clearance_m is not None
+        return self.force_table is not None or stops
+
+
+@dataclass(frozen=True)
+class PassiveSpec(AsBuiltSpec):
+    """No force; the model's damper, linear unless a table or end stops say otherwise."""
+
+
+@dataclass(frozen=True)
+class DamperSpec(AsBuiltSpec):
+    """A controllable damper in place of the model's damper: the range of its coefficient, its valve, its command."""
 
     c_min: float = option(300.0, "N s/m", "lowest damper coefficient", flag="--c-min")
     c_max: float = option(4000.0, "N s/m", "highest damper coefficient", flag="--c-max")
@@ -620,14 +661,9 @@ class DamperSpec(ControllerSpec):
         0.01, "s", "first-order lag of the valve behind its command (0: the level switches at once)", flag="--valve-tau"
     )
     command: str = option("stepped", "", "stepped (nearest level) | continuous (any value) | on-off (c_min, c_max)")
-    force_table: str | None = option(
-        None, "", "CSV of the force-velocity table per level: velocity_m_s, then one force column [N] per level"
-    )
-    bump_clearance_m: float | None = option(None, "m", "compression travel before the bump stop (none: no stop)")
-    rebound_clearance_m: float | None = option(None, "m", "extension travel before the rebound stop (none: no stop)")
-    stop_stiffness_n_per_m: float = option(2e5, "N/m", "stiffness of the bump and rebound stops")
 
     def __post_init__(self) -> None:
+        super().__post_init__()
         self._number("c_min", positive=False)
         self._number("c_max", positive=False)
         if self.c_max < self.c_min:
@@ -635,17 +671,11 @@ class DamperSpec(ControllerSpec):
         self._whole("levels")
         self._number("valve_time_constant_s", positive=False)
         self._choice("command", ("stepped", "continuous", "on-off"))
-        self._number("bump_clearance_m", positive=False, optional=True)
-        self._number("rebound_clearance_m", positive=False, optional=True)
-        self._number("stop_stiffness_n_per_m", positive=False)
-        if self.force_table is not None and not isinstance(self.force_table, str):
-            raise InputError(f"[controller] force_table must be a CSV path, got {self.force_table!r}")
 
     @property
     def as_built(self) -> bool:
         """True when the damper needs the nonlinear loop (valve lag, commands between levels, tables, stops)."""
-        stops = self.bump_clearance_m is not None or self.rebound_clearance_m is not None
-        return self.valve_time_constant_s > 0 or self.command != "stepped" or self.force_table is not None or stops
+        return super().as_built or self.valve_time_constant_s > 0 or self.command != "stepped"
 
 
 @dataclass(frozen=True)

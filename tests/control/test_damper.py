@@ -143,3 +143,47 @@ def test_a_table_file_drives_the_loop(tmp_path):
     case = Case("hfm-rb", controller=spec, run=RunSpec(3.0, 1.0), base_dir=tmp_path)
     result = case.simulate()
     assert result.metrics().bands["0-20"]["body_acc"] > 0
+
+
+def test_a_passive_damper_as_built():
+    """kind = "passive" with a table and stops: a linear table is the passive model to 1e-12; the stops engage
+    and the loop is no longer linear time-invariant (no analytic statistics)."""
+    outputs = ["body_acc", "susp_defl", "tire_load", "damper_force", "stop_force"]
+
+    def case(**controller):
+        run = {"duration_s": 6.0, "transient_s": 1.0, "seed": 5, "outputs": outputs}
+        return Case.from_dict(
+            {"model": {"name": "hfm-rb"}, "controller": {"kind": "passive", **controller}, "run": run}
+        )
+
+    plain = Case("hfm-rb", run=RunSpec(6.0, 1.0, 5, outputs=("body_acc", "susp_defl", "tire_load"))).simulate()
+    linear = case(force_table={"velocity_m_s": [-1.0, 0.0, 1.0], "force_n": [[-2000.0, 0.0, 2000.0]]}).simulate()
+    for name in ("body_acc", "susp_defl", "tire_load"):
+        assert relative(linear.signals[name], plain.signals[name]) < 1e-12, name
+    stopped = case(bump_clearance_m=0.01, rebound_clearance_m=0.01)
+    assert not stopped.is_lti and np.abs(stopped.simulate().signals["stop_force"]).max() > 0
+    with pytest.raises(InputError, match="not a linear time-invariant loop"):
+        stopped.bands("analytic")
+    with pytest.raises(InputError, match="keys velocity_m_s and force_n"):
+        case(force_table={"velocity": [0.0, 1.0]})
+    with pytest.raises(InputError, match="force_table has 2 force rows; the damper has 1 levels"):
+        case(force_table={"velocity_m_s": [-1.0, 0.0, 1.0], "force_n": [[-1.0, 0.0, 1.0], [-2.0, 0.0, 2.0]]}).simulate()
+
+
+@pytest.mark.parametrize("model", ["lfm", "hfm-rt", "hfm-rb-dual-path"])
+def test_end_stops_on_every_model(model):
+    outputs = ("body_acc", "damper_force", "damper_vel", "stop_force")
+    spec = SemiActiveSpec(bump_clearance_m=0.02, rebound_clearance_m=0.02, command="continuous")
+    result = Case(model, controller=spec, run=RunSpec(6.0, 1.0, 5, outputs=outputs)).simulate()
+    assert np.abs(result.signals["stop_force"]).max() > 0
+    power = result.signals["damper_force"] * result.signals["damper_vel"]
+    assert power.min() >= -1e-9 * np.abs(power).max()
+
+
+def test_the_example_damper_as_built_runs():
+    from pathlib import Path
+
+    path = Path(__file__).parents[2] / "examples" / "hfm_rb_skyhook_as_built.toml"
+    case = Case.from_toml(path).with_value("run.duration_s", 3.0).with_value("run.transient_s", 1.0)
+    assert case.damper_setup(np.linspace(300.0, 4000.0, 16)).tables.levels == 16
+    assert case.simulate().metrics().bands["50-500"]["body_acc"] > 0

@@ -114,10 +114,11 @@ def test_cli_study_writes_report(tmp_path, study):
         "Control effort",
         "Control-rate study",
         "Full-band design",
+        "Semi-active switching and the valve",
         "Settings and provenance",
     ):
         assert title in page
-    assert page.count("data:image/png;base64,") == 13  # 9 + control-rate PSDs (2 actuators) + metrics + front
+    assert page.count("data:image/png;base64,") == 14  # 9 + control-rate PSDs (2) + metrics + front + switching
     assert main(["study", "--out", str(out), "--analytic-only"]) == 0  # a quartercar folder may be rewritten
 
 

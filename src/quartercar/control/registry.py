@@ -40,7 +40,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import InputError, unknown_name_error
-from ..specs import ControllerSpec, DamperSpec, LqgSpec, LqrSpec, MpcSpec, PythonSpec, SemiActiveSpec
+from ..specs import ControllerSpec, DamperSpec, LqgSpec, LqrSpec, MpcSpec, PassiveSpec, PythonSpec, SemiActiveSpec
 
 __all__ = ["ControllerKind", "register", "unregister", "get_kind", "kind_names", "ENTRY_POINT_GROUP"]
 
@@ -238,7 +238,7 @@ def _python(spec, case):
     return load_user_controller(spec.path, spec.options, case.source)
 
 
-register("passive", _passive, feedback=_no_force, description="no force")
+register("passive", _passive, spec=PassiveSpec, feedback=_no_force, description="no force (the model's damper)")
 register("lqr", _lqr, spec=LqrSpec, feedback=_lqr_feedback, description="LQR of the unified objective")
 register("mpc", _mpc, spec=MpcSpec, description="linear MPC with a force bound (OSQP)")
 register(

@@ -12,6 +12,7 @@ from .figures import (
     save_figure,
     shade_bands,
     sweep_plot,
+    switching_plot,
     time_history_plot,
 )
 
@@ -26,5 +27,6 @@ __all__ = [
     "save_figure",
     "shade_bands",
     "sweep_plot",
+    "switching_plot",
     "time_history_plot",
 ]

@@ -22,6 +22,7 @@ __all__ = [
     "control_rate_psd_plot",
     "metrics_vs_rate_plot",
     "pareto_plot",
+    "switching_plot",
     "sweep_plot",
     "save_figure",
 ]
@@ -326,6 +327,48 @@ def pareto_plot(frame, axes=None, title: str | None = None):
         _light_grid(ax)
         ax.legend(fontsize=8)
     axes[0].figure.suptitle(title or "Full-band front: the band weight rho_hf at each point")
+    return axes
+
+
+def switching_plot(result, shown=None, axes=None, title: str | None = None):
+    """The switching study: body-acceleration and damper-force PSDs of a few runs, and the damper force's
+    50-500 Hz RMS against the valve time constant per law and command (``result``: a ``SwitchingResult``)."""
+    import matplotlib.pyplot as plt
+
+    frame = result.frame()
+    s = result.settings
+    law = s.laws[0]
+    tau = [t for t in s.valve_ms if t > 0][:1] or [s.valve_ms[0]]
+    shown = shown or ["passive"] + [f"{law} {c} {t:g} ms" for c in s.commands for t in (s.valve_ms[0], tau[0])]
+    shown = list(dict.fromkeys(r for r in shown if r in result.spectra))
+    if axes is None:
+        fig, axes = plt.subplots(1, 3, figsize=(15, 4.2), constrained_layout=True)
+    for label in shown:
+        f, body, force = result.spectra[label]
+        keep = (f >= 1.0) & (f <= 500.0)
+        thin_f, thin_p = thin_spectrum(f[keep], body[keep])
+        axes[0].loglog(thin_f, thin_p, lw=0.9, label=label)
+        if force is not None:
+            thin_f, thin_p = thin_spectrum(f[keep], force[keep])
+            axes[1].loglog(thin_f, thin_p, lw=0.9, label=label)
+    axes[0].set_ylabel("body acceleration PSD [(m/s^2)^2/Hz]")
+    axes[1].set_ylabel("damper force PSD [N^2/Hz]")
+    for ax in axes[:2]:
+        ax.set_xlabel("frequency [Hz]")
+        shade_bands(ax, label=False)
+        ax.legend(fontsize=7)
+    for law_name in s.laws:
+        for command in s.commands:
+            values = [frame.loc[f"{law_name} {command} {t:g} ms", "damper_force 50-500"] for t in s.valve_ms]
+            axes[2].plot(s.valve_ms, values, "o-", ms=3, label=f"{law_name}, {command}")
+    if "damper_force 50-500" in frame.columns and "passive" in frame.index:
+        axes[2].axhline(frame.loc["passive", "damper_force 50-500"], color="k", ls="--", lw=0.8, label="passive")
+    axes[2].set_xlabel("valve time constant [ms]")
+    axes[2].set_ylabel("RMS damper force 50-500 Hz [N]")
+    axes[2].legend(fontsize=7)
+    for ax in axes:
+        _light_grid(ax)
+    axes[0].figure.suptitle(title or "Semi-active switching: what the commands add and the valve removes")
     return axes
 
 

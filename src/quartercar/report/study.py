@@ -13,6 +13,7 @@ from .document import Document
 from .findings import key_findings
 from .output import OutputDirectory
 from .pareto import add_pareto
+from .switching import add_switching
 
 __all__ = ["write_study"]
 
@@ -192,6 +193,9 @@ def write_study(
 
     if result.pareto is not None:
         add_pareto(doc, result.pareto)
+
+    if result.switching is not None:
+        add_switching(doc, result.switching)
 
     if result.drivers:
         doc.section("What drives each band")

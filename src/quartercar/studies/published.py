@@ -63,6 +63,7 @@ class StudyResult:
     reproduction: list = field(default_factory=list)
     drivers: dict = field(default_factory=dict)  # "P-HFM-RB" | "A-HFM-RB" -> local SensitivityResult
     pareto: Any = None  # the full-band front of A-HFM-RB-AD1 (ParetoResult)
+    switching: Any = None  # the compact semi-active switching study (SwitchingResult)
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
 
@@ -93,6 +94,8 @@ class StudyResult:
             data["drivers"] = {k: v.to_dict() for k, v in self.drivers.items()}
         if self.pareto is not None:
             data["pareto"] = self.pareto.to_dict()
+        if self.switching is not None:
+            data["switching"] = self.switching.to_dict()
         return data
 
 
@@ -161,6 +164,13 @@ def run_published_study(
         base = replace(ad1, run=replace(ad1.run, duration_s=min(s.duration_s, 30.0)))
         note(f"full-band front: LQR and LQG at 3 band weights, {base.run.duration_s:g} s each")
         result.pareto = run_pareto(ParetoSettings(hf_weights=(0.0, 10.0, 100.0), base=base))
+        from .switching import SwitchingSettings, run_switching_study
+
+        passive = variants["P-HFM-RB"]  # skyhook on-off and continuous, valve at once and 10 ms (budget: 2 s)
+        base = replace(passive, run=replace(passive.run, duration_s=min(s.duration_s, 30.0)))
+        note(f"semi-active switching: skyhook, 2 commands x 2 valves, {base.run.duration_s:g} s each")
+        compact = SwitchingSettings(("skyhook",), ("on-off", "continuous"), (0.0, 10.0), base=base)
+        result.switching = run_switching_study(compact)
     if control_rate is not None:
         from .control_rate import run_control_rate_study
 
