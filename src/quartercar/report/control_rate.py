@@ -6,8 +6,7 @@ from pathlib import Path
 
 from ..outputs import metric_unit
 from ..studies.control_rate import ControlRateResult
-from .document import Document
-from .output import OutputDirectory
+from .document import Document, write_report
 
 __all__ = ["add_control_rate", "write_control_rate", "recommendation_sentence"]
 
@@ -111,15 +110,14 @@ def write_control_rate(
     result: ControlRateResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
 ) -> Path:
     """The control-rate study as its own report folder."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
-    doc = Document(out_dir, f"Control-rate study: {result.settings.model.upper()} ({result.parameters.name})", figures)
-    add_control_rate(doc, result)
-    doc.section("Settings")
-    doc.key_values({**{k: v for k, v in result.settings.to_dict().items()}, "parameter set": result.parameters.name})
-    out_dir.write_json("control_rate.json", result.to_dict())
-    report = doc.write("Modulation lines of the sampled-data loop and the rates that keep them off the structure.")
-    out_dir.finish()
-    return out_dir.path / report.name
+    return write_report(
+        out,
+        overwrite,
+        command,
+        figures,
+        f"Control-rate study: {result.settings.model.upper()} ({result.parameters.name})",
+        "Modulation lines of the sampled-data loop and the rates that keep them off the structure.",
+        lambda doc: add_control_rate(doc, result),
+        {"control_rate.json": result.to_dict()},
+        {**result.settings.to_dict(), "parameter set": result.parameters.name},
+    )

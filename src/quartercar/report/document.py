@@ -11,7 +11,7 @@ from pathlib import Path
 
 from .output import OutputDirectory
 
-__all__ = ["Document", "markdown_table"]
+__all__ = ["Document", "markdown_table", "write_report"]
 
 _CSS = """body{font-family:system-ui,-apple-system,sans-serif;max-width:64rem;margin:auto;padding:1rem;color:#222;
 line-height:1.45}table{border-collapse:collapse;font-size:.85rem;margin:.5rem 0 1.5rem;display:block;overflow-x:auto}
@@ -131,3 +131,24 @@ class Document:
             encoding="utf-8",
         )
         return report
+
+
+def write_report(
+    out, overwrite: bool, command: str, figures, title: str, summary: str, fill, data: dict, settings: dict
+):
+    """One study as its own report folder: ``fill(doc)`` adds its sections, then a Settings section, the
+    JSON ``data`` (``{file name: object}``) and report.html/.md; the folder is swapped in at the end.
+    Returns the report's path."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
+    doc = Document(out_dir, title, figures)
+    fill(doc)
+    doc.section("Settings")
+    doc.key_values(settings)
+    for name, value in data.items():
+        out_dir.write_json(name, value)
+    report = doc.write(summary)
+    out_dir.finish()
+    return out_dir.path / report.name

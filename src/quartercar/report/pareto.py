@@ -6,8 +6,7 @@ from pathlib import Path
 
 from ..outputs import metric_unit
 from ..studies.pareto import PARETO_CONTROLLERS, ParetoResult
-from .document import Document
-from .output import OutputDirectory
+from .document import Document, write_report
 
 __all__ = ["add_pareto", "write_pareto", "front_sentence"]
 
@@ -62,17 +61,15 @@ def write_pareto(
     result: ParetoResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
 ) -> Path:
     """The front as its own report folder: report.html/.md, pareto.csv, pareto.json and the figure."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
-    doc = Document(out_dir, f"Full-band front: {result.settings.base.model.upper()}", figures)
-    add_pareto(doc, result)
-    doc.section("Settings")
-    doc.key_values(
-        {"controllers": ", ".join(result.settings.controllers), "hf weights": str(result.settings.hf_weights)}
+    s = result.settings
+    return write_report(
+        out,
+        overwrite,
+        command,
+        figures,
+        f"Full-band front: {s.base.model.upper()}",
+        "0-20 Hz comfort against 50-500 Hz body acceleration as the band weight grows.",
+        lambda doc: add_pareto(doc, result),
+        {"pareto.json": result.to_dict()},
+        {"controllers": ", ".join(s.controllers), "hf weights": str(s.hf_weights)},
     )
-    out_dir.write_json("pareto.json", result.to_dict())
-    report = doc.write("0-20 Hz comfort against 50-500 Hz body acceleration as the band weight grows.")
-    out_dir.finish()
-    return out_dir.path / report.name

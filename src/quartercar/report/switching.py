@@ -6,8 +6,7 @@ from pathlib import Path
 
 from ..outputs import metric_unit
 from ..studies.switching import SwitchingResult
-from .document import Document
-from .output import OutputDirectory
+from .document import Document, write_report
 
 __all__ = ["add_switching", "write_switching", "switching_sentence"]
 
@@ -73,17 +72,14 @@ def write_switching(
     result: SwitchingResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
 ) -> Path:
     """The switching study as its own report folder: report.html/.md, switching.csv, switching.json, figure."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
-    doc = Document(out_dir, f"Semi-active switching study: {result.settings.base.model.upper()}", figures)
-    add_switching(doc, result)
-    doc.section("Settings")
-    doc.key_values(
-        {"elapsed": f"{result.elapsed_s:.1f} s", **{k: str(v) for k, v in result.settings.to_dict().items()}}
+    return write_report(
+        out,
+        overwrite,
+        command,
+        figures,
+        f"Semi-active switching study: {result.settings.base.model.upper()}",
+        "What semi-active switching adds in 50-500 Hz and how much the valve takes out.",
+        lambda doc: add_switching(doc, result),
+        {"switching.json": result.to_dict()},
+        {"elapsed": f"{result.elapsed_s:.1f} s", **{k: str(v) for k, v in result.settings.to_dict().items()}},
     )
-    out_dir.write_json("switching.json", result.to_dict())
-    report = doc.write("What semi-active switching adds in 50-500 Hz and how much the valve takes out.")
-    out_dir.finish()
-    return out_dir.path / report.name
