@@ -325,3 +325,10 @@ def test_semiactive_study_shows_what_switching_adds_and_the_valve_removes(capsys
     assert force["skyhook on-off 10 ms"] < 0.7 * force["skyhook on-off 0 ms"]  # the valve takes it out
     assert runs["passive"]["coherence 50-500"] > 0.99 > runs["skyhook on-off 0 ms"]["coherence 50-500"]
     assert (out / "switching_spectra.png").exists() and (out / "switching.csv").exists()
+
+
+def test_building_the_parser_imports_no_numpy():
+    """--help and usage errors stay fast (< 0.3 s): no command's flags may pull in numpy at parser build."""
+    code = "import sys, quartercar.cli as c; c.build_parser(); print('numpy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"

@@ -1,5 +1,7 @@
 """The switching study: what semi-active switching adds in 50-500 Hz and how much the valve takes out.
 
+Imports no numpy (the CLI builds its flags from the settings here).
+
 Skyhook, groundhook and hybrid laws with on-off, 16-level and continuous commands and valve time
 constants of 0, 5, 10 and 20 ms, each a run of the damper loop as built (:mod:`quartercar.nonlinear`) on
 the same road, beside the passive damper and the LQR: band metrics, the wheel-to-body coherence per band
@@ -9,10 +11,9 @@ force (``docs/model.md``, "Semi-active dampers as built").
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field, replace
-
-import numpy as np
 
 from ..case import Case
 from ..errors import InputError, unknown_name_error
@@ -91,7 +92,7 @@ class SwitchingResult:
 def _damper_force_band(f1: float, f2: float, spectrum) -> float:
     from ..spectra import band_power
 
-    return float(np.sqrt(band_power(spectrum.frequency_hz, spectrum.psd["damper_force"], f1, f2)))
+    return math.sqrt(band_power(spectrum.frequency_hz, spectrum.psd["damper_force"], f1, f2))
 
 
 def run_switching_study(settings: SwitchingSettings, log=None) -> SwitchingResult:
