@@ -8,6 +8,7 @@ import pytest
 from quartercar import Case, InputError
 from quartercar.control.damper import DamperTables, EndStops, load_damper_tables
 from quartercar.nonlinear import DamperSetup, simulate_damper_loop
+from quartercar.road import RoadInput
 from quartercar.specs import RunSpec, SemiActiveSpec
 
 V = np.array([-1.0, -0.3, -0.05, 0.0, 0.05, 0.3, 1.0])
@@ -187,3 +188,56 @@ def test_the_example_damper_as_built_runs():
     case = Case.from_toml(path).with_value("run.duration_s", 3.0).with_value("run.transient_s", 1.0)
     assert case.damper_setup(np.linspace(300.0, 4000.0, 16)).tables.levels == 16
     assert case.simulate().metrics().bands["50-500"]["body_acc"] > 0
+
+
+def test_the_damper_loop_converges_to_an_ode_solver():
+    """A passive damper as built (asymmetric blow-off table, stops that engage; no law, so no decisions that
+    could part the trajectories) against solve_ivp (DOP853, rtol 1e-9) on the same continuous dynamics, the
+    node's equation solved at every right-hand side: the error of the held residual force is first order in
+    the plant step (halving the step halves it) and small."""
+    import scipy.integrate
+
+    from quartercar.road import RoadRoughness, white_velocity_road
+    from quartercar.specs import LoopSettings
+
+    tables = DamperTables(V, np.array([asymmetric(2000.0)]), "test")
+    stops = EndStops(0.004, 0.004, 2e5, 2e5)
+    fine = white_velocity_road(RoadRoughness.from_class("D", 20.0), 4000, 5e-5, seed=2).velocity
+    case = Case("hfm-rb")
+    plant = case.plant()
+    c_v, d_v, _ = plant.output("damper_vel")
+    c_a, d_a, _ = plant.output("body_acc")
+    defl = plant.output("susp_defl")[0]
+
+    def force_input(x):
+        stop = float(stops.force(defl @ x))
+        a, d, c = c_v @ x + d_v * stop, d_v, 2000.0
+        grid, g = tables.velocity_m_s, tables.velocity_m_s * (1 - d * c) + d * tables.force_n[0]
+        j = int(np.clip(np.searchsorted(g, a) - 1, 0, g.size - 2))  # the segment, or an end one extended
+        v = grid[j] + (a - g[j]) * (grid[j + 1] - grid[j]) / (g[j + 1] - g[j])
+        return c * v - float(tables.force(v)) + stop
+
+    def ode(w, h):
+        x, out = np.zeros(plant.n_states), np.empty(w.size)
+        for j in range(w.size):
+            u = force_input(x)
+            out[j] = c_a @ x + d_a * u
+
+            def rhs(t, z, j=j):
+                return plant.A @ z + plant.B_u * force_input(z) + plant.B_w * w[j]
+
+            x = scipy.integrate.solve_ivp(rhs, (0.0, h), x, method="DOP853", rtol=1e-9, atol=1e-12).y[:, -1]
+        return out
+
+    errors, engaged = [], 0.0
+    for h, w in ((1e-4, fine.reshape(-1, 2).mean(axis=1)), (5e-5, fine)):
+        loop = LoopSettings(1000.0, 0.0, h)
+        setup = DamperSetup(tables, 0.0, "stepped", stops)
+        result = simulate_damper_loop(
+            [plant], [2000.0], None, setup, RoadInput(w, h, {}), loop, ["body_acc", "stop_force"]
+        )
+        engaged = max(engaged, np.abs(result.signals["stop_force"]).max())
+        reference = ode(w, h)
+        errors.append(relative(result.signals["body_acc"][:: 2 if h < 1e-4 else 1], reference[:: 2 if h < 1e-4 else 1]))
+    assert engaged > 0 and errors[0] < 5e-3  # measured 1.9e-3 and 9.4e-4 of the peak
+    assert 1.7 < errors[0] / errors[1] < 2.3  # first order in the plant step (measured 2.01)
