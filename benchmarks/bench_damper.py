@@ -57,20 +57,6 @@ def compiled_run(case: Case):
     return simulate_damper_loop(plants, controller.coefficients, controller.law, setup, road, case.loop, ["body_acc"])
 
 
-def _node_velocity(tables, s, a, d, c):
-    """The massless node's equation ``v (1 - d c) + d F(v; s) = a``, solved exactly in numpy (piecewise linear)."""
-    if d == 0.0:
-        return a
-    grid, table = tables.velocity_m_s, tables._blend(s)
-    g = grid * (1 - d * c) + d * table
-    if a <= g[0]:
-        return grid[0] + (a - g[0]) * (grid[1] - grid[0]) / (g[1] - g[0])
-    if a >= g[-1]:
-        return grid[-1] + (a - g[-1]) * (grid[-1] - grid[-2]) / (g[-1] - g[-2])
-    j = int(np.searchsorted(g, a)) - 1
-    return grid[j] + (a - g[j]) * (grid[j + 1] - grid[j]) / (g[j + 1] - g[j])
-
-
 def python_loop(case: Case) -> None:
     """The same algorithm per plant step in Python (the obvious baseline)."""
     from quartercar.simulation import discretize
@@ -87,7 +73,7 @@ def python_loop(case: Case) -> None:
         lvl = int(round(s))
         c_v, d_v, _ = rows[lvl]
         stop = float(STOPS.force(defl @ x))
-        v = _node_velocity(setup.tables, s, c_v @ x + d_v * stop, d_v, coef[lvl])
+        v = setup.tables.node_velocity(c_v @ x + d_v * stop, d_v, coef[lvl], s)
         if j % 10 == 0 and v != 0:
             c = np.clip((law.c_sky * x[body]) / v, coef[0], coef[-1])
             target = (c - coef[0]) / (coef[1] - coef[0])
@@ -111,14 +97,14 @@ def ode_reference(case: Case) -> np.ndarray:
 
     def force_input(x, s):
         stop = float(STOPS.force(defl @ x))
-        v = _node_velocity(setup.tables, s, c_v @ x + d_v * stop, d_v, coef[0])
+        v = setup.tables.node_velocity(c_v @ x + d_v * stop, d_v, coef[0], s)
         return coef[0] * v - float(setup.tables.force(v, s)) + stop
 
     x, s = np.zeros(n), float(len(coef) // 2)
     out = np.empty(w.size)
     for k in range(w.size // N):
         stop = float(STOPS.force(defl @ x))
-        v = _node_velocity(setup.tables, s, c_v @ x + d_v * stop, d_v, coef[0])
+        v = setup.tables.node_velocity(c_v @ x + d_v * stop, d_v, coef[0], s)
         request = law.c_sky * x[body] / v if v != 0 else 0.0
         target = (np.clip(request, coef[0], coef[-1]) - coef[0]) / (coef[1] - coef[0])
         for i in range(N):

@@ -38,7 +38,7 @@ from typing import Any
 
 from .control.registry import ControllerKind, get_kind
 from .errors import InputError, ParameterWarning, unknown_name_error
-from .outputs import DAMPER_OUTPUTS, DEFAULT_OUTPUTS
+from .outputs import DAMPER_LOOP_SIGNALS, DAMPER_OUTPUTS, DEFAULT_OUTPUTS
 from .parameters import ParameterSet, resolve_parameters
 from .specs import (
     MODEL_NAMES,
@@ -201,7 +201,7 @@ class Case:
         if self.run.outputs is not None:
             available = self.build_model().output_names
             if kind.semi_active or getattr(self.controller, "as_built", False):  # the damper loop's own records
-                available = available + ("valve_state", "stop_force")
+                available = available + DAMPER_LOOP_SIGNALS
             for name in self.run.outputs:
                 if name not in available:
                     raise unknown_name_error("output in [run] outputs", str(name), available, where)

@@ -24,6 +24,7 @@ import numpy as np
 
 from .control.damper import DamperTables, EndStops
 from .errors import InputError, check_finite_number, unknown_name_error
+from .outputs import DAMPER_LOOP_SIGNALS
 from .road import RoadInput
 from .simulation import SimulationResult, _check_road, discretize
 from .specs import LoopSettings
@@ -35,7 +36,7 @@ __all__ = ["COMMAND_MODES", "DamperSetup", "simulate_damper_loop"]
 COMMAND_MODES = {"stepped": 0, "continuous": 1, "on-off": 2}
 #: Signals the loop records besides the plant's outputs (``damper_vel`` is the plant's output: the relative
 #: velocity of the simulated states with the applied force in it, independent of the solve's own ``v``).
-DAMPER_SIGNALS = ("damper_force", "valve_state", "stop_force")
+DAMPER_SIGNALS = ("damper_force", *DAMPER_LOOP_SIGNALS)
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ __all__ = [
     "OUTPUTS",
     "DEFAULT_OUTPUTS",
     "DAMPER_OUTPUTS",
+    "DAMPER_LOOP_SIGNALS",
     "METRIC_UNITS",
     "unit",
     "metric_unit",
@@ -20,6 +21,8 @@ __all__ = [
 #: Signals recorded by default at the plant rate: for force controllers, and for semi-active dampers.
 DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force", "wheel_acc")
 DAMPER_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel", "wheel_acc")
+#: Signals the loop of a damper as built records besides the model's outputs (``quartercar.nonlinear``).
+DAMPER_LOOP_SIGNALS = ("valve_state", "stop_force")
 
 #: name -> (unit, meaning)
 OUTPUTS: dict[str, tuple[str, str]] = {
@@ -35,6 +38,8 @@ OUTPUTS: dict[str, tuple[str, str]] = {
     "force": ("N", "actuator force"),
     "damper_vel": ("m/s", "extension rate of the (controllable) damper"),
     "damper_force": ("N", "damper tension c x damper_vel"),
+    "valve_state": ("-", "the damper valve's (fractional) level, 0 = c_min (a damper as built)"),
+    "stop_force": ("N", "extension force of the bump and rebound stops (a damper as built)"),
 }
 
 

@@ -190,6 +190,14 @@ def test_the_example_damper_as_built_runs():
     assert case.simulate().metrics().bands["50-500"]["body_acc"] > 0
 
 
+def test_node_velocity_solves_the_massless_node_equation():
+    tables = DamperTables(V, np.array([asymmetric(c) for c in (500.0, 3000.0)]), "test")
+    for a in (-2.0, -0.2, 0.0, 0.03, 0.4, 2.5):  # inside the grid and on both extensions
+        for s in (0.0, 0.3, 1.0):
+            v = tables.node_velocity(a, 1.25e-4, 1500.0, s)
+            assert v * (1 - 1.25e-4 * 1500.0) + 1.25e-4 * float(tables.force(v, s)) == pytest.approx(a, abs=1e-12)
+
+
 def test_the_damper_loop_converges_to_an_ode_solver():
     """A passive damper as built (asymmetric blow-off table, stops that engage; no law, so no decisions that
     could part the trajectories) against solve_ivp (DOP853, rtol 1e-9) on the same continuous dynamics, the
@@ -211,11 +219,8 @@ def test_the_damper_loop_converges_to_an_ode_solver():
 
     def force_input(x):
         stop = float(stops.force(defl @ x))
-        a, d, c = c_v @ x + d_v * stop, d_v, 2000.0
-        grid, g = tables.velocity_m_s, tables.velocity_m_s * (1 - d * c) + d * tables.force_n[0]
-        j = int(np.clip(np.searchsorted(g, a) - 1, 0, g.size - 2))  # the segment, or an end one extended
-        v = grid[j] + (a - g[j]) * (grid[j + 1] - grid[j]) / (g[j + 1] - g[j])
-        return c * v - float(tables.force(v)) + stop
+        v = tables.node_velocity(c_v @ x + d_v * stop, d_v, 2000.0)
+        return 2000.0 * v - float(tables.force(v)) + stop
 
     def ode(w, h):
         x, out = np.zeros(plant.n_states), np.empty(w.size)

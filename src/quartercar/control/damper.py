@@ -93,6 +93,17 @@ class DamperTables:
         high = F[-1] + (v - x[-1]) * (F[-1] - F[-2]) / (x[-1] - x[-2])
         return np.where(v < x[0], low, np.where(v > x[-1], high, inner))
 
+    def node_velocity(self, a: float, d: float, c: float, valve_state: float = 0.0) -> float:
+        """The ``v`` [m/s] that solves ``v (1 - d c) + d F(v; s) = a`` exactly: the damper velocity of a plant
+        with the coefficient ``c`` inside it whose damper velocity is ``a + d u`` under the residual force ``u``
+        (``quartercar.nonlinear``; the compiled loop has its own copy, ``_kernels._damper_velocity``)."""
+        if d == 0.0:
+            return float(a)
+        grid = self.velocity_m_s
+        g = grid * (1.0 - d * c) + d * self._blend(valve_state)
+        j = int(np.clip(np.searchsorted(g, a) - 1, 0, g.size - 2))  # the segment, or an end one extended
+        return float(grid[j] + (a - g[j]) * (grid[j + 1] - grid[j]) / (g[j + 1] - g[j]))
+
     def _blend(self, valve_state: float) -> np.ndarray:
         s = min(max(float(valve_state), 0.0), self.levels - 1.0)
         i = min(int(math.floor(s)), self.levels - 2) if self.levels > 1 else 0

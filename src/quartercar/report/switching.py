@@ -46,7 +46,7 @@ def add_switching(doc: Document, result: SwitchingResult, prefix: str = "switchi
 
     from ..plotting import switching_plot
 
-    s = result.settings
+    s, frame = result.settings, result.frame()
     case = s.base
     doc.section("Semi-active switching and the valve")
     road = case.roughness.label if case.roughness else case.road.method
@@ -57,13 +57,13 @@ def add_switching(doc: Document, result: SwitchingResult, prefix: str = "switchi
         f"any value); valve time constants {', '.join(f'{t:g}' for t in s.valve_ms)} ms (first-order lag; 0: at "
         "once). Linear damper, no end stops; the damper loop as built, beside the passive damper and the LQR. "
         "coherence: magnitude-squared wheel-to-body coherence averaged over the band (Welch, 1 s Hann segments; "
-        f"bias floor {result.frame()['coherence_bias_floor'].iloc[0]:.3f} for independent signals), what "
+        f"bias floor {frame['coherence_bias_floor'].iloc[0]:.3f} for independent signals), what "
         "road-noise cancellation relies on."
     )
     axes = switching_plot(result)
     doc.figure(axes[0].figure, f"{prefix}_spectra", "Body acceleration and damper force PSDs; damper force 50-500 Hz")
-    frame = result.frame()[[c for c in COLUMNS if c in result.frame().columns]]
-    doc.table(frame.rename(columns={c: f"{c} [{metric_unit(c)}]" for c in frame.columns}), f"{prefix}.csv")
+    shown = frame[[c for c in COLUMNS if c in frame.columns]]
+    doc.table(shown.rename(columns={c: f"{c} [{metric_unit(c)}]" for c in shown.columns}), f"{prefix}.csv")
     doc.paragraph(switching_sentence(result))
     plt.close("all")
 
