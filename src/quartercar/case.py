@@ -514,7 +514,11 @@ class Case:
             path = Path(table)
             if not path.is_absolute() and self.base_dir is not None:
                 path = Path(self.base_dir) / path
-            tables = load_damper_tables(path, levels=len(coefficients))
+            try:
+                tables = load_damper_tables(path, levels=len(coefficients))
+            except InputError as exc:  # the file's own error, and which case and key named it
+                where = self.source if self.source != "dict" else "case"
+                raise InputError(f"{where}: [controller] force_table: {exc}") from None
         stops = None
         if spec.bump_clearance_m is not None or spec.rebound_clearance_m is not None:
             k = spec.stop_stiffness_n_per_m

@@ -165,7 +165,7 @@ class Spec:
             return cls(**values)
         except InputError as exc:
             text = str(exc)
-            raise InputError(f"{place}{text if text.startswith('[') else f'[{cls.TABLE}] {text}'}") from None
+            raise InputError(f"{place}{text if f'[{cls.TABLE}]' in text else f'[{cls.TABLE}] {text}'}") from None
 
     def to_table(self) -> dict[str, Any]:
         """The TOML table (``None`` values left out: TOML has no null; tuples as lists)."""

@@ -246,3 +246,14 @@ def test_the_damper_loop_converges_to_an_ode_solver():
         errors.append(relative(result.signals["body_acc"][:: 2 if h < 1e-4 else 1], reference[:: 2 if h < 1e-4 else 1]))
     assert engaged > 0 and errors[0] < 5e-3  # measured 1.9e-3 and 9.4e-4 of the peak
     assert 1.7 < errors[0] / errors[1] < 2.3  # first order in the plant step (measured 2.01)
+
+
+def test_errors_of_a_case_file_name_the_file_and_the_key_once(tmp_path):
+    path = tmp_path / "case.toml"
+    path.write_text('[model]\nname = "hfm-rb"\n[controller]\nkind = "skyhook"\nforce_table = "missing.csv"\n')
+    with pytest.raises(InputError, match=r"case.toml: \[controller\] force_table: damper table .*missing.csv' does"):
+        Case.from_toml(path).with_value("run.duration_s", 3.0).simulate()
+    path.write_text('[model]\nname = "hfm-rb"\n[controller]\nkind = "skyhook"\ncommand = "smooth"\n')
+    with pytest.raises(InputError) as error:
+        Case.from_toml(path)
+    assert str(error.value).count("[controller]") == 1 and "allowed: continuous, on-off, stepped" in str(error.value)
