@@ -85,7 +85,7 @@ def test_with_value_sets_dotted_keys():
         ("loop.control_rate", 1, r"unknown key in \[loop\] 'control_rate'.*did you mean 'control_rate_hz'"),
         ("controller.horizon", 3, r"did you mean 'controller.design'|unknown key"),
         ("model.parameters.sprung_mas", 3.0, "did you mean 'sprung_mass'"),
-        ("loop.control_rate_hz", 3000, "nearest valid"),
+        ("loop.control_rate_hz", 30000, "above the plant rate"),
         ("road.class", "D", "both class and gd_n0"),
         ("model.colour", "red", "unknown key"),
     ],
@@ -197,8 +197,18 @@ def test_modes_outside_the_road_vehicle_ranges_warn_where_the_model_is_built():
 def test_a_speed_in_kmh_warns():
     from quartercar import ParameterWarning
 
-    with pytest.warns(ParameterWarning, match=r"speed_mps = 90 m/s \(324 km/h\).*90 km/h = 25 m/s"):
+    with pytest.warns(
+        ParameterWarning, match=r"speed_mps = 90 is taken in m/s: 90 m/s = 324 km/h.*'90km/h' \(= 25 m/s\)"
+    ):
         RoadSpec(speed_mps=90.0)
+    with pytest.warns(ParameterWarning, match="50 m/s = 180 km/h"):
+        RoadSpec(speed_mps=50.0)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        RoadSpec.from_table({"speed_mps": "50 m/s"})  # written with its unit: taken as meant
+        RoadSpec(speed_mps=40.0)
 
 
 def test_names_are_case_insensitive_and_suggestions_ignore_case():
@@ -207,3 +217,24 @@ def test_names_are_case_insensitive_and_suggestions_ignore_case():
     assert get_kind("LQR").name == "lqr" and get_parameter_set("C-Class").name == "c-class"
     with pytest.raises(InputError, match="did you mean 'skyhook'"):
         get_kind("SKYHOK")
+
+
+def test_case_psd_is_the_response_times_the_road_velocity_psd():
+    """Passive HFM-RB: Case.psd = |H(j 2 pi f)|^2 x the road-velocity PSD, G_w w^2 / (w^2 + w_0^2) (the road's
+    first-order high-pass at w_0 = 2 pi n_min v), to 1e-9."""
+    import numpy as np
+
+    case = Case("hfm-rb")
+    f = np.linspace(0.5, 500.0, 997)
+    h = case.frequency_response("body_acc", f).response["body_acc"]
+    road = case.roughness
+    w, w0 = 2 * np.pi * f, road.cutoff_rad_s
+    expected = np.abs(h) ** 2 * road.velocity_psd * w**2 / (w**2 + w0**2)
+    np.testing.assert_allclose(case.psd("body_acc", f), expected, rtol=1e-9)
+    from quartercar.analysis.frequency import log_frequency_grid
+
+    assert case.psd("tire_load").shape == log_frequency_grid().shape
+    with pytest.raises(InputError, match="one output name"):
+        case.psd(["body_acc", "tire_load"], f)
+    with pytest.raises(InputError, match="needs a random road"):
+        Case("lfm", road=RoadSpec(method="event")).psd("body_acc", f)

@@ -181,8 +181,8 @@ def test_bands_time_has_the_analytic_shape(capsys):
 
 
 def test_bands_time_errors(capsys):
-    code, _, err = run(capsys, "bands", "--model", "lfm", "--method", "time", "--control-rate", "3000")
-    assert code == 2 and "nearest valid" in err
+    code, _, err = run(capsys, "bands", "--model", "lfm", "--method", "time", "--control-rate", "20000")
+    assert code == 2 and "above the plant rate 10000 Hz" in err and "--control-rate" in err
     code, _, err = run(capsys, "bands", "--model", "lfm", "--method", "time", "--duration", "1")
     assert code == 2 and "transient" in err
 
@@ -209,9 +209,10 @@ def test_simulate_writes_outputs(capsys, tmp_path):
 
 def test_simulate_bad_scenario(capsys, tmp_path):
     scenario = tmp_path / "case.toml"
-    scenario.write_text("[loop]\ncontrol_rate_hz = 3000\n")
+    scenario.write_text("[loop]\ncontrol_rate_hz = 30000\n")
     code, _, err = run(capsys, "simulate", str(scenario), "--out", str(tmp_path / "o"))
-    assert code == 2 and "case.toml" in err and "nearest valid" in err and not (tmp_path / "o").exists()
+    assert code == 2 and "case.toml" in err and "[loop] control_rate_hz = 30000 Hz is above" in err
+    assert not (tmp_path / "o").exists()
 
 
 @pytest.mark.parametrize("name", ["c-class", "test-vehicle-front"])
@@ -261,27 +262,90 @@ def test_bands_side_by_side_is_analytic_when_every_controller_is_lti(capsys):
     assert cells[2] == "m/s^2" and float(cells[4]) == pytest.approx(lqr.value("50-500", "body_acc"), rel=1e-5)
     code, out, _ = run(capsys, "bands", "--model", "lfm", "--controller", "passive,lqr", "--format", "json")
     data = json.loads(out)
-    assert set(data["controllers"]) == {"passive", "lqr"} and data["settings"]["controller"] == ["passive", "lqr"]
+    assert set(data["controllers"]) == {"passive", "lqr"} and list(data["settings"]["controllers"]) == [
+        "passive",
+        "lqr",
+    ]
+    assert {c["method"] for c in data["settings"]["controllers"].values()} == {"analytic"}
     code, out, _ = run(capsys, "bands", "--model", "lfm", "--controller", "passive,lqr", "--format", "csv")
     assert out.splitlines()[0] == "metric,unit,passive,lqr"
 
 
-def test_bands_side_by_side_with_a_non_lti_controller_is_all_time_domain(capsys):
+def test_bands_side_by_side_each_kind_uses_its_own_method(capsys):
     argv = ["bands", "--model", "lfm", "--controller", "lqr,skyhook", "--duration", "6", "--c-max", "3000"]
     code, out, err = run(capsys, *argv)
     assert code == 0, err
-    assert "time domain: the sampled loop at 1000 Hz" in out.splitlines()[0] and "6 s record" in out.splitlines()[0]
+    header = out.splitlines()[0]
+    lqr, skyhook = header.split("lqr: ")[1].split("; skyhook: ")
+    assert "analytic" in lqr and "time domain: the sampled loop at 1000 Hz" in skyhook and "6 s record" in skyhook
     assert out.splitlines()[1].split() == ["unit", "lqr", "skyhook"]
     assert "damper_force_rms" in out and err == ""  # --c-max goes to skyhook only, no warning
     code, _, err = run(capsys, "bands", "--model", "lfm", "--controller", "lqr,skyhook", "--method", "analytic")
     assert code == 2 and "controller 'skyhook' is not a linear time-invariant loop" in err
 
 
+def test_one_table_for_every_controller_the_actuator_where_there_is_one(capsys):
+    argv = ["bands", "--model", "hfm-rb", "--controller", "passive,lqr,lqg,skyhook", "--actuator", "first-order"]
+    code, out, err = run(capsys, *argv, "--duration", "6")
+    assert code == 0, err
+    header, columns = out.splitlines()[:2]
+    assert columns.split() == ["unit", "passive", "lqr", "lqg", "skyhook"]
+    for kind in ("passive", "lqr", "lqg"):
+        assert f"{kind}: actuator first-order" in header
+    assert "skyhook: no force actuator" in header and "time domain" in header.split("skyhook: ")[1]
+    code, out, err = run(capsys, *argv, "--duration", "6", "--format", "json")
+    settings = json.loads(out)["settings"]["controllers"]
+    assert settings["skyhook"]["actuator"] is None and settings["lqr"]["actuator"] == "first-order"
+
+
+def test_lqg_sensors_from_the_command_line(capsys):
+    argv = [
+        "bands",
+        "--model",
+        "hfm-rb",
+        "--controller",
+        "lqg",
+        "--sensors",
+        "body_acc,wheel_acc",
+        "--method",
+        "analytic",
+    ]
+    argv += ["--format", "json"]
+    code, out, err = run(capsys, *argv)
+    assert code == 0, err
+    from quartercar.specs import LqgSpec
+
+    expected = qc_case("hfm-rb", controller=LqgSpec(sensors=("body_acc", "wheel_acc"))).bands()
+    assert json.loads(out)["bands"]["50-500"]["body_acc"] == pytest.approx(expected.value("50-500", "body_acc"))
+    code, _, err = run(capsys, "bands", "--model", "hfm-rb", "--controller", "lqg", "--sensors", "body_accel")
+    assert code == 2 and "did you mean 'body_acc'" in err and "--sensors" in err
+
+
+def test_every_flag_has_a_placeholder_and_a_warning_prints_once(capsys):
+    from quartercar.cli import build_parser
+
+    for name, sub in build_parser()._subparsers._group_actions[0].choices.items():
+        for action in sub._actions:
+            takes_value = action.nargs != 0 and action.option_strings and action.dest != "help"
+            if takes_value and not action.choices:  # None: argparse shows the dest (MODEL); "" shows nothing
+                assert action.metavar is None or action.metavar.strip(), f"{name} {action.option_strings[0]}"
+    code, _, err = run(capsys, "bands", "--model", "lfm", "--controller", "passive", "--hf-weight", "10")
+    assert code == 0 and err.count("--hf-weight does not apply") == 1
+
+
+def test_cli_errors_speak_of_flags(capsys):
+    code, _, err = run(capsys, "modal", "--model", "lfm", "--controller", "skyhook", "--actuator", "first-order")
+    assert code == 2 and "--actuator must be" in err and "[actuator]" not in err
+    code, _, err = run(capsys, "bands", "--model", "lfm", "--speed", "-3")
+    assert code == 2 and "--speed must be > 0" in err and "[road]" not in err
+
+
 def test_a_damper_range_below_the_passive_damping_warns(capsys):
     code, _, err = run(
         capsys, "bands", "--model", "hfm-rb", "--controller", "skyhook", "--c-max", "1000", "--duration", "4"
     )
-    assert code == 0 and "c_max = 1000 N s/m lies below the passive strut_damping = 2000 N s/m" in err
+    assert code == 0 and "--c-max 1000 N s/m lies below the passive strut_damping = 2000 N s/m" in err
+    assert "raise --c-max" in err
 
 
 def test_simulate_prints_the_band_table_it_wrote(capsys, tmp_path):
@@ -332,3 +396,27 @@ def test_building_the_parser_imports_no_numpy():
     code = "import sys, quartercar.cli as c; c.build_parser(); print('numpy' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+def test_speeds_as_people_type_them(capsys):
+    values = {}
+    for speed in ("50km/h", "13.8889", "13.8889 m/s", "31.0686mph"):
+        code, out, err = run(capsys, "bands", "--model", "lfm", "--speed", speed, "--format", "json")
+        assert code == 0 and err == "", (speed, err)
+        values[speed] = json.loads(out)["bands"]["0-20"]["body_acc"]
+    for speed, value in values.items():
+        assert value == pytest.approx(values["50km/h"], rel=1e-4), speed
+    code, _, err = run(capsys, "bands", "--model", "lfm", "--speed", "50")
+    assert code == 0 and "50 m/s = 180 km/h" in err and "'50km/h'" in err and err.count("warning") == 1
+    code, _, err = run(capsys, "bands", "--model", "lfm", "--speed", "50 knots")
+    assert code == 2 and "unknown unit of a speed in '50 knots'" in err and "km/h" in err
+
+
+def test_a_spring_in_the_wrong_unit_warns_with_the_users_own_value(capsys, tmp_path):
+    vehicle = tmp_path / "car.toml"
+    vehicle.write_text('base = "c-class"\n[parameters]\nsuspension_stiffness = 19\n')
+    code, _, err = run(capsys, "modal", "--model", "lfm", "--parameters", str(vehicle))
+    assert code == 0 and "19 N/mm written as N/m? 19 N/mm = 19000 N/m" in err
+    vehicle.write_text('base = "c-class"\n[parameters]\nsuspension_stiffness = "19 N/mm"\n')
+    code, out, err = run(capsys, "modal", "--model", "lfm", "--parameters", str(vehicle), "--format", "json")
+    assert code == 0 and "outside the range" not in err

@@ -55,7 +55,8 @@ def test_test_vehicle_keeps_c_class_ratios(c_class):
         ("tire_stiffness", 0.0, "tire_stiffness .* must be > 0"),
         ("bushing_damping", -5.0, "bushing_damping .* must be >= 0"),
         ("ring_mass", float("nan"), "ring_mass .* must be finite"),
-        ("hub_mass", "30", "hub_mass .* must be a number"),
+        ("hub_mass", "thirty", "hub_mass: 'thirty' is not a number with a unit"),
+        ("hub_mass", "30 furlongs", "unknown unit of a mass in '30 furlongs'"),
     ],
 )
 def test_invalid_values_are_named(c_class, key, value, message):

@@ -102,8 +102,8 @@ def test_event_and_gd_n0_roads():
             r"unknown key in \[controller\] \(kind 'mpc'\) 'horizonn'.*'horizon'",
         ),
         ({"controller": {"kind": "lqx"}}, r"unknown controller kind 'lqx'.*did you mean 'lq[rg]'"),
-        ({"loop": {"control_rate_hz": 3000}}, r"\[loop\] control period .* nearest valid"),
-        ({"loop": {"delay_s": 1.5e-4}}, r"\[loop\] delay tau"),
+        ({"loop": {"control_rate_hz": 30000}}, r"\[loop\] control_rate_hz = 30000 Hz is above the plant rate"),
+        ({"loop": {"delay_s": 1.2345678901e-4}}, r"\[loop\] the control period .* no common plant step"),
         ({"run": {"duration_s": 1.0, "transient_s": 2.0}}, "transient_s = 2 must be shorter"),
         ({"run": {"seed": 1.5}}, "seed must be a non-negative integer"),
         ({"run": {"outputs": ["body_acc", "rign_acc"]}}, "did you mean 'ring_acc'"),
@@ -124,7 +124,9 @@ def test_bad_files(tmp_path):
     with pytest.raises(InputError, match="not valid TOML"):
         load_scenario(bad)
     bad.write_text("[loop]\ncontrol_rate_hz = 'fast'\n")
-    with pytest.raises(InputError, match=r"bad.toml: \[loop\] control_rate_hz must be a number, got 'fast'"):
+    with pytest.raises(
+        InputError, match=r"bad.toml: \[loop\] control_rate_hz: 'fast' is not a number with a unit \(Hz, kHz\)"
+    ):
         load_scenario(bad)
 
 

@@ -40,7 +40,19 @@ def brute_force(plant, gain, w, loop, limits=ActuatorLimits()):
 
 
 @pytest.mark.parametrize(
-    "rate, delay", [(1000, 0.0), (1000, 3e-4), (1000, 1e-3), (250, 2.7e-3), (10000, 0.0), (10000, 2e-4)]
+    "rate, delay",
+    # the last three need another plant step: 1/12000 s, 1/30000 s and 0.05 ms (any rate and delay run)
+    [
+        (1000, 0.0),
+        (1000, 3e-4),
+        (1000, 1e-3),
+        (250, 2.7e-3),
+        (10000, 0.0),
+        (10000, 2e-4),
+        (3000, 0.0),
+        (3000, 1e-4),
+        (1000, 1.5e-4),
+    ],
 )
 def test_engine_equals_per_step_brute_force(rate, delay, rng):
     model = build_model("hfm-rb")
@@ -48,7 +60,7 @@ def test_engine_equals_per_step_brute_force(rate, delay, rng):
     gain = design_lqr(model).feedback.aligned(plant.state_names)
     loop = LoopSettings(rate, delay)
     w = rng.standard_normal(3003) * 0.3
-    road = RoadInput(w, 1e-4, {})
+    road = RoadInput(w, loop.plant_step_s, {})
     outputs = [o for o in ALL_OUTPUTS if o in plant.output_names]
     result = simulate_loop(plant, StateFeedbackController(design_lqr(model).feedback), road, loop, outputs)
     expected, commands = brute_force(plant, gain, w, loop)
@@ -239,17 +251,26 @@ def test_sampling_raises_high_frequency_content():
     assert values[100] > 2.5 * values[10000]
 
 
+def test_any_rate_and_delay_choose_the_largest_fitting_plant_step():
+    assert LoopSettings(1000).plant_step_s == 1e-4 and LoopSettings(1000).step_note == ""
+    fitted = LoopSettings(3000)
+    assert fitted.steps_per_period == 4 and fitted.plant_step_s == pytest.approx(1 / 12000, rel=1e-12)
+    assert "plant step 0.0833333 ms (12000 Hz)" in fitted.step_note
+    assert LoopSettings(1000, 1.5e-4).plant_step_s == pytest.approx(5e-5, rel=1e-12)  # 20 steps, delay 3
+    assert LoopSettings(3000, 1e-4).delay_steps == 3 and LoopSettings(3000, 1e-4).steps_per_period == 10
+    assert LoopSettings(3000).replace(control_rate_hz=1000).plant_step_s == 1e-4  # chosen again, from 0.1 ms
+
+
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        (dict(control_rate_hz=3000), r"nearest valid: 0.0003 s \(3 steps\) or 0.0004 s \(4 steps\)"),
-        (dict(control_rate_hz=1000, delay_s=1.5e-4), r"delay tau = 0.00015 s .* 0.0001 s \(1 steps\) or 0.0002 s"),
-        (dict(control_rate_hz=20000), "control period"),
+        (dict(control_rate_hz=20000), r"control_rate_hz = 20000 Hz is above the plant rate 10000 Hz"),
+        (dict(control_rate_hz=1000, delay_s=1.2345678901e-4), r"no common plant step of at least 1 microsecond"),
         (dict(control_rate_hz=-1), "must be > 0"),
         (dict(control_rate_hz=1000, plant_step_s=float("nan")), "must be finite"),
     ],
 )
-def test_loop_timing_errors_name_the_nearest_valid_values(kwargs, message):
+def test_loop_timing_errors_say_what_is_allowed(kwargs, message):
     with pytest.raises(InputError, match=message):
         LoopSettings(**kwargs)
 

@@ -185,8 +185,8 @@ class Case:
         kind = self.kind  # an unknown kind fails here
         if kind.semi_active and self.actuator.kind != "ideal":
             raise InputError(
-                f"{where}: a semi-active damper ({kind.name}) has no force actuator; "
-                'remove [actuator] or set kind = "ideal"'
+                f"{where}: a semi-active damper ({kind.name}) has no force actuator: [actuator] kind must be "
+                f'"ideal", got "{self.actuator.kind}"'
             )
         if kind.semi_active:
             self._check_damper_range(where)
@@ -216,7 +216,7 @@ class Case:
             warnings.warn(
                 f"{where}: [controller] c_max = {spec.c_max:g} N s/m lies below the passive {key} = {passive:g} N s/m "  # type: ignore[attr-defined]
                 f"of parameter set '{self.parameters.name}': the {spec.kind} damper is always softer than the passive "
-                "one; raise c_max (--c-max)",
+                "one; raise [controller] c_max",
                 ParameterWarning,
                 stacklevel=4,
             )
@@ -595,17 +595,64 @@ class Case:
             raise unknown_name_error("band method", str(method), ("analytic", "time"))
         from .analysis.bands import analytic_band_statistics
 
-        if self.kind.analytic is None:
-            self._require_lti("analytic band statistics")
-        if self.roughness is None:
-            raise InputError(
-                f'analytic statistics need a random road; [road] method = "{self.road.method}" '
-                'is deterministic: use method="time"'
-            )
+        self._random_road("analytic band statistics")
         if self.kind.analytic is not None:  # a continuous counterpart with further white inputs (the LQG's noise)
             system, noise = self._cached("analytic", lambda: self.kind.analytic(self.controller, self))
             return analytic_band_statistics(system, self.roughness, noise=noise)
         return analytic_band_statistics(self.system(), self.roughness)
+
+    def psd(self, output: str = "body_acc", frequencies_hz=None):
+        """The one-sided PSD of ``output`` on the random road [unit^2/Hz] (e.g. ``(m/s^2)^2/Hz`` for ``body_acc``).
+
+        Exact, without simulation: ``G_w |s / (s + w_0)|^2 |H(j 2 pi f)|^2`` of the continuous loop (the road's
+        high-pass ``w_0 = 2 pi n_min v`` included), for LTI kinds; for the LQG its continuous counterpart with the
+        sensor noise as further inputs (``docs/model.md``). The sampled loop's own spectrum (with its folded lines)
+        comes from :meth:`simulate` and :meth:`~quartercar.simulation.SimulationResult.psd`.
+
+        Parameters
+        ----------
+        output : str
+            An output name (``docs/model.md``, "Outputs").
+        frequencies_hz : array_like, optional
+            [Hz]; default 0.1-500 Hz on a log grid.
+
+        Returns
+        -------
+        ndarray
+            The PSD at ``frequencies_hz`` [unit^2/Hz].
+
+        Examples
+        --------
+        >>> psd = Case("lfm").psd("body_acc", [1.0, 10.0])
+        >>> psd.shape
+        (2,)
+        """
+        import numpy as np
+
+        from .analysis.bands import analytic_psd
+        from .analysis.frequency import frequency_response, log_frequency_grid
+
+        if not isinstance(output, str):
+            raise InputError(f"Case.psd takes one output name, got {output!r}")
+        f = log_frequency_grid(0.1, 500.0) if frequencies_hz is None else np.asarray(frequencies_hz, dtype=float)
+        road = self._random_road("a PSD")
+        if self.kind.analytic is None:
+            return analytic_psd(self.system(), road, f, [output])[output]
+        system, noise = self._cached("analytic", lambda: self.kind.analytic(self.controller, self))  # type: ignore[misc]
+        total = analytic_psd(system, road, f, [output])[output]
+        for noise_system, level in noise:  # independent white inputs: their spectra add
+            total = total + level * np.abs(frequency_response(noise_system, f, outputs=output).response[output]) ** 2
+        return total
+
+    def _random_road(self, what: str):
+        if self.kind.analytic is None:
+            self._require_lti(what)
+        if self.roughness is None:
+            raise InputError(
+                f'{what} needs a random road; [road] method = "{self.road.method}" is deterministic: use the time '
+                'domain (case.bands(method="time"), case.simulate().psd(...))'
+            )
+        return self.roughness
 
     def sensitivity(self, method: str = "local", **options):
         """Which parameter drives which band: :func:`quartercar.studies.sensitivity.run_sensitivity` of this case

@@ -27,8 +27,11 @@ def _case(args, model: str, **specs):
     """The Case of the flags for ``model`` (``specs`` replace what the flags give)."""
     from .case import Case
 
-    specs = {"actuator": flags.spec_from(args, ActuatorSpec), "controller": flags.controller_from(args), **specs}
-    return Case(model, args.parameters, **specs)
+    if "actuator" not in specs:
+        specs["actuator"] = flags.spec_from(args, ActuatorSpec)
+    if "controller" not in specs:
+        specs["controller"] = flags.controller_from(args)
+    return flags.as_flags(lambda: Case(model, args.parameters, **specs))
 
 
 def _emit(data, fmt: str) -> None:
@@ -109,18 +112,38 @@ def _cmd_bands(args) -> None:
     from .report.bands import band_frame, bands_document, describe_bands
 
     specs = flags.controllers_from(args)
-    road, loop, run = (flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec))
-    cases = [_case(args, args.model[0], road=road, loop=loop, run=run, controller=spec) for spec in specs]
-    method = args.method
-    if method == "auto":
-        method = "analytic" if all(case.is_lti for case in cases) else "time"
-    results = {case.controller.kind: case.bands(method) for case in cases}
+    road, loop, run, actuator = (
+        flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec, ActuatorSpec)
+    )
+    cases = []
+    for spec in specs:  # the actuator goes to the kinds that have one (a semi-active damper has none)
+        has_actuator = not flags.get_kind(spec.kind).semi_active
+        cases.append(
+            _case(
+                args,
+                args.model[0],
+                road=road,
+                loop=loop,
+                run=run,
+                controller=spec,
+                actuator=actuator if has_actuator else ActuatorSpec(),
+            )
+        )
+    methods = {case.controller.kind: _band_method(case, args.method) for case in cases}
+    results = {case.controller.kind: case.bands(methods[case.controller.kind]) for case in cases}
     if args.format == "json":
-        _emit(bands_document(cases, results, method), "json")
+        _emit(bands_document(cases, results, methods), "json")
         return
     if args.format == "table":
-        print(f"quartercar bands: {describe_bands(cases[0], method, results[cases[0].controller.kind])}")
+        print(f"quartercar bands: {describe_bands(cases, methods, results)}")
     _emit(band_frame(results if len(results) > 1 else {"value": next(iter(results.values()))}), args.format)
+
+
+def _band_method(case, method: str) -> str:
+    """The method of one case's column: as asked, or with ``auto`` each kind's own (exact where it has one)."""
+    if method != "auto":
+        return method
+    return "analytic" if case.is_lti else "time"
 
 
 def _cmd_simulate(args) -> None:
@@ -128,15 +151,12 @@ def _cmd_simulate(args) -> None:
     from .report.simulation import write_simulation
 
     case = Case.from_toml(args.scenario)
-    from .report.output import OutputDirectory
-
-    OutputDirectory(args.out, overwrite=args.overwrite)  # refuse a foreign folder before simulating
     result = case.simulate(progress=None)
     folder = write_simulation(case, result, args.out, args.overwrite, args.command_line, args.figures)
     from .report.bands import band_frame, describe_bands
 
     stats = result.metrics()
-    what = describe_bands(case, "time", stats) if case.roughness else f"{case.road.method} road"
+    what = describe_bands([case], {case.controller.kind: "time"}, {case.controller.kind: stats})
     print(f"quartercar simulate {args.scenario}: {what}")
     _emit(band_frame({"value": stats}), "table")
     print(f"simulated {result.n_samples / result.sample_rate_hz:g} s; results in {folder}")
@@ -208,16 +228,23 @@ def _cmd_validate(args) -> None:
     band = args.fit_band
     if len(band) != 2 or not 0 <= band[0] < band[1]:
         raise InputError(f"--fit-band needs f_low,f_high with 0 <= f_low < f_high, got {band}")
-    settings = ValidationSettings(
-        model=args.model[0], speed_kmh=args.speed_kmh, fit_band_hz=band, resolution_hz=args.resolution, seed=args.seed
-    )
     time_column = "time" if args.time_column is None and args.sample_rate is None else args.time_column
-    measurement = load_measurement(
+    measurement = load_measurement(  # the file's own errors first
         args.measured,
         {"wheel": args.wheel_column, "body": args.body_column},
         time_column=time_column,
         sample_rate_hz=args.sample_rate,
         units=args.units,
+    )
+    if args.speed_mps is not None and args.speed_kmh is not None:
+        raise InputError("give the measured speed once: --speed (or its earlier name --speed-kmh), not both")
+    if args.speed_mps is None and args.speed_kmh is None:
+        raise InputError(
+            "the measurement's speed is not given: pass --speed with its unit, e.g. --speed 30km/h; it is never assumed"
+        )
+    speed = args.speed_mps if args.speed_kmh is None else args.speed_kmh / 3.6
+    settings = ValidationSettings(
+        model=args.model[0], speed_mps=speed, fit_band_hz=band, resolution_hz=args.resolution, seed=args.seed
     )
     result = validate(measurement, args.parameters, settings)
     report = write_validation(result, args.out, args.overwrite, args.command_line, args.figures)
@@ -240,7 +267,7 @@ def _cmd_reproduce(args) -> None:
 
 def _cmd_sensitivity(args) -> None:
     from .execution import executor_for
-    from .report.sensitivity import write_sensitivity
+    from .report.sensitivity import largest_text, write_sensitivity
     from .studies.sensitivity import run_sensitivity
 
     specs = {spec.TABLE: flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec)}
@@ -260,8 +287,10 @@ def _cmd_sensitivity(args) -> None:
             **options,
         )
     report = write_sensitivity(result, args.out, args.overwrite, args.command_line, args.figures)
-    top = result.largest("body_acc 50-500", 3)
-    print(f"body_acc 50-500 is driven most by {', '.join(f'{p} ({v:+.3g})' for p, v in top)}; report: {report}")
+    left_out = result.settings.get("left_out", {})
+    if left_out:
+        print(f"left out (value 0; give a distribution to vary them): {', '.join(left_out)}")
+    print(f"body_acc 50-500 is driven most by {largest_text(result, 'body_acc 50-500')}; report: {report}")
 
 
 def _cmd_pareto(args) -> None:
@@ -349,6 +378,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         if allow:  # workers (spawned processes, a local Dask cluster) inherit it
             os.environ["QUARTERCAR_ALLOW_CODE"] = "1"
         try:
+            if getattr(args, "report_folder", False):  # refuse a foreign --out before any work
+                from .report.output import OutputDirectory
+
+                OutputDirectory(args.out, overwrite=args.overwrite)
             args.run(args)
         except InputError as exc:
             error, code = f"quartercar {args.command}: error: {exc}", 2
@@ -357,9 +390,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         finally:
             if allow:
                 os.environ.pop("QUARTERCAR_ALLOW_CODE", None)
-    for warning in caught:
-        if issubclass(warning.category, ParameterWarning):
-            print(f"quartercar {args.command}: warning: {warning.message}", file=sys.stderr)
+    for message in dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, ParameterWarning)):
+        print(f"quartercar {args.command}: warning: {message}", file=sys.stderr)  # each once
     if code:
         print(error, file=sys.stderr)
     return code

@@ -20,6 +20,7 @@ from .outputs import describe as describe_outputs
 from .parameters import resolve_parameters
 from .specs import ActuatorSpec, LoopSettings, RoadSpec, RunSpec, Spec, model_name
 from .studies.settings import ControlRateSettings, StudySettings, ValidationSettings
+from .units import has_units, parse_quantity
 
 __all__ = [
     "typed",
@@ -37,6 +38,9 @@ __all__ = [
     "weights",
     "workers",
     "rate_study",
+    "as_flags",
+    "in_flags",
+    "quantity",
 ]
 
 
@@ -87,9 +91,30 @@ def _kind(text: str) -> str:
 parameter_set = typed(lambda text: resolve_parameters(text, "--parameters"))
 
 
+def quantity(flag: str, unit: str):
+    """An argparse type: a number in ``unit`` [SI], or text with a unit (``50km/h``, ``19N/mm``)."""
+
+    def quantity(text: str) -> float:
+        return parse_quantity(text, unit, flag)
+
+    return typed(quantity)
+
+
+def _names_of(flag: str):
+    def names(text: str) -> tuple:
+        values = tuple(n.strip() for n in text.split(",") if n.strip())
+        if not values:
+            raise InputError(f"{flag} needs one or more comma-separated names, got '{text}'")
+        return values
+
+    return typed(names)
+
+
 def _flag_type(spec: type[Spec], f: dataclasses.Field):
     default = spec.default_of(f.name)
     if isinstance(default, tuple):
+        if all(isinstance(v, str) for v in default):
+            return _names_of(f.metadata["flag"])
         return numbers(f.metadata["flag"], len(default))
     if isinstance(default, bool):
         return None
@@ -97,21 +122,34 @@ def _flag_type(spec: type[Spec], f: dataclasses.Field):
         return int
     if isinstance(default, str) or f.name == "road_class":
         return str
+    if has_units(f.metadata.get("unit", "")):
+        return quantity(f.metadata["flag"], f.metadata["unit"])
     return float
 
 
 def _metavar(f: dataclasses.Field, default: Any) -> str:
+    """The value placeholder of a flag: its unit (``M/S``, ``HZ``), its values, or its name."""
     if isinstance(default, tuple):
+        if all(isinstance(v, str) for v in default):
+            return "NAME,NAME,..."
         return ",".join(f"R{i + 1}" for i in range(len(default)))
     if f.name == "road_class":
         return "A-H"
-    unit = f.metadata.get("unit") or f.name
-    return "".join(c if c.isalnum() else "_" for c in unit.replace("^", "")).strip("_").upper()
+    unit = f.metadata.get("unit", "")
+    if unit in ("", "-"):
+        return f.metadata["flag"].lstrip("-").replace("-", "_").upper()
+    return unit.replace(" ", "").upper()
 
 
 def _flag_help(spec: type[Spec], f: dataclasses.Field, default: Any, extra: str = "") -> str:
     unit = f" [{f.metadata['unit']}]" if f.metadata.get("unit") not in ("", "-", None) else ""
-    shown = ",".join(f"{v:g}" for v in default) if isinstance(default, tuple) else default
+    if has_units(f.metadata.get("unit", "")) and not isinstance(default, tuple):
+        unit = f" [{f.metadata['unit']}; or with a unit, e.g. {_EXAMPLE_UNITS.get(f.metadata['unit'], '')}]"
+    shown = (
+        ",".join(f"{v:g}" if isinstance(v, float) else str(v) for v in default)
+        if isinstance(default, tuple)
+        else default
+    )
     return f"{f.metadata.get('help', '')}{unit}{extra} (default: {shown})"
 
 
@@ -127,6 +165,22 @@ def _field_flag(p, spec: type[Spec], f: dataclasses.Field, default: Any, shown: 
     )
 
 
+#: A value with a unit per SI unit, shown in the help of flags that take one.
+_EXAMPLE_UNITS = {
+    "m/s": "50km/h",
+    "Hz": "2kHz",
+    "s": "10ms",
+    "rad/s": "47Hz",
+    "N": "1.5kN",
+    "N/m": "19N/mm",
+    "N s/m": "2.5kNs/m",
+    "m": "50mm",
+    "N/s": "10kN/s",
+    "m^3": "2.56e-4m^3",
+    "cycles/m": "0.011cycles/m",
+}
+
+
 def add_spec(p, spec: type[Spec], names: Sequence[str] | None = None, **defaults) -> None:
     """The flags of ``spec``'s fields that declare one (only ``names`` when given), defaults from the spec."""
     for f in dataclasses.fields(spec):
@@ -135,13 +189,39 @@ def add_spec(p, spec: type[Spec], names: Sequence[str] | None = None, **defaults
             _field_flag(p, spec, f, default, default)
 
 
+def in_flags(text: str, *specs: type[Spec]) -> str:
+    """A spec's message with its ``[table] key`` names replaced by the flags that set them (CLI errors speak of
+    flags, case-file errors of tables)."""
+    for spec in specs:
+        for name, flag in sorted(spec.flag_names().items(), key=lambda item: -len(item[0])):
+            text = text.replace(f"{name} = ", f"{flag} ").replace(name, flag)
+    return text
+
+
+def as_flags(make, *specs: type[Spec]):
+    """``make()``, its errors and warnings speaking of flags (:func:`in_flags`; by default of every table's and
+    every registered controller kind's flags)."""
+    specs = specs or (RoadSpec, ActuatorSpec, LoopSettings, RunSpec, *(kind.spec for kind in _REGISTRY.values()))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            made = make()
+        except InputError as exc:
+            raise InputError(in_flags(str(exc), *specs)) from None
+    for warning in caught:
+        warnings.warn_explicit(
+            in_flags(str(warning.message), *specs), warning.category, warning.filename, warning.lineno
+        )
+    return made
+
+
 def spec_from(args, spec: type[Spec], **values):
-    """The spec from the flags that ``add_spec`` added (and ``values``)."""
+    """The spec from the flags that ``add_spec`` added (and ``values``); its messages name the flags."""
     prefix = f"{spec.TABLE}_"
     given = {k[len(prefix) :]: v for k, v in vars(args).items() if k.startswith(prefix)}
     if spec is RoadSpec and given.get("gd_n0") is not None:
         given["road_class"] = None  # --gd-n0 overrides --road-class
-    return spec(**{**given, **values})
+    return as_flags(lambda: spec(**{**given, **values}), spec)
 
 
 def _controller_flags() -> dict[str, tuple[type[Spec], dataclasses.Field, list[str]]]:
@@ -202,7 +282,12 @@ def controllers_from(args) -> list:
                 stacklevel=2,
             )
     return [
-        controller_spec({"kind": kind.name, **{k: v for k, v in given.items() if k in kind.spec.keys()}}, "flags")
+        as_flags(
+            lambda kind=kind: controller_spec(
+                {"kind": kind.name, **{k: v for k, v in given.items() if k in kind.spec.keys()}}
+            ),
+            kind.spec,
+        )
         for kind in kinds
     ]
 
@@ -231,8 +316,10 @@ def parameters(p, default: str = "c-class") -> None:
     )
 
 
-def out(p, what: str = "DIR") -> None:
+def out(p, what: str = "DIR", report: bool = True) -> None:
+    """``--out`` and ``--overwrite``; ``report``: a report folder, checked before the command computes."""
     p.add_argument("--out", required=True, metavar=what, help="output folder" if what == "DIR" else "figure file")
+    p.set_defaults(report_folder=what == "DIR" and report)
     p.add_argument(
         "--overwrite", action="store_true", help="replace or write into an output that quartercar did not write"
     )
@@ -404,7 +491,7 @@ def _study_flags(p) -> None:
 
 def _sweep_flags(p) -> None:
     p.add_argument("sweep", metavar="SWEEP.toml", help="sweep file (keys: docs/sweep.md)")
-    out(p)
+    out(p, report=False)  # a sweep folder holds its cases and checks itself (--resume)
     allow_code(p)
     p.add_argument(
         "--executor",
@@ -449,7 +536,19 @@ def _validate_flags(p) -> None:
     )
     s = ValidationSettings
     p.add_argument(
-        "--speed-kmh", type=float, default=s.speed_kmh, help=f"measured speed [km/h] (default: {s.speed_kmh:g})"
+        "--speed",
+        dest="speed_mps",
+        type=quantity("--speed", "m/s"),
+        default=None,
+        metavar="M/S",
+        help="the measured speed [m/s; or with a unit, e.g. 30km/h]; required (it is never assumed)",
+    )
+    p.add_argument(
+        "--speed-kmh",
+        type=float,
+        default=None,
+        metavar="KM/H",
+        help="the measured speed [km/h]; the earlier name, same as --speed with km/h",
     )
     parameters(p, "test-vehicle-front")
     out(p)

@@ -16,6 +16,7 @@ Two sets are built in (``docs/model.md``, "Parameter sets"), as TOML files in
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 import warnings
@@ -26,8 +27,11 @@ from typing import Any
 
 from .errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
 from .tomlfile import read_toml, tomllib
+from .units import parse_quantity
 
 __all__ = [
+    "TOTALS",
+    "PARTS",
     "derive_values",
     "IDENTITIES",
     "ParameterSet",
@@ -80,20 +84,35 @@ _POSITIVE = (
 )
 _OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0}
 
-#: Values of road vehicles, per corner (``docs/model.md``, "Plausibility"): name -> (low, high, hint).
-#: A value outside gives a :class:`ParameterWarning`, never an error: a test rig or a truck may need it.
-PLAUSIBLE_RANGES: dict[str, tuple[float, float, str]] = {
-    "sprung_mass": (50.0, 2500.0, "per corner: a quarter of the vehicle's sprung mass, in kg"),
-    "unsprung_mass": (8.0, 300.0, "per corner, in kg"),
-    "suspension_stiffness": (5e3, 5e5, "a value this low is usually N/mm written as N/m: 35 N/mm = 35000 N/m"),
-    "suspension_damping": (100.0, 3e4, "a value this low is usually N s/mm written as N s/m: 2.5 N s/mm = 2500 N s/m"),
-    "tire_stiffness": (5e4, 3e6, "a value this low is usually N/mm written as N/m: 250 N/mm = 250000 N/m"),
+#: Values of road vehicles, per corner (``docs/model.md``, "Plausibility"): name -> (low, high, the unit a value
+#: outside is usually written in and its factor to SI). A value outside gives a :class:`ParameterWarning`, never an
+#: error (a test rig or a truck may need it); the message shows the user's own value in that unit.
+PLAUSIBLE_RANGES: dict[str, tuple[float, float, str, float]] = {
+    "sprung_mass": (50.0, 2500.0, "kg for the whole vehicle", 0.25),
+    "unsprung_mass": (8.0, 300.0, "g", 1e-3),
+    "suspension_stiffness": (5e3, 5e5, "N/mm", 1e3),
+    "suspension_damping": (100.0, 3e4, "N s/mm", 1e3),
+    "tire_stiffness": (5e4, 3e6, "N/mm", 1e3),
 }
 
 
 def _check_value(key: str, value: object, where: str) -> float:
-    """Masses and stiffnesses > 0, damping and optional masses >= 0, all finite numbers."""
+    """Masses and stiffnesses > 0, damping and optional masses >= 0, all finite numbers (text may carry a unit,
+    ``"19 N/mm"``)."""
+    value = parse_quantity(value, SYMBOLS[key][1], f"{where} {key}")
     return check_finite_number(value, key, where=where, strictly_positive=key in _POSITIVE, minimum=0.0)
+
+
+def _plausibility_hint(key: str, value: float) -> str:
+    """What a value outside the range of road vehicles was probably meant as, in the user's own number."""
+    low, high, usual, factor = PLAUSIBLE_RANGES[key]
+    unit = SYMBOLS[key][1]
+    meant = value * factor
+    if key == "sprung_mass":
+        return f"a sprung mass is per corner: {value:g} {usual} is {meant:g} kg per corner"
+    if low <= meant <= high:
+        return f"{value:g} {usual} written as {unit}? {value:g} {usual} = {meant:g} {unit}"
+    return f"per corner, in {unit}"
 
 
 @dataclass(frozen=True)
@@ -225,6 +244,38 @@ class ParameterSet:
         )
         return ParameterSet.from_mapping(values, name=f"{self.name} (modified)", provenance=prov)
 
+    def with_total(self, name: str, value: float) -> ParameterSet:
+        """A copy with an LFM-level value changed and the HFM-level parts it stands for re-derived.
+
+        ``name`` is one of :data:`TOTALS` (the values a user knows: suspension stiffness and damping, tire
+        stiffness, sprung and unsprung mass). Its parts by the identities (:data:`IDENTITIES`: ring and hub
+        mass; sidewall and contact; bushing and residual strut) keep their shares of it, so both scale with
+        the total and the identity holds as it held; the new values override given ones. A total without
+        parts (the sprung mass) changes alone. The provenance records the change and the re-derived parts.
+
+        Examples
+        --------
+        >>> p = get_parameter_set("c-class").with_total("tire_stiffness", 2 * 244000.0)
+        >>> round(p.sidewall_stiffness / 1804000.0, 6), round(p.contact_stiffness / 282160.0, 6)
+        (2.0, 2.0)
+        """
+        if name not in TOTALS:
+            raise unknown_name_error("LFM-level value", name, TOTALS, f"with_total of '{self.name}'")
+        clean = _check_value(name, value, f"with_total of '{self.name}'")
+        old = getattr(self, name)
+        factor = clean / old if old else 1.0
+        parts = {part: getattr(self, part) * factor for part in PARTS.get(name, ())}
+        changed = self.replace(**{name: clean, **parts})
+        if not parts:
+            return changed
+        prov = changed.provenance
+        derived = tuple(dict.fromkeys((*self.provenance.derived, *parts)))
+        notes = f"{prov.notes}; {', '.join(parts)} re-derived from {name} (scaled with it)"
+        given = tuple(g for g in prov.given if g not in parts)
+        return dataclasses.replace(
+            changed, provenance=dataclasses.replace(prov, notes=notes, derived=derived, given=given)
+        )
+
     # -- views -----------------------------------------------------------------------------
     def values(self) -> dict[str, float]:
         """The numeric values as a ``{full name: value}`` dict."""
@@ -278,13 +329,12 @@ class ParameterSet:
     def check_plausibility(self) -> list[str]:
         """Warn (:class:`ParameterWarning`) for every value outside :data:`PLAUSIBLE_RANGES`; returns the messages."""
         messages = []
-        for key, (low, high, hint) in PLAUSIBLE_RANGES.items():
+        for key, (low, high, _, _) in PLAUSIBLE_RANGES.items():
             value, unit = getattr(self, key), SYMBOLS[key][1]
             if not low <= value <= high and not (value == 0 and "damping" in key):  # 0: undamped on purpose
-                side = hint if value < low else f"per corner, in {unit}"
                 messages.append(
                     f"parameter set '{self.name}': {key} = {value:g} {unit} is outside the range of road vehicles "
-                    f"({low:g}-{high:g} {unit}); {side}"
+                    f"({low:g}-{high:g} {unit}); {_plausibility_hint(key, value)}"
                 )
         for message in messages:
             warnings.warn(message, ParameterWarning, stacklevel=3)
@@ -332,6 +382,11 @@ IDENTITIES = (
     ("suspension_stiffness", "bushing_stiffness", "strut_stiffness", "series"),
     ("suspension_damping", "bushing_damping", "strut_damping", "series"),
 )
+
+
+#: The LFM-level values, which a user of any model knows, and the HFM-level parts each one stands for.
+PARTS: dict[str, tuple[str, ...]] = {total: (ratio, dependent) for total, ratio, dependent, _ in IDENTITIES}
+TOTALS = ("sprung_mass", "unsprung_mass", "suspension_stiffness", "suspension_damping", "tire_stiffness")
 
 
 def _identity_text(total: str, ratio: str, dependent: str, kind: str) -> str:

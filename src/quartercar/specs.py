@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar, TypeVar
 
 from .errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
+from .units import Quantity, has_units, parse_quantity
 
 __all__ = [
     "Spec",
@@ -63,8 +64,9 @@ DEFAULT_FORCE_LIMIT_N = 1500.0
 #: Names of the reference models (``docs/model.md``, "Topologies"); case-insensitive on input.
 MODEL_NAMES = ("lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path")
 ROAD_CLASSES = tuple("ABCDEFGH")
-#: Above this speed [m/s] (252 km/h) a road speed gives a ParameterWarning (a value in km/h?).
-MAX_PLAUSIBLE_SPEED_MPS = 70.0
+#: Above this speed [m/s] (144 km/h) a speed given as a bare number gives a ParameterWarning (a value in km/h?);
+#: a speed written with its unit (``"50 m/s"``) is taken as meant.
+MAX_PLAUSIBLE_SPEED_MPS = 40.0
 ROAD_METHODS = ("white-velocity", "harmonic", "event", "profile")
 EVENT_KINDS = ("bump", "pothole", "step", "sine", "swept-sine")
 ACTUATOR_KINDS = ("ideal", "first-order")
@@ -156,12 +158,11 @@ class Spec:
         if not isinstance(table, Mapping):
             raise InputError(f"{place}[{cls.TABLE}] must be a table, got {table!r}")
         keys = cls.keys()
-        values = {}
-        for key, value in table.items():
+        for key in table:
             if key not in keys:
                 raise unknown_name_error(f"key in [{cls.TABLE}]", key, keys, where)
-            values[keys[key]] = tuple(value) if isinstance(value, list) else value
         try:
+            values = {keys[k]: cls._typed(keys[k], tuple(v) if isinstance(v, list) else v) for k, v in table.items()}
             return cls(**values)
         except InputError as exc:
             text = str(exc)
@@ -178,12 +179,34 @@ class Spec:
         return out
 
     def replace(self: _S, **changes: Any) -> _S:
-        """A checked copy with ``changes`` (field names)."""
+        """A checked copy with ``changes`` (field names; a value may be text with a unit, ``"50 km/h"``)."""
         names = {f.name for f in dataclasses.fields(self)}
         for name in changes:
             if name not in names:
                 raise unknown_name_error(f"key in [{self.TABLE}]", name, sorted(names))
-        return dataclasses.replace(self, **changes)
+        return dataclasses.replace(self, **{k: self._typed(k, v) for k, v in changes.items()})
+
+    @classmethod
+    def unit_of(cls, name: str) -> str:
+        """The SI unit of a field (``""`` when it has none)."""
+        return next((f.metadata.get("unit", "") for f in dataclasses.fields(cls) if f.name == name), "")
+
+    @classmethod
+    def _typed(cls, name: str, value: Any) -> Any:
+        """A value as typed: text with a unit (``"50 km/h"``) in a field with a unit becomes the SI number."""
+        unit = cls.unit_of(name)
+        if isinstance(value, str) and has_units(unit):
+            return parse_quantity(value, unit, f"[{cls.TABLE}] {cls.key_of(name)}")
+        return value
+
+    @classmethod
+    def flag_names(cls) -> dict[str, str]:
+        """``"[table] key"`` -> its command-line flag, for every field that has one."""
+        return {
+            f"[{cls.TABLE}] {cls.key_of(f.name)}": f.metadata["flag"]
+            for f in dataclasses.fields(cls)
+            if f.metadata.get("flag")
+        }
 
     @classmethod
     def describe(cls) -> list[dict[str, Any]]:
@@ -247,11 +270,12 @@ class RoadSpec(Spec):
     def __post_init__(self) -> None:
         self._choice("method", ROAD_METHODS)
         self._number("speed_mps")
-        if self.speed_mps > MAX_PLAUSIBLE_SPEED_MPS:
+        if self.speed_mps > MAX_PLAUSIBLE_SPEED_MPS and not isinstance(self.speed_mps, Quantity):
+            v = float(self.speed_mps)
             warnings.warn(
-                f"[road] speed_mps = {self.speed_mps:g} m/s ({self.speed_mps * 3.6:g} km/h) is above road-vehicle "
-                f"speeds ({MAX_PLAUSIBLE_SPEED_MPS:g} m/s); a speed in km/h? {self.speed_mps:g} km/h = "
-                f"{self.speed_mps / 3.6:.4g} m/s",
+                f"[road] speed_mps = {v:g} is taken in m/s: {v:g} m/s = {v * 3.6:g} km/h; if you meant {v:g} km/h, "
+                f"write it with its unit, '{v:g}km/h' (= {v / 3.6:.4g} m/s); a speed written with a unit "
+                f"('{v:g}m/s') does not warn",
                 ParameterWarning,
                 stacklevel=3,
             )
@@ -321,16 +345,37 @@ class ActuatorSpec(Spec):
 
 
 # -- loop -------------------------------------------------------------------------------------------------
-def _whole_steps(value_s: float, step_s: float, what: str, allow_zero: bool) -> int:
-    ratio = value_s / step_s
-    steps = int(round(ratio))
-    if abs(ratio - steps) > _REL * max(1.0, ratio) or (steps == 0 and not allow_zero):
-        low, high = max(math.floor(ratio), 0 if allow_zero else 1), max(math.ceil(ratio), 1)
-        raise InputError(
-            f"{what} = {value_s:.6g} s is not a whole multiple of the plant step {step_s:g} s; "
-            f"nearest valid: {low * step_s:.6g} s ({low} steps) or {high * step_s:.6g} s ({high} steps)"
-        )
-    return steps
+#: The smallest plant step quartercar chooses to fit a control period and a delay [s].
+MIN_PLANT_STEP_S = 1e-6
+
+
+def _is_whole(ratio: float) -> bool:
+    return abs(ratio - round(ratio)) <= _REL * max(1.0, ratio)
+
+
+def fitting_plant_step(period_s: float, delay_s: float, largest_step_s: float) -> float:
+    """The largest plant step ``h <= largest_step_s`` [s] of which ``period_s`` and ``delay_s`` are whole multiples.
+
+    ``h = period_s / N`` for the smallest ``N >= period_s / largest_step_s`` that makes ``delay_s / h`` whole;
+    ``largest_step_s`` itself when it fits.
+
+    Raises
+    ------
+    InputError
+        When the period is shorter than ``largest_step_s`` (a control rate above the plant rate), or no step
+        of at least :data:`MIN_PLANT_STEP_S` fits both.
+    """
+    if _is_whole(period_s / largest_step_s) and _is_whole(delay_s / largest_step_s):
+        return largest_step_s
+    first = math.ceil(period_s / largest_step_s * (1 - _REL))
+    for n in range(max(first, 1), int(period_s / MIN_PLANT_STEP_S * (1 + _REL)) + 1):
+        if _is_whole(delay_s * n / period_s):
+            return period_s / n
+    raise InputError(
+        f"the control period {period_s:.6g} s and the delay {delay_s:.6g} s have no common plant step of at least "
+        f"{MIN_PLANT_STEP_S * 1e6:g} microsecond (the largest step that divides both would be shorter); "
+        "round the delay or the control rate"
+    )
 
 
 @dataclass(frozen=True)
@@ -340,44 +385,59 @@ class LoopSettings(Spec):
     Parameters
     ----------
     control_rate_hz : float
-        Controller rate ``f_c`` [Hz]; ``1/f_c`` must be a whole multiple of ``plant_step_s``.
+        Controller rate ``f_c`` [Hz], at most the plant rate ``1 / plant_step_s``.
     delay_s : float
-        Delay ``tau`` [s] from sampling to applying a command; a whole multiple of ``plant_step_s``.
+        Delay ``tau`` [s] from sampling to applying a command.
     plant_step_s : float
-        Plant step ``h`` [s].
+        Largest plant step ``h`` [s]. The loop steps the plant at the largest step not above it of which the
+        control period and the delay are whole multiples (:func:`fitting_plant_step`): 1 kHz keeps 0.1 ms,
+        3 kHz steps at 1/12000 s; :attr:`step_note` says so.
 
     Examples
     --------
     >>> LoopSettings(1000.0).steps_per_period
     10
-    >>> LoopSettings(3000.0)  # doctest: +ELLIPSIS
+    >>> loop = LoopSettings(3000.0)
+    >>> loop.steps_per_period, round(loop.plant_step_s * 1e6, 3)
+    (4, 83.333)
+    >>> LoopSettings(20000.0)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    quartercar.errors.InputError: control period 1/f_c = 0.000333333 s is not a whole multiple ... or 2500 Hz
+    quartercar.errors.InputError: [loop] control_rate_hz = 20000 Hz is above the plant rate 10000 Hz ...
     """
 
     TABLE: ClassVar[str] = "loop"
 
     control_rate_hz: float = option(
-        1000.0, "Hz", "controller rate f_c; 1/f_c a whole multiple of the plant step", flag="--control-rate"
+        1000.0, "Hz", "controller rate f_c, at most the plant rate 1/h", flag="--control-rate"
     )
     delay_s: float = option(0.0, "s", "delay tau from sampling to applying a command", flag="--delay")
-    plant_step_s: float = option(1e-4, "s", "plant step h (exact zero-order-hold discretisation)")
+    plant_step_s: float = option(
+        1e-4,
+        "s",
+        "largest plant step h (exact zero-order-hold discretisation); the step used is the largest not above it "
+        "that divides the control period and the delay",
+    )
 
     def __post_init__(self) -> None:
-        check_finite_number(self.control_rate_hz, "control_rate_hz", strictly_positive=True)
-        check_finite_number(self.delay_s, "delay_s", minimum=0.0)
-        check_finite_number(self.plant_step_s, "plant_step_s", strictly_positive=True)
-        try:
-            _whole_steps(1.0 / self.control_rate_hz, self.plant_step_s, "control period 1/f_c", False)
-        except InputError as exc:
-            ratio = 1.0 / (self.control_rate_hz * self.plant_step_s)
-            low, high = max(math.floor(ratio), 1), max(math.ceil(ratio), 1)
+        self._number("control_rate_hz")
+        self._number("delay_s", positive=False)
+        self._number("plant_step_s")
+        requested = float(self.__dict__.get("_requested_step_s", self.plant_step_s))
+        if self.control_rate_hz * requested > 1.0 + _REL:
             raise InputError(
-                f"{exc}, i.e. control rates {1 / (low * self.plant_step_s):g} Hz or "
-                f"{1 / (high * self.plant_step_s):g} Hz"
-            ) from None
-        _whole_steps(self.delay_s, self.plant_step_s, "delay tau", True)
+                f"{self._where('control_rate_hz')} = {self.control_rate_hz:g} Hz is above the plant rate "
+                f"{1 / requested:g} Hz (plant step {requested:g} s): a controller cannot sample faster than the plant "
+                f"is stepped; the highest control rate is {1 / requested:g} Hz"
+            )
+        step = fitting_plant_step(1.0 / self.control_rate_hz, float(self.delay_s), requested)
+        object.__setattr__(self, "_requested_step_s", requested)
+        object.__setattr__(self, "plant_step_s", step)
+
+    def replace(self, **changes: Any) -> LoopSettings:
+        """A checked copy; the plant step is chosen again from the largest one asked for, not the one chosen."""
+        changes.setdefault("plant_step_s", self.__dict__["_requested_step_s"])
+        return super().replace(**changes)
 
     @property
     def steps_per_period(self) -> int:
@@ -392,6 +452,18 @@ class LoopSettings(Spec):
     @property
     def control_period_s(self) -> float:
         return self.steps_per_period * self.plant_step_s
+
+    @property
+    def step_note(self) -> str:
+        """A sentence when the plant step is not the one asked for (else ``""``)."""
+        requested = self.__dict__["_requested_step_s"]
+        if abs(self.plant_step_s - requested) <= _REL * requested:
+            return ""
+        return (
+            f"plant step {self.plant_step_s * 1e3:.6g} ms ({1 / self.plant_step_s:.6g} Hz), the largest not above "
+            f"{requested * 1e3:g} ms of which the control period {self.control_period_s * 1e3:.6g} ms and the delay "
+            f"{self.delay_s * 1e3:.6g} ms are whole multiples"
+        )
 
 
 # -- run --------------------------------------------------------------------------------------------------
@@ -562,7 +634,9 @@ class LqgSpec(WeightedSpec):
     and LQG")."""
 
     kind: str = "lqg"
-    sensors: tuple = option(("body_acc", "wheel_acc", "susp_defl"), "", f"measured signals, of {', '.join(SENSORS)}")
+    sensors: tuple = option(
+        ("body_acc", "wheel_acc", "susp_defl"), "", f"measured signals, of {', '.join(SENSORS)}", flag="--sensors"
+    )
     noise_scale: float = option(1.0, "-", "multiplies every sensor's default noise RMS (0: noiseless samples)")
     noise_seed: int = option(2, "", "seed of the measurement noise (independent of the road's)")
     hf_weight: float = option(

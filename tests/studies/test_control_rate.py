@@ -101,8 +101,8 @@ def test_the_recommendation_agrees_with_the_measured_table_at_every_delay(study)
 
 
 def test_invalid_rates_fail_before_running():
-    with pytest.raises(InputError, match="nearest valid"):
-        run_control_rate_study("c-class", ControlRateSettings(rates_hz=(3000.0,), duration_s=5.0))
+    with pytest.raises(InputError, match="above the plant rate"):
+        run_control_rate_study("c-class", ControlRateSettings(rates_hz=(1000.0, 30000.0), duration_s=5.0))
 
 
 def test_cli_control_rate(tmp_path, capsys):
@@ -140,5 +140,5 @@ def test_cli_control_rate(tmp_path, capsys):
     ):
         assert (out / name).is_file(), name
     assert main(["control-rate", "--rates", "100,abc", "--out", str(tmp_path / "x")]) == 2
-    assert main(["control-rate", "--rates", "3000", "--out", str(tmp_path / "y")]) == 2
-    assert "nearest valid" in capsys.readouterr().err
+    assert main(["control-rate", "--rates", "30000", "--out", str(tmp_path / "y")]) == 2
+    assert "above the plant rate" in capsys.readouterr().err

@@ -163,3 +163,18 @@ def test_svg_figures_only_when_asked(tmp_path):
     assert main(["study", "--out", str(out), "--analytic-only", "--figures", "png,svg"]) == 0
     assert (out / "bode_passive.svg").is_file()
     assert main(["study", "--out", str(tmp_path / "t"), "--figures", "jpg"]) == 2
+
+
+def test_the_key_findings_and_quartercar_reproduce_agree(study, tmp_path, capsys):
+    """One source of truth: at the same record length the study's claims are the reproduction's own, with the
+    same count and verdicts, and its key finding states that count."""
+    from quartercar.report.findings import key_findings
+
+    assert main(["reproduce", "--quick", "--workers", "1", "--figures", "none", "--out", str(tmp_path / "r")]) == 0
+    capsys.readouterr()
+    reproduced = json.loads((tmp_path / "r" / "reproduction.json").read_text())
+    assert reproduced["settings"]["duration_s"] == study.reproduction.settings["duration_s"] == 20.0
+    ours = {c.claim.id: c.verdict for c in study.reproduction.claims}
+    assert ours == {c["id"]: c["verdict"] for c in reproduced["claims"]}
+    finding = next(f for f in key_findings(study) if "published claims" in f.text)
+    assert finding.numbers == {"claims": len(ours), "reproduced": sum(v == "reproduced" for v in ours.values())}

@@ -65,7 +65,8 @@ def test_the_step_size_study_shows_the_plateau_at_the_chosen_step():
 def test_local_elasticities_agree_with_an_independent_difference_on_hfm_rb():
     case = Case("hfm-rb", controller=LqrSpec())
     result = local_sensitivity(case)
-    assert set(result.parameters) == set(used_parameters(case)) and len(result.parameters) >= 11
+    # every value the model uses; the tire stiffness is represented by its parts, the sidewall and the contact
+    assert set(result.parameters) == set(used_parameters(case)) - {"tire_stiffness"} and len(result.parameters) >= 11
     p = case.parameters
     for name in ("bushing_damping", "hub_mass", "sprung_mass"):
         h = 1e-3  # an independent one-sided difference of the metric itself, through Case.bands
@@ -189,3 +190,56 @@ def test_the_sampled_loop_sensitivity_uses_common_random_numbers_and_resumes(tmp
     assert np.sign(timed) == np.sign(exact) and abs(timed - exact) < 0.3
     with pytest.raises(InputError, match="Sobol needs an LTI case"):
         run_sensitivity(case, "sobol", runs=tmp_path / "r1")
+
+
+def test_the_values_a_user_knows_vary_on_hfm_rb_with_their_parts():
+    """A total carries its HFM parts (both scale with it): its elasticity is non-zero and equals a central
+    difference of the re-derived set through Case.bands; on HFM-RB it is the sum of its parts' elasticities."""
+    case = Case("hfm-rb")
+    names = ["suspension_damping", "tire_stiffness", "unsprung_mass"]
+    result = local_sensitivity(case, names)
+    p, h = case.parameters, 1e-4
+    for name in names:
+        up = case.replace(parameters=p.with_total(name, getattr(p, name) * (1 + h))).bands()
+        down = case.replace(parameters=p.with_total(name, getattr(p, name) * (1 - h))).bands()
+        independent = math.log(up.value("50-500", "body_acc") / down.value("50-500", "body_acc")) / (
+            math.log1p(h) - math.log1p(-h)
+        )
+        assert result.values["body_acc 50-500"][name] == pytest.approx(independent, rel=1e-6)
+        assert abs(result.values["body_acc 50-500"][name]) > 1e-3
+        assert "scaled with it" in result.settings["how"][name]
+    parts = local_sensitivity(case, ["sidewall_stiffness", "contact_stiffness"])
+    total = sum(parts.values["body_acc 50-500"][n] for n in ("sidewall_stiffness", "contact_stiffness"))
+    assert result.values["body_acc 50-500"]["tire_stiffness"] == pytest.approx(total, rel=1e-4)
+
+
+def test_keep_identities_says_how_far_the_other_part_moves():
+    result = local_sensitivity(Case("hfm-rb"), ["strut_stiffness", "bushing_stiffness"], keep_identities=True)
+    how = result.settings["how"]
+    assert "keeping suspension_stiffness = 20000 N/m: bushing_stiffness re-derived" in how["strut_stiffness"]
+    moves = float(how["strut_stiffness"].split("moves ")[1].split(" %")[0])
+    assert moves == pytest.approx(-750000 / 20548, rel=1e-2)  # near the series limit: -36 % per 1 %
+    assert local_sensitivity(Case("hfm-rb"), ["strut_stiffness"]).settings["how"]["strut_stiffness"] == "alone"
+
+
+def test_elasticities_and_absolute_derivatives_are_kept_apart():
+    result = local_sensitivity(Case("hfm-rb"), ["sprung_mass", "tire_damping", "top_mount_mass"])
+    assert result.of_kind("absolute") == ["tire_damping", "top_mount_mass"]
+    assert [p for p, _ in result.largest("body_acc 50-500", 5)] == ["sprung_mass"]  # no ranking across units
+
+
+def test_sobol_leaves_zero_values_out_and_clips_negative_estimates(tmp_path, capsys):
+    from quartercar.cli import main
+
+    out = tmp_path / "sobol"
+    code = main(["sensitivity", "--model", "hfm-rb", "--method", "sobol", "--samples", "64", "--out", str(out)])
+    text = capsys.readouterr().out
+    assert code == 0 and "left out (value 0" in text and "tire_damping" in text and "(S1 " in text
+    assert "(S1 -" not in text and "(S1 +" not in text
+    import json
+
+    data = json.loads((out / "sensitivity.json").read_text())
+    assert set(data["settings"]["left_out"]) == {"tire_damping", "top_mount_mass"}
+    assert all(v >= 0 for row in data["values"].values() for v in row.values())
+    assert all(c["estimate"] < 0 for c in data["settings"]["clipped"])
+    assert "95 % bootstrap" in (out / "report.md").read_text()

@@ -76,8 +76,8 @@ def test_sampling_is_seeded_and_in_range(method):
             r"unknown key in \[loop\] 'control_rate'.*did you mean 'control_rate_hz'",
         ),
         (
-            {"axes": {"loop.control_rate_hz": [1000, 3000]}},
-            "loop.control_rate_hz = 3000 is not a valid scenario.*nearest valid",
+            {"axes": {"loop.control_rate_hz": [1000, 30000]}},
+            "loop.control_rate_hz = 30000 is not a valid scenario.*above the plant rate",
         ),
         ({"axes": {"road.speed_mps": {"from": 1}}}, "needs from and to"),
         ({"axes": {"road.speed_mps": {"from": -1, "to": 2, "num": 2, "scale": "log"}}}, "log scale needs"),

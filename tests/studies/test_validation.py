@@ -31,7 +31,7 @@ def test_fit_recovers_the_roughness_of_the_same_model():
     record = Measurement(
         {"wheel": run.signals["wheel_acc"][20_000:], "body": run.signals["body_acc"][20_000:]}, 10_000.0, "simulated"
     )
-    result = validate(record, p, ValidationSettings(seed=9))
+    result = validate(record, p, ValidationSettings(speed_mps=30 / 3.6, seed=9))
     assert result.fitted_gd_n0 == pytest.approx(3.0e-4, rel=0.08)
     for channel in ("wheel", "body"):
         for band in ("0-20", "20-50", "50-100"):
@@ -40,7 +40,7 @@ def test_fit_recovers_the_roughness_of_the_same_model():
 
 def test_synthetic_record_fit_and_honest_model_form_error():
     m = load_measurement(DATA, {"wheel": "wheel_g", "body": "body_g"}, time_column="time_s", units="g")
-    result = validate(m)
+    result = validate(m, "test-vehicle-front", ValidationSettings(speed_mps=30 / 3.6))
     # The record's vehicle has tire damping and a top-mount mass the model lacks: the fit carries that
     # model-form error (measured 3 %); 10 % is the stated tolerance.
     assert result.fitted_gd_n0 == pytest.approx(TRUE_GD_N0, rel=0.10)
@@ -124,7 +124,7 @@ def test_units_from_the_column_names_give_the_same_fit_and_are_recorded(tmp_path
     """The shipped record's columns are wheel_g and body_g: without --units the suffix gives g, and the
     fit is the one of the test with --units g (within its 10 % tolerance of the true roughness)."""
     argv = ["validate", "--measured", str(DATA), "--wheel-column", "wheel_g", "--body-column", "body_g"]
-    argv += ["--time-column", "time_s"]
+    argv += ["--time-column", "time_s", "--speed", "30km/h"]
     assert main([*argv, "--out", str(tmp_path / "a")]) == 0
     data = json.loads((tmp_path / "a" / "validation.json").read_text())
     assert data["units"] == {"wheel": "g", "body": "g"}
@@ -138,5 +138,25 @@ def test_units_from_the_column_names_give_the_same_fit_and_are_recorded(tmp_path
     renamed = tmp_path / "plain.csv"
     renamed.write_text(DATA.read_text().replace("wheel_g,body_g", "wheel,body"))
     argv = ["validate", "--measured", str(renamed), "--wheel-column", "wheel", "--body-column", "body"]
-    assert main([*argv, "--time-column", "time_s", "--out", str(tmp_path / "b")]) == 2
+    assert main([*argv, "--time-column", "time_s", "--speed", "30km/h", "--out", str(tmp_path / "b")]) == 2
     assert "pass --units g or --units m/s2" in capsys.readouterr().err
+
+
+def test_the_measured_speed_is_required_and_takes_units(tmp_path, capsys):
+    argv = ["validate", "--measured", str(DATA), "--wheel-column", "wheel_g", "--body-column", "body_g"]
+    argv += ["--time-column", "time_s", "--figures", "none"]
+    assert main([*argv, "--out", str(tmp_path / "none")]) == 2
+    err = capsys.readouterr().err
+    assert "speed is not given: pass --speed" in err and not (tmp_path / "none").exists()
+    missing = ["validate", "--measured", str(tmp_path / "nope.csv"), "--wheel-column", "w", "--body-column", "b"]
+    assert main([*missing, "--out", str(tmp_path / "n")]) == 2  # the file's error comes first
+    assert "nope.csv" in capsys.readouterr().err
+    fits = {}
+    for name, speed in (
+        ("kmh", ["--speed", "30km/h"]),
+        ("ms", ["--speed", "8.3333333"]),
+        ("alias", ["--speed-kmh", "30"]),
+    ):
+        assert main([*argv, *speed, "--out", str(tmp_path / name)]) == 0
+        fits[name] = json.loads((tmp_path / name / "validation.json").read_text())["fitted_gd_n0"]
+    assert fits["kmh"] == pytest.approx(fits["alias"], rel=1e-12) and fits["kmh"] == pytest.approx(fits["ms"], rel=1e-6)

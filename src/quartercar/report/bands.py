@@ -25,51 +25,87 @@ def band_frame(columns: dict):
     return frame
 
 
-def describe_bands(case, method: str, stats) -> str:
-    """One line that echoes the model, parameters, road and method of a band table."""
+def _road_text(case) -> str:
     road = case.roughness
-    text = (
-        f"model {case.model}, parameters {case.parameters.name}, road {road.label} at {road.speed_mps:g} m/s "
-        f"(G_d(n0) = {road.gd_n0:.4g} m^3, n_min = {road.n_min:g} cycles/m), actuator {case.actuator.kind}; "
+    if road is None:
+        return f"a {case.road.event + ' ' if case.road.method == 'event' else ''}{case.road.method} road"
+    return (
+        f"road {road.label} at {road.speed_mps:g} m/s (G_d(n0) = {road.gd_n0:.4g} m^3, n_min = {road.n_min:g} cycles/m)"
     )
+
+
+def method_text(case, method: str, stats) -> str:
+    """What produced one column: the method in words, with its settings."""
     if method == "analytic":
-        return text + (
-            "analytic: exact integrals of the continuous loop (an LQG: its continuous counterpart, Kalman-Bucy "
-            "filter and continuous LQR, with the sensor noise as further inputs)"
-        )
-    return text + (
-        f"time domain: the sampled loop at {case.loop.control_rate_hz:g} Hz, delay {case.loop.delay_s * 1e3:g} ms, "
-        f"{case.run.duration_s:g} s record ({case.run.transient_s:g} s discarded), seed {case.run.seed}, "
+        text = "analytic: exact integrals of the continuous loop"
+        if case.controller.kind == "lqg":
+            text += " (the LQG's continuous counterpart: Kalman-Bucy filter and continuous LQR, sensor noise as inputs)"
+        return text
+    loop, run = case.loop, case.run
+    step = f", {loop.step_note}" if loop.step_note else ""
+    return (
+        f"time domain: the sampled loop at {loop.control_rate_hz:g} Hz, delay {loop.delay_s * 1e3:g} ms{step}, "
+        f"{run.duration_s:g} s record ({run.transient_s:g} s discarded), seed {run.seed}, "
         f"Welch segment {stats.extra['segment_s']:.3g} s"
     )
 
 
-def bands_document(cases: list, results: dict, method: str) -> dict:
+def _actuator_text(case) -> str:
+    if case.kind.semi_active:
+        return "no force actuator (a controllable damper)"
+    return f"actuator {case.actuator.kind}"
+
+
+def describe_bands(cases: list, methods: dict, results: dict) -> str:
+    """One line that echoes the model, parameters and road of a band table, and per column its method and actuator."""
+    first = cases[0]
+    text = f"model {first.model}, parameters {first.parameters.name}, {_road_text(first)}; "
+    columns = []
+    for case in cases:
+        kind = case.controller.kind
+        columns.append((kind, f"{_actuator_text(case)}, {method_text(case, methods[kind], results[kind])}"))
+    if len(columns) == 1:
+        return text + columns[0][1]
+    return text + "; ".join(f"{kind}: {what}" for kind, what in columns)
+
+
+def bands_document(cases: list, results: dict, methods: dict) -> dict:
     """The JSON of ``quartercar bands``: one case's figures (or ``controllers``), ``units`` and ``settings``."""
     first, stats = cases[0], results[cases[0].controller.kind]
-    settings = {
+    settings: dict = {
         "model": first.model,
         "parameters": first.parameters.name,
-        "controller": first.controller.kind if len(cases) == 1 else [c.controller.kind for c in cases],
-        "actuator": first.actuator.kind,
-        "method": method,
-        "road": first.roughness.to_dict(),
+        "road": first.roughness.to_dict() if first.roughness is not None else first.road.to_table(),
     }
     weighted = [c for c in cases if hasattr(c.controller, "weights")]
     if weighted:
-        settings["lqr_weights"] = list(weighted[0].controller.weights)
-    if method == "time":
-        loop, run = first.loop, first.run
-        settings.update(
-            {
-                "control_rate_hz": loop.control_rate_hz,
-                "delay_s": loop.delay_s,
-                "duration_s": run.duration_s,
-                "transient_s": run.transient_s,
-                "seed": run.seed,
-                "welch_segment_s": stats.extra["segment_s"],
-            }
-        )
+        settings["lqr_weights"] = list(weighted[0].controller.weights)  # type: ignore[attr-defined]
+    per_case = {}
+    for case in cases:
+        kind, method = case.controller.kind, methods[case.controller.kind]
+        column = {
+            "controller": kind,
+            "method": method,
+            "actuator": case.actuator.kind if not case.kind.semi_active else None,
+        }
+        if method == "time":
+            loop, run = case.loop, case.run
+            column.update(
+                {
+                    "control_rate_hz": loop.control_rate_hz,
+                    "delay_s": loop.delay_s,
+                    "plant_step_s": loop.plant_step_s,
+                    "duration_s": run.duration_s,
+                    "transient_s": run.transient_s,
+                    "seed": run.seed,
+                    "welch_segment_s": results[kind].extra["segment_s"],
+                }
+            )
+        per_case[kind] = column
+    if len(cases) == 1:
+        settings.update(per_case[first.controller.kind])
+    else:
+        settings["controllers"] = per_case
     per_kind = {
         kind: {"bands": s.bands, "force_rms": s.force_rms, **{k: v for k, v in s.extra.items() if k in EXTRA}}
         for kind, s in results.items()

@@ -176,7 +176,7 @@ def key_findings(result: StudyResult) -> list[Finding]:
         findings.append(_mpc(result))
     if result.control_rate is not None:
         findings.append(_rates(result))
-    if result.reproduction:
+    if result.reproduction is not None:
         findings.append(_reproduction(result))
     if len(findings) > 8:  # at most 8: the sampled-loop figure is in the tables, and in the lag finding's terms
         findings.remove(next(f for f in findings if f.text.startswith("Sampled at")))
@@ -184,16 +184,17 @@ def key_findings(result: StudyResult) -> list[Finding]:
 
 
 def _reproduction(result: StudyResult) -> Finding:
-    rows = result.reproduction
+    rows = [c.to_dict() for c in result.reproduction.claims]
     missed = [r for r in rows if r["verdict"] != "reproduced"]
     text = (
-        f"Of {len(rows)} published claims checked at the study's settings, {len(rows) - len(missed)} are reproduced; "
+        f"Of {len(rows)} published claims, {len(rows) - len(missed)} are reproduced at the published settings "
+        f"(the reproduction's own verdicts, as 'quartercar reproduce' gives them); "
         + "; ".join(
             f"{r['id']} {r['verdict']} (published {r['published']}, model {r['model']})"
             for r in missed
             if r["verdict"] == "contradicted"
         )
         + (f"; {sum(r['verdict'] != 'contradicted' for r in missed)} more differ" if missed else "")
-        + " (Reproduction section; 'quartercar reproduce' for the published analysis rate and the sensitivity)."
+        + " (Reproduction section; 'quartercar reproduce' adds the sensitivity of each)."
     )
     return Finding(text, {"claims": len(rows), "reproduced": len(rows) - len(missed)})

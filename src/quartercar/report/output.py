@@ -36,14 +36,16 @@ def to_jsonable(value):
 
 
 class OutputDirectory:
-    """A folder for one run's files, written atomically.
+    """A folder for one run's files, written so that nothing the user put there is lost.
 
     A folder that exists, is not empty and was not written by quartercar (no :data:`MANIFEST`) is
-    refused unless ``overwrite`` is true. The files go to a temporary sibling folder; :meth:`finish`
-    writes the manifest last and then swaps the folder into place (a folder quartercar wrote before
-    is moved aside first and removed after the swap; into a foreign folder, with ``overwrite``, the
-    files are moved one by one and nothing else in it is touched). A command killed half-way leaves
-    the previous contents of ``path`` as they were.
+    refused unless ``overwrite`` is true. The files go to a temporary sibling folder while the run
+    computes, so a command killed before :meth:`finish` leaves ``path`` as it was. :meth:`finish` then
+    moves each new file into place (one atomic rename per file), removes the files that quartercar wrote
+    there before (its manifest lists them) and no longer writes, and writes the manifest last. Everything
+    else in the folder (a user's notes, plots, subfolders) is never touched. While the files move, the
+    manifest lists both the old and the new files, so a kill at any moment leaves every file quartercar
+    wrote listed and every file of the user's in place.
     """
 
     def __init__(self, path: str | Path, overwrite: bool = False, command: str = ""):
@@ -56,6 +58,7 @@ class OutputDirectory:
                 f"output folder '{self.path}' is not empty and was not written by quartercar; "
                 "choose another --out or pass --overwrite"
             )
+        self.overwrite = overwrite
         self.command = command
         self.files: list[str] = []
         self._staging: Path | None = None
@@ -96,24 +99,53 @@ class OutputDirectory:
         plt.close(figure)
         return paths
 
+    def owned(self) -> list[str]:
+        """The files quartercar wrote in ``path`` before (its manifest's list; empty for a new folder)."""
+        manifest = self.path / MANIFEST
+        if not manifest.is_file():
+            return []
+        try:
+            files = json.loads(manifest.read_text(encoding="utf-8")).get("files", [])
+        except (ValueError, OSError, AttributeError):
+            return []
+        return [f for f in files if isinstance(f, str) and f != MANIFEST and "/" not in f and "\\" not in f]
+
+    def _write_manifest(self, files) -> None:
+        temporary = self.path / f".{MANIFEST}.partial"
+        temporary.write_text(json.dumps({"command": self.command, "files": sorted(set(files))}, indent=2), "utf-8")
+        os.replace(temporary, self.path / MANIFEST)
+
     def finish(self) -> Path:
-        """Write the manifest (the list of files and the command) and put the folder in place."""
+        """Move the new files into place beside whatever else the folder holds, then write the manifest.
+
+        Raises
+        ------
+        InputError
+            When a file of the user's (not in the manifest) has the name of a file quartercar writes and
+            ``overwrite`` was not given; the new files are left in the staging folder the message names.
+        """
         staging = self.staging
-        (staging / MANIFEST).write_text(
-            json.dumps({"command": self.command, "files": sorted(set(self.files))}, indent=2), encoding="utf-8"
-        )
-        if self.foreign:  # keep what else the user has there
-            for item in staging.iterdir():
-                os.replace(item, self.path / item.name)
-            staging.rmdir()
-        else:
-            old = None
-            if self.path.exists():
-                old = self.path.with_name(f".{self.path.name}.{os.getpid()}.old")
-                os.replace(self.path, old)
-            os.replace(staging, self.path)
-            if old is not None:
-                shutil.rmtree(old, ignore_errors=True)
+        new = sorted({*self.files, *(item.name for item in staging.iterdir())})
+        self.path.mkdir(parents=True, exist_ok=True)
+        old = self.owned()
+        if not self.overwrite:
+            clash = [name for name in new if name not in old and (self.path / name).exists()]
+            if clash:
+                raise InputError(
+                    f"output folder '{self.path}' holds {', '.join(clash)}, which quartercar did not write there; "
+                    f"this run's files are in '{staging}'. Move your file(s) or pass --overwrite"
+                )
+        self._write_manifest([*old, *new])  # while the files move, every file of quartercar's is listed
+        for name in new:
+            target = self.path / name
+            if target.is_dir() and not target.is_symlink():
+                shutil.rmtree(target)  # only with --overwrite (a clash is refused above otherwise)
+            os.replace(staging / name, target)
+        for name in old:
+            if name not in new:
+                (self.path / name).unlink(missing_ok=True)
+        self._write_manifest(new)
+        shutil.rmtree(staging, ignore_errors=True)
         self._staging = self.path
         return self.path / MANIFEST
 

@@ -25,6 +25,28 @@ def _with_units(frame):
     return frame
 
 
+def _differs_from_published(result) -> str:
+    """How the study's settings differ from the published ones the claims are judged at ("" when they do not)."""
+    from ..specs import DEFAULT_WEIGHTS, RoadSpec
+
+    s, published = result.settings, RoadSpec()
+    road = s.road
+    checks = {
+        f"parameters '{result.parameters.name}'": result.parameters.name != "c-class",
+        f"road {s.roughness.label} at {road.speed_mps:g} m/s, n_min {road.n_min:g}": (
+            road.road_class,
+            road.gd_n0,
+            road.speed_mps,
+            road.n_min,
+        )
+        != (published.road_class, published.gd_n0, published.speed_mps, published.n_min),
+        f"control rate {s.control_rate_hz:g} Hz": s.control_rate_hz != 1000.0,
+        f"LQR weights {list(s.weights.as_tuple())}": s.weights != DEFAULT_WEIGHTS,
+        f"actuator bandwidth {s.actuator_bandwidth_rad_s:g} rad/s": s.actuator_bandwidth_rad_s != 300.0,
+    }
+    return ", ".join(text for text, differs in checks.items() if differs)
+
+
 def write_study(
     result: StudyResult,
     out: str | Path,
@@ -216,14 +238,21 @@ def write_study(
         table.index.names = ["variant", "metric"]
         doc.table(table, "drivers.csv")
 
-    if result.reproduction:
+    if result.reproduction is not None:
         doc.section("Reproduction")
+        differs = _differs_from_published(result)
         doc.paragraph(
-            "The published claims against this study's numbers (its settings: the analysis at the plant rate; "
-            "'quartercar reproduce' evaluates them at the published analysis rate of 1000 Hz, with the force peak, "
-            "the 100 Hz control rate and the sensitivity of every claim that is not reproduced)."
+            "Every published claim under the published settings, with the verdicts of 'quartercar reproduce' (the "
+            f"same claims and rules, its records of {result.reproduction.settings['duration_s']:g} s; it adds the "
+            "sensitivity of every claim that is not reproduced). "
+            + (
+                f"This study's own settings differ from the published ones ({differs}): the claims are about the "
+                "published vehicle and settings, so they are judged there, not on this study's numbers."
+                if differs
+                else "This study runs the published settings."
+            )
         )
-        doc.table(pd.DataFrame(result.reproduction).set_index("id"), "reproduction.csv")
+        doc.table(result.reproduction.frame(), "reproduction.csv")
 
     if validation_link:
         doc.section("Validation against measurements")

@@ -42,7 +42,8 @@ def write_validation(
     doc.paragraph(
         f"G_d(n0) = {result.fitted_gd_n0:.4g} m^3 (nearest ISO 8608 class {result.equivalent_class}), "
         f"fitted by least squares on the log wheel PSD over {s.fit_band_hz[0]:g}-{s.fit_band_hz[1]:g} Hz at "
-        f"{s.speed_kmh:g} km/h (closed form: the model PSD is proportional to G_d(n0)). Units of the record: "
+        f"{s.speed_mps * 3.6:.4g} km/h ({s.speed_mps:.4g} m/s; closed form: the model PSD is proportional to "
+        "G_d(n0)). Units of the record: "
         f"{units} (converted to m/s^2)."
     )
     doc.section("Spectra")

@@ -60,7 +60,7 @@ class StudyResult:
     controllers: dict[str, BandStatistics] = field(default_factory=dict)
     mpc_solves: dict = field(default_factory=dict)
     control_rate: Any = None
-    reproduction: list = field(default_factory=list)
+    reproduction: Any = None  # the reproduction's own result (ReproductionResult) at the study's record length
     drivers: dict = field(default_factory=dict)  # "P-HFM-RB" | "A-HFM-RB" -> local SensitivityResult
     pareto: Any = None  # the full-band front of A-HFM-RB-AD1 (ParetoResult)
     switching: Any = None  # the compact semi-active switching study (SwitchingResult)
@@ -88,8 +88,8 @@ class StudyResult:
             data["mpc_solves"] = self.mpc_solves
         if self.control_rate is not None:
             data["control_rate"] = self.control_rate.to_dict()
-        if self.reproduction:
-            data["reproduction"] = self.reproduction
+        if self.reproduction is not None:
+            data["reproduction"] = self.reproduction.to_dict()
         if self.drivers:
             data["drivers"] = {k: v.to_dict() for k, v in self.drivers.items()}
         if self.pareto is not None:
@@ -157,9 +157,10 @@ def run_published_study(
     result.drivers = {name: local_sensitivity(variants[name]) for name in ("P-HFM-RB", "A-HFM-RB")}
     if s.time_domain:
         from .pareto import ParetoSettings, run_pareto
-        from .reproduction import claims_from_study
+        from .reproduction import reproduce
 
-        result.reproduction = claims_from_study(result)
+        note(f"published claims: the reproduction at the published settings, {s.duration_s:g} s records")
+        result.reproduction = reproduce(executor=executor, sensitivity=False, duration_s=s.duration_s)
         ad1 = variants["A-HFM-RB-AD1"]  # its front: 3 weights, records of at most 30 s (budget: 1.5 s of the study)
         base = replace(ad1, run=replace(ad1.run, duration_s=min(s.duration_s, 30.0)))
         note(f"full-band front: LQR and LQG at 3 band weights, {base.run.duration_s:g} s each")

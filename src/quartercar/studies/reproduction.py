@@ -802,16 +802,23 @@ def _force_road(ev: Evidence, claim: Claim) -> dict:
     }
 
 
-def reproduce(quick: bool = False, executor=None, sensitivity: bool = True, log=None) -> ReproductionResult:
+def reproduce(
+    quick: bool = False,
+    executor=None,
+    sensitivity: bool = True,
+    log=None,
+    duration_s: float | None = None,
+) -> ReproductionResult:
     """Every claim under the published settings, and the sensitivity of each one not reproduced.
 
-    ``quick``: 20 s records (100 s otherwise) and the time-domain axes on 12 s records.
+    ``quick``: 20 s records (100 s otherwise) and the time-domain axes on 12 s records; ``duration_s`` sets the
+    records of the published settings instead (the study passes its own).
     """
     import time
 
     start = time.perf_counter()
     note = log or (lambda text: None)
-    duration = 20.0 if quick else 100.0
+    duration = duration_s if duration_s is not None else 20.0 if quick else 100.0
     note(f"published settings: exact, and {len(PASSIVE + ACTIVE) + 1} sampled-loop runs of {duration:g} s")
     base = evidence(Choices(), duration, 1, executor)
     results = []
@@ -936,32 +943,3 @@ def _combined(r: ClaimResult, best: list) -> dict:
         "combination_verdict": verdict(r.claim, measure(r.claim, analytic_evidence(current), timed=False)["value"])[0],
         "combination_distance": distance,
     }
-
-
-def claims_from_study(study) -> list[dict]:
-    """The reproduction table from a study's own results (its settings; analysis at the plant rate)."""
-    ev = Evidence(
-        Choices(analysis="10 kHz"),
-        dict(study.analytic),
-        {v[2:].lower(): _bode_peaks(Choices().case(v)) for v in PASSIVE},
-        {k: v for k, v in study.modal_deviation.items()},
-        dict(study.time_domain),
-    )
-    if study.controllers:
-        ev.timed["MPC"] = study.controllers["MPC"]
-    rows = []
-    for claim in CLAIMS:
-        if claim.id in ("force-peak", "rate-100hz") or (claim.id == "mpc-vs-lqr" and "MPC" not in ev.timed):
-            continue
-        value = measure(claim, ev)["value"]
-        v, _ = verdict(claim, value)
-        rows.append(
-            {
-                "id": claim.id,
-                "claim": claim.claim,
-                "published": published_text(claim),
-                "model": shown(claim, value),
-                "verdict": v,
-            }
-        )
-    return rows

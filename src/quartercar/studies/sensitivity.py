@@ -12,9 +12,14 @@ points is affordable (``docs/model.md``, "Sensitivity").
   value or as a distribution file gives them; the statistics of each metric over the sample give the
   uncertainty (mean, standard deviation, 5/50/95 % quantiles).
 
-By default each parameter moves alone (as the source discusses them); ``keep_identities`` re-derives
-the dependent values (the strut with the bushing, ...). The LQR is redesigned for every point (the
-controller follows the vehicle) unless ``fixed_gains`` keeps the nominal gains.
+The values a user knows, the LFM-level totals (:data:`~quartercar.parameters.TOTALS`: suspension stiffness and
+damping, tire stiffness, sprung and unsprung mass), can be varied on every model: a total carries the HFM-level
+parts it stands for with it (:meth:`~quartercar.parameters.ParameterSet.with_total`: both parts scale with it,
+whatever values were given), so on HFM-RB the tire stiffness moves the sidewall and the contact. Every other
+parameter moves alone by default (as the source discusses them); ``keep_identities`` re-derives the other part
+of its identity so that the total stays (the strut with the bushing, ...), which near the series limit moves
+that part far more than the varied one (the result's ``how`` says by how much). The LQR is redesigned for
+every point (the controller follows the vehicle) unless ``fixed_gains`` keeps the nominal gains.
 """
 
 from __future__ import annotations
@@ -29,7 +34,7 @@ import numpy as np
 from ..case import Case
 from ..errors import InputError, ParameterWarning, unknown_name_error
 from ..execution import map_cases
-from ..parameters import SYMBOLS, ParameterSet
+from ..parameters import IDENTITIES, PARTS, SYMBOLS, TOTALS, ParameterSet
 from ..statespace import closed_loop
 
 __all__ = [
@@ -106,7 +111,41 @@ def metrics(case: Case, parameters: ParameterSet | None = None, fixed_feedback=N
 
 
 def _perturbed(p: ParameterSet, name: str, value: float, keep: bool) -> ParameterSet:
+    """``p`` with ``name`` at ``value``: a total with its parts (:meth:`ParameterSet.with_total`), any other
+    value alone or, with ``keep``, with the other part of its identity re-derived."""
+    if name in TOTALS:
+        return _quiet(p.with_total, name, value)
     return _quiet(p.replace, keep_identities=keep, **{name: value})
+
+
+def _with_values(p: ParameterSet, values: dict[str, float], keep: bool) -> ParameterSet:
+    """``p`` with several values at once: the totals first, each with its parts, then the others."""
+    for name in [n for n in values if n in TOTALS]:
+        p = _quiet(p.with_total, name, values[name])
+    others = {n: v for n, v in values.items() if n not in TOTALS}
+    return _quiet(p.replace, keep_identities=keep, **others) if others else p
+
+
+def how_varied(case: Case, names: list[str], keep: bool) -> dict[str, str]:
+    """For each varied parameter, in words, what else moves with it."""
+    used = set(used_parameters(case))
+    out = {}
+    p = case.parameters
+    for name in names:
+        parts = [part for part in PARTS.get(name, ()) if part in used]
+        if name in TOTALS and parts:
+            out[name] = f"with its parts {' and '.join(parts)}, scaled with it (the values the model uses)"
+        elif keep and any(name in (ratio, dependent) for _, ratio, dependent, _ in IDENTITIES):
+            total, other = next((t, b if name == a else a) for t, a, b, _ in IDENTITIES if name in (a, b))
+            up, down = (_perturbed(p, name, getattr(p, name) * (1 + sign * STEP), True) for sign in (1, -1))
+            ratio = math.log(getattr(up, other) / getattr(down, other)) / (math.log1p(STEP) - math.log1p(-STEP))
+            out[name] = (
+                f"keeping {total} = {getattr(p, total):g} {SYMBOLS[total][1]}: {other} re-derived, which moves "
+                f"{ratio:+.3g} % per 1 % of {name}"
+            )
+        else:
+            out[name] = "alone"
+    return out
 
 
 @dataclass
@@ -134,25 +173,39 @@ class SensitivityResult:
         return pd.DataFrame(getattr(self, which)).reindex(index=self.parameters)
 
     def largest(self, metric: str, count: int = 3) -> list[tuple[str, float]]:
-        """The ``count`` parameters with the largest magnitude of the index for ``metric``."""
+        """The ``count`` parameters with the largest magnitude of the index for ``metric`` (of a local study, the
+        elasticities only: an absolute derivative has units and does not rank beside them)."""
         row = self.values[metric]
-        return sorted(((p, v) for p, v in row.items() if np.isfinite(v)), key=lambda pv: -abs(pv[1]))[:count]
+        comparable = [p for p in self.parameters if self.kind.get(p) in ("elasticity", "sobol")]
+        ranked = ((p, row[p]) for p in comparable if np.isfinite(row[p]))
+        return sorted(ranked, key=lambda pv: -abs(pv[1]))[:count]
+
+    def of_kind(self, kind: str) -> list[str]:
+        """The parameters whose index is of ``kind`` (``"elasticity"``, ``"absolute"``, ``"sobol"``)."""
+        return [p for p in self.parameters if self.kind.get(p) == kind]
 
 
 def _check_varied(case: Case, varied: list[str] | None) -> list[str]:
+    """The parameters to vary: the ones given (each used by the model, or a total standing for parts it uses),
+    or by default every one the model uses, a total whose parts the model uses being represented by them."""
     used = used_parameters(case)
+    replaced: set[str] = set()
     if case.kind.semi_active:  # the controllable damper replaces the model's damper
         from ..models import DAMPERS
 
-        used = [u for u in used if u != DAMPERS[case.model][1]]
+        replaced = {DAMPERS[case.model][1]}
+        replaced |= {total for total, parts in PARTS.items() if replaced & set(parts)}
+    used = [u for u in used if u not in replaced]
+    stands_for = {t for t in TOTALS if t not in replaced and set(PARTS.get(t, ())) & set(used)}
     if varied is None:
-        return used
+        return [u for u in used if u not in stands_for]
+    allowed = [u for u in SYMBOLS if u in used or u in stands_for]
     for name in varied:
         if name not in SYMBOLS:
             raise unknown_name_error("parameter", name, SYMBOLS, "--parameters-varied")
-        if name not in used:
+        if name not in allowed:
             raise InputError(
-                f"--parameters-varied: model '{case.model}' does not use {name}; it uses {', '.join(used)}"
+                f"--parameters-varied: model '{case.model}' does not use {name}; it uses {', '.join(allowed)}"
             )
     return list(varied)
 
@@ -216,6 +269,7 @@ def local_sensitivity(
         "step": step,
         "keep_identities": keep_identities,
         "gains": "fixed (nominal)" if fixed_gains else "redesigned per point",
+        "how": how_varied(case, names, keep_identities),
     }
     return SensitivityResult("local", names, list(nominal), values, kind, nominal=nominal, settings=settings)
 
@@ -306,8 +360,7 @@ def _evaluate(job: tuple) -> list:
     out: list[dict | None] = []
     for row in rows:
         try:
-            p = _quiet(case.parameters.replace, keep_identities=keep, **dict(zip(names, map(float, row))))
-            out.append(metrics(case, p, feedback))
+            out.append(metrics(case, _with_values(case.parameters, dict(zip(names, map(float, row))), keep), feedback))
         except InputError:  # an unstable or invalid point (e.g. a negative draw): recorded as missing
             out.append(None)
     return out
@@ -364,6 +417,10 @@ def sobol_sensitivity(
     if not 0 < spread < 1:
         raise InputError(f"--spread must lie between 0 and 100 %, got {spread:.0%}")
     names = _check_varied(case, varied)
+    left_out = []
+    if varied is None:  # a spread around 0 is nothing: by default a parameter at 0 is left out (and said)
+        left_out = [n for n in names if getattr(case.parameters, n) == 0 and n not in (distributions or {})]
+        names = [n for n in names if n not in left_out]
     for name in distributions or {}:
         if name not in names:
             if name not in used_parameters(case):
@@ -382,6 +439,16 @@ def sobol_sensitivity(
     values, conf, total, total_conf = (
         {k: dict(zip(names, indices[k][key])) for k in nominal} for key in ("S1", "S1_conf", "ST", "ST_conf")
     )
+    # An index is a share of variance, >= 0: a negative estimate is sampling error around 0; clipped (and said).
+    clipped = [
+        {"metric": k, "parameter": n, "index": which, "estimate": table[k][n]}
+        for which, table in (("S1", values), ("ST", total))
+        for k in nominal
+        for n in names
+        if table[k][n] < 0
+    ]
+    for row in clipped:
+        (values if row["index"] == "S1" else total)[row["metric"]][row["parameter"]] = 0.0
     uncertainty = {}
     for k in nominal:
         q05, q50, q95 = np.percentile(y[k], [5, 50, 95])
@@ -403,6 +470,10 @@ def sobol_sensitivity(
         "gains": "fixed (nominal)" if fixed_gains else "redesigned per point",
         "distributions": problem["dists"],
         "bounds": problem["bounds"],
+        "left_out": {n: "its value is 0: a spread around 0 is nothing (give it a distribution)" for n in left_out},
+        "clipped": clipped,
+        "confidence": "95 % bootstrap confidence half-widths (SALib, 100 resamples)",
+        "how": how_varied(case, names, keep_identities),
     }
     return SensitivityResult(
         "sobol",

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 from ..case import Case
-from ..errors import InputError
+from ..errors import InputError, check_finite_number
 from ..parameters import ParameterSet
 from ..specs import (
     DEFAULT_BANDWIDTH_RAD_S,
@@ -187,8 +187,8 @@ class ValidationSettings:
     Attributes
     ----------
     model : str
-    speed_kmh : float
-        Measured speed [km/h] (published case: 30 km/h on coarse asphalt).
+    speed_mps : float
+        Measured speed [m/s] (published case: 30 km/h on coarse asphalt); required, never assumed.
     fit_band_hz : tuple
         Band of the roughness fit on the wheel PSD [Hz].
     resolution_hz : float
@@ -204,8 +204,8 @@ class ValidationSettings:
         1.47 mg); white over the record's band, they set the floor below which a measured PSD is noise.
     """
 
+    speed_mps: float = field(kw_only=True)
     model: str = "hfm-rb"
-    speed_kmh: float = 30.0
     fit_band_hz: tuple = (5.0, 50.0)
     resolution_hz: float = 0.25
     analysis_rate_hz: float = 1024.0
@@ -214,6 +214,5 @@ class ValidationSettings:
     wheel_noise_rms_g: float = 9.8e-3
     body_noise_rms_g: float = 1.47e-3
 
-    @property
-    def speed_mps(self) -> float:
-        return self.speed_kmh / 3.6
+    def __post_init__(self) -> None:
+        check_finite_number(self.speed_mps, "the measured speed [m/s]", strictly_positive=True)

@@ -150,7 +150,9 @@ def validate(
     measurement : Measurement
         With channels ``"wheel"`` and ``"body"`` [m/s^2].
     """
-    s = settings or ValidationSettings()
+    if settings is None:
+        raise InputError("validate needs ValidationSettings(speed_mps=...): the measurement's speed is never assumed")
+    s = settings
     p = resolve_parameters(parameters)
     for channel in CHANNELS:
         if channel not in measurement.channels:
