@@ -63,6 +63,38 @@ def test_a_rerun_keeps_the_users_file_and_folder(tmp_path, command):
     assert "my_notes.md" not in first and not list(tmp_path.glob(".out.*"))  # no staging left behind
 
 
+@pytest.fixture(scope="module")
+def reproduction():
+    """The reproduction of short records without its sensitivity (the writer is what these tests are about)."""
+    from quartercar.studies.reproduction import reproduce
+
+    return reproduce(sensitivity=False, duration_s=5.0)
+
+
+def test_a_rerun_of_reproduce_keeps_the_users_file_and_folder(tmp_path, monkeypatch, reproduction):
+    import quartercar.studies.reproduction as module
+
+    monkeypatch.setattr(module, "reproduce", lambda *args, **kwargs: reproduction)
+    out = tmp_path / "out"
+    argv = ["reproduce", "--figures", "none", "--workers", "1", "--out", str(out)]
+    assert main(argv) == 0
+    _user_files(out)
+    assert main(argv) == 0 and _kept(out) and (out / "reproduction.json").is_file()
+
+
+def test_a_resumed_sweep_keeps_the_users_file_and_folder(tmp_path):
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text(
+        '[base.model]\nname = "lfm"\n[base.run]\nduration_s = 3.0\ntransient_s = 1.0\n'
+        '[axes]\n"loop.control_rate_hz" = [500, 1000]\n'
+    )
+    out = tmp_path / "out"
+    assert main(["sweep", str(sweep), "--workers", "1", "--out", str(out)]) == 0
+    _user_files(out)
+    assert main(["sweep", str(sweep), "--workers", "1", "--resume", "--out", str(out)]) == 0
+    assert _kept(out) and (out / "results.csv").is_file()
+
+
 def test_files_quartercar_no_longer_writes_are_removed_and_the_users_stay(tmp_path):
     out = tmp_path / "out"
     first = OutputDirectory(out)

@@ -34,17 +34,26 @@ def _change(comparison, variant: str, indicator: str) -> float:
 
 
 def _modes(result: StudyResult) -> Finding:
+    """The modal claim as the reproduction judges it: frequencies and damping ratios of the body and wheel modes."""
     lfm = {m.label: m.damped_frequency_hz for m in result.modal["lfm"].modes}
-    worst = {
-        label: max(
-            ((model, dev[label]["deviation"]) for model, dev in result.modal_deviation.items()), key=lambda x: abs(x[1])
-        )
-        for label in ("body", "wheel")
+    deviations = {
+        (model, label, what): 100.0
+        * (d["deviation"] if what == "frequency" else d["damping_ratio_model"] / d["damping_ratio_reference"] - 1.0)
+        for model, dev in result.modal_deviation.items()
+        for label, d in dev.items()
+        if label in ("body", "wheel")
+        for what in ("frequency", "damping ratio")
     }
+
+    def worst(what: str) -> tuple:
+        key = max((k for k in deviations if k[2] == what), key=lambda k: abs(deviations[k]))
+        return key, deviations[key]
+
+    (f_key, f_dev), (z_key, z_dev) = worst("frequency"), worst("damping ratio")
     broken = [
-        f"the {label} mode of {model.upper()} ({100 * d:+.1f} %)"
-        for label, (model, d) in worst.items()
-        if abs(d) >= 0.03
+        f"the {label} {what} of {model.upper()} ({value:+.1f} %)"
+        for (model, label, what), value in (((f_key), f_dev), ((z_key), z_dev))
+        if abs(value) >= 3.0
     ]
     verdict = (
         "the published 'below 3 %' holds"
@@ -53,16 +62,17 @@ def _modes(result: StudyResult) -> Finding:
     )
     text = (
         f"In the LFM the body mode is at {lfm['body']:.3g} Hz and the wheel mode at {lfm['wheel']:.3g} Hz; the "
-        f"rigid ring and the bushing move them by at most {100 * worst['body'][1]:+.1f} % and "
-        f"{100 * worst['wheel'][1]:+.1f} %: {verdict}."
+        f"rigid ring and the bushing move their frequencies by at most {f_dev:+.1f} % ({f_key[1]} mode of "
+        f"{f_key[0].upper()}) and their damping ratios by at most {z_dev:+.1f} % ({z_key[1]} mode of "
+        f"{z_key[0].upper()}): {verdict}."
     )
     return Finding(
         text,
         {
             "body_hz": lfm["body"],
             "wheel_hz": lfm["wheel"],
-            "body_deviation_percent": 100 * worst["body"][1],
-            "wheel_deviation_percent": 100 * worst["wheel"][1],
+            "frequency_deviation_percent": f_dev,
+            "damping_ratio_deviation_percent": z_dev,
         },
     )
 
