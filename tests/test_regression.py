@@ -1,21 +1,44 @@
-"""Regression: the numbers of ``quartercar study --quick`` are frozen.
+"""Regression: the numbers of the study, the reproduction, the sensitivity and a sweep at quick settings are frozen.
 
-Origin of ``data/study_quick_reference.json``: ``quartercar study --quick``, its ``study.json``
-without the environment, the run time and the MPC solve times. Frozen at commit 5c1dc7b (before the
-``Case`` refactoring); regenerated once since, when the control-rate advice became delay-aware (new
-labels "none" for no delay and the recommendation's reasons and fields; every number of the first
-fixture unchanged to 1e-12, checked before replacing it). Every number must agree to 1e-12 relative
-(same seeds). A change that alters the numbers on purpose regenerates the fixture in its own commit and
-says why.
+Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below from the commands it names):
+
+* ``study_quick_reference.json``: ``quartercar study --quick --workers 1``, its ``study.json`` without the
+  environment, the run times and the MPC solve times. Frozen at commit 5c1dc7b (before the ``Case``
+  refactoring); regenerated when the control-rate advice became delay-aware, and again after 92a5083 (the
+  newcomer's second day: the study's claims became the reproduction's own, the modal finding and the
+  sensitivity's default set changed on purpose; every number of the earlier fixture that still exists was
+  checked unchanged to 1e-12 before replacing it).
+* ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
+  run time), frozen at the same commit, before the kinds took over their assembly (compared in
+  ``tests/report/test_reproduction_report.py``, which runs that command once for its tests).
+* ``sensitivity_reference.json``: ``local_sensitivity`` of A-HFM-RB and P-HFM-RB and a 32-sample Sobol study of
+  P-HFM-RB, same commit.
+* ``sweep_reference.json``: the results table of a 2 x 2 sweep (control rate x bushing stiffness with the
+  identities kept, LQR with the lag), without run times, same commit.
+
+Every number must agree to 1e-12 relative (same seeds). A change that alters the numbers on purpose
+regenerates the fixture in its own commit and says why (``python tests/test_regression.py NAME``).
 """
 
 import json
 import math
+import sys
 from pathlib import Path
+
+import pytest
 
 from quartercar.cli import main
 
-REFERENCE = Path(__file__).parent / "data" / "study_quick_reference.json"
+DATA = Path(__file__).parent / "data"
+_DROP = {"runtime_s", "elapsed_s", "environment", "mpc_solves", "compiled_time_s", "loop_time_s", "solve_time_p50_s"}
+
+
+def _clean(value):
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items() if k not in _DROP}
+    if isinstance(value, list):
+        return [_clean(v) for v in value]
+    return value
 
 
 def _compare(expected, actual, path, problems):
@@ -32,16 +55,92 @@ def _compare(expected, actual, path, problems):
         for i, (e, a) in enumerate(zip(expected, actual)):
             _compare(e, a, f"{path}[{i}]", problems)
     elif isinstance(expected, float) and not isinstance(expected, bool):
+        if isinstance(actual, float) and math.isnan(expected) and math.isnan(actual):
+            return
         if not isinstance(actual, (int, float)) or not math.isclose(expected, actual, rel_tol=1e-12, abs_tol=1e-300):
             problems.append(f"{path}: {actual!r} != {expected!r}")
     elif expected != actual:
         problems.append(f"{path}: {actual!r} != {expected!r}")
 
 
-def test_quick_study_numbers_are_unchanged(tmp_path, capsys):
-    assert main(["study", "--quick", "--workers", "1", "--out", str(tmp_path / "study")]) == 0
-    actual = json.loads((tmp_path / "study" / "study.json").read_text())
-    expected = json.loads(REFERENCE.read_text())
+def assert_unchanged(name: str, actual) -> None:
+    expected = json.loads((DATA / f"{name}_reference.json").read_text())
     problems: list[str] = []
-    _compare(expected, actual, "study", problems)
+    _compare(expected, json.loads(json.dumps(_clean(actual), default=float)), name, problems)
     assert not problems, "\n".join(problems[:20])
+
+
+def study_numbers(tmp_path):
+    assert main(["study", "--quick", "--workers", "1", "--figures", "none", "--out", str(tmp_path / "study")]) == 0
+    return json.loads((tmp_path / "study" / "study.json").read_text())
+
+
+def reproduction_numbers(tmp_path):
+    out = tmp_path / "reproduction"
+    assert main(["reproduce", "--quick", "--workers", "2", "--figures", "none", "--out", str(out)]) == 0
+    return json.loads((out / "reproduction.json").read_text())
+
+
+def sensitivity_numbers(tmp_path=None):
+    from quartercar import Case
+    from quartercar.specs import LqrSpec
+    from quartercar.studies.sensitivity import local_sensitivity, sobol_sensitivity
+
+    return {
+        "A-HFM-RB local": local_sensitivity(Case("hfm-rb", controller=LqrSpec())).to_dict(),
+        "P-HFM-RB local": local_sensitivity(Case("hfm-rb")).to_dict(),
+        "P-HFM-RB sobol": sobol_sensitivity(
+            Case("hfm-rb"), ["bushing_damping", "strut_damping", "hub_mass"], samples=32
+        ).to_dict(),
+    }
+
+
+def sweep_numbers(tmp_path):
+    from quartercar.studies.sweep import load_sweep, run_sweep
+
+    sweep = load_sweep(
+        {
+            "base": {
+                "model": {"name": "hfm-rb"},
+                "controller": {"kind": "lqr"},
+                "actuator": {"kind": "first-order"},
+                "run": {"duration_s": 6.0},
+            },
+            "axes": {"loop.control_rate_hz": [500, 1000], "model.parameters.bushing_stiffness": [5e5, 1e6]},
+            "keep_identities": True,
+        }
+    )
+    table = run_sweep(sweep, tmp_path / "sweep")
+    return table.drop(columns=["runtime_s"]).to_dict(orient="records")
+
+
+#: fixture name -> what makes its numbers
+NUMBERS = {
+    "study_quick": study_numbers,
+    "reproduction_quick": reproduction_numbers,
+    "sensitivity": sensitivity_numbers,
+    "sweep": sweep_numbers,
+}
+
+
+def test_quick_study_numbers_are_unchanged(tmp_path, capsys):
+    assert_unchanged("study_quick", study_numbers(tmp_path))
+
+
+@pytest.mark.parametrize("name", ["sensitivity", "sweep"])
+def test_sensitivity_and_sweep_numbers_are_unchanged(name, tmp_path):
+    assert_unchanged(name, NUMBERS[name](tmp_path))
+
+
+def regenerate(name: str) -> None:
+    """Write ``data/<name>_reference.json`` from the current code (run on purpose, never in the tests)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        data = _clean(NUMBERS[name](Path(folder)))
+    (DATA / f"{name}_reference.json").write_text(json.dumps(data, indent=1, default=float, sort_keys=True) + "\n")
+
+
+if __name__ == "__main__":
+    for fixture in sys.argv[1:]:
+        regenerate(fixture)

@@ -29,6 +29,16 @@ def test_table_first_and_a_section_per_claim_not_reproduced(report):
     assert "P-LFM" in markdown and "dX" in markdown  # the source's names
 
 
+def test_the_numbers_are_unchanged(report):
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parents[1]))
+    from test_regression import assert_unchanged
+
+    assert_unchanged("reproduction_quick", json.loads((report / "reproduction.json").read_text()))
+
+
 def test_report_renders_in_a_headless_browser(report, rendered):
     check = rendered(report / "report.html")
     assert check["images"] >= 3 and check["broken"] == 0 and check["errors"] == []
