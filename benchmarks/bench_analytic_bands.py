@@ -15,12 +15,12 @@ import numpy as np
 from _timing import best_of
 
 from quartercar import build_model, closed_loop
-from quartercar.actuators import with_first_order_lag
 from quartercar.analysis import BANDS, analytic_band_statistics, band_integral, frequency_response
 from quartercar.analysis.bands import with_road_shape
 from quartercar.control import design_lqr
-from quartercar.evaluation import BAND_INDICATORS
-from quartercar.road import RoadRoughness
+from quartercar.metrics.bands import BAND_INDICATORS
+from quartercar.model.actuators import with_first_order_lag
+from quartercar.road.roughness import RoadRoughness
 
 
 def quadrature(system, road):

@@ -24,9 +24,10 @@ from _timing import best_of
 
 from quartercar import Case
 from quartercar.control.damper import DamperTables, EndStops
-from quartercar.nonlinear import DamperSetup, simulate_damper_loop
-from quartercar.specs import LoopSettings, RunSpec, SemiActiveSpec
-from quartercar.spectra import band_rms_filtered
+from quartercar.engine.damper import DamperSetup, simulate_damper_loop
+from quartercar.metrics.spectra import band_rms_filtered
+from quartercar.specs.controllers import SemiActiveSpec
+from quartercar.specs.run import LoopSettings, RunSpec
 
 V = np.array([-1.0, -0.3, -0.05, 0.0, 0.05, 0.3, 1.0])
 STOPS = EndStops(0.02, 0.03, 2e5, 2e5)
@@ -59,7 +60,7 @@ def compiled_run(case: Case):
 
 def python_loop(case: Case) -> None:
     """The same algorithm per plant step in Python (the obvious baseline)."""
-    from quartercar.simulation import discretize
+    from quartercar.engine.lifted import discretize
 
     plants, controller = case.prepare()
     setup, law, coef = setup_for(controller.coefficients), controller.law, controller.coefficients

@@ -26,11 +26,14 @@ import scipy.signal
 from _timing import best_of
 
 from quartercar import build_model
-from quartercar.actuators import with_first_order_lag
 from quartercar.control import PassiveController, StateFeedbackController, design_lqr
-from quartercar.metrics import time_domain_statistics
-from quartercar.road import RoadRoughness, white_velocity_road
-from quartercar.simulation import LoopSettings, discretize, simulate_loop
+from quartercar.engine.lifted import discretize
+from quartercar.engine.loop import simulate_loop
+from quartercar.metrics.statistics import time_domain_statistics
+from quartercar.model.actuators import with_first_order_lag
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import white_velocity_road
+from quartercar.specs.run import LoopSettings
 
 OUTPUTS = ["body_acc", "susp_defl", "tire_load", "force"]
 
@@ -101,7 +104,8 @@ def main(quick: bool = False):
     err = max(np.abs(check.signals[o] - reference[i]).max() / np.abs(reference[i]).max() for i, o in enumerate(OUTPUTS))
 
     from quartercar import Case
-    from quartercar.specs import ActuatorSpec, LqrSpec, RunSpec
+    from quartercar.specs.controllers import LqrSpec
+    from quartercar.specs.run import ActuatorSpec, RunSpec
 
     run = RunSpec(duration, 2.0, 1, outputs=tuple(OUTPUTS))  # the baseline's outputs: the same work
     case = Case("hfm-rb", actuator=ActuatorSpec("first-order"), controller=LqrSpec(), run=run)

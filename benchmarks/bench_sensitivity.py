@@ -14,7 +14,7 @@ import time
 
 from quartercar import Case
 from quartercar.execution import local_executor
-from quartercar.specs import LqrSpec
+from quartercar.specs.controllers import LqrSpec
 from quartercar.studies.sensitivity import local_sensitivity, metrics, sobol_sensitivity
 
 VARIED = [

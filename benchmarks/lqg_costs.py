@@ -18,11 +18,13 @@ import time
 import numpy as np
 
 from quartercar import Case, build_model
-from quartercar.actuators import with_first_order_lag
 from quartercar.control.lqg import LqgController
-from quartercar.road import RoadRoughness, white_velocity_road
-from quartercar.simulation import LoopSettings, simulate_loop
-from quartercar.specs import DEFAULT_WEIGHTS
+from quartercar.engine.loop import simulate_loop
+from quartercar.model.actuators import with_first_order_lag
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import white_velocity_road
+from quartercar.specs.controllers import DEFAULT_WEIGHTS
+from quartercar.specs.run import LoopSettings
 
 WEIGHTS = DEFAULT_WEIGHTS.output_weights()
 ROWS = {

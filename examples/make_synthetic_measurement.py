@@ -21,9 +21,11 @@ import numpy as np
 
 from quartercar import build_model, get_parameter_set
 from quartercar.control import PassiveController
-from quartercar.measurements import G
-from quartercar.road import RoadRoughness, white_velocity_road
-from quartercar.simulation import LoopSettings, simulate_loop
+from quartercar.engine.loop import simulate_loop
+from quartercar.metrics.measurements import G
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import white_velocity_road
+from quartercar.specs.run import LoopSettings
 
 TRUE_GD_N0 = 8.0e-5
 SPEED_KMH = 30.0

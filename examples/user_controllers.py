@@ -3,7 +3,7 @@
 Any object with ``reset(plant, control_period_s)`` and ``command(time_s, state) -> float`` plugs
 in. Use from Python::
 
-    from quartercar.simulation import simulate_loop
+    from quartercar.engine.loop import simulate_loop
     simulate_loop(plant, BodyVelocityPD(gain=2000.0), road, loop)
 
 or from a scenario file::

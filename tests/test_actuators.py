@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from quartercar import InputError, build_model
-from quartercar.actuators import with_actuator, with_first_order_lag
+from quartercar.model.actuators import with_actuator, with_first_order_lag
 
 
 def test_force_follows_command_through_first_order_lag():

@@ -6,12 +6,13 @@ import numpy as np
 import pytest
 
 from quartercar import Case, InputError, build_model, closed_loop
-from quartercar.actuators import with_first_order_lag
 from quartercar.analysis import analytic_band_statistics, modal_analysis
 from quartercar.control import design_lqr
-from quartercar.parameters import get_parameter_set
-from quartercar.road import RoadRoughness
-from quartercar.specs import ActuatorSpec, LqrSpec, MpcSpec, RoadSpec, RunSpec, SemiActiveSpec
+from quartercar.model.actuators import with_first_order_lag
+from quartercar.model.parameter_files import get_parameter_set
+from quartercar.road.roughness import RoadRoughness
+from quartercar.specs.controllers import LqrSpec, MpcSpec, SemiActiveSpec
+from quartercar.specs.run import ActuatorSpec, RoadSpec, RunSpec
 
 CASES = {
     "passive": {"model": {"name": "lfm"}},
@@ -172,11 +173,11 @@ def test_public_functions_taking_a_system_accept_a_model_or_name_what_they_expec
 def test_built_in_parameter_sets_are_package_data_read_by_the_user_loader(tmp_path):
     from importlib.resources import files
 
-    from quartercar.parameters import load_parameters
+    from quartercar.model.parameter_files import load_parameters
 
     for name in ("c-class", "test-vehicle-front"):
         path = tmp_path / f"{name}.toml"
-        path.write_text((files("quartercar") / "data" / f"{name}.toml").read_text())
+        path.write_text((files("quartercar") / "data" / "parameters" / f"{name}.toml").read_text())
         assert load_parameters(path) == get_parameter_set(name)
 
 

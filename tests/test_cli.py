@@ -11,8 +11,8 @@ from quartercar import build_model, closed_loop
 from quartercar.analysis import analytic_band_statistics, modal_analysis
 from quartercar.cli import main
 from quartercar.control import design_lqr
-from quartercar.road import RoadRoughness
-from quartercar.specs import LqrSpec
+from quartercar.road.roughness import RoadRoughness
+from quartercar.specs.controllers import LqrSpec
 
 
 def run(capsys, *argv):
@@ -66,7 +66,7 @@ def test_bands_json_shape_and_values(capsys):
     assert set(data["bands"]) == {"0-20", "20-50", "50-500"}
     assert set(data["bands"]["0-20"]) == {"body_acc", "susp_defl", "tire_load"}
     assert set(data["bands"]["50-500"]) == {"body_acc"}
-    from quartercar.actuators import with_first_order_lag
+    from quartercar.model.actuators import with_first_order_lag
 
     model = build_model("hfm-rb")
     stats = analytic_band_statistics(
@@ -313,7 +313,7 @@ def test_lqg_sensors_from_the_command_line(capsys):
     argv += ["--format", "json"]
     code, out, err = run(capsys, *argv)
     assert code == 0, err
-    from quartercar.specs import LqgSpec
+    from quartercar.specs.controllers import LqgSpec
 
     expected = qc_case("hfm-rb", controller=LqgSpec(sensors=("body_acc", "wheel_acc"))).bands()
     assert json.loads(out)["bands"]["50-500"]["body_acc"] == pytest.approx(expected.value("50-500", "body_acc"))

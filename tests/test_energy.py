@@ -3,11 +3,14 @@ energy the dampers dissipate plus the change of the stored energy, to a residual
 step as the trapezoidal rule's order says (h^2)."""
 
 from quartercar.control import PassiveController
-from quartercar.models import network_for
-from quartercar.network import ROAD
-from quartercar.parameters import get_parameter_set
-from quartercar.road import RoadInput, RoadRoughness, white_velocity_road
-from quartercar.simulation import LoopSettings, simulate_loop
+from quartercar.engine.loop import simulate_loop
+from quartercar.model.models import network_for
+from quartercar.model.network import ROAD
+from quartercar.model.parameter_files import get_parameter_set
+from quartercar.road.record import RoadInput
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import white_velocity_road
+from quartercar.specs.run import LoopSettings
 
 
 def _residual(net, model, outputs, w, h) -> float:

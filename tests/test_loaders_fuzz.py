@@ -14,10 +14,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from quartercar import Case, InputError, ParameterWarning, load_parameters
-from quartercar.measurements import load_measurement
-from quartercar.parameters import SYMBOLS
-from quartercar.road import load_profile_csv
-from quartercar.specs import ActuatorSpec, LoopSettings, LqrSpec, MpcSpec, RoadSpec, RunSpec, SemiActiveSpec
+from quartercar.metrics.measurements import load_measurement
+from quartercar.model.parameters import SYMBOLS
+from quartercar.road.profiles import load_profile_csv
+from quartercar.specs.controllers import LqrSpec, MpcSpec, SemiActiveSpec
+from quartercar.specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 from quartercar.studies.sweep import load_sweep
 
 FUZZ = settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])

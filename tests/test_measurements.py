@@ -5,7 +5,7 @@ import pytest
 import scipy.io
 
 from quartercar import InputError, ParameterWarning
-from quartercar.measurements import G, load_measurement, psd_with_confidence, resample
+from quartercar.metrics.measurements import G, load_measurement, psd_with_confidence, resample
 
 COLUMNS = {"wheel": "w", "body": "b"}
 
@@ -91,7 +91,7 @@ def test_mat_files(tmp_path):
 
 
 def test_resampling_keeps_a_sine(rng):
-    from quartercar.measurements import Measurement
+    from quartercar.metrics.measurements import Measurement
 
     fs = 1000.0
     t = np.arange(20_000) / fs

@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from quartercar import InputError
-from quartercar.metrics import compare_variants
+from quartercar.metrics.statistics import compare_variants
 
 
 def test_published_definitions():
@@ -35,7 +35,7 @@ def test_errors():
 
 
 def _result(signals, fs=1000.0, transient=1.0):
-    from quartercar.simulation import SimulationResult
+    from quartercar.engine.result import SimulationResult
 
     return SimulationResult(signals, fs, np.zeros(1), 100.0, transient, {"case": "synthetic"})
 
@@ -51,7 +51,7 @@ def test_effort_figures_closed_form():
         "susp_defl": 0 * t,
         "tire_load": 0 * t,
     }
-    from quartercar.metrics import time_domain_statistics
+    from quartercar.metrics.statistics import time_domain_statistics
 
     stats = time_domain_statistics(_result(signals))
     assert stats.force_rms == pytest.approx(F / np.sqrt(2), rel=1e-9)
@@ -60,14 +60,14 @@ def test_effort_figures_closed_form():
     assert stats.bands["20-50"]["body_acc"] == pytest.approx(1 / np.sqrt(2), rel=1e-3)
     assert stats.bands["50-500"]["body_acc"] < 1e-3
     # W_k of a 30 Hz sine: |W_k(30 Hz)| / sqrt 2
-    from quartercar.spectra import wk_weighting
+    from quartercar.metrics.spectra import wk_weighting
 
     assert stats.extra["body_acc_wk_rms"] == pytest.approx(wk_weighting([30.0])[0] / np.sqrt(2), rel=2e-3)
     assert set(stats.to_dict()) >= {"bands", "force_rms", "J_u", "force_peak", "settings"}
 
 
 def test_time_domain_errors():
-    from quartercar.metrics import time_domain_statistics
+    from quartercar.metrics.statistics import time_domain_statistics
 
     t = np.zeros(5000)
     with pytest.raises(InputError, match="did not record"):

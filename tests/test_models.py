@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from quartercar import build_model, get_parameter_set
 from quartercar.analysis import frequency_response
-from quartercar.models import top_mount_dynamic_stiffness
+from quartercar.model.models import top_mount_dynamic_stiffness
 
 FREQ = np.array([0.3, 1.2, 5.0, 12.7, 30.0, 94.6, 200.0, 500.0])
 

@@ -6,8 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from quartercar import InputError, ParameterWarning, build_model
-from quartercar.models import network_for
-from quartercar.network import ROAD, Actuator, Network, Node, damper, kelvin_voigt, spring
+from quartercar.model.models import network_for
+from quartercar.model.network import ROAD, Actuator, Network, Node, damper, kelvin_voigt, spring
 
 
 @settings(max_examples=40, deadline=None)

@@ -17,7 +17,8 @@ from quartercar import (
     load_parameters,
     save_parameters,
 )
-from quartercar.parameters import SYMBOLS, resolve_parameters
+from quartercar.model.parameter_files import resolve_parameters
+from quartercar.model.parameters import SYMBOLS
 
 
 def test_c_class_matches_published_table(c_class):

@@ -83,7 +83,7 @@ def reproduction_numbers(tmp_path):
 
 def sensitivity_numbers(tmp_path=None):
     from quartercar import Case
-    from quartercar.specs import LqrSpec
+    from quartercar.specs.controllers import LqrSpec
     from quartercar.studies.sensitivity import local_sensitivity, sobol_sensitivity
 
     return {

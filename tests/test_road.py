@@ -4,16 +4,11 @@ import numpy as np
 import pytest
 
 from quartercar import InputError
-from quartercar.road import (
-    RoadRoughness,
-    event_road,
-    harmonic_road,
-    load_profile_csv,
-    profile_road,
-    synthesize_road,
-    white_velocity_road,
-)
-from quartercar.spectra import welch_psd
+from quartercar.metrics.spectra import welch_psd
+from quartercar.road.events import event_road
+from quartercar.road.profiles import load_profile_csv, profile_road
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import harmonic_road, synthesize_road, white_velocity_road
 
 H = 1e-4
 
@@ -144,7 +139,7 @@ def test_synthesis_errors():
 def test_the_compiled_ar1_velocity_is_lfilter_differenced_bit_for_bit():
     from scipy.signal import lfilter
 
-    from quartercar.road import _ar1_velocity
+    from quartercar.road.synthesis import _ar1_velocity
 
     x = np.random.default_rng(3).standard_normal(10_000)
     expected = np.diff(lfilter([0.0123], [1.0, -0.99986], x)) / 1e-4

@@ -7,14 +7,18 @@ import scipy.integrate
 import scipy.linalg
 
 from quartercar import InputError, build_model, closed_loop
-from quartercar.actuators import with_first_order_lag
 from quartercar.analysis import analytic_band_statistics
 from quartercar.analysis.bands import with_road_shape
 from quartercar.control import PassiveController, StateFeedbackController, design_lqr
-from quartercar.parameters import get_parameter_set
-from quartercar.road import RoadInput, RoadRoughness, white_velocity_road
-from quartercar.simulation import ActuatorLimits, LiftedPlant, LoopSettings, discretize, simulate_loop
-from quartercar.specs import RunSpec
+from quartercar.engine.lifted import LiftedPlant, discretize
+from quartercar.engine.limits import ActuatorLimits
+from quartercar.engine.loop import simulate_loop
+from quartercar.model.actuators import with_first_order_lag
+from quartercar.model.parameter_files import get_parameter_set
+from quartercar.road.record import RoadInput
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import white_velocity_road
+from quartercar.specs.run import LoopSettings, RunSpec
 
 ALL_OUTPUTS = ["body_acc", "susp_defl", "tire_load", "force", "ring_acc", "hub_vel"]
 

@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from quartercar import InputError
-from quartercar.spectra import band_power, band_rms_filtered, find_peaks, welch_psd, wk_weighting
+from quartercar.metrics.spectra import band_power, band_rms_filtered, find_peaks, welch_psd, wk_weighting
 
 FS = 1000.0
 
@@ -97,7 +97,7 @@ def test_coherence_is_one_for_a_linear_path_and_low_for_independent_signals():
     stated bias floor 1/n_d."""
     from scipy.signal import lfilter
 
-    from quartercar.spectra import band_coherence
+    from quartercar.metrics.spectra import band_coherence
 
     x = np.random.default_rng(4).standard_normal(200_000)
     y = lfilter([0.2, 0.3], [1.0, -0.5], x)
@@ -113,7 +113,7 @@ def test_coherence_is_one_for_a_linear_path_and_low_for_independent_signals():
 def test_band_coherence_is_scipys_welch_coherence():
     from scipy.signal import coherence
 
-    from quartercar.spectra import band_coherence, segment_samples
+    from quartercar.metrics.spectra import band_coherence, segment_samples
 
     rng = np.random.default_rng(6)
     x = rng.standard_normal(50_001)
@@ -129,7 +129,8 @@ def test_band_coherence_is_scipys_welch_coherence():
 def test_the_sampled_loop_lowers_the_wheel_to_body_coherence():
     """Passive: an LTI path from the road, coherence ~1; LQR at 100 Hz with held commands: lower above 50 Hz."""
     from quartercar import Case
-    from quartercar.specs import LoopSettings, LqrSpec, RunSpec
+    from quartercar.specs.controllers import LqrSpec
+    from quartercar.specs.run import LoopSettings, RunSpec
 
     passive = Case("hfm-rb", run=RunSpec(20.0)).bands("time").extra
     held = Case("hfm-rb", controller=LqrSpec(), loop=LoopSettings(100.0), run=RunSpec(20.0)).bands("time").extra

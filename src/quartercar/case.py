@@ -38,22 +38,12 @@ from typing import Any
 
 from .control.registry import ControllerKind, get_kind
 from .errors import InputError, ParameterWarning, unknown_name_error
-from .outputs import DAMPER_LOOP_SIGNALS, DAMPER_OUTPUTS, DEFAULT_OUTPUTS
-from .parameters import ParameterSet, resolve_parameters
-from .specs import (
-    MODEL_NAMES,
-    ActuatorSpec,
-    ControllerSpec,
-    LoopSettings,
-    LqrSpec,
-    MpcSpec,
-    PythonSpec,
-    RoadSpec,
-    RunSpec,
-    SemiActiveSpec,
-    Spec,
-    model_name,
-)
+from .model.outputs import DAMPER_LOOP_SIGNALS, DAMPER_OUTPUTS, DEFAULT_OUTPUTS
+from .model.parameter_files import resolve_parameters
+from .model.parameters import ParameterSet
+from .specs.base import MODEL_NAMES, Spec, model_name
+from .specs.controllers import ControllerSpec, LqrSpec, MpcSpec, PythonSpec, SemiActiveSpec
+from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 
 __all__ = ["Case", "MODEL_NAMES", "TABLES", "DEFAULT_OUTPUTS", "DAMPER_OUTPUTS"]
 
@@ -134,7 +124,7 @@ class Case:
         ``"lfm"``, ``"hfm-rt"``, ``"hfm-rb"`` or ``"hfm-rb-dual-path"`` (case-insensitive).
     parameters : ParameterSet or str or Path or dict
         Resolved once, at construction: a built-in name, a TOML path (relative to ``base_dir``), a
-        table, or a :class:`~quartercar.parameters.ParameterSet`.
+        table, or a :class:`~quartercar.model.parameters.ParameterSet`.
     road, actuator, controller, loop, run : specs
         See :mod:`quartercar.specs`; defaults: ISO 8608 class C at 20 m/s, ideal actuator, passive,
         1 kHz without delay at a 0.1 ms plant step, 100 s with 2 s start-up and seed 1.
@@ -208,7 +198,7 @@ class Case:
 
     def _check_damper_range(self, where: str) -> None:
         """Warn when the controlled damper cannot reach the passive setting of the damper it replaces."""
-        from .models import DAMPERS
+        from .model.models import DAMPERS
 
         key = DAMPERS[self.model][1]
         passive, spec = getattr(self.parameters, key), self.controller
@@ -314,7 +304,7 @@ class Case:
         kind shares with the old one are kept), ``"model.name"``, ``"model.parameters"`` (a set) or
         ``"model.parameters.bushing_stiffness"`` (one value; the provenance records it; with
         ``keep_identities`` the dependent values are re-derived, see
-        :meth:`~quartercar.parameters.ParameterSet.replace`).
+        :meth:`~quartercar.model.parameters.ParameterSet.replace`).
 
         Raises
         ------
@@ -387,7 +377,7 @@ class Case:
 
     @property
     def roughness(self):
-        """The :class:`~quartercar.road.RoadRoughness` of a random road, or None (events, profiles)."""
+        """The :class:`~quartercar.road.roughness.RoadRoughness` of a random road, or None (events, profiles)."""
         return self._cached("roughness", self.road.roughness)
 
     @property
@@ -407,8 +397,8 @@ class Case:
         )
 
     def build_model(self):
-        """The :class:`~quartercar.statespace.Model` (no actuator dynamics); its modes are checked once."""
-        from .models import build_model
+        """The :class:`~quartercar.model.statespace.Model` (no actuator dynamics); its modes are checked once."""
+        from .model.models import build_model
 
         def build():
             model = build_model(self.model, self.parameters)
@@ -419,7 +409,7 @@ class Case:
 
     def plant(self):
         """The simulated plant: the model with its actuator (and the sensors' anti-alias filters, when asked)."""
-        from .actuators import with_actuator
+        from .model.actuators import with_actuator
 
         def build():
             plant = with_actuator(self.build_model(), self.actuator.kind, self.actuator.bandwidth_rad_s)
@@ -459,13 +449,14 @@ class Case:
         return self._cached("lqr", design)
 
     def feedback(self):
-        """The LTI law as :class:`~quartercar.statespace.StateFeedback` (None: no force)."""
+        """The LTI law as :class:`~quartercar.model.statespace.StateFeedback` (None: no force)."""
         self._require_lti("a state-feedback law")
         return self._cached("feedback", lambda: self.kind.feedback(self.controller, self))  # type: ignore[misc]
 
     def system(self):
-        """The continuous loop from road velocity to every output (:class:`~quartercar.statespace.LinearSystem`)."""
-        from .statespace import closed_loop
+        """The continuous loop from road velocity to every output (a
+        :class:`~quartercar.model.statespace.LinearSystem`)."""
+        from .model.statespace import closed_loop
 
         return self._cached("system", lambda: closed_loop(self.plant(), self.feedback()))
 
@@ -493,11 +484,11 @@ class Case:
         return self.plant(), controller
 
     def damper_setup(self, coefficients):
-        """The semi-active damper as built (:class:`~quartercar.nonlinear.DamperSetup`): tables, valve, stops."""
+        """The semi-active damper as built (:class:`~quartercar.engine.damper.DamperSetup`): tables, valve, stops."""
         from pathlib import Path
 
         from .control.damper import DamperTables, EndStops, load_damper_tables
-        from .nonlinear import DamperSetup
+        from .engine.damper import DamperSetup
 
         spec = self.controller
         table = spec.force_table
@@ -537,8 +528,10 @@ class Case:
         return int(round(self.run.duration_s / self.loop.plant_step_s))
 
     def road_input(self):
-        """The road velocity record (:class:`~quartercar.road.RoadInput`; seeded: the same every call)."""
-        from .road import event_road, load_profile_csv, synthesize_road
+        """The road velocity record (:class:`~quartercar.road.record.RoadInput`; seeded: the same every call)."""
+        from .road.events import event_road
+        from .road.profiles import load_profile_csv
+        from .road.synthesis import synthesize_road
 
         r, h, n, seed = self.road, self.loop.plant_step_s, self.n_steps, self.run.seed
         if r.is_random:
@@ -583,7 +576,7 @@ class Case:
         return frequency_response(self.system(), frequencies_hz, outputs=output, name=self.label)
 
     def bands(self, method: str = "analytic"):
-        """Band RMS values, force RMS and W_k comfort (:class:`~quartercar.evaluation.BandStatistics`).
+        """Band RMS values, force RMS and W_k comfort (:class:`~quartercar.metrics.bands.BandStatistics`).
 
         ``"analytic"``: exact integrals of the continuous loop on the random road (LTI kinds; for the LQG
         its continuous counterpart with the sensor noise as further inputs, ``docs/model.md``);
@@ -607,7 +600,7 @@ class Case:
         Exact, without simulation: ``G_w |s / (s + w_0)|^2 |H(j 2 pi f)|^2`` of the continuous loop (the road's
         high-pass ``w_0 = 2 pi n_min v`` included), for LTI kinds; for the LQG its continuous counterpart with the
         sensor noise as further inputs (``docs/model.md``). The sampled loop's own spectrum (with its folded lines)
-        comes from :meth:`simulate` and :meth:`~quartercar.simulation.SimulationResult.psd`.
+        comes from :meth:`simulate` and :meth:`~quartercar.engine.result.SimulationResult.psd`.
 
         Parameters
         ----------
@@ -663,23 +656,23 @@ class Case:
         return run_sensitivity(self, method, **options)
 
     def simulate(self, progress: bool | None = False, prepared: tuple | None = None):
-        """Run the sampled-data loop (:class:`~quartercar.simulation.SimulationResult`).
+        """Run the sampled-data loop (:class:`~quartercar.engine.result.SimulationResult`).
 
         ``prepared``: a ``(plant, controller)`` pair from :meth:`prepare` to reuse, or to read the
         controller's own records afterwards (e.g. the MPC's solve statistics).
         """
-        from .simulation import simulate_loop, simulate_switched_loop
+        from .engine.loop import simulate_loop, simulate_switched_loop
 
         plant, controller = prepared or self.prepare()
         outputs, transient, settings = list(self.outputs), float(self.run.transient_s), self.to_dict()
         road = self.road_input()
         if getattr(self.controller, "as_built", False):  # valve, tables, stops: the damper loop as built
-            from .nonlinear import simulate_damper_loop
+            from .engine.damper import simulate_damper_loop
 
             if self.kind.semi_active:
                 plants, coefficients, law = plant, controller.coefficients, controller.law
             else:  # a passive damper as built: one level, the model's own coefficient
-                from .models import DAMPERS
+                from .model.models import DAMPERS
 
                 plants, coefficients, law = [plant], [getattr(self.parameters, DAMPERS[self.model][1])], None
             setup = self.damper_setup(coefficients)

@@ -18,7 +18,8 @@ from pathlib import Path
 
 from . import flags
 from .errors import InputError, ParameterWarning
-from .specs import ActuatorSpec, LoopSettings, LqrSpec, RoadSpec, RunSpec
+from .specs.controllers import LqrSpec
+from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 
 __all__ = ["main", "build_parser"]
 
@@ -196,8 +197,8 @@ def _cmd_control_rate(args) -> None:
 
 def _cmd_sweep(args) -> None:
     from .errors import unknown_name_error
-    from .evaluation import METRIC_NAMES
     from .execution import dask_executor, executor_for
+    from .metrics.bands import METRIC_NAMES
     from .report.sweep import save_sweep_plots
     from .studies.sweep import load_sweep, run_sweep
 
@@ -221,7 +222,7 @@ def _cmd_sweep(args) -> None:
 
 
 def _cmd_validate(args) -> None:
-    from .measurements import load_measurement
+    from .metrics.measurements import load_measurement
     from .report.validation import write_validation
     from .studies.validation import ValidationSettings, validate
 

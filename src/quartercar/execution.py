@@ -42,7 +42,7 @@ def single_threaded_worker() -> None:
         os.environ[name] = "1"
     from threadpoolctl import threadpool_limits
 
-    from . import spectra
+    from .metrics import spectra
 
     threadpool_limits(1)
     spectra.FFT_WORKERS = 1

@@ -1,6 +1,6 @@
 """Command-line flags from the spec dataclasses and the controller registry.
 
-Each spec field that declares a ``flag`` (:func:`quartercar.specs.option`) becomes an argparse
+Each spec field that declares a ``flag`` (:func:`quartercar.specs.base.option`) becomes an argparse
 option whose default, unit and help come from the field; each registered controller kind's
 flagged options become options of ``--controller`` commands. Every value is checked by argparse
 (``type=``) or by the spec, before any work starts. Imports no numpy.
@@ -16,9 +16,10 @@ from typing import Any
 
 from .control.registry import _REGISTRY, get_kind, kind_names
 from .errors import InputError, ParameterWarning
-from .outputs import describe as describe_outputs
-from .parameters import resolve_parameters
-from .specs import ActuatorSpec, LoopSettings, RoadSpec, RunSpec, Spec, model_name
+from .model.outputs import describe as describe_outputs
+from .model.parameter_files import resolve_parameters
+from .specs.base import Spec, model_name
+from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 from .studies.settings import ControlRateSettings, StudySettings, ValidationSettings
 from .units import has_units, parse_quantity
 
@@ -330,7 +331,7 @@ def output_format(p, choices=("table", "json", "csv")) -> None:
 
 
 def weights(p) -> None:
-    from .specs import LqrSpec
+    from .specs.controllers import LqrSpec
 
     p.add_argument(
         "--weights",
@@ -354,7 +355,7 @@ def workers(p) -> None:
 
 def rate_study(p) -> None:
     """The flags of the control-rate study (``control-rate`` and ``study``)."""
-    from .specs import RunSpec
+    from .specs.run import RunSpec
 
     s = ControlRateSettings
     p.add_argument(
@@ -796,7 +797,7 @@ COMMANDS: dict[str, tuple] = {
 # -- the studies' settings from the flags --------------------------------------------------------------
 def rate_settings(args, quick: bool = False):
     """The control-rate study's settings from the flags of ``control-rate`` or ``study``."""
-    from .specs import LqrWeights
+    from .specs.controllers import LqrWeights
 
     actuators = (args.actuator,) if getattr(args, "actuator", "both") != "both" else ("ideal", "first-order")
     return ControlRateSettings(
@@ -814,7 +815,7 @@ def rate_settings(args, quick: bool = False):
 
 def study_settings(args) -> tuple:
     """The published study's settings and its control-rate settings (None with ``--analytic-only``)."""
-    from .specs import LqrWeights
+    from .specs.controllers import LqrWeights
 
     spec_from(args, LoopSettings)  # checked before any work
     settings = StudySettings(

@@ -6,13 +6,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from quartercar import InputError, build_model, closed_loop
-from quartercar.actuators import with_first_order_lag
 from quartercar.analysis import BANDS, analytic_band_statistics, band_integral
 from quartercar.analysis.bands import total_variance
 from quartercar.control import design_lqr
-from quartercar.network import ROAD, Network, Node, kelvin_voigt
-from quartercar.road import ISO8608_CLASSES, RoadRoughness, class_limits
-from quartercar.statespace import LinearSystem
+from quartercar.model.actuators import with_first_order_lag
+from quartercar.model.network import ROAD, Network, Node, kelvin_voigt
+from quartercar.model.statespace import LinearSystem
+from quartercar.road.roughness import ISO8608_CLASSES, RoadRoughness, class_limits
 
 OUTPUTS = ["body_acc", "susp_defl", "tire_load", "hub_acc", "body_vel"]
 

@@ -6,7 +6,7 @@ import pytest
 from quartercar import InputError, build_model, closed_loop
 from quartercar.analysis import frequency_response, log_frequency_grid
 from quartercar.control import design_lqr
-from quartercar.network import ROAD, Network, Node, kelvin_voigt
+from quartercar.model.network import ROAD, Network, Node, kelvin_voigt
 
 
 def test_one_dof_transmissibility_closed_form():

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from quartercar import build_model, closed_loop
-from quartercar.actuators import with_first_order_lag
 from quartercar.analysis import modal_analysis, modal_deviation
 from quartercar.control import design_lqr
-from quartercar.network import ROAD, Network, Node, kelvin_voigt, spring
+from quartercar.model.actuators import with_first_order_lag
+from quartercar.model.network import ROAD, Network, Node, kelvin_voigt, spring
 
 
 def test_one_dof_mode_is_closed_form():

@@ -8,16 +8,18 @@ import scipy.linalg
 import scipy.signal
 
 from quartercar import Case, InputError, build_model
-from quartercar.actuators import with_first_order_lag
 from quartercar.control import StateFeedbackController
 from quartercar.control.bandweight import band_weighted_objective, weighting_filter
 from quartercar.control.lqg import LqgController, road_process_noise
 from quartercar.control.lqr import design_discrete_lqr, discrete_lqr_gain, discretize_cost, unified_objective
+from quartercar.engine.loop import simulate_loop
 from quartercar.errors import ParameterWarning
-from quartercar.road import RoadInput, RoadRoughness
-from quartercar.simulation import LoopSettings, simulate_loop
-from quartercar.specs import DEFAULT_WEIGHTS, ActuatorSpec, LqgSpec, RunSpec
-from quartercar.specs import LoopSettings as Loop
+from quartercar.model.actuators import with_first_order_lag
+from quartercar.road.record import RoadInput
+from quartercar.road.roughness import RoadRoughness
+from quartercar.specs.controllers import DEFAULT_WEIGHTS, LqgSpec
+from quartercar.specs.run import ActuatorSpec, LoopSettings, RunSpec
+from quartercar.specs.run import LoopSettings as Loop
 
 ROAD_PSD = RoadRoughness.from_class("C", 20.0).velocity_psd
 PLANT = with_first_order_lag(build_model("hfm-rb"))

@@ -7,9 +7,10 @@ import pytest
 
 from quartercar import Case, InputError
 from quartercar.control.damper import DamperTables, EndStops, load_damper_tables
-from quartercar.nonlinear import DamperSetup, simulate_damper_loop
-from quartercar.road import RoadInput
-from quartercar.specs import RunSpec, SemiActiveSpec
+from quartercar.engine.damper import DamperSetup, simulate_damper_loop
+from quartercar.road.record import RoadInput
+from quartercar.specs.controllers import SemiActiveSpec
+from quartercar.specs.run import RunSpec
 
 V = np.array([-1.0, -0.3, -0.05, 0.0, 0.05, 0.3, 1.0])
 
@@ -205,8 +206,9 @@ def test_the_damper_loop_converges_to_an_ode_solver():
     the plant step (halving the step halves it) and small."""
     import scipy.integrate
 
-    from quartercar.road import RoadRoughness, white_velocity_road
-    from quartercar.specs import LoopSettings
+    from quartercar.road.roughness import RoadRoughness
+    from quartercar.road.synthesis import white_velocity_road
+    from quartercar.specs.run import LoopSettings
 
     tables = DamperTables(V, np.array([asymmetric(2000.0)]), "test")
     stops = EndStops(0.004, 0.004, 2e5, 2e5)

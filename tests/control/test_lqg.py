@@ -8,17 +8,14 @@ import scipy.integrate
 import scipy.optimize
 
 from quartercar import Case, InputError, build_model
-from quartercar.actuators import with_first_order_lag
-from quartercar.control.lqg import (
-    LqgController,
-    check_observable,
-    kalman_gain,
-    road_process_noise,
-    sensor_rows,
-)
-from quartercar.road import RoadRoughness, white_velocity_road
-from quartercar.simulation import ActuatorLimits, LoopSettings, simulate_loop
-from quartercar.specs import DEFAULT_WEIGHTS, LqgSpec, RunSpec
+from quartercar.control.lqg import LqgController, check_observable, kalman_gain, road_process_noise, sensor_rows
+from quartercar.engine.limits import ActuatorLimits
+from quartercar.engine.loop import simulate_loop
+from quartercar.model.actuators import with_first_order_lag
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import white_velocity_road
+from quartercar.specs.controllers import DEFAULT_WEIGHTS, LqgSpec
+from quartercar.specs.run import LoopSettings, RunSpec
 
 ROAD_PSD = RoadRoughness.from_class("C", 20.0).velocity_psd
 SENSORS = ("body_acc", "wheel_acc", "susp_defl")
@@ -280,7 +277,7 @@ def test_anti_alias_filters_are_butterworth_sections_between_sensor_and_sampler(
 
 def test_anti_alias_settings_and_errors():
     from quartercar.errors import ParameterWarning
-    from quartercar.specs import LoopSettings as Loop
+    from quartercar.specs.run import LoopSettings as Loop
 
     case = Case("hfm-rb", controller=LqgSpec(anti_alias_hz=200.0), run=RunSpec(4.0))
     assert case.plant().n_states == build_model("hfm-rb").n_states + 2 * len(SENSORS)

@@ -11,8 +11,9 @@ from quartercar import Case, InputError, build_model
 from quartercar.analysis.bands import total_variance
 from quartercar.control.lqg import DEFAULT_NOISE_RMS, continuous_lqg, kalman_bucy_gain, sensor_rows
 from quartercar.control.lqr import lqr_gain, unified_objective
-from quartercar.road import RoadRoughness
-from quartercar.specs import DEFAULT_WEIGHTS, LqgSpec, LqrSpec, RunSpec
+from quartercar.road.roughness import RoadRoughness
+from quartercar.specs.controllers import DEFAULT_WEIGHTS, LqgSpec, LqrSpec
+from quartercar.specs.run import RunSpec
 
 ROAD_PSD = RoadRoughness.from_class("C", 20.0).velocity_psd
 T = 1e-3

@@ -7,8 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from quartercar import InputError, build_model, closed_loop
-from quartercar.actuators import with_first_order_lag
 from quartercar.control import DEFAULT_WEIGHTS, LqrWeights, design_lqr, lqr_gain, unified_objective
+from quartercar.model.actuators import with_first_order_lag
 
 
 @settings(max_examples=60, deadline=None)

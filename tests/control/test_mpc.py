@@ -7,11 +7,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from quartercar import InputError, StateFeedback, build_model
-from quartercar.actuators import with_first_order_lag
 from quartercar.control import StateFeedbackController
 from quartercar.control.mpc import MpcController
-from quartercar.road import RoadRoughness, white_velocity_road
-from quartercar.simulation import LoopSettings, simulate_loop
+from quartercar.engine.loop import simulate_loop
+from quartercar.model.actuators import with_first_order_lag
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import white_velocity_road
+from quartercar.specs.run import LoopSettings
 
 PLANT = with_first_order_lag(build_model("hfm-rb"))
 ROAD = white_velocity_road(RoadRoughness.from_class("C", 20.0), 30_000, 1e-4, seed=5)

@@ -21,7 +21,7 @@ import numpy as np
 
 from quartercar.control import ControllerKind
 from quartercar.specs import ControllerSpec, option
-from quartercar.statespace import StateFeedback
+from quartercar.model.statespace import StateFeedback
 
 
 @dataclass(frozen=True)

@@ -6,8 +6,10 @@ import pytest
 from quartercar import InputError, build_model, get_parameter_set
 from quartercar.control import PassiveController
 from quartercar.control.semiactive import SemiActiveDamperController
-from quartercar.road import RoadRoughness, white_velocity_road
-from quartercar.simulation import LoopSettings, simulate_loop, simulate_switched_loop
+from quartercar.engine.loop import simulate_loop, simulate_switched_loop
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import white_velocity_road
+from quartercar.specs.run import LoopSettings
 
 P = get_parameter_set("c-class")
 ROAD = white_velocity_road(RoadRoughness.from_class("C", 20.0), 60_000, 1e-4, seed=8)

@@ -9,8 +9,10 @@ import pytest
 
 from quartercar import InputError, build_model, load_scenario, simulate
 from quartercar.control.user import load_user_controller
-from quartercar.road import RoadRoughness, white_velocity_road
-from quartercar.simulation import LoopSettings, simulate_loop
+from quartercar.engine.loop import simulate_loop
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import white_velocity_road
+from quartercar.specs.run import LoopSettings
 
 EXAMPLES = Path(__file__).parents[2] / "examples"
 

@@ -10,7 +10,7 @@ from quartercar.analysis import analytic_band_statistics
 from quartercar.cli import main
 from quartercar.control import design_lqr
 from quartercar.report import write_study
-from quartercar.road import RoadRoughness
+from quartercar.road.roughness import RoadRoughness
 from quartercar.studies import run_published_study
 from quartercar.studies.published import StudySettings
 

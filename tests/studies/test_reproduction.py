@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from quartercar import Case
-from quartercar.specs import ActuatorSpec, LqrSpec, RunSpec
+from quartercar.specs.controllers import LqrSpec
+from quartercar.specs.run import ActuatorSpec, RunSpec
 from quartercar.studies.reproduction import CLAIMS, Choices, analytic_evidence, measure, reproduce, verdict
 
 CLAIM = {c.id: c for c in CLAIMS}

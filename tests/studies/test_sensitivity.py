@@ -7,9 +7,9 @@ import pytest
 
 from quartercar import Case, InputError
 from quartercar.analysis import total_variance
-from quartercar.network import ROAD, Network, Node, kelvin_voigt
-from quartercar.specs import LqrSpec
-from quartercar.statespace import LinearSystem
+from quartercar.model.network import ROAD, Network, Node, kelvin_voigt
+from quartercar.model.statespace import LinearSystem
+from quartercar.specs.controllers import LqrSpec
 from quartercar.studies.sensitivity import (
     elasticity,
     load_distributions,
@@ -176,7 +176,8 @@ def test_the_sampled_loop_sensitivity_uses_common_random_numbers_and_resumes(tmp
     """Semi-active: the damper's own parameter is excluded; with the same road on both sides a 5 % step gives
     the hub mass's elasticity of the 50-500 Hz body acceleration with the sign and size of the exact passive
     one; a second call with resume runs nothing and gives the same numbers."""
-    from quartercar.specs import RunSpec, SemiActiveSpec
+    from quartercar.specs.controllers import SemiActiveSpec
+    from quartercar.specs.run import RunSpec
     from quartercar.studies.sensitivity import run_sensitivity
 
     case = Case("hfm-rb", controller=SemiActiveSpec(), run=RunSpec(10.0, 2.0, 3))

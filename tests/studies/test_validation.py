@@ -8,9 +8,11 @@ import pytest
 from quartercar import build_model, get_parameter_set
 from quartercar.cli import main
 from quartercar.control import PassiveController
-from quartercar.measurements import Measurement, load_measurement
-from quartercar.road import RoadRoughness, white_velocity_road
-from quartercar.simulation import LoopSettings, simulate_loop
+from quartercar.engine.loop import simulate_loop
+from quartercar.metrics.measurements import Measurement, load_measurement
+from quartercar.road.roughness import RoadRoughness
+from quartercar.road.synthesis import white_velocity_road
+from quartercar.specs.run import LoopSettings
 from quartercar.studies.validation import ValidationSettings, validate
 
 DATA = Path(__file__).parents[2] / "examples" / "data" / "synthetic_measurement.csv"

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from .._lazy import lazy_attributes
-from ..evaluation import BAND_INDICATORS, BANDS, BandStatistics
+from ..metrics.bands import BAND_INDICATORS, BANDS, BandStatistics
 
 _LAZY = {
     "analytic_band_statistics": "bands",

@@ -24,9 +24,9 @@ import numpy as np
 import scipy.linalg
 
 from ..errors import InputError
-from ..evaluation import BAND_INDICATORS, BANDS, BandStatistics
-from ..road import RoadRoughness
-from ..statespace import LinearSystem, Model, as_linear_system
+from ..metrics.bands import BAND_INDICATORS, BANDS, BandStatistics
+from ..model.statespace import LinearSystem, Model, as_linear_system
+from ..road.roughness import RoadRoughness
 
 __all__ = [
     "band_integral",
@@ -146,7 +146,7 @@ def analytic_band_statistics(
         Open or closed loop with outputs including those in ``indicators`` and ``force``.
     road : RoadRoughness
         Level and speed; with ``n_min > 0`` the road velocity is high-passed at ``n_min v``
-        exactly as :func:`quartercar.road.white_velocity_road` synthesises it.
+        exactly as :func:`quartercar.road.synthesis.white_velocity_road` synthesises it.
     indicators : dict, optional
         Band name -> outputs; default :data:`BAND_INDICATORS`.
     bands : dict, optional
@@ -216,7 +216,7 @@ def wk_weighted(system: LinearSystem | Model) -> LinearSystem:
     Its total variance is the exact ``W_k``-weighted RMS^2 of the output.
     """
     system = as_linear_system(system, "wk_weighted: system")
-    from ..spectra import wk_state_space
+    from ..metrics.spectra import wk_state_space
 
     if len(system.output_names) != 1:
         raise InputError("wk_weighted needs a single-output system")

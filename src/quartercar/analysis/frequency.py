@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..statespace import LinearSystem, Model, as_linear_system
+from ..model.statespace import LinearSystem, Model, as_linear_system
 
 __all__ = ["FrequencyResponse", "frequency_response", "log_frequency_grid"]
 

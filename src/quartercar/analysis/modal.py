@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..statespace import LinearSystem, Model, as_linear_system
+from ..model.statespace import LinearSystem, Model, as_linear_system
 
 __all__ = ["Mode", "RealPole", "ModalResult", "modal_analysis", "modal_deviation"]
 

@@ -24,8 +24,8 @@ import warnings
 import numpy as np
 
 from ..errors import InputError, ParameterWarning, check_finite_number
-from ..specs import HF_BAND_HZ
-from ..statespace import Model
+from ..model.statespace import Model
+from ..specs.controllers import HF_BAND_HZ
 
 __all__ = ["HF_BAND_HZ", "weighting_filter", "band_weighted_objective", "check_weighting_band"]
 

@@ -3,7 +3,7 @@
 A controller is any object with
 
 ``reset(plant, control_period_s)``
-    called once before a run with the plant :class:`~quartercar.statespace.Model`
+    called once before a run with the plant :class:`~quartercar.model.statespace.Model`
     (its ``state_names`` tell what the measurement vector holds) and the control period [s];
 ``command(time_s, state) -> float``
     called at every control instant ``t_k`` with the sampled plant state ``x(t_k)``; returns
@@ -22,7 +22,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from ..statespace import Model, StateFeedback
+from ..model.statespace import Model, StateFeedback
 
 __all__ = ["Controller", "PassiveController", "StateFeedbackController"]
 

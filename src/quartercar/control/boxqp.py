@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .._kernels import advance, limited
+from ..engine.kernels import advance, limited
 
 __all__ = ["box_qp", "mpc_loop"]
 

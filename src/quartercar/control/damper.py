@@ -96,7 +96,7 @@ class DamperTables:
     def node_velocity(self, a: float, d: float, c: float, valve_state: float = 0.0) -> float:
         """The ``v`` [m/s] that solves ``v (1 - d c) + d F(v; s) = a`` exactly: the damper velocity of a plant
         with the coefficient ``c`` inside it whose damper velocity is ``a + d u`` under the residual force ``u``
-        (``quartercar.nonlinear``; the compiled loop has its own copy, ``_kernels._damper_velocity``)."""
+        (``quartercar.engine.damper``; the compiled loop has its own copy, ``_kernels._damper_velocity``)."""
         if d == 0.0:
             return float(a)
         grid = self.velocity_m_s

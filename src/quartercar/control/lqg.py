@@ -26,8 +26,8 @@ import numpy as np
 import scipy.linalg
 
 from ..errors import InputError, check_finite_number, unknown_name_error
-from ..specs import HF_BAND_HZ, SENSORS
-from ..statespace import Model
+from ..model.statespace import Model
+from ..specs.controllers import HF_BAND_HZ, SENSORS
 from .sensors import DEFAULT_NOISE_RMS, measured_rows, sensor_rows, with_anti_alias_filters
 
 __all__ = [
@@ -132,7 +132,7 @@ def continuous_lqg(plant: Model, gain: np.ndarray, sensors, velocity_psd: float,
         Per sensor, the system from its noise to the same outputs and that noise's one-sided PSD [unit^2/Hz].
         Empty for the sensor ``state`` (noiseless: the continuous LQR loop itself).
     """
-    from ..statespace import LinearSystem, StateFeedback, closed_loop
+    from ..model.statespace import LinearSystem, StateFeedback, closed_loop
 
     if list(sensors) == ["state"]:
         return closed_loop(plant, StateFeedback(np.asarray(gain, dtype=float), plant.state_names)), []
@@ -236,7 +236,7 @@ class LqgController:
         self.full_state = self.sensors == ["state"]
 
     def reset(self, plant: Model, control_period_s: float) -> None:
-        from ..simulation import discretize
+        from ..engine.lifted import discretize
         from .bandweight import band_weighted_objective
         from .lqr import discretize_cost, dlqr, unified_objective
 
@@ -305,7 +305,7 @@ class LqgController:
         per-period Python path runs) when not ``compiled``."""
         if not self.compiled:
             return None
-        from .._kernels import lqg_loop
+        from ..engine.kernels import lqg_loop
 
         noise = self.rng.standard_normal((road_force.shape[0], self.sigma.size)) * self.sigma
         arrays = (lifted.phi_period, lifted.g_old, lifted.g_new, road_force)

@@ -18,8 +18,8 @@ import numpy as np
 import scipy.linalg
 
 from ..errors import InputError, check_finite_number
-from ..specs import DEFAULT_WEIGHTS, LqrWeights
-from ..statespace import Model, StateFeedback, closed_loop
+from ..model.statespace import Model, StateFeedback, closed_loop
+from ..specs.controllers import DEFAULT_WEIGHTS, LqrWeights
 
 __all__ = [
     "LqrWeights",

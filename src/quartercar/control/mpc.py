@@ -31,7 +31,7 @@ import scipy.linalg
 import scipy.sparse
 
 from ..errors import InputError, check_finite_number, unknown_name_error
-from ..statespace import Model
+from ..model.statespace import Model
 from .lqr import DEFAULT_WEIGHTS, LqrWeights, discretize_cost, unified_objective
 
 __all__ = ["MpcController", "SolveStatistics"]
@@ -92,7 +92,7 @@ class SolveStatistics:
 
 
 class MpcController:
-    """Linear MPC with OSQP; plugs into :func:`quartercar.simulation.simulate_loop`.
+    """Linear MPC with OSQP; plugs into :func:`quartercar.engine.loop.simulate_loop`.
 
     Parameters
     ----------
@@ -202,7 +202,8 @@ class MpcController:
         """Give the controller the road ahead (for preview): the exact per-period road effect."""
         if self.preview_s == 0:
             return
-        from ..simulation import LiftedPlant, LoopSettings
+        from ..engine.lifted import LiftedPlant
+        from ..specs.run import LoopSettings
 
         lifted = LiftedPlant(self._plant, LoopSettings(1.0 / self.period, 0.0, plant_step_s), outputs=[])
         N = lifted.steps

@@ -18,7 +18,7 @@ A registered kind is usable in a case file, on the CLI and as a sweep axis value
 module edited. In-process, :func:`register` is enough. Another process (the CLI, pool and Dask
 workers) finds a kind through the entry-point group ``quartercar.controllers`` of an installed
 package: the entry point's name is the kind, its object a :class:`ControllerKind` (or a factory,
-registered with the plain :class:`~quartercar.specs.ControllerSpec`).
+registered with the plain :class:`~quartercar.specs.controllers.ControllerSpec`).
 
 Three roles a kind may play:
 
@@ -27,7 +27,7 @@ Three roles a kind may play:
 * with ``feedback``: a linear time-invariant law ``u = -K x`` whose continuous loop has modes,
   frequency responses and exact analytic band statistics;
 * with ``semi_active=True``: a damper law that requests a damper coefficient; the engine owns the
-  damper's physics (the spec subclasses :class:`~quartercar.specs.DamperSpec`, whose range and
+  damper's physics (the spec subclasses :class:`~quartercar.specs.controllers.DamperSpec`, whose range and
   levels define the damper; see :mod:`quartercar.control.semiactive`).
 
 This module imports no numpy: the built-in factories import what they need when called.
@@ -40,7 +40,16 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import InputError, unknown_name_error
-from ..specs import ControllerSpec, DamperSpec, LqgSpec, LqrSpec, MpcSpec, PassiveSpec, PythonSpec, SemiActiveSpec
+from ..specs.controllers import (
+    ControllerSpec,
+    DamperSpec,
+    LqgSpec,
+    LqrSpec,
+    MpcSpec,
+    PassiveSpec,
+    PythonSpec,
+    SemiActiveSpec,
+)
 
 __all__ = ["ControllerKind", "register", "unregister", "get_kind", "kind_names", "ENTRY_POINT_GROUP"]
 
@@ -57,12 +66,12 @@ class ControllerKind:
     factory : callable
         ``factory(spec, case)`` -> a fresh controller (a damper law for semi-active kinds).
     spec : type
-        A frozen dataclass subclass of :class:`~quartercar.specs.ControllerSpec`.
+        A frozen dataclass subclass of :class:`~quartercar.specs.controllers.ControllerSpec`.
     feedback : callable, optional
-        ``feedback(spec, case)`` -> :class:`~quartercar.statespace.StateFeedback` or None (no force):
+        ``feedback(spec, case)`` -> :class:`~quartercar.model.statespace.StateFeedback` or None (no force):
         the law as LTI state feedback. Kinds without it have no analytic (LTI) form.
     semi_active : bool
-        The factory makes a damper law (its spec subclasses :class:`~quartercar.specs.DamperSpec`).
+        The factory makes a damper law (its spec subclasses :class:`~quartercar.specs.controllers.DamperSpec`).
     description : str
     analytic : callable, optional
         ``analytic(spec, case)`` -> ``(road system, [(noise system, one-sided PSD), ...])``: a continuous LTI
@@ -189,7 +198,7 @@ def _mpc(spec, case):
 
 
 def _lqg(spec, case):
-    from ..road import RoadRoughness
+    from ..road.roughness import RoadRoughness
     from .bandweight import check_weighting_band
     from .lqg import LqgController
 
@@ -211,7 +220,7 @@ def _lqg(spec, case):
 
 
 def _lqg_analytic(spec, case):
-    from ..road import RoadRoughness
+    from ..road.roughness import RoadRoughness
     from .lqg import DEFAULT_NOISE_RMS, continuous_lqg
 
     if spec.hf_weight > 0 or spec.command_lowpass_hz is not None:

@@ -6,13 +6,13 @@ Two parts with one job each:
   coefficient at each control instant: ``reset(state_names, control_period_s)`` once, then
   ``coefficient(time_s, state, damper_velocity) -> c [N s/m]``;
 * the **damper** (:class:`SwitchedDamper`) owns the physics: it replaces the model's damper
-  (:data:`quartercar.models.DAMPERS`), its coefficient takes one of ``levels`` values evenly spaced
+  (:data:`quartercar.model.models.DAMPERS`), its coefficient takes one of ``levels`` values evenly spaced
   in ``[c_min, c_max]`` (a real current-controlled damper has a finite set of currents) and is held
   between control updates, while the damper force ``c v_rel`` follows the damper's relative velocity
   continuously. A request outside the range is clipped to it and rounded to the nearest level.
 
 The plant is linear for each level, so the engine discretises each level exactly once and switches
-between them (:func:`quartercar.simulation.simulate_switched_loop`); :class:`SemiActiveDamperController`
+between them (:func:`quartercar.engine.loop.simulate_switched_loop`); :class:`SemiActiveDamperController`
 joins a law and a damper into the controller that loop runs. The force is dissipative by
 construction: ``c >= 0`` gives ``F v_rel = c v_rel^2 >= 0`` at every instant.
 
@@ -31,9 +31,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError, check_finite_number, unknown_name_error
-from ..models import build_model
-from ..parameters import ParameterSet
-from ..statespace import Model
+from ..model.models import build_model
+from ..model.parameters import ParameterSet
+from ..model.statespace import Model
 
 __all__ = ["SEMI_ACTIVE_KINDS", "DamperLaw", "SwitchedDamper", "SemiActiveDamperController"]
 

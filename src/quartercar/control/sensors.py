@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError, check_finite_number, unknown_name_error
-from ..specs import SENSORS
-from ..statespace import Model
+from ..model.statespace import Model
+from ..specs.controllers import SENSORS
 
 __all__ = ["SENSORS", "DEFAULT_NOISE_RMS", "sensor_rows", "with_anti_alias_filters", "measured_rows"]
 

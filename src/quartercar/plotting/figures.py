@@ -7,9 +7,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..analysis.frequency import FrequencyResponse
-from ..evaluation import BANDS
-from ..metrics import Comparison
-from ..outputs import per_road_velocity_unit, psd_unit
+from ..metrics.bands import BANDS
+from ..metrics.statistics import Comparison
+from ..model.outputs import per_road_velocity_unit, psd_unit
 
 __all__ = [
     "BAND_COLOURS",
@@ -152,7 +152,7 @@ def psd_band_panels(
     Parameters
     ----------
     spectra : dict
-        Variant -> :class:`~quartercar.spectra.Spectrum` (time domain, solid lines).
+        Variant -> :class:`~quartercar.metrics.spectra.Spectrum` (time domain, solid lines).
     analytic : dict, optional
         Variant -> (frequency_hz, psd) of the analytic PSD (dashed, same colour).
     axes : sequence of 3 Axes, optional

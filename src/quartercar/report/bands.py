@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..outputs import metric_unit
+from ..model.outputs import metric_unit
 
 __all__ = ["band_values", "band_frame", "describe_bands", "bands_document"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..outputs import metric_unit
+from ..model.outputs import metric_unit
 from ..studies.control_rate import ControlRateResult
 from .document import Document, write_report
 

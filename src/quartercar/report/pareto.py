@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..outputs import metric_unit
+from ..model.outputs import metric_unit
 from ..studies.pareto import PARETO_CONTROLLERS, ParetoResult
 from .document import Document, write_report
 

@@ -12,7 +12,9 @@ import sys
 from pathlib import Path
 
 from ..control.registry import _REGISTRY
-from ..specs import MODEL_NAMES, ActuatorSpec, ControllerSpec, LoopSettings, RoadSpec, RunSpec, Spec
+from ..specs.base import MODEL_NAMES, Spec
+from ..specs.controllers import ControllerSpec
+from ..specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 
 __all__ = ["scenario_reference", "sweep_reference", "write_references"]
 

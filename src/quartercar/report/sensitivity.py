@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..outputs import metric_unit
-from ..parameters import SYMBOLS
+from ..model.outputs import metric_unit
+from ..model.parameters import SYMBOLS
 from ..studies.sensitivity import SensitivityResult
 from .document import Document
 from .output import OutputDirectory

@@ -6,7 +6,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from ..outputs import metric_unit
+from ..model.outputs import metric_unit
 from ..studies.published import ACTIVE, PASSIVE, StudyResult
 from .control_rate import add_control_rate
 from .document import Document
@@ -27,7 +27,8 @@ def _with_units(frame):
 
 def _differs_from_published(result) -> str:
     """How the study's settings differ from the published ones the claims are judged at ("" when they do not)."""
-    from ..specs import DEFAULT_WEIGHTS, RoadSpec
+    from ..specs.controllers import DEFAULT_WEIGHTS
+    from ..specs.run import RoadSpec
 
     s, published = result.settings, RoadSpec()
     road = s.road
@@ -66,7 +67,7 @@ def write_study(
     import matplotlib.pyplot as plt
     import pandas as pd
 
-    from ..parameters import save_parameters
+    from ..model.parameter_files import save_parameters
     from ..plotting import bode_plot, psd_band_panels, radar_chart, time_history_plot
 
     out_dir = OutputDirectory(out, overwrite=overwrite, command=command)

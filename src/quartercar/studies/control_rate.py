@@ -21,10 +21,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..case import Case
-from ..evaluation import BandStatistics
 from ..execution import map_cases
-from ..parameters import ParameterSet, resolve_parameters
-from ..spectra import Spectrum, find_peaks, welch_psd
+from ..metrics.bands import BandStatistics
+from ..metrics.spectra import Spectrum, find_peaks, welch_psd
+from ..model.parameter_files import resolve_parameters
+from ..model.parameters import ParameterSet
 from .settings import ControlRateSettings
 
 __all__ = [

@@ -13,7 +13,8 @@ from dataclasses import dataclass, field, replace
 
 from ..case import Case
 from ..errors import InputError, unknown_name_error
-from ..specs import HF_BAND_HZ, ActuatorSpec, LqgSpec, RunSpec
+from ..specs.controllers import HF_BAND_HZ, LqgSpec
+from ..specs.run import ActuatorSpec, RunSpec
 
 __all__ = ["PARETO_CONTROLLERS", "ParetoSettings", "ParetoResult", "run_pareto"]
 

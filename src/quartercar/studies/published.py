@@ -22,11 +22,12 @@ from ..analysis.frequency import FrequencyResponse
 from ..analysis.modal import ModalResult, modal_deviation
 from ..case import Case
 from ..control.lqr import LqrDesign
-from ..evaluation import BandStatistics
 from ..execution import map_cases
-from ..metrics import Comparison, compare_variants
-from ..parameters import ParameterSet, resolve_parameters
-from ..spectra import Spectrum, welch_psd
+from ..metrics.bands import BandStatistics
+from ..metrics.spectra import Spectrum, welch_psd
+from ..metrics.statistics import Comparison, compare_variants
+from ..model.parameter_files import resolve_parameters
+from ..model.parameters import ParameterSet
 from .settings import StudySettings
 
 __all__ = ["StudySettings", "StudyResult", "run_published_study", "REFERENCE_MODELS"]

@@ -23,10 +23,12 @@ import numpy as np
 
 from ..case import Case
 from ..execution import map_cases
-from ..metrics import compare_variants
-from ..parameters import ParameterSet, get_parameter_set
-from ..specs import ActuatorSpec, ControllerSpec, LoopSettings, LqrSpec, MpcSpec, RoadSpec, RunSpec
-from ..statespace import StateFeedback, closed_loop
+from ..metrics.statistics import compare_variants
+from ..model.parameter_files import get_parameter_set
+from ..model.parameters import ParameterSet
+from ..model.statespace import StateFeedback, closed_loop
+from ..specs.controllers import ControllerSpec, LqrSpec, MpcSpec
+from ..specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 
 __all__ = ["Choices", "Claim", "CLAIMS", "AXES", "Evidence", "verdict", "evidence", "reproduce", "ReproductionResult"]
 
@@ -214,7 +216,7 @@ def _timed_run(job: tuple) -> dict:
 
 def _rate100_run(job: tuple) -> dict:
     """A-HFM-RB-AD1 at a 100 Hz control rate: the body-acceleration peaks above 20 Hz against the lines."""
-    from ..spectra import find_peaks, welch_psd
+    from ..metrics.spectra import find_peaks, welch_psd
     from .control_rate import match_peaks, predicted_lines
 
     choices, duration_s, seed = job

@@ -12,9 +12,9 @@ points is affordable (``docs/model.md``, "Sensitivity").
   value or as a distribution file gives them; the statistics of each metric over the sample give the
   uncertainty (mean, standard deviation, 5/50/95 % quantiles).
 
-The values a user knows, the LFM-level totals (:data:`~quartercar.parameters.TOTALS`: suspension stiffness and
+The values a user knows, the LFM-level totals (:data:`~quartercar.model.parameters.TOTALS`: suspension stiffness and
 damping, tire stiffness, sprung and unsprung mass), can be varied on every model: a total carries the HFM-level
-parts it stands for with it (:meth:`~quartercar.parameters.ParameterSet.with_total`: both parts scale with it,
+parts it stands for with it (:meth:`~quartercar.model.parameters.ParameterSet.with_total`: both parts scale with it,
 whatever values were given), so on HFM-RB the tire stiffness moves the sidewall and the contact. Every other
 parameter moves alone by default (as the source discusses them); ``keep_identities`` re-derives the other part
 of its identity so that the total stays (the strut with the bushing, ...), which near the series limit moves
@@ -34,8 +34,9 @@ import numpy as np
 from ..case import Case
 from ..errors import InputError, ParameterWarning, unknown_name_error
 from ..execution import map_cases
-from ..parameters import IDENTITIES, PARTS, SYMBOLS, TOTALS, ParameterSet
-from ..statespace import closed_loop
+from ..model.identities import IDENTITIES, PARTS, TOTALS
+from ..model.parameters import SYMBOLS, ParameterSet
+from ..model.statespace import closed_loop
 
 __all__ = [
     "run_sensitivity",
@@ -191,7 +192,7 @@ def _check_varied(case: Case, varied: list[str] | None) -> list[str]:
     used = used_parameters(case)
     replaced: set[str] = set()
     if case.kind.semi_active:  # the controllable damper replaces the model's damper
-        from ..models import DAMPERS
+        from ..model.models import DAMPERS
 
         replaced = {DAMPERS[case.model][1]}
         replaced |= {total for total, parts in PARTS.items() if replaced & set(parts)}

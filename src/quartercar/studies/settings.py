@@ -10,21 +10,10 @@ from dataclasses import asdict, dataclass, field
 
 from ..case import Case
 from ..errors import InputError, check_finite_number
-from ..parameters import ParameterSet
-from ..specs import (
-    DEFAULT_BANDWIDTH_RAD_S,
-    DEFAULT_FORCE_LIMIT_N,
-    DEFAULT_N_MIN,
-    DEFAULT_WEIGHTS,
-    ActuatorSpec,
-    ControllerSpec,
-    LoopSettings,
-    LqrSpec,
-    LqrWeights,
-    MpcSpec,
-    RoadSpec,
-    RunSpec,
-)
+from ..model.parameters import ParameterSet
+from ..road.roughness import DEFAULT_N_MIN
+from ..specs.controllers import DEFAULT_FORCE_LIMIT_N, DEFAULT_WEIGHTS, ControllerSpec, LqrSpec, LqrWeights, MpcSpec
+from ..specs.run import DEFAULT_BANDWIDTH_RAD_S, ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 
 __all__ = ["StudySettings", "ControlRateSettings", "ValidationSettings"]
 
@@ -67,7 +56,7 @@ class StudySettings:
 
     @property
     def roughness(self):
-        """The road's :class:`~quartercar.road.RoadRoughness`."""
+        """The road's :class:`~quartercar.road.roughness.RoadRoughness`."""
         return self.road.roughness()
 
     def to_dict(self) -> dict:
@@ -140,7 +129,7 @@ class ControlRateSettings:
 
     @property
     def roughness(self):
-        """The road's :class:`~quartercar.road.RoadRoughness`."""
+        """The road's :class:`~quartercar.road.roughness.RoadRoughness`."""
         return self.road.roughness()
 
     def case(

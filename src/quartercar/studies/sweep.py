@@ -16,7 +16,7 @@ A sweep file (the full reference is ``docs/sweep.md``)::
 
 A top-level ``keep_identities = true`` re-derives the dependent parameters of each case (a swept
 bushing stiffness then keeps the static suspension stiffness; see
-:meth:`~quartercar.parameters.ParameterSet.replace`); by default each swept parameter moves alone.
+:meth:`~quartercar.model.parameters.ParameterSet.replace`); by default each swept parameter moves alone.
 
 Each case is the base :class:`~quartercar.case.Case` with :meth:`~quartercar.case.Case.with_value`
 applied per axis (``model.name`` and ``controller.kind`` first, so that the other keys apply to the

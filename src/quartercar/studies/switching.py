@@ -3,7 +3,7 @@
 Imports no numpy (the CLI builds its flags from the settings here).
 
 Skyhook, groundhook and hybrid laws with on-off, 16-level and continuous commands and valve time
-constants of 0, 5, 10 and 20 ms, each a run of the damper loop as built (:mod:`quartercar.nonlinear`) on
+constants of 0, 5, 10 and 20 ms, each a run of the damper loop as built (:mod:`quartercar.engine.damper`) on
 the same road, beside the passive damper and the LQR: band metrics, the wheel-to-body coherence per band
 (what road-noise cancellation relies on), and the spectra of the body acceleration and of the damper
 force (``docs/model.md``, "Semi-active dampers as built").
@@ -17,7 +17,8 @@ from dataclasses import dataclass, field, replace
 
 from ..case import Case
 from ..errors import InputError, unknown_name_error
-from ..specs import LqrSpec, RunSpec, SemiActiveSpec
+from ..specs.controllers import LqrSpec, SemiActiveSpec
+from ..specs.run import RunSpec
 
 __all__ = ["SwitchingSettings", "SwitchingResult", "run_switching_study"]
 
@@ -90,14 +91,14 @@ class SwitchingResult:
 
 
 def _damper_force_band(f1: float, f2: float, spectrum) -> float:
-    from ..spectra import band_power
+    from ..metrics.spectra import band_power
 
     return math.sqrt(band_power(spectrum.frequency_hz, spectrum.psd["damper_force"], f1, f2))
 
 
 def run_switching_study(settings: SwitchingSettings, log=None) -> SwitchingResult:
     """Every run of the grid (about 0.3 s per 60 s run, compiled), with its metrics and spectra."""
-    from ..spectra import welch_psd
+    from ..metrics.spectra import welch_psd
 
     started = time.perf_counter()
     rows, spectra = {}, {}

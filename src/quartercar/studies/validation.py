@@ -22,11 +22,12 @@ import numpy as np
 from ..analysis.bands import analytic_psd
 from ..case import Case
 from ..errors import InputError
-from ..measurements import G, Measurement, psd_with_confidence, resample
-from ..parameters import ParameterSet, resolve_parameters
-from ..road import ISO8608_CLASSES, RoadRoughness
-from ..specs import DEFAULT_N_MIN, RoadSpec, RunSpec
-from ..spectra import Spectrum
+from ..metrics.measurements import G, Measurement, psd_with_confidence, resample
+from ..metrics.spectra import Spectrum
+from ..model.parameter_files import resolve_parameters
+from ..model.parameters import ParameterSet
+from ..road.roughness import DEFAULT_N_MIN, ISO8608_CLASSES, RoadRoughness
+from ..specs.run import RoadSpec, RunSpec
 from .settings import ValidationSettings
 
 __all__ = ["ValidationSettings", "ValidationResult", "fit_roughness", "validate"]
@@ -216,6 +217,6 @@ def validate(
 
 def welch_psd_like(record: Measurement, reference: Spectrum) -> Spectrum:
     """A Welch PSD of ``record`` with the segment length of ``reference``."""
-    from ..spectra import welch_psd
+    from ..metrics.spectra import welch_psd
 
     return welch_psd(record.channels, record.sample_rate_hz, segment_s=reference.segment_s)

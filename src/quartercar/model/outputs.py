@@ -21,7 +21,7 @@ __all__ = [
 #: Signals recorded by default at the plant rate: for force controllers, and for semi-active dampers.
 DEFAULT_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force", "wheel_acc")
 DAMPER_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel", "wheel_acc")
-#: Signals the loop of a damper as built records besides the model's outputs (``quartercar.nonlinear``).
+#: Signals the loop of a damper as built records besides the model's outputs (``quartercar.engine.damper``).
 DAMPER_LOOP_SIGNALS = ("valve_state", "stop_force")
 
 #: name -> (unit, meaning)

@@ -20,9 +20,10 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..specs.base import MODEL_NAMES, model_name
 from .network import ROAD, Actuator, Network, Node, OutputRow, damper, kelvin_voigt, spring
-from .parameters import ParameterSet, resolve_parameters
-from .specs import MODEL_NAMES, model_name
+from .parameter_files import resolve_parameters
+from .parameters import ParameterSet
 from .statespace import Model
 
 __all__ = ["MODEL_NAMES", "DAMPERS", "build_model", "network_for", "top_mount_dynamic_stiffness"]
@@ -90,7 +91,7 @@ _NETWORKS: dict[str, Callable[[ParameterSet, float], Network]] = {
     "hfm-rb": _hfm_rb_network,
     "hfm-rb-dual-path": _hfm_rb_dual_path_network,
 }
-assert tuple(_NETWORKS) == MODEL_NAMES, "quartercar.specs.MODEL_NAMES lists the reference models"
+assert tuple(_NETWORKS) == MODEL_NAMES, "quartercar.specs.base.MODEL_NAMES lists the reference models"
 
 #: The (controllable) damper of each model: (link name, parameter that sets it). A semi-active
 #: damper replaces exactly this element.
@@ -103,7 +104,7 @@ DAMPERS = {
 
 
 def network_for(name: str, parameters: ParameterSet, damper_damping: float | None = None) -> Network:
-    """The :class:`~quartercar.network.Network` of a reference model.
+    """The :class:`~quartercar.model.network.Network` of a reference model.
 
     ``damper_damping`` [N s/m] replaces the coefficient of the model's damper (:data:`DAMPERS`).
     """

@@ -18,7 +18,7 @@ import numpy as np
 from scipy import signal as sps
 from scipy import stats
 
-from .errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
+from ..errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
 from .spectra import Spectrum, welch_psd
 
 __all__ = [

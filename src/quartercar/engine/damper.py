@@ -22,13 +22,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .control.damper import DamperTables, EndStops
-from .errors import InputError, check_finite_number, unknown_name_error
-from .outputs import DAMPER_LOOP_SIGNALS
-from .road import RoadInput
-from .simulation import SimulationResult, _check_road, discretize
-from .specs import LoopSettings
-from .statespace import Model
+from ..control.damper import DamperTables, EndStops
+from ..errors import InputError, check_finite_number, unknown_name_error
+from ..model.outputs import DAMPER_LOOP_SIGNALS
+from ..model.statespace import Model
+from ..road.record import RoadInput
+from ..specs.run import LoopSettings
+from .lifted import discretize
+from .loop import _check_road
+from .result import SimulationResult
 
 __all__ = ["COMMAND_MODES", "DamperSetup", "simulate_damper_loop"]
 
@@ -76,7 +78,7 @@ def simulate_damper_loop(
         damper as built).
     setup : DamperSetup
     road, loop, outputs, transient_s, settings
-        As in :func:`quartercar.simulation.simulate_loop`; the delay must be whole control periods. Besides
+        As in :func:`quartercar.engine.loop.simulate_loop`; the delay must be whole control periods. Besides
         the plant's outputs, ``damper_force`` is the force the damper applied [N], ``valve_state`` the
         valve's (fractional) level and ``stop_force`` the end stops' extension force [N].
 
@@ -142,7 +144,7 @@ def simulate_damper_loop(
     Y = np.empty((len(idx), w.size))
     rec = np.empty((4, w.size))
     targets = np.zeros(K)
-    from ._kernels import damper_loop
+    from .kernels import damper_loop
 
     damper_loop(  # type: ignore[call-arg]  # numba types the dispatcher loosely
         *(np.ascontiguousarray(arrays[k]) for k in ("phis", "gus", "gws", "Cs", "Dus", "Dws", "cv", "dv")),

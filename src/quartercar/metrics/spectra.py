@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError, check_finite_number
+from ..errors import InputError, check_finite_number
 
 __all__ = [
     "COHERENCE_SEGMENT_S",

@@ -5,7 +5,7 @@ A :class:`Network` is a list of :class:`Node` (with mass, or massless) and
 nodes or between a node and the road, plus one :class:`Actuator`. It assembles
 the state-space equations in the convention of ``docs/model.md`` ("State convention") and
 provides output rows (displacement, velocity, acceleration, deflection, link
-force) from which a :class:`~quartercar.statespace.Model` is made.
+force) from which a :class:`~quartercar.model.statespace.Model` is made.
 
 Notes
 -----
@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError, check_finite_number, unknown_name_error
+from ..errors import InputError, check_finite_number, unknown_name_error
 from .statespace import DegreeOfFreedom, Model
 
 __all__ = ["ROAD", "Node", "Link", "Actuator", "OutputRow", "Network", "spring", "damper", "kelvin_voigt"]

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import InputError, check_finite_number, unknown_name_error
-from .specs import ACTUATOR_KINDS, DEFAULT_BANDWIDTH_RAD_S
+from ..errors import InputError, check_finite_number, unknown_name_error
+from ..specs.run import ACTUATOR_KINDS, DEFAULT_BANDWIDTH_RAD_S
 from .statespace import Model
 
 __all__ = ["ACTUATOR_KINDS", "DEFAULT_BANDWIDTH_RAD_S", "with_first_order_lag", "with_actuator"]

@@ -17,38 +17,18 @@ Two sets are built in (``docs/model.md``, "Parameter sets"), as TOML files in
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
-from .errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
-from .tomlfile import read_toml, tomllib
-from .units import parse_quantity
+from ..errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
+from ..units import parse_quantity
+from .identities import IDENTITIES, IDENTITY_TOLERANCE, PARTS, TOTALS, combine, derive_values, identity_text, remainder
 
-__all__ = [
-    "TOTALS",
-    "PARTS",
-    "derive_values",
-    "IDENTITIES",
-    "ParameterSet",
-    "Provenance",
-    "SYMBOLS",
-    "BUILT_IN",
-    "get_parameter_set",
-    "load_parameters",
-    "save_parameters",
-    "resolve_parameters",
-    "IDENTITY_TOLERANCE",
-]
+__all__ = ["SYMBOLS", "PLAUSIBLE_RANGES", "Provenance", "ParameterSet", "check_value"]
 
-#: Relative tolerance of the consistency identities. The published C-class set
-#: satisfies them to ~1.4e-5 (the values are rounded), so 1e-3 flags only real
-#: inconsistencies.
-IDENTITY_TOLERANCE = 1e-3
 
 #: Full name -> (symbol, unit, meaning).
 SYMBOLS: dict[str, tuple[str, str, str]] = {
@@ -70,6 +50,7 @@ SYMBOLS: dict[str, tuple[str, str, str]] = {
     "top_mount_mass": ("m_0", "kg", "mass of the top-mount node z_0 (0: massless node)"),
 }
 
+
 _POSITIVE = (
     "sprung_mass",
     "unsprung_mass",
@@ -82,7 +63,10 @@ _POSITIVE = (
     "bushing_stiffness",
     "strut_stiffness",
 )
+
+
 _OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0}
+
 
 #: Values of road vehicles, per corner (``docs/model.md``, "Plausibility"): name -> (low, high, the unit a value
 #: outside is usually written in and its factor to SI). A value outside gives a :class:`ParameterWarning`, never an
@@ -96,7 +80,7 @@ PLAUSIBLE_RANGES: dict[str, tuple[float, float, str, float]] = {
 }
 
 
-def _check_value(key: str, value: object, where: str) -> float:
+def check_value(key: str, value: object, where: str) -> float:
     """Masses and stiffnesses > 0, damping and optional masses >= 0, all finite numbers (text may carry a unit,
     ``"19 N/mm"``)."""
     value = parse_quantity(value, SYMBOLS[key][1], f"{where} {key}")
@@ -182,7 +166,7 @@ class ParameterSet:
 
     def __post_init__(self) -> None:
         for key in SYMBOLS:
-            _check_value(key, getattr(self, key), f"parameter set '{self.name}'")
+            check_value(key, getattr(self, key), f"parameter set '{self.name}'")
 
     # -- construction ---------------------------------------------------------------------
     @classmethod
@@ -204,7 +188,7 @@ class ParameterSet:
                 f'{where} is missing {", ".join(missing)} (or give base = "c-class" '
                 "to take the missing values from a built-in set)"
             )
-        clean = {k: _check_value(k, v, where) for k, v in values.items()}
+        clean = {k: check_value(k, v, where) for k, v in values.items()}
         result = cls(**clean, name=name, provenance=provenance or Provenance())
         result.check_identities()
         result.check_plausibility()
@@ -222,7 +206,7 @@ class ParameterSet:
         for key in changes:
             if key not in SYMBOLS:
                 raise unknown_name_error("parameter", key, SYMBOLS, where)
-        clean = {k: _check_value(k, v, where) for k, v in changes.items()}
+        clean = {k: check_value(k, v, where) for k, v in changes.items()}
         values, derived = (
             derive_values(self.values(), clean, where)
             if keep_identities
@@ -255,13 +239,14 @@ class ParameterSet:
 
         Examples
         --------
+        >>> from quartercar.model.parameter_files import get_parameter_set
         >>> p = get_parameter_set("c-class").with_total("tire_stiffness", 2 * 244000.0)
         >>> round(p.sidewall_stiffness / 1804000.0, 6), round(p.contact_stiffness / 282160.0, 6)
         (2.0, 2.0)
         """
         if name not in TOTALS:
             raise unknown_name_error("LFM-level value", name, TOTALS, f"with_total of '{self.name}'")
-        clean = _check_value(name, value, f"with_total of '{self.name}'")
+        clean = check_value(name, value, f"with_total of '{self.name}'")
         old = getattr(self, name)
         factor = clean / old if old else 1.0
         parts = {part: getattr(self, part) * factor for part in PARTS.get(name, ())}
@@ -295,7 +280,7 @@ class ParameterSet:
 
         v = self.values()
         return {
-            _identity_text(total, ratio, dependent, kind): (_combine(kind, v[ratio], v[dependent]), v[total])
+            identity_text(total, ratio, dependent, kind): (combine(kind, v[ratio], v[dependent]), v[total])
             for total, ratio, dependent, kind in IDENTITIES
         }
 
@@ -308,10 +293,10 @@ class ParameterSet:
         messages = []
         v = self.values()
         for total, ratio, dependent, kind in IDENTITIES:
-            lhs, rhs = _combine(kind, v[ratio], v[dependent]), v[total]
+            lhs, rhs = combine(kind, v[ratio], v[dependent]), v[total]
             rel = abs(lhs - rhs) / rhs if rhs else math.inf
             if rel > tolerance:
-                fix = _remainder(kind, v[total], v[ratio])
+                fix = remainder(kind, v[total], v[ratio])
                 hint = (
                     f"; set {dependent} = {fix:.6g} to keep {total} = {v[total]:.6g} "
                     f"(or leave {dependent} out of a file with a base to derive it)"
@@ -319,7 +304,7 @@ class ParameterSet:
                     else f"; no {dependent} can keep {total} = {v[total]:.6g} with {ratio} = {v[ratio]:.6g}"
                 )
                 messages.append(
-                    f"parameter set '{self.name}': {_identity_text(total, ratio, dependent, kind)} does not hold: "
+                    f"parameter set '{self.name}': {identity_text(total, ratio, dependent, kind)} does not hold: "
                     f"{lhs:.6g} vs {rhs:.6g} ({rel:.2%} off, tolerance {tolerance:.1%}){hint}"
                 )
         for message in messages:
@@ -370,274 +355,3 @@ class ParameterSet:
             for k, (s, u, m) in SYMBOLS.items()
         ]
         return pd.DataFrame(rows).set_index("name")
-
-
-# -- identities and derived values --------------------------------------------------------------
-#: The identities between the LFM-level totals and the HFM-level parts (``docs/model.md``,
-#: "Parameter sets"): (total, ratio part, dependent part, "sum" | "series"). Deriving, the ratio part
-#: keeps its share of the total from the base set and the dependent part follows from the identity.
-IDENTITIES = (
-    ("unsprung_mass", "ring_mass", "hub_mass", "sum"),
-    ("tire_stiffness", "sidewall_stiffness", "contact_stiffness", "series"),
-    ("suspension_stiffness", "bushing_stiffness", "strut_stiffness", "series"),
-    ("suspension_damping", "bushing_damping", "strut_damping", "series"),
-)
-
-
-#: The LFM-level values, which a user of any model knows, and the HFM-level parts each one stands for.
-PARTS: dict[str, tuple[str, ...]] = {total: (ratio, dependent) for total, ratio, dependent, _ in IDENTITIES}
-TOTALS = ("sprung_mass", "unsprung_mass", "suspension_stiffness", "suspension_damping", "tire_stiffness")
-
-
-def _identity_text(total: str, ratio: str, dependent: str, kind: str) -> str:
-    return f"{dependent} + {ratio} = {total}" if kind == "sum" else f"{dependent} in series with {ratio} = {total}"
-
-
-def _combine(kind: str, a: float, b: float) -> float:
-    if kind == "sum":
-        return a + b
-    return 1.0 / (1.0 / a + 1.0 / b) if a > 0 and b > 0 else 0.0
-
-
-def _remainder(kind: str, total: float, part: float) -> float | None:
-    """The other part that makes ``part`` and it add up to ``total`` (None when none can)."""
-    if kind == "sum":
-        return total - part if total > part else None
-    inverse = 1.0 / total - 1.0 / part if total > 0 and part > 0 else 0.0
-    return 1.0 / inverse if inverse > 0 else None
-
-
-def _damping_ratio(c: float, k: float, m: float) -> float:
-    return c / (2.0 * math.sqrt(k * m))
-
-
-def derive_values(base: Mapping[str, float], given: Mapping[str, float], where: str = "") -> tuple[dict, tuple]:
-    """The full set of values: ``given`` on ``base``, with the dependent values derived.
-
-    A value that is not given is derived when one of the values it depends on differs from the base
-    set, keeping the base set's dimensionless ratios (the way the built-in ``test-vehicle-front`` was
-    made from the C-class set): the suspension damping keeps its damping ratio
-    ``c_s / (2 sqrt(k_s m_s))``; per identity (:data:`IDENTITIES`) the ring mass keeps its share of
-    the unsprung mass, the sidewall and the bushing keep ``k_b / k_t``, ``k_sb / k_s`` and
-    ``c_sb / c_s``, and the hub mass, contact stiffness and residual strut follow from the identity
-    (when one part is given, the other follows from the identity instead);
-    the sidewall damping keeps the ring's damping ratio ``c_b / (2 sqrt(k_b m_tb))``. A total that is
-    not given but both of whose parts are is their sum (series). A given value always wins.
-
-    Returns
-    -------
-    values : dict
-    derived : tuple of str
-        The names derived, in order.
-
-    Raises
-    ------
-    InputError
-        When given values leave no valid dependent value (e.g. ``suspension_damping >= bushing_damping``).
-    """
-    values = {**base, **given}
-    changed = {k for k, v in given.items() if v != base.get(k)}
-    derived: list[str] = []
-
-    def derive(name: str, inputs: tuple[str, ...], make) -> None:
-        if name in given or not changed.intersection(inputs):
-            return
-        value = make()
-        if value is None:
-            raise InputError(
-                f"{where}: {name} cannot be derived from "
-                + ", ".join(f"{i} = {values[i]:.6g}" for i in inputs)
-                + f"; give {name} (or values that allow it)"
-            )
-        values[name] = value
-        derived.append(name)
-        changed.add(name)
-
-    for total, ratio, dependent, kind in IDENTITIES:  # a total from two given parts
-        if total not in given and ratio in given and dependent in given:
-            derive(total, (ratio, dependent), lambda k=kind, a=ratio, b=dependent: _combine(k, values[a], values[b]))
-    zeta_s = _damping_ratio(base["suspension_damping"], base["suspension_stiffness"], base["sprung_mass"])
-    derive(
-        "suspension_damping",
-        ("sprung_mass", "suspension_stiffness"),
-        lambda: zeta_s * 2.0 * math.sqrt(values["suspension_stiffness"] * values["sprung_mass"]),
-    )
-    for total, ratio, dependent, kind in IDENTITIES:
-        if dependent in given and ratio not in given:  # one part given: the other follows from the identity
-            ratio, dependent = dependent, ratio
-        elif ratio not in given:  # no part given: the ratio part keeps its share of the total
-            share = base[ratio] / base[total]
-            derive(ratio, (total,), lambda s=share, t=total: s * values[t])
-        derive(dependent, (total, ratio), lambda k=kind, t=total, a=ratio: _remainder(k, values[t], values[a]))
-    zeta_b = _damping_ratio(base["sidewall_damping"], base["sidewall_stiffness"], base["ring_mass"])
-    derive(
-        "sidewall_damping",
-        ("sidewall_stiffness", "ring_mass"),
-        lambda: zeta_b * 2.0 * math.sqrt(values["sidewall_stiffness"] * values["ring_mass"]),
-    )
-    return values, tuple(derived)
-
-
-# -- built-in sets ------------------------------------------------------------------------------
-#: The built-in sets: TOML files in ``quartercar/data/``, read by the same loader as a user's file.
-BUILT_IN = ("c-class", "test-vehicle-front")
-
-
-@functools.cache
-def get_parameter_set(name: str) -> ParameterSet:
-    """Return a built-in parameter set by name (``"c-class"``, ``"test-vehicle-front"``).
-
-    Examples
-    --------
-    >>> get_parameter_set("c-class").sprung_mass
-    300.0
-    """
-    name = name.lower() if name.lower() in BUILT_IN else name  # names are case-insensitive
-    if name not in BUILT_IN:
-        raise unknown_name_error("parameter set", name, BUILT_IN)
-    from importlib.resources import files
-
-    text = (files("quartercar") / "data" / f"{name}.toml").read_text(encoding="utf-8")
-    return parameters_from_dict(tomllib.loads(text), where=f"built-in set '{name}'")
-
-
-# -- TOML ---------------------------------------------------------------------------------------
-_TOP_KEYS = {"name", "base", "provenance", "parameters"}
-_PROVENANCE_KEYS = {"source", "assumed", "notes", "base", "given", "derived"}
-
-
-def parameters_from_dict(data: Mapping[str, Any], where: str) -> ParameterSet:
-    """Build a set from a parsed TOML document (see :func:`load_parameters` for the layout)."""
-    for key in data:
-        if key not in _TOP_KEYS:
-            raise unknown_name_error("key", key, _TOP_KEYS, where)
-    values = data.get("parameters", {})
-    if not isinstance(values, Mapping):
-        raise InputError(f"[parameters] in {where} must be a table of name = value")
-    prov_data = data.get("provenance", {})
-    if not isinstance(prov_data, Mapping):
-        raise InputError(f"[provenance] in {where} must be a table")
-    for key in prov_data:
-        if key not in _PROVENANCE_KEYS:
-            raise unknown_name_error("provenance key", key, _PROVENANCE_KEYS, where)
-    name = str(data.get("name", Path(where).stem))
-    for key in values:
-        if key not in SYMBOLS:
-            raise unknown_name_error("parameter", key, SYMBOLS, where)
-    lists = {}
-    for key in ("assumed", "given", "derived"):
-        names = prov_data.get(key, [])
-        if not isinstance(names, list) or not all(isinstance(a, str) and a in SYMBOLS for a in names):
-            raise InputError(f"provenance.{key} in {where} must be a list of parameter names, got {names!r}")
-        lists[key] = tuple(names)
-    given = tuple(k for k in SYMBOLS if k in values)
-    base = data.get("base")
-    derived: tuple[str, ...] = ()
-    if base is not None:
-        if not isinstance(base, str):
-            raise InputError(f"base in {where} must be the name of a built-in set, got {base!r}")
-        try:
-            base_set = get_parameter_set(base)
-        except InputError as exc:
-            raise InputError(f"{where}: base: {exc}") from None
-        clean = {k: _check_value(k, v, where) for k, v in values.items()}
-        values, derived = derive_values(base_set.values(), clean, where)
-        default_source = f"{base_set.provenance.source}; modified in {where}"
-    else:
-        default_source = where
-    notes = str(prov_data.get("notes", ""))
-    if derived and "derived" not in notes:
-        notes = (
-            (notes + "; " if notes else "")
-            + "derived by the identities from the base set's ratios: "
-            + ", ".join(derived)
-        )
-    provenance = Provenance(
-        source=str(prov_data.get("source", default_source)),
-        assumed=lists["assumed"],
-        notes=notes,
-        base=str(prov_data.get("base", base or "")),
-        given=lists["given"] if "given" in prov_data else given,
-        derived=lists["derived"] if "derived" in prov_data else derived,
-    )
-    return ParameterSet.from_mapping(values, name=name, provenance=provenance, where=where)
-
-
-def load_parameters(path: str | Path) -> ParameterSet:
-    """Load and validate a parameter set from a TOML file.
-
-    The file holds an optional ``name``, an optional ``base`` (a built-in set whose
-    values fill in the ones not given), a ``[provenance]`` table (``source``,
-    ``assumed``, ``notes``) and a ``[parameters]`` table of full names in SI units::
-
-        name = "my-car"
-        base = "c-class"
-        [provenance]
-        source = "supplier data sheet 2026"
-        [parameters]
-        bushing_stiffness = 5.0e5   # N/m
-
-    Raises
-    ------
-    InputError
-        If the file is missing, not TOML, or holds an unknown key or invalid value.
-    """
-    return parameters_from_dict(read_toml(path, "parameter file"), where=str(path))
-
-
-def save_parameters(parameters: ParameterSet, path: str | Path, *, overwrite: bool = False) -> Path:
-    """Write ``parameters`` to a TOML file that :func:`load_parameters` reads back exactly.
-
-    Raises
-    ------
-    InputError
-        If ``path`` exists and ``overwrite`` is false.
-    """
-    import tomli_w
-
-    path = Path(path)
-    if path.exists() and not overwrite:
-        raise InputError(f"'{path}' exists; pass overwrite=True to replace it")
-    path.write_text(tomli_w.dumps(parameters.to_dict()), encoding="utf-8")
-    return path
-
-
-def resolve_parameters(
-    spec: str | Path | Mapping[str, Any] | ParameterSet, where: str = "", base_dir: str | Path | None = None
-) -> ParameterSet:
-    """Turn a built-in name, a TOML path, a table or a :class:`ParameterSet` into a set.
-
-    A table is either a parameter document (``{name, provenance, parameters = {...}}``, as
-    :meth:`ParameterSet.to_dict` writes it) or flat values, optionally with a base:
-    ``{base = "c-class", key = value, ...}``. A relative TOML path is taken relative to
-    ``base_dir`` (the folder of the file that names it) when given.
-    """
-    if isinstance(spec, ParameterSet):
-        return spec
-    if isinstance(spec, Mapping):
-        if isinstance(spec.get("parameters"), Mapping):
-            return parameters_from_dict(spec, where=where or "parameter table")
-        spec = dict(spec)
-        base = spec.pop("base", None)
-        return parameters_from_dict(
-            {
-                "parameters": spec,
-                **({"base": base} if base else {}),
-                "name": str(base or "user") + (" (modified)" if base and spec else ""),
-            },
-            where=where or "parameter table",
-        )
-    if not isinstance(spec, (str, Path)):
-        raise InputError(
-            f"{where or 'parameters'}: a built-in name, a .toml path, a table or a ParameterSet, got {spec!r}"
-        )
-    text = str(spec)
-    if text.lower() in BUILT_IN:
-        return get_parameter_set(text)
-    path = Path(text)
-    if base_dir is not None and not path.is_absolute():
-        path = Path(base_dir) / path
-    if text.endswith(".toml") or path.is_file():
-        return load_parameters(path)
-    error = unknown_name_error("parameter set", text, BUILT_IN, where)
-    raise InputError(f"{error}; or give the path of a parameter .toml file")

@@ -1,4 +1,4 @@
-"""The sampled-data engine (``docs/model.md``, "The sampled-data engine"): continuous plant, digital controller.
+r"""The sampled-data engine (``docs/model.md``, "The sampled-data engine"): continuous plant, digital controller.
 
 The plant ``x' = A x + B_u u + B_w w`` (with the actuator state when the model has one)
 is discretised exactly at the plant step ``h`` with zero-order-held inputs (matrix
@@ -12,7 +12,7 @@ With ``D = q N + r`` (``0 <= r < N``), the command active during period ``k`` is
 ``u_{k-q-1}`` for its first ``r`` plant steps and ``u_{k-q}`` for the rest. The engine steps
 only at the control rate with the exact lifted maps
 
-.. math:: x_{k+1} = \\Phi^N x_k + g_{old} u_{k-q-1} + g_{new} u_{k-q} + G_w w_{[k]},
+.. math:: x_{k+1} = \Phi^N x_k + g_{old} u_{k-q-1} + g_{new} u_{k-q} + G_w w_{[k]},
 
 where ``w_[k]`` are the ``N`` road samples of the period, and recovers every plant-rate output
 ``y_{kN+i} = C x_{kN+i} + D_u u + D_w w`` of a period as its row ``[x_k, u_old, u_new, w_[k]]``
@@ -29,160 +29,20 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg
 
-from .errors import InputError, check_finite_number, unknown_name_error
-from .outputs import DAMPER_OUTPUTS, DEFAULT_OUTPUTS
-from .road import RoadInput
-from .specs import _REL, LoopSettings
-from .statespace import Model
+from ..errors import InputError
+from ..model.outputs import DAMPER_OUTPUTS, DEFAULT_OUTPUTS
+from ..model.statespace import Model
+from ..road.record import RoadInput
+from ..specs.base import REL
+from ..specs.run import LoopSettings
+from .lifted import LiftedPlant
+from .limits import ActuatorLimits
+from .result import SimulationResult
 
-__all__ = [
-    "LoopSettings",
-    "ActuatorLimits",
-    "SimulationResult",
-    "discretize",
-    "LiftedPlant",
-    "simulate_loop",
-    "simulate_switched_loop",
-    "DEFAULT_OUTPUTS",
-]
-
-
-@dataclass(frozen=True)
-class ActuatorLimits:
-    """Limits applied to each command at its control update.
-
-    Parameters
-    ----------
-    force_limit_n : float, optional
-        ``|u| <= F_max`` [N].
-    rate_limit_n_per_s : float, optional
-        ``|u_k - u_{k-1}| <= rate T`` [N/s].
-    """
-
-    force_limit_n: float | None = None
-    rate_limit_n_per_s: float | None = None
-
-    def __post_init__(self) -> None:
-        for name in ("force_limit_n", "rate_limit_n_per_s"):
-            if getattr(self, name) is not None:
-                check_finite_number(getattr(self, name), name, strictly_positive=True)
-
-    def apply(self, command: float, previous: float, period_s: float) -> float:
-        if self.rate_limit_n_per_s is not None:
-            step = self.rate_limit_n_per_s * period_s
-            command = min(max(command, previous - step), previous + step)
-        if self.force_limit_n is not None:
-            command = min(max(command, -self.force_limit_n), self.force_limit_n)
-        return command
-
-    @property
-    def active(self) -> bool:
-        return self.force_limit_n is not None or self.rate_limit_n_per_s is not None
-
-
-def discretize(A: np.ndarray, B: np.ndarray, step_s: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact zero-order-hold discretisation: ``Phi = e^{A h}``, ``Gamma = int_0^h e^{A s} ds B``.
-
-    Uses one matrix exponential of ``[[A, B], [0, 0]] h`` (valid for singular ``A``).
-    """
-    n, m = A.shape[0], B.shape[1]
-    block = np.zeros((n + m, n + m))
-    block[:n, :n] = A
-    block[:n, n:] = B
-    e = scipy.linalg.expm(block * step_s)
-    return e[:n, :n], e[:n, n:]
-
-
-_LIFTED: dict = {}
-
-
-class LiftedPlant:
-    """The exact maps over one control period, for states and for plant-rate outputs.
-
-    Parameters
-    ----------
-    plant : Model
-    loop : LoopSettings
-    outputs : sequence of str
-        Outputs to reconstruct at the plant rate.
-    """
-
-    def __init__(self, plant: Model, loop: LoopSettings, outputs: Sequence[str]):
-        n, N = plant.n_states, loop.steps_per_period
-        r = loop.delay_steps % N
-        idx = []
-        for name in outputs:
-            if name not in plant.output_names:
-                raise unknown_name_error("output", name, plant.output_names, f"model '{plant.name}'")
-            idx.append(plant.output_names.index(name))
-        C, D_u, D_w = plant.C[idx], plant.D_u[idx], plant.D_w[idx]
-        phi, gamma = discretize(plant.A, np.column_stack([plant.B_u, plant.B_w]), loop.plant_step_s)
-        self.phi_step, self.gamma_u_step, self.gamma_w_step = phi, gamma[:, 0], gamma[:, 1]
-        powers = [np.eye(n)]
-        for _ in range(N):
-            powers.append(powers[-1] @ phi)
-        P = np.array([p @ self.gamma_u_step for p in powers[:N]])  # P[m] = Phi^m Gamma_u
-        Q = np.array([p @ self.gamma_w_step for p in powers[:N]])
-        self.phi_period = powers[N]
-        self.g_old = P[N - 1 - np.arange(r)].sum(axis=0) if r else np.zeros(n)
-        self.g_new = P[N - 1 - np.arange(r, N)].sum(axis=0)
-        self.g_road = Q[::-1].T.copy()  # column l: Phi^(N-1-l) Gamma_w
-        p = len(idx)
-        # Output y_i (step i of the period) = C Phi^i x_k + (effects of the commands and road samples
-        # before step i) + the feedthroughs at step i; all closed forms of cumulative sums of C P[m].
-        out_state = np.einsum("pn,inm->ipm", C, np.array(powers[:N]))
-        cp = np.vstack([np.zeros((1, p)), np.cumsum(P @ C.T, axis=0)])  # cp[m] = sum_{j<m} C P[j]
-        i = np.arange(N)
-        out_old = cp[i] - cp[i - np.minimum(i, r)] + np.outer(i < r, D_u)
-        out_new = cp[np.maximum(i - r, 0)] + np.outer(i >= r, D_u)
-        cq = Q @ C.T  # (N, p): C Phi^m Gamma_w
-        lag = i[:, None] - 1 - i[None, :]  # step i feels road sample l < i through Phi^(i-1-l)
-        out_road = np.where((lag >= 0)[:, None, :], cq[np.clip(lag, 0, None)].transpose(0, 2, 1), 0.0)
-        out_road[i, :, i] = D_w
-        # output_maps[j]: (n + 2 + N, N); the row [x_k, u_old_k, u_new_k, w_[k]] of period k times it gives
-        # output j at the N plant steps of the period
-        maps = np.concatenate([out_state, out_old[:, :, None], out_new[:, :, None], out_road], axis=2)
-        self.output_maps = np.ascontiguousarray(maps.transpose(1, 2, 0))
-        self.outputs = tuple(outputs)
-        self.n_states, self.steps, self.delay_periods, self.delay_remainder = n, N, loop.delay_steps // N, r
-        self.period_s = loop.control_period_s
-
-    @classmethod
-    def of(cls, plant: Model, loop: LoopSettings, outputs: Sequence[str]) -> LiftedPlant:
-        """The lifted maps, made once per plant, loop and outputs (a small cache: sweeps and studies repeat them)."""
-        key = (
-            plant.state_names,
-            plant.output_names,
-            loop,
-            tuple(outputs),
-            *(np.asarray(a).tobytes() for a in (plant.A, plant.B_u, plant.B_w, plant.C, plant.D_u, plant.D_w)),
-        )
-        lifted = _LIFTED.pop(key, None) or cls(plant, loop, outputs)
-        _LIFTED[key] = lifted  # most recent last
-        while len(_LIFTED) > 16:
-            del _LIFTED[next(iter(_LIFTED))]
-        return lifted
-
-    def closed_loop_matrix(self, gain: np.ndarray) -> np.ndarray:
-        """Control-rate transition of ``[x_k, u_{k-1}, ..., u_{k-q-1}]`` under ``u_k = -K x_k``."""
-        n, q = self.n_states, self.delay_periods
-        m = n + q + 1
-        M = np.zeros((m, m))
-        M[:n, :n] = self.phi_period
-        M[:n, n + q] += self.g_old  # u_{k-q-1}
-        if q == 0:
-            M[:n, :n] -= np.outer(self.g_new, gain)
-        else:
-            M[:n, n + q - 1] += self.g_new  # u_{k-q}
-        M[n, :n] = -gain  # history shifts: newest first
-        for j in range(1, q + 1):
-            M[n + j, n + j - 1] = 1.0
-        return M
+__all__ = ["simulate_switched_loop", "simulate_loop"]
 
 
 def _recursion_python(lifted, road_force, controller, limits, period_s, progress):
@@ -230,130 +90,11 @@ def _progress_bar(total, progress):
 
 
 def _compiled_recursion():
-    """The compiled recursion of a linear state-feedback loop (:func:`quartercar._kernels.state_feedback_blocks`)."""
-    from ._kernels import state_feedback_blocks
+    """The compiled recursion of a linear state-feedback loop
+    (:func:`quartercar.engine.kernels.state_feedback_blocks`)."""
+    from .kernels import state_feedback_blocks
 
     return state_feedback_blocks
-
-
-@dataclass
-class SimulationResult:
-    """Signals of one run, recorded at the plant rate.
-
-    Attributes
-    ----------
-    signals : dict
-        Output name -> array [SI units] at ``sample_rate_hz``.
-    sample_rate_hz : float
-    commands : ndarray
-        Command computed at each control instant [N].
-    control_rate_hz : float
-    transient_s : float
-        Start-up time to discard before metrics [s].
-    settings : dict
-        Everything needed to repeat the run.
-    """
-
-    signals: dict
-    sample_rate_hz: float
-    commands: np.ndarray
-    control_rate_hz: float
-    transient_s: float = 2.0
-    settings: dict = field(default_factory=dict)
-
-    @property
-    def n_samples(self) -> int:
-        return len(next(iter(self.signals.values())))
-
-    @property
-    def time(self) -> np.ndarray:
-        """Sample times [s] (made on request; not stored)."""
-        return np.arange(self.n_samples) / self.sample_rate_hz
-
-    def steady(self, name: str) -> np.ndarray:
-        """The named signal after the transient."""
-        start = int(round(self.transient_s * self.sample_rate_hz))
-        if start >= self.n_samples:
-            raise InputError(
-                f"the transient ({self.transient_s:g} s) is as long as the record "
-                f"({self.n_samples / self.sample_rate_hz:g} s)"
-            )
-        return self.signals[name][start:]
-
-    def decimate(self, rate_hz: float, anti_alias: bool = True) -> SimulationResult:
-        """Resample to ``rate_hz`` (an integer divisor of the sample rate).
-
-        With ``anti_alias`` a zero-phase FIR low-pass (``scipy.signal.decimate``, Hamming
-        window, order 20 per stage, stages of at most 10) removes what would alias; it is flat
-        in the pass band (a Chebyshev IIR would ripple by 0.1 dB, 1 % on band RMS). Without,
-        every q-th sample is kept (aliasing included, as a plain sampler would).
-        """
-        from scipy.signal import decimate
-
-        factor = self.sample_rate_hz / rate_hz
-        q = int(round(factor))
-        if q < 1 or abs(factor - q) > 1e-9 * factor:
-            raise InputError(
-                f"analysis rate {rate_hz:g} Hz must divide the sample rate {self.sample_rate_hz:g} Hz by a whole number"
-            )
-        signals = {}
-        for name, x in self.signals.items():
-            if q == 1:
-                signals[name] = x.copy()
-            elif anti_alias:
-                y = x
-                remaining = q
-                while remaining > 1:  # scipy recommends stages of at most 13
-                    stage = next(s for s in (10, 8, 5, 4, 3, 2, remaining) if remaining % s == 0)
-                    y = decimate(y, stage, ftype="fir", zero_phase=True)
-                    remaining //= stage
-                signals[name] = y
-            else:
-                signals[name] = x[::q].copy()
-        return SimulationResult(
-            signals,
-            self.sample_rate_hz / q,
-            self.commands,
-            self.control_rate_hz,
-            self.transient_s,
-            {**self.settings, "decimated_to_hz": self.sample_rate_hz / q, "anti_alias": anti_alias},
-        )
-
-    def psd(self, names=None, segment_s: float | None = None):
-        """One-sided Welch PSDs of the recorded signals after the transient.
-
-        Parameters
-        ----------
-        names : sequence of str, optional
-            Signals to estimate; default every recorded one.
-        segment_s : float, optional
-            Welch segment [s]; default :data:`quartercar.spectra.DEFAULT_SEGMENT_S` (Hann, 50 % overlap).
-
-        Returns
-        -------
-        Spectrum
-            ``frequency_hz`` [Hz] and ``psd[name]`` [unit^2/Hz] (e.g. ``(m/s^2)^2/Hz`` for ``body_acc``,
-            see :func:`quartercar.outputs.psd_unit`); integrating it over a band gives the band's mean square.
-        """
-        from .spectra import DEFAULT_SEGMENT_S, welch_psd
-
-        names = list(self.signals) if names is None else [names] if isinstance(names, str) else list(names)
-        for name in names:
-            if name not in self.signals:
-                raise unknown_name_error("recorded signal", name, self.signals)
-        return welch_psd({n: self.steady(n) for n in names}, self.sample_rate_hz, segment_s or DEFAULT_SEGMENT_S)
-
-    def to_frame(self):
-        """Signals as a :class:`pandas.DataFrame` indexed by time [s]."""
-        import pandas as pd
-
-        return pd.DataFrame(self.signals, index=pd.Index(self.time, name="time_s"))
-
-    def metrics(self, **options):
-        """Band RMS values and effort (:func:`quartercar.metrics.time_domain_statistics`)."""
-        from .metrics import time_domain_statistics
-
-        return time_domain_statistics(self, **options)
 
 
 def _segments(w: np.ndarray, N: int) -> np.ndarray:
@@ -421,7 +162,7 @@ def _reconstruct(
 
 
 def _check_road(road: RoadInput, loop: LoopSettings) -> np.ndarray:
-    if abs(road.step_s - loop.plant_step_s) > _REL * loop.plant_step_s:
+    if abs(road.step_s - loop.plant_step_s) > REL * loop.plant_step_s:
         raise InputError(f"the road is sampled at {road.step_s:g} s but the plant step is {loop.plant_step_s:g} s")
     w = np.asarray(road.velocity, dtype=float)
     bad = np.flatnonzero(~np.isfinite(w))

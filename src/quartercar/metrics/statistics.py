@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError
-from .evaluation import BAND_INDICATORS, BANDS, BandStatistics
+from ..errors import InputError
+from .bands import BAND_INDICATORS, BANDS, BandStatistics
 
 __all__ = ["Comparison", "compare_variants", "time_domain_statistics"]
 
@@ -109,7 +109,7 @@ def time_domain_statistics(
     ----------
     result : SimulationResult
     segment_s : float, optional
-        Welch segment [s]; default :data:`quartercar.spectra.DEFAULT_SEGMENT_S`.
+        Welch segment [s]; default :data:`quartercar.metrics.spectra.DEFAULT_SEGMENT_S`.
     method : {"welch", "filter"}
         Band RMS as the integral of the Welch PSD over the band, or as the RMS after an
         ideal zero-phase (FFT) band-pass: two independent estimates of the same quantity.

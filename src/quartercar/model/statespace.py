@@ -14,7 +14,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .errors import InputError, unknown_name_error
+from ..errors import InputError, unknown_name_error
 
 __all__ = ["DegreeOfFreedom", "Model", "LinearSystem", "StateFeedback", "closed_loop", "as_linear_system"]
 

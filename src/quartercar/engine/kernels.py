@@ -5,7 +5,7 @@ as closure cells, which numba pickles into its on-disk cache key with a per-proc
 would miss in every new process (0.5 s of compilation per command).
 
 ``limited`` applies the actuator's rate and force limits to a command (0: no limit), in the order of
-:meth:`quartercar.simulation.ActuatorLimits.apply`; ``advance`` steps the plant over control period
+:meth:`quartercar.engine.limits.ActuatorLimits.apply`; ``advance`` steps the plant over control period
 ``k`` with the commands held in it (``u_(k-q-1)`` for the delay remainder, then ``u_(k-q)``).
 """
 
@@ -39,7 +39,7 @@ def advance(phi, g_old, g_new, road_force_k, U, k, q, x, scratch):
 
 @njit(cache=True)
 def state_feedback_blocks(phi, g_old, g_new, road_force, gain, q, force_limit, rate_step, a, x, U, rows):
-    """The control-rate recursion of a linear state-feedback loop (the engine, :mod:`quartercar.simulation`).
+    """The control-rate recursion of a linear state-feedback loop (the engine, :mod:`quartercar.engine.loop`).
 
     It runs the periods from ``a`` on whose road forces ``G_w w_[k]`` are given, with the state ``x``
     carried in place and the commands written into ``U``, and fills ``rows`` with their states and held
@@ -169,7 +169,7 @@ def _damper_state(s, x, cv, dv, c_nom, V, F, Fs, stops, defl):
 def damper_loop(
     phis, gus, gws, Cs, Dus, Dws, cv, dv, c_nom, V, F, w, N, q, decay, mean, mode, law, stops, defl, s0, Y, rec, targets
 ):
-    """The loop of a nonlinear, valve-lagged damper with end stops at the plant rate (``quartercar.nonlinear``).
+    """The loop of a nonlinear, valve-lagged damper with end stops at the plant rate (``quartercar.engine.damper``).
 
     Per plant step: the valve state ``s`` picks the nearest level's exact linear maps (its coefficient
     ``c_nom`` inside them); the damper force ``F(v; s)`` of the blended table and the stop force enter as the
