@@ -107,7 +107,7 @@ def analytic_objective(controller: dict) -> tuple[float, dict]:
     if case.is_lti:
         inputs = [(with_road_shape(case.system(), case.roughness), case.roughness.velocity_psd)]
     else:
-        road, noise = case.kind.analytic(case.controller, case)
+        road, noise = case.continuous()
         inputs = [(with_road_shape(road, case.roughness), case.roughness.velocity_psd), *noise]
     J = sum(w * total_variance(s.select(name), psd)[0] for name, w in WEIGHTS.items() for s, psd in inputs)
     return J, {b: bands.bands[b]["body_acc"] for b in bands.bands}

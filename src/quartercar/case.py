@@ -36,55 +36,24 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .control.registry import ControllerKind, get_kind
+from .control.registry import ControllerKind, controller_spec, get_kind
 from .errors import InputError, ParameterWarning, unknown_name_error
-from .model.outputs import DAMPER_LOOP_SIGNALS, DAMPER_OUTPUTS, DEFAULT_OUTPUTS
+from .model.outputs import DAMPER_OUTPUTS, DEFAULT_OUTPUTS
 from .model.parameter_files import resolve_parameters
 from .model.parameters import ParameterSet
 from .specs.base import MODEL_NAMES, Spec, model_name
-from .specs.controllers import ControllerSpec, LqrSpec, MpcSpec, PythonSpec, SemiActiveSpec
+from .specs.controllers import ControllerSpec
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 
-__all__ = ["Case", "MODEL_NAMES", "TABLES", "DEFAULT_OUTPUTS", "DAMPER_OUTPUTS"]
+__all__ = ["Case", "MODEL_NAMES", "TABLES", "DEFAULT_OUTPUTS", "DAMPER_OUTPUTS", "controller_spec"]
 
 #: The tables of a case file and their specs ([model] and [controller] are handled by Case).
 TABLES: dict[str, type[Spec]] = {"road": RoadSpec, "actuator": ActuatorSpec, "loop": LoopSettings, "run": RunSpec}
 _MODEL_KEYS = ("name", "parameters")
-#: Keys of the flat ``[controller]`` table of earlier versions: accepted for any built-in kind (a key that
-#: belongs to another kind is ignored with a warning), so that every earlier scenario file still runs.
-_FLAT_CONTROLLER_KEYS = {k for spec in (LqrSpec, MpcSpec, SemiActiveSpec, PythonSpec) for k in spec.keys()}
-_BUILT_IN_KINDS = ("passive", "lqr", "mpc", "skyhook", "groundhook", "hybrid", "python")
-
-
-def controller_spec(table: Mapping[str, Any], where: str = "", *, lenient: bool = False) -> ControllerSpec:
-    """The typed spec of a ``[controller]`` table (its ``kind`` picks the spec class from the registry).
-
-    ``lenient``: drop keys the kind does not have (used when a sweep or :meth:`Case.with_value`
-    switches the kind of an existing controller). Otherwise keys of the earlier flat table that
-    belong to another built-in kind are ignored with a warning, and any other key is an error.
-    """
-    place = f"{where}: " if where else ""
-    if not isinstance(table, Mapping):
-        raise InputError(f"{place}[controller] must be a table, got {table!r}")
-    kind_name = table.get("kind", "passive")
-    kind = get_kind(str(kind_name), f"{where} [controller] kind" if where else "[controller] kind")
-    keys = kind.spec.keys()
-    values = {}
-    for key, value in table.items():
-        if key in keys:
-            values[key] = value
-        elif lenient:
-            continue
-        elif kind.name in _BUILT_IN_KINDS and key in _FLAT_CONTROLLER_KEYS:
-            warnings.warn(
-                f"{place}[controller] {key} does not apply to kind '{kind.name}' (ignored)",
-                ParameterWarning,
-                stacklevel=3,
-            )
-        else:
-            raise unknown_name_error(f"key in [controller] (kind '{kind.name}')", key, keys, where)
-    values["kind"] = kind.name
-    return kind.spec.from_table(values, where)  # type: ignore[return-value]
+#: What a Case builds once and shares with every Case of the same assembly (model, parameters, actuator,
+#: controller, loop) in this process: sweeps and studies that differ only in road or seed build nothing twice.
+_SHARED: dict = {}
+_SHARED_SIZE = 256
 
 
 #: Ranges of the passive body and wheel modes of road vehicles [Hz] (``docs/model.md``, "Plausibility").
@@ -133,6 +102,7 @@ class Case:
 
     Examples
     --------
+    >>> from quartercar.specs import ActuatorSpec, LqrSpec
     >>> case = Case("hfm-rb", controller=LqrSpec(), actuator=ActuatorSpec("first-order"))
     >>> case.label
     'A-HFM-RB-AD1'
@@ -172,44 +142,18 @@ class Case:
         ):
             if not isinstance(getattr(self, name), spec):
                 raise TypeError(f"Case.{name} must be a {spec.__name__}, got {type(getattr(self, name)).__name__}")
-        kind = self.kind  # an unknown kind fails here
-        if kind.semi_active and self.actuator.kind != "ideal":
-            raise InputError(
-                f"{where}: a semi-active damper ({kind.name}) has no force actuator: [actuator] kind must be "
-                f'"ideal", got "{self.actuator.kind}"'
-            )
-        if kind.semi_active:
-            self._check_damper_range(where)
-        if isinstance(self.controller, PythonSpec):
-            from .control.user import check_code_allowed
-
-            check_code_allowed(str(self.controller.path), self.source)
+        if type(self.controller) is not self.kind.spec:  # e.g. ControllerSpec() for passive: the kind's own spec
+            set_(self, "controller", controller_spec(self.controller.to_table(), where))
+        self.kind.check(self.controller, self)  # an unknown kind fails here; then the kind's own checks
         if self.road.is_random and self.roughness is None:  # building the roughness checks the level
             raise InputError(f"{where}: [road] needs a level")
         if round(self.run.duration_s / self.loop.plant_step_s) < 2:
             raise InputError(f"{where}: [run] duration_s = {self.run.duration_s:g} is shorter than two plant steps")
         if self.run.outputs is not None:
-            available = self.build_model().output_names
-            if kind.semi_active or getattr(self.controller, "as_built", False):  # the damper loop's own records
-                available = available + DAMPER_LOOP_SIGNALS
+            available = self.kind.recordable(self.controller, self)
             for name in self.run.outputs:
                 if name not in available:
                     raise unknown_name_error("output in [run] outputs", str(name), available, where)
-
-    def _check_damper_range(self, where: str) -> None:
-        """Warn when the controlled damper cannot reach the passive setting of the damper it replaces."""
-        from .model.models import DAMPERS
-
-        key = DAMPERS[self.model][1]
-        passive, spec = getattr(self.parameters, key), self.controller
-        if spec.c_max < passive:  # type: ignore[attr-defined]
-            warnings.warn(
-                f"{where}: [controller] c_max = {spec.c_max:g} N s/m lies below the passive {key} = {passive:g} N s/m "  # type: ignore[attr-defined]
-                f"of parameter set '{self.parameters.name}': the {spec.kind} damper is always softer than the passive "
-                "one; raise [controller] c_max",
-                ParameterWarning,
-                stacklevel=4,
-            )
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
@@ -359,10 +303,28 @@ class Case:
         return out
 
     # -- the pieces ---------------------------------------------------------------------------------
-    def _cached(self, key: str, make):
+    def _cached(self, key: str, make, *, road: bool = False):
+        """``make()`` once per instance, and once per assembly in this process (see ``_SHARED``); ``road``: the
+        item also depends on the road (the LQG's filter assumes its level)."""
         if key not in self._cache:
-            self._cache[key] = make()
+            if "assembly" not in self._cache:
+                import json
+
+                data = self.to_dict()
+                self._cache["assembly"] = json.dumps(
+                    {k: data[k] for k in ("model", "actuator", "controller", "loop")}, sort_keys=True, default=str
+                )
+            shared = (self._cache["assembly"], key, self.road if road else None)
+            if shared not in _SHARED:
+                while len(_SHARED) >= _SHARED_SIZE:
+                    del _SHARED[next(iter(_SHARED))]
+                _SHARED[shared] = make()
+            self._cache[key] = _SHARED[shared]
         return self._cache[key]
+
+    def cached(self, key: str, make, *, road: bool = False):
+        """What a kind's hook builds for this case, built once (see :meth:`_cached`)."""
+        return self._cached(f"kind:{key}", make, road=road)
 
     @property
     def kind(self) -> ControllerKind:
@@ -370,158 +332,87 @@ class Case:
         return get_kind(self.controller.kind, "[controller] kind")
 
     @property
+    def is_linear(self) -> bool:
+        """True when the loop is linear: the kind's law is (passive, LQR, LQG, fixed gains) and no actuator limit
+        clips it. A damper as built, an MPC with its bound and a Python controller are not."""
+        return self.kind.linear(self.controller) and not self.actuator.limits().active
+
+    @property
     def is_lti(self) -> bool:
-        """True when the loop is linear time-invariant (passive, LQR): it has modes and analytic statistics.
-        A damper as built (a force table or end stops) is not."""
-        return self.kind.is_lti and not getattr(self.controller, "as_built", False)
+        """True when the loop is linear time-invariant as continuous state feedback (passive, LQR, fixed gains): it
+        has modes, frequency responses and analytic statistics."""
+        return self.kind.is_lti and self.kind.linear(self.controller)
 
     @property
     def roughness(self):
         """The :class:`~quartercar.road.roughness.RoadRoughness` of a random road, or None (events, profiles)."""
-        return self._cached("roughness", self.road.roughness)
+        if "roughness" not in self._cache:
+            self._cache["roughness"] = self.road.roughness()
+        return self._cache["roughness"]
 
     @property
     def label(self) -> str:
         """The published variant name: ``P-LFM``, ``A-HFM-RB``, ``A-HFM-RB-AD1``; other kinds by name."""
-        prefix = {"passive": "P", "lqr": "A"}.get(self.controller.kind, self.controller.kind.upper())
         suffix = "-AD1" if self.actuator.kind == "first-order" else ""
-        return f"{prefix}-{self.model.upper()}{suffix}"
+        return f"{self.kind.label}-{self.model.upper()}{suffix}"
 
     @property
     def outputs(self) -> tuple[str, ...]:
         """Recorded outputs: ``[run] outputs``, or the defaults of the controller kind."""
         if self.run.outputs is not None:
             return tuple(self.run.outputs)
-        return (
-            DAMPER_OUTPUTS if self.kind.semi_active or getattr(self.controller, "as_built", False) else DEFAULT_OUTPUTS
-        )
+        return tuple(self.kind.outputs(self.controller))
 
-    def build_model(self):
-        """The :class:`~quartercar.model.statespace.Model` (no actuator dynamics); its modes are checked once."""
+    def build_model(self, damper_damping: float | None = None):
+        """The :class:`~quartercar.model.statespace.Model` (no actuator dynamics; ``damper_damping`` [N s/m] in place
+        of the model's damper, as one level of a semi-active damper); its modes are checked once."""
         from .model.models import build_model
 
         def build():
-            model = build_model(self.model, self.parameters)
-            _check_modes(model, self.parameters.name)
+            model = build_model(self.model, self.parameters, damper_damping)
+            if damper_damping is None:
+                _check_modes(model, self.parameters.name)
             return model
 
-        return self._cached("model", build)
+        return self._cached("model" if damper_damping is None else f"model:{damper_damping!r}", build)
 
     def plant(self):
-        """The simulated plant: the model with its actuator (and the sensors' anti-alias filters, when asked)."""
-        from .model.actuators import with_actuator
-
-        def build():
-            plant = with_actuator(self.build_model(), self.actuator.kind, self.actuator.bandwidth_rad_s)
-            corner = getattr(self.controller, "anti_alias_hz", None)
-            if corner is None:
-                return plant
-            from .control.lqg import with_anti_alias_filters
-
-            if corner > self.loop.control_rate_hz / 2:
-                warnings.warn(
-                    f"the anti-alias corner {corner:g} Hz lies above the Nyquist frequency "
-                    f"{self.loop.control_rate_hz / 2:g} Hz of the control rate: it does not keep aliases out",
-                    ParameterWarning,
-                    stacklevel=3,
-                )
-            return with_anti_alias_filters(plant, list(self.controller.sensors), corner)
-
-        return self._cached("plant", build)
-
-    def design_model(self):
-        """The model the controller is designed on (with the actuator only when the spec asks)."""
-        return self.plant() if getattr(self.controller, "include_actuator", False) else self.build_model()
+        """The simulated plant, as the kind assembles it: the model with its actuator (and the sensors'
+        anti-alias filters when an LQG asks; one plant per damper level for a semi-active kind)."""
+        return self._cached("plant", lambda: self.kind.plant(self.controller, self))
 
     def lqr_design(self):
-        """The :class:`~quartercar.control.lqr.LqrDesign` of an LQR (or MPC) controller's weights."""
-        from .control.lqr import design_discrete_lqr, design_lqr
-
-        spec = self.controller
-        if not hasattr(spec, "lqr_weights"):
-            raise InputError(f"controller kind '{spec.kind}' has no LQR design")
-
-        def design():
-            if getattr(spec, "design", "continuous") == "discrete":
-                return design_discrete_lqr(self.design_model(), self.loop.control_period_s, spec.lqr_weights())
-            return design_lqr(self.design_model(), spec.lqr_weights())
-
-        return self._cached("lqr", design)
+        """The :class:`~quartercar.control.lqr.LqrDesign` behind the kind's law (LQR, MPC, LQG weights)."""
+        design = self.kind.design
+        if design is None:
+            raise InputError(f"controller kind '{self.controller.kind}' has no LQR design")
+        return self._cached("lqr", lambda: design(self.controller, self))
 
     def feedback(self):
         """The LTI law as :class:`~quartercar.model.statespace.StateFeedback` (None: no force)."""
         self._require_lti("a state-feedback law")
         return self._cached("feedback", lambda: self.kind.feedback(self.controller, self))  # type: ignore[misc]
 
+    def continuous(self):
+        """The continuous counterpart of the loop: ``(LinearSystem from road velocity, [(noise system, PSD), ...])``."""
+        make = self.kind.continuous
+        if make is None or not self.kind.linear(self.controller):
+            self._require_lti("continuous counterpart")
+        return self._cached("continuous", lambda: make(self.controller, self), road=True)  # type: ignore[misc]
+
     def system(self):
         """The continuous loop from road velocity to every output (a
         :class:`~quartercar.model.statespace.LinearSystem`)."""
-        from .model.statespace import closed_loop
-
-        return self._cached("system", lambda: closed_loop(self.plant(), self.feedback()))
+        self._require_lti("continuous loop")
+        return self.continuous()[0]
 
     def make_controller(self):
         """A fresh controller for one run (a damper-law controller for semi-active kinds)."""
-        made = self.kind.factory(self.controller, self)
-        if self.kind.semi_active:
-            from .control.semiactive import SemiActiveDamperController, SwitchedDamper
-
-            spec = self.controller
-            return SemiActiveDamperController.of(made, SwitchedDamper(spec.c_min, spec.c_max, spec.levels))
-        for method in ("reset", "command"):
-            if not callable(getattr(made, method, None)):
-                raise InputError(
-                    f"controller kind '{self.kind.name}' made {made!r}, which has no {method}() method; "
-                    "see quartercar.control.base"
-                )
-        return made
+        return self.kind.make(self.controller, self)
 
     def prepare(self) -> tuple:
-        """The plant (a list of plants, one per damper level, for semi-active kinds) and a fresh controller."""
-        controller = self.make_controller()
-        if self.kind.semi_active:
-            return controller.plants(self.model, self.parameters), controller
-        return self.plant(), controller
-
-    def damper_setup(self, coefficients):
-        """The semi-active damper as built (:class:`~quartercar.engine.damper.DamperSetup`): tables, valve, stops."""
-        from pathlib import Path
-
-        from .control.damper import DamperTables, EndStops, load_damper_tables
-        from .engine.damper import DamperSetup
-
-        spec = self.controller
-        table = spec.force_table
-        if table is None:
-            tables = DamperTables.linear(coefficients)
-        elif isinstance(table, dict):
-            tables = DamperTables(table["velocity_m_s"], table["force_n"], "[controller] force_table")
-            if tables.levels != len(coefficients):
-                levels = len(coefficients)
-                raise InputError(
-                    f"[controller] force_table has {tables.levels} force rows; the damper has {levels} levels"
-                )
-        else:
-            path = Path(table)
-            if not path.is_absolute() and self.base_dir is not None:
-                path = Path(self.base_dir) / path
-            try:
-                tables = load_damper_tables(path, levels=len(coefficients))
-            except InputError as exc:  # the file's own error, and which case and key named it
-                where = self.source if self.source != "dict" else "case"
-                raise InputError(f"{where}: [controller] force_table: {exc}") from None
-        stops = None
-        if spec.bump_clearance_m is not None or spec.rebound_clearance_m is not None:
-            k = spec.stop_stiffness_n_per_m
-            stops = EndStops(
-                spec.bump_clearance_m or 0.0,
-                spec.rebound_clearance_m or 0.0,
-                k if spec.bump_clearance_m is not None else 0.0,
-                k if spec.rebound_clearance_m is not None else 0.0,
-            )
-        return DamperSetup(
-            tables, getattr(spec, "valve_time_constant_s", 0.0), getattr(spec, "command", "stepped"), stops
-        )
+        """The plant (as the kind assembles it) and a fresh controller."""
+        return self.plant(), self.make_controller()
 
     @property
     def n_steps(self) -> int:
@@ -589,10 +480,8 @@ class Case:
         from .analysis.bands import analytic_band_statistics
 
         self._random_road("analytic band statistics")
-        if self.kind.analytic is not None:  # a continuous counterpart with further white inputs (the LQG's noise)
-            system, noise = self._cached("analytic", lambda: self.kind.analytic(self.controller, self))
-            return analytic_band_statistics(system, self.roughness, noise=noise)
-        return analytic_band_statistics(self.system(), self.roughness)
+        system, noise = self.continuous()
+        return analytic_band_statistics(system, self.roughness, noise=noise)
 
     def psd(self, output: str = "body_acc", frequencies_hz=None):
         """The one-sided PSD of ``output`` on the random road [unit^2/Hz] (e.g. ``(m/s^2)^2/Hz`` for ``body_acc``).
@@ -629,16 +518,14 @@ class Case:
             raise InputError(f"Case.psd takes one output name, got {output!r}")
         f = log_frequency_grid(0.1, 500.0) if frequencies_hz is None else np.asarray(frequencies_hz, dtype=float)
         road = self._random_road("a PSD")
-        if self.kind.analytic is None:
-            return analytic_psd(self.system(), road, f, [output])[output]
-        system, noise = self._cached("analytic", lambda: self.kind.analytic(self.controller, self))  # type: ignore[misc]
+        system, noise = self.continuous()
         total = analytic_psd(system, road, f, [output])[output]
         for noise_system, level in noise:  # independent white inputs: their spectra add
             total = total + level * np.abs(frequency_response(noise_system, f, outputs=output).response[output]) ** 2
         return total
 
     def _random_road(self, what: str):
-        if self.kind.analytic is None:
+        if self.kind.continuous is None or not self.kind.linear(self.controller):
             self._require_lti(what)
         if self.roughness is None:
             raise InputError(
@@ -647,38 +534,11 @@ class Case:
             )
         return self.roughness
 
-    def sensitivity(self, method: str = "local", **options):
-        """Which parameter drives which band: :func:`quartercar.studies.sensitivity.run_sensitivity` of this case
-        (``method`` "local" elasticities or "sobol" indices; ``time_domain=True, runs=folder`` from the sampled
-        loop)."""
-        from .studies.sensitivity import run_sensitivity
-
-        return run_sensitivity(self, method, **options)
-
     def simulate(self, progress: bool | None = False, prepared: tuple | None = None):
-        """Run the sampled-data loop (:class:`~quartercar.engine.result.SimulationResult`).
+        """Run the sampled-data loop (:class:`~quartercar.engine.result.SimulationResult`) with the kind's runner.
 
         ``prepared``: a ``(plant, controller)`` pair from :meth:`prepare` to reuse, or to read the
         controller's own records afterwards (e.g. the MPC's solve statistics).
         """
-        from .engine.loop import simulate_loop, simulate_switched_loop
-
         plant, controller = prepared or self.prepare()
-        outputs, transient, settings = list(self.outputs), float(self.run.transient_s), self.to_dict()
-        road = self.road_input()
-        if getattr(self.controller, "as_built", False):  # valve, tables, stops: the damper loop as built
-            from .engine.damper import simulate_damper_loop
-
-            if self.kind.semi_active:
-                plants, coefficients, law = plant, controller.coefficients, controller.law
-            else:  # a passive damper as built: one level, the model's own coefficient
-                from .model.models import DAMPERS
-
-                plants, coefficients, law = [plant], [getattr(self.parameters, DAMPERS[self.model][1])], None
-            setup = self.damper_setup(coefficients)
-            return simulate_damper_loop(plants, coefficients, law, setup, road, self.loop, outputs, transient, settings)
-        if self.kind.semi_active:
-            return simulate_switched_loop(plant, controller, road, self.loop, outputs, transient, progress, settings)
-        return simulate_loop(
-            plant, controller, road, self.loop, outputs, self.actuator.limits(), transient, progress, settings
-        )
+        return self.kind.runner(self, plant, controller, progress)

@@ -7,6 +7,7 @@ import pytest
 
 from quartercar import Case, InputError
 from quartercar.control.damper import DamperTables, EndStops, load_damper_tables
+from quartercar.control.hooks import damper_setup
 from quartercar.engine.damper import DamperSetup, simulate_damper_loop
 from quartercar.road.record import RoadInput
 from quartercar.specs.controllers import SemiActiveSpec
@@ -29,7 +30,7 @@ def asymmetric(c: float) -> list[float]:
 def run(spec: SemiActiveSpec, setup=None, duration=6.0, outputs=None):
     case = Case("hfm-rb", controller=spec, run=RunSpec(duration, 1.0, 5, outputs=outputs))
     plants, controller = case.prepare()
-    setup = setup or case.damper_setup(controller.coefficients)
+    setup = setup or damper_setup(case.controller, case, controller.coefficients)
     road, outputs = case.road_input(), list(case.outputs)
     return simulate_damper_loop(plants, controller.coefficients, controller.law, setup, road, case.loop, outputs, 1.0)
 
@@ -187,7 +188,7 @@ def test_the_example_damper_as_built_runs():
 
     path = Path(__file__).parents[2] / "examples" / "hfm_rb_skyhook_as_built.toml"
     case = Case.from_toml(path).with_value("run.duration_s", 3.0).with_value("run.transient_s", 1.0)
-    assert case.damper_setup(np.linspace(300.0, 4000.0, 16)).tables.levels == 16
+    assert damper_setup(case.controller, case, np.linspace(300.0, 4000.0, 16)).tables.levels == 16
     assert case.simulate().metrics().bands["50-500"]["body_acc"] > 0
 
 

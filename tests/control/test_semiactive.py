@@ -16,11 +16,16 @@ ROAD = white_velocity_road(RoadRoughness.from_class("C", 20.0), 60_000, 1e-4, se
 OUTPUTS = ["body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel"]
 
 
+def _plants(controller, model):
+    """One plant per damper level (what the semi-active kinds' plant hook builds through the Case)."""
+    return [build_model(model, P, damper_damping=c) for c in controller.coefficients]
+
+
 @pytest.mark.parametrize("model", ["lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path"])
 @pytest.mark.parametrize("kind", ["skyhook", "groundhook", "hybrid"])
 def test_damper_force_is_dissipative_at_every_step(model, kind):
     ctl = SemiActiveDamperController(kind, levels=8)
-    result = simulate_switched_loop(ctl.plants(model, P), ctl, ROAD, LoopSettings(500), OUTPUTS)
+    result = simulate_switched_loop(_plants(ctl, model), ctl, ROAD, LoopSettings(500), OUTPUTS)
     assert np.all(np.isin(result.commands, np.arange(8)))  # levels of [c_min, c_max]: no negative coefficient
     assert len(set(result.commands)) > 1  # it does switch
 
@@ -33,7 +38,7 @@ def test_the_damper_dissipates_by_the_body_s_equation_of_motion(model, kind):
     simulated relative velocity is >= 0 at every plant step (to the rounding of the outputs)."""
     ctl = SemiActiveDamperController(kind, levels=8)
     outputs = ["body_acc", "susp_defl", "damper_vel"]
-    result = simulate_switched_loop(ctl.plants(model, P), ctl, ROAD, LoopSettings(500), outputs)
+    result = simulate_switched_loop(_plants(ctl, model), ctl, ROAD, LoopSettings(500), outputs)
     tension = -(P.sprung_mass * result.signals["body_acc"] + P.suspension_stiffness * result.signals["susp_defl"])
     power = tension * result.signals["damper_vel"]
     scale = np.abs(tension).max() * np.abs(result.signals["damper_vel"]).max()
@@ -52,7 +57,7 @@ def test_the_damper_dissipates_by_the_body_s_equation_of_motion(model, kind):
 def test_fixed_coefficient_reproduces_passive_exactly(model, key):
     c = getattr(P, key)
     ctl = SemiActiveDamperController("skyhook", c_min=c, c_max=c)
-    semi = simulate_switched_loop(ctl.plants(model, P), ctl, ROAD, LoopSettings(1000), OUTPUTS)
+    semi = simulate_switched_loop(_plants(ctl, model), ctl, ROAD, LoopSettings(1000), OUTPUTS)
     passive = simulate_loop(build_model(model), PassiveController(), ROAD, LoopSettings(1000), OUTPUTS)
     for name in OUTPUTS:
         np.testing.assert_allclose(
@@ -62,7 +67,7 @@ def test_fixed_coefficient_reproduces_passive_exactly(model, key):
 
 def test_coefficient_is_held_between_updates():
     ctl = SemiActiveDamperController("skyhook", levels=5)
-    result = simulate_switched_loop(ctl.plants("lfm", P), ctl, ROAD, LoopSettings(100), OUTPUTS)
+    result = simulate_switched_loop(_plants(ctl, "lfm"), ctl, ROAD, LoopSettings(100), OUTPUTS)
     f, v = result.signals["damper_force"], result.signals["damper_vel"]
     ok = np.abs(v) > 1e-6
     c = np.where(ok, f / np.where(ok, v, 1.0), np.nan)
@@ -75,7 +80,7 @@ def test_coefficient_is_held_between_updates():
 
 def test_skyhook_improves_comfort_over_passive():
     ctl = SemiActiveDamperController("skyhook")
-    semi = simulate_switched_loop(ctl.plants("hfm-rb", P), ctl, ROAD, LoopSettings(1000), OUTPUTS).metrics()
+    semi = simulate_switched_loop(_plants(ctl, "hfm-rb"), ctl, ROAD, LoopSettings(1000), OUTPUTS).metrics()
     passive = simulate_loop(build_model("hfm-rb"), PassiveController(), ROAD, LoopSettings(1000), OUTPUTS).metrics()
     assert semi.bands["0-20"]["body_acc"] < 0.8 * passive.bands["0-20"]["body_acc"]
 
@@ -89,4 +94,4 @@ def test_bad_settings():
         SemiActiveDamperController(levels=0)
     ctl = SemiActiveDamperController()
     with pytest.raises(InputError, match="whole control periods"):
-        simulate_switched_loop(ctl.plants("lfm", P), ctl, ROAD, LoopSettings(1000, 5e-4))
+        simulate_switched_loop(_plants(ctl, "lfm"), ctl, ROAD, LoopSettings(1000, 5e-4))

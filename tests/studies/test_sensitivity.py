@@ -183,8 +183,8 @@ def test_the_sampled_loop_sensitivity_uses_common_random_numbers_and_resumes(tmp
     case = Case("hfm-rb", controller=SemiActiveSpec(), run=RunSpec(10.0, 2.0, 3))
     with pytest.raises(InputError, match="does not use strut_damping"):
         run_sensitivity(case, varied=["strut_damping"], runs=tmp_path / "r0")
-    first = case.sensitivity(varied=["hub_mass"], runs=tmp_path / "runs")
-    again = case.sensitivity(varied=["hub_mass"], runs=tmp_path / "runs", resume=True)
+    first = run_sensitivity(case, varied=["hub_mass"], runs=tmp_path / "runs")
+    again = run_sensitivity(case, varied=["hub_mass"], runs=tmp_path / "runs", resume=True)
     assert first.values == again.values and first.settings["runs"] == 3
     exact = local_sensitivity(Case("hfm-rb"), ["hub_mass"]).values["body_acc 50-500"]["hub_mass"]
     timed = first.values["body_acc 50-500"]["hub_mass"]

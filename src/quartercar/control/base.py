@@ -12,8 +12,9 @@ A controller is any object with
 A controller whose law is ``u = -K x`` may also provide ``linear_gain() -> ndarray`` (after
 ``reset``); the engine then runs the whole loop compiled instead of calling ``command``.
 Optional too: ``run_compiled(lifted, road_force, limits) -> (X, U)`` (the controller runs the whole loop
-itself, as the bounded MPC and the LQG do; None falls back to ``command``), ``set_road(road, step_s)``
-(road preview) and ``applied(u)`` (told the command after the actuator's limits, when they are active).
+itself, as the bounded MPC and the LQG do; None falls back to ``command``), ``set_road_force(road_force)``
+(road preview: the effect of each period's road samples on the state) and ``applied(u)`` (told the command
+after the actuator's limits, when they are active).
 """
 
 from __future__ import annotations

@@ -103,7 +103,7 @@ class MpcController:
     force_limit_n : float
         ``F_max`` [N].
     preview_s : float
-        Road-velocity preview [s] (0: none). Needs :meth:`set_road` (the engine calls it).
+        Road-velocity preview [s] (0: none). Needs :meth:`set_road_force` (the engine calls it).
     fallback : {"lqr", "hold"}
     shortcut : bool
         Skip the solver when the unconstrained optimum meets the bound (exact; see module notes).
@@ -198,20 +198,12 @@ class MpcController:
         self.stats = SolveStatistics()
         self._plant = plant
 
-    def set_road(self, road, plant_step_s: float) -> None:
-        """Give the controller the road ahead (for preview): the exact per-period road effect."""
+    def set_road_force(self, road_force: np.ndarray) -> None:
+        """Give the controller the road ahead (for preview): the exact effect of each period's road samples on the
+        state, ``(periods, states)``, as the engine computes it (``LiftedPlant.g_road``)."""
         if self.preview_s == 0:
             return
-        from ..engine.lifted import LiftedPlant
-        from ..specs.run import LoopSettings
-
-        lifted = LiftedPlant(self._plant, LoopSettings(1.0 / self.period, 0.0, plant_step_s), outputs=[])
-        N = lifted.steps
-        w = np.asarray(road.velocity, dtype=float)
-        K = -(-w.size // N)
-        segments = np.zeros(K * N)
-        segments[: w.size] = w
-        self._road_force = segments.reshape(K, N) @ lifted.g_road.T  # (K, n)
+        self._road_force = np.asarray(road_force, dtype=float)
         self._preview_periods = min(self.horizon, int(round(self.preview_s / self.period)))
         self._preview = self._preview_map()[:, : self._preview_periods * self._Sx.shape[1]]
 

@@ -30,79 +30,38 @@ Three roles a kind may play:
   damper's physics (the spec subclasses :class:`~quartercar.specs.controllers.DamperSpec`, whose range and
   levels define the damper; see :mod:`quartercar.control.semiactive`).
 
+Everything else a kind decides (its plant, its runner, whether it is linear, its continuous counterpart, its
+checks) is a hook of its entry (:mod:`quartercar.control.kind`), so that a registered kind gets every method of
+:class:`~quartercar.case.Case` the built-in ones get. The built-in kinds are :mod:`quartercar.control.kinds`.
+
 This module imports no numpy: the built-in factories import what they need when called.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+import dataclasses
+import warnings
+from collections.abc import Callable, Mapping
 from typing import Any
 
-from ..errors import InputError, unknown_name_error
-from ..specs.controllers import (
-    ControllerSpec,
-    DamperSpec,
-    LqgSpec,
-    LqrSpec,
-    MpcSpec,
-    PassiveSpec,
-    PythonSpec,
-    SemiActiveSpec,
-)
+from ..errors import InputError, ParameterWarning, unknown_name_error
+from ..specs.controllers import ControllerSpec, LqrSpec, MpcSpec, PythonSpec, SemiActiveSpec
+from .kind import ControllerKind
+from .kinds import BUILT_IN
 
-__all__ = ["ControllerKind", "register", "unregister", "get_kind", "kind_names", "ENTRY_POINT_GROUP"]
+__all__ = [
+    "ControllerKind",
+    "register",
+    "unregister",
+    "get_kind",
+    "kind_names",
+    "controller_spec",
+    "ENTRY_POINT_GROUP",
+]
 
 ENTRY_POINT_GROUP = "quartercar.controllers"
 
-
-@dataclass(frozen=True)
-class ControllerKind:
-    """A controller kind.
-
-    Attributes
-    ----------
-    name : str
-    factory : callable
-        ``factory(spec, case)`` -> a fresh controller (a damper law for semi-active kinds).
-    spec : type
-        A frozen dataclass subclass of :class:`~quartercar.specs.controllers.ControllerSpec`.
-    feedback : callable, optional
-        ``feedback(spec, case)`` -> :class:`~quartercar.model.statespace.StateFeedback` or None (no force):
-        the law as LTI state feedback. Kinds without it have no analytic (LTI) form.
-    semi_active : bool
-        The factory makes a damper law (its spec subclasses :class:`~quartercar.specs.controllers.DamperSpec`).
-    description : str
-    analytic : callable, optional
-        ``analytic(spec, case)`` -> ``(road system, [(noise system, one-sided PSD), ...])``: a continuous LTI
-        counterpart with further white inputs (the LQG's sensor noise) for the analytic band statistics of a
-        kind that has no state-feedback form.
-    """
-
-    name: str
-    factory: Callable[[Any, Any], Any]
-    spec: type[ControllerSpec] = ControllerSpec
-    feedback: Callable[[Any, Any], Any] | None = None
-    semi_active: bool = False
-    description: str = ""
-    analytic: Callable[[Any, Any], Any] | None = None
-
-    def __post_init__(self) -> None:
-        if not (isinstance(self.spec, type) and issubclass(self.spec, ControllerSpec)):
-            raise TypeError(
-                f"the spec of controller kind '{self.name}' must be a ControllerSpec subclass, got {self.spec!r}"
-            )
-        if self.semi_active and not issubclass(self.spec, DamperSpec):
-            raise TypeError(f"the spec of semi-active kind '{self.name}' must subclass DamperSpec")
-        if not callable(self.factory):
-            raise TypeError(f"the factory of controller kind '{self.name}' must be callable")
-
-    @property
-    def is_lti(self) -> bool:
-        return self.feedback is not None
-
-
-_REGISTRY: dict[str, ControllerKind] = {}
+_REGISTRY: dict[str, ControllerKind] = {kind.name: kind for kind in BUILT_IN}
 
 
 def register(
@@ -110,13 +69,25 @@ def register(
     factory: Callable | None = None,
     *,
     spec: type[ControllerSpec] = ControllerSpec,
-    feedback: Callable | None = None,
-    semi_active: bool = False,
-    description: str = "",
-    analytic: Callable | None = None,
     replace: bool = False,
+    **hooks: Any,
 ) -> ControllerKind:
     """Register a controller kind (see the module docstring); returns it.
+
+    Parameters
+    ----------
+    kind : str or ControllerKind
+        The name, or a whole entry.
+    factory : callable
+        ``factory(spec, case)`` -> a fresh controller.
+    spec : type
+        Its spec (the keys of ``[controller]``).
+    replace : bool
+        Replace a kind of the same name.
+    **hooks
+        ``feedback``, ``continuous``, ``plant``, ``runner``, ``linear``, ``outputs``, ``recordable``,
+        ``check``, ``design``, ``semi_active``, ``force_actuator``, ``label``, ``description``
+        (:class:`~quartercar.control.kind.ControllerKind`).
 
     Raises
     ------
@@ -128,7 +99,11 @@ def register(
     elif factory is None:
         raise TypeError(f"register('{kind}', factory): the factory is missing")
     else:
-        entry = ControllerKind(kind, factory, spec, feedback, semi_active, description, analytic)
+        names = {f.name for f in dataclasses.fields(ControllerKind)} - {"name", "factory", "spec"}
+        for name in hooks:
+            if name not in names:
+                raise TypeError(f"register('{kind}'): unknown hook '{name}'; allowed: {', '.join(sorted(names))}")
+        entry = ControllerKind(kind, factory, spec, **hooks)
     if entry.name in _REGISTRY and not replace:
         raise InputError(f"controller kind '{entry.name}' is already registered; pass replace=True to replace it")
     _REGISTRY[entry.name] = entry
@@ -163,104 +138,43 @@ def get_kind(kind: str, where: str = "") -> ControllerKind:
         loaded = points[kind].load()
         entry = loaded if isinstance(loaded, ControllerKind) else ControllerKind(kind, loaded)
         if entry.name != kind:
-            entry = ControllerKind(
-                kind, entry.factory, entry.spec, entry.feedback, entry.semi_active, entry.description
-            )
+            entry = dataclasses.replace(entry, name=kind)
         return register(entry, replace=True)
     raise unknown_name_error("controller kind", str(kind), list(_REGISTRY) + list(points), where)
 
 
-# -- the built-in kinds, registered like any other --------------------------------------------------------
-def _no_force(spec, case):
-    return None
+#: Keys of the flat ``[controller]`` table of earlier versions: accepted for any built-in kind (a key that
+#: belongs to another kind is ignored with a warning), so that every earlier scenario file still runs.
+_FLAT_CONTROLLER_KEYS = {k for spec in (LqrSpec, MpcSpec, SemiActiveSpec, PythonSpec) for k in spec.keys()}
+_BUILT_IN_NAMES = {kind.name for kind in BUILT_IN}
 
 
-def _passive(spec, case):
-    from .base import PassiveController
+def controller_spec(table: Mapping[str, Any], where: str = "", *, lenient: bool = False) -> ControllerSpec:
+    """The typed spec of a ``[controller]`` table (its ``kind`` picks the spec class from the registry).
 
-    return PassiveController()
-
-
-def _lqr_feedback(spec, case):
-    return case.lqr_design().feedback
-
-
-def _lqr(spec, case):
-    from .base import StateFeedbackController
-
-    return StateFeedbackController(_lqr_feedback(spec, case), name=f"lqr-{spec.design}")
-
-
-def _mpc(spec, case):
-    from .mpc import MpcController
-
-    return MpcController(spec.lqr_weights(), spec.horizon, spec.force_limit_n, spec.preview_s, spec.fallback)
-
-
-def _lqg(spec, case):
-    from ..road.roughness import RoadRoughness
-    from .bandweight import check_weighting_band
-    from .lqg import LqgController
-
-    # An event or profile road has no roughness: the filter then assumes an ISO 8608 class C road.
-    roughness = case.roughness or RoadRoughness.from_class("C", case.road.speed_mps)
-    if spec.hf_weight > 0:
-        check_weighting_band(spec.hf_band_hz, case.loop.control_rate_hz)
-    return LqgController(
-        spec.sensors,
-        roughness.velocity_psd,
-        spec.lqr_weights(),
-        spec.noise_scale,
-        spec.noise_seed,
-        case.loop.delay_s,
-        hf_weight=spec.hf_weight,
-        hf_band_hz=spec.hf_band_hz,
-        command_lowpass_hz=spec.command_lowpass_hz,
-    )
-
-
-def _lqg_analytic(spec, case):
-    from ..road.roughness import RoadRoughness
-    from .lqg import DEFAULT_NOISE_RMS, continuous_lqg
-
-    if spec.hf_weight > 0 or spec.command_lowpass_hz is not None:
-        raise InputError(
-            "the analytic (continuous) counterpart of the band-weighted LQG or of the command low-pass is not "
-            'built; use the time domain (case.bands(method="time"), --method time)'
-        )
-    plant = case.plant()
-    roughness = case.roughness or RoadRoughness.from_class("C", case.road.speed_mps)
-    gain = case.lqr_design().feedback.aligned(plant.state_names)
-    noise = [spec.noise_scale * DEFAULT_NOISE_RMS[s] for s in spec.sensors] if spec.sensors != ("state",) else []
-    return continuous_lqg(plant, gain, list(spec.sensors), roughness.velocity_psd, noise, case.loop.control_period_s)
-
-
-def _damper_law(spec, case):
-    from .semiactive import DamperLaw
-
-    return DamperLaw(spec.kind, spec.c_sky, spec.c_ground, spec.alpha)
-
-
-def _python(spec, case):
-    from .user import load_user_controller
-
-    return load_user_controller(spec.path, spec.options, case.source)
-
-
-register("passive", _passive, spec=PassiveSpec, feedback=_no_force, description="no force (the model's damper)")
-register("lqr", _lqr, spec=LqrSpec, feedback=_lqr_feedback, description="LQR of the unified objective")
-register("mpc", _mpc, spec=MpcSpec, description="linear MPC with a force bound (OSQP)")
-register(
-    "lqg",
-    _lqg,
-    spec=LqgSpec,
-    description="discrete LQR on a Kalman estimate from noisy sampled sensors",
-    analytic=_lqg_analytic,
-)
-for _law, _text in (
-    ("skyhook", "damper to the sky on the body"),
-    ("groundhook", "damper to the ground on the wheel"),
-    ("hybrid", "alpha x skyhook + (1 - alpha) x groundhook"),
-):
-    register(_law, _damper_law, spec=SemiActiveSpec, semi_active=True, description=f"semi-active: {_text}")
-register("python", _python, spec=PythonSpec, description='your own controller: path = "module:factory"')
+    ``lenient``: drop keys the kind does not have (used when a sweep or :meth:`Case.with_value`
+    switches the kind of an existing controller). Otherwise keys of the earlier flat table that
+    belong to another built-in kind are ignored with a warning, and any other key is an error.
+    """
+    place = f"{where}: " if where else ""
+    if not isinstance(table, Mapping):
+        raise InputError(f"{place}[controller] must be a table, got {table!r}")
+    kind_name = table.get("kind", "passive")
+    kind = get_kind(str(kind_name), f"{where} [controller] kind" if where else "[controller] kind")
+    keys = kind.spec.keys()
+    values = {}
+    for key, value in table.items():
+        if key in keys:
+            values[key] = value
+        elif lenient:
+            continue
+        elif kind.name in _BUILT_IN_NAMES and key in _FLAT_CONTROLLER_KEYS:
+            warnings.warn(
+                f"{place}[controller] {key} does not apply to kind '{kind.name}' (ignored)",
+                ParameterWarning,
+                stacklevel=3,
+            )
+        else:
+            raise unknown_name_error(f"key in [controller] (kind '{kind.name}')", key, keys, where)
+    values["kind"] = kind.name
+    return kind.spec.from_table(values, where)

@@ -11,7 +11,8 @@ Two parts with one job each:
   between control updates, while the damper force ``c v_rel`` follows the damper's relative velocity
   continuously. A request outside the range is clipped to it and rounded to the nearest level.
 
-The plant is linear for each level, so the engine discretises each level exactly once and switches
+The plant is linear for each level (the kind's plant hook builds one per level,
+:func:`quartercar.control.hooks.damper_plants`), so the engine discretises each level exactly once and switches
 between them (:func:`quartercar.engine.loop.simulate_switched_loop`); :class:`SemiActiveDamperController`
 joins a law and a damper into the controller that loop runs. The force is dissipative by
 construction: ``c >= 0`` gives ``F v_rel = c v_rel^2 >= 0`` at every instant.
@@ -31,8 +32,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError, check_finite_number, unknown_name_error
-from ..model.models import build_model
-from ..model.parameters import ParameterSet
 from ..model.statespace import Model
 
 __all__ = ["SEMI_ACTIVE_KINDS", "DamperLaw", "SwitchedDamper", "SemiActiveDamperController"]
@@ -87,10 +86,6 @@ class SwitchedDamper:
             raise InputError(f"levels must be a whole number >= 1, got {levels!r}")
         self.coefficients = np.array([c_min]) if c_max == c_min else np.linspace(c_min, c_max, int(levels))
 
-    def plants(self, model_name: str, parameters: ParameterSet) -> list[Model]:
-        """One plant per level: the model with this damper's coefficient in place of its damper."""
-        return [build_model(model_name, parameters, damper_damping=c) for c in self.coefficients]
-
     def level(self, coefficient: float) -> int:
         """The level nearest to ``coefficient`` clipped to the range."""
         c = np.clip(coefficient, self.coefficients[0], self.coefficients[-1])
@@ -130,9 +125,6 @@ class SemiActiveDamperController:
     @property
     def coefficients(self) -> np.ndarray:
         return self.damper.coefficients
-
-    def plants(self, model_name: str, parameters: ParameterSet) -> list[Model]:
-        return self.damper.plants(model_name, parameters)
 
     def reset(self, plants: list[Model], control_period_s: float) -> None:
         self.law.reset(plants[0].state_names, control_period_s)

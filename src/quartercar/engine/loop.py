@@ -296,8 +296,8 @@ def simulate_loop(
     K = segments.shape[0]
     period = loop.control_period_s
     controller.reset(plant, period)
-    if callable(getattr(controller, "set_road", None)):
-        controller.set_road(road, loop.plant_step_s)  # controllers with road preview
+    if callable(getattr(controller, "set_road_force", None)):  # controllers with road preview
+        controller.set_road_force(segments @ lifted.g_road.T)
     gain = controller.linear_gain() if callable(getattr(controller, "linear_gain", None)) else None
     if gain is not None:
         gain = np.asarray(gain, dtype=float)

@@ -29,6 +29,7 @@ __all__ = [
     "DamperSpec",
     "SemiActiveSpec",
     "PythonSpec",
+    "StateFeedbackSpec",
 ]
 
 
@@ -329,3 +330,38 @@ class PythonSpec(ControllerSpec):
 
     def __hash__(self) -> int:
         return hash((self.kind, self.path, tuple(sorted(self.options))))
+
+
+@dataclass(frozen=True)
+class StateFeedbackSpec(ControllerSpec):
+    """Fixed state feedback ``u = -K x``, the gains by state name (``docs/model.md``, "Controllers beyond LQR").
+
+    The gains of a design kept for other vehicles (a sensitivity with fixed gains), or a design with some states'
+    gains set to zero (``masked``: the controller does not see them). A state the plant has but ``gains`` does not
+    name gets zero gain (so a gain designed without the actuator state applies to the plant with it).
+    """
+
+    kind: str = "state-feedback"
+    gains: dict = option(None, "N per state unit", "u = -K x: the gain of each state by name", factory=dict)
+    masked: tuple = option((), "", "states whose gain is set to zero (the controller does not see them)")
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.gains, Mapping) or not self.gains:
+            raise InputError(
+                '[controller] kind = "state-feedback" needs gains = { state = gain, ... } (N per state unit), '
+                f"got {self.gains!r}"
+            )
+        for state, gain in self.gains.items():
+            check_finite_number(gain, f"[controller] gains.{state}")
+        object.__setattr__(self, "gains", {str(k): float(v) for k, v in self.gains.items()})
+        masked = (self.masked,) if isinstance(self.masked, str) else tuple(self.masked)
+        if not all(isinstance(m, str) for m in masked):
+            raise InputError(f"[controller] masked needs a list of state names, got {self.masked!r}")
+        object.__setattr__(self, "masked", masked)
+
+    def __hash__(self) -> int:
+        return hash((self.kind, tuple(sorted(self.gains.items())), self.masked))
+
+    def applied_gains(self) -> dict[str, float]:
+        """The gains with the masked states at zero."""
+        return {s: 0.0 if s in self.masked else g for s, g in self.gains.items()}

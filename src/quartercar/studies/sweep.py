@@ -235,23 +235,6 @@ def _plain(value):
     return value.item() if isinstance(value, np.generic) else value
 
 
-#: Plants and linear controllers already built in this (worker) process, by the settings that
-#: define them: cases that differ only in seed or road reuse them. Only stateless controllers.
-_PREPARED: dict = {}
-
-
-def _prepared(case: Case):
-    if case.controller.kind not in ("passive", "lqr"):
-        return None
-    data = case.to_dict()
-    key = json.dumps({k: data[k] for k in ("model", "actuator", "controller", "loop")}, sort_keys=True, default=str)
-    if key not in _PREPARED:
-        if len(_PREPARED) > 64:
-            _PREPARED.clear()
-        _PREPARED[key] = case.prepare()
-    return _PREPARED[key]
-
-
 def run_case(job: tuple) -> dict:
     """Simulate one case and return its record (top level and picklable: it runs in workers)."""
     varied, seed, case = job
@@ -260,7 +243,7 @@ def run_case(job: tuple) -> dict:
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            stats = case.simulate(prepared=_prepared(case)).metrics()
+            stats = case.simulate().metrics()  # what the case built before in this worker, it reuses
         record["warnings"] = "; ".join(sorted({str(w.message) for w in caught}))
         record.update(stats.indicators())
         record.update(
