@@ -19,6 +19,7 @@ from .errors import InputError, ParameterWarning
 from .model.outputs import describe as describe_outputs
 from .model.parameter_files import resolve_parameters
 from .specs.base import Spec, model_name
+from .specs.controllers import MpcSpec
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 from .studies.settings import ControlRateSettings, StudySettings, ValidationSettings
 from .units import has_units, parse_quantity
@@ -357,7 +358,7 @@ def rate_study(p) -> None:
     """The flags of the control-rate study (``control-rate`` and ``study``)."""
     from .specs.run import RunSpec
 
-    s = ControlRateSettings
+    s = ControlRateSettings()
     p.add_argument(
         "--rates",
         type=numbers("--rates", what="rates in Hz"),
@@ -472,9 +473,10 @@ def _study_flags(p) -> None:
         "--force-limit",
         dest="controller_force_limit_n",
         type=float,
-        default=StudySettings.force_limit_n,
+        default=MpcSpec.default_of("force_limit_n"),
         metavar="N",
-        help=f"force bound of the MPC in the controller comparison [N] (default: {StudySettings.force_limit_n:g})",
+        help="force bound of the MPC in the controller comparison [N] (default: "
+        + f"{MpcSpec.default_of('force_limit_n'):g})",
     )
     p.add_argument(
         "--quick",
@@ -797,35 +799,47 @@ COMMANDS: dict[str, tuple] = {
 # -- the studies' settings from the flags --------------------------------------------------------------
 def rate_settings(args, quick: bool = False):
     """The control-rate study's settings from the flags of ``control-rate`` or ``study``."""
-    from .specs.controllers import LqrWeights
-
     actuators = (args.actuator,) if getattr(args, "actuator", "both") != "both" else ("ideal", "first-order")
+    base = _base_case(args, getattr(args, "model", ["hfm-rb"])[0])
+    base = base.replace(run=base.run.replace(duration_s=min(args.rate_duration, 12.0) if quick else args.rate_duration))
     return ControlRateSettings(
-        model=getattr(args, "model", ["hfm-rb"])[0],
+        base=base,
         actuators=actuators,
         rates_hz=(100.0, 1000.0) if quick else args.rates,
         delays=("0",) if quick else args.delays,
-        road=spec_from(args, RoadSpec),
-        weights=LqrWeights.from_sequence(args.controller_weights),
-        actuator_bandwidth_rad_s=args.actuator_bandwidth_rad_s,
-        duration_s=min(args.rate_duration, 12.0) if quick else args.rate_duration,
-        seed=args.run_seed,
+    )
+
+
+def _base_case(args, model: str = "hfm-rb"):
+    """The LQR case of the studies' flags: road, weights, actuator bandwidth, seed (and loop and record when given)."""
+    from .case import Case
+    from .specs.controllers import LqrSpec
+
+    loop = spec_from(args, LoopSettings) if hasattr(args, "loop_control_rate_hz") else LoopSettings()
+    run = spec_from(args, RunSpec)
+    return as_flags(
+        lambda: Case(
+            model,
+            args.parameters,
+            road=spec_from(args, RoadSpec),
+            actuator=ActuatorSpec(bandwidth_rad_s=args.actuator_bandwidth_rad_s),
+            controller=LqrSpec(weights=tuple(args.controller_weights)),
+            loop=loop,
+            run=run,
+        )
     )
 
 
 def study_settings(args) -> tuple:
     """The published study's settings and its control-rate settings (None with ``--analytic-only``)."""
-    from .specs.controllers import LqrWeights
+    from .specs.controllers import MpcSpec
 
-    spec_from(args, LoopSettings)  # checked before any work
+    base = _base_case(args)  # checked before any work
+    if args.quick:
+        base = base.replace(run=base.run.replace(duration_s=min(base.run.duration_s, 12.0)))
     settings = StudySettings(
-        road=spec_from(args, RoadSpec),
-        weights=LqrWeights.from_sequence(args.controller_weights),
-        actuator_bandwidth_rad_s=args.actuator_bandwidth_rad_s,
-        control_rate_hz=args.loop_control_rate_hz,
-        duration_s=min(args.run_duration_s, 12.0) if args.quick else args.run_duration_s,
-        seed=args.run_seed,
-        force_limit_n=args.controller_force_limit_n,
+        base=base,
+        mpc=as_flags(lambda: MpcSpec(force_limit_n=args.controller_force_limit_n)),
         time_domain=not args.analytic_only,
     )
     return settings, None if args.analytic_only else rate_settings(args, args.quick)

@@ -52,8 +52,8 @@ def test_recommendation_rules():
 @pytest.fixture(scope="module")
 def study():
     settings = ControlRateSettings(
-        actuators=("ideal",), rates_hz=(100.0, 250.0, 1000.0), delays=("0", "period"), duration_s=20.0
-    )
+        actuators=("ideal",), rates_hz=(100.0, 250.0, 1000.0), delays=("0", "period")
+    ).with_value("run.duration_s", 20.0)
     return run_control_rate_study("c-class", settings)
 
 
@@ -102,7 +102,9 @@ def test_the_recommendation_agrees_with_the_measured_table_at_every_delay(study)
 
 def test_invalid_rates_fail_before_running():
     with pytest.raises(InputError, match="above the plant rate"):
-        run_control_rate_study("c-class", ControlRateSettings(rates_hz=(1000.0, 30000.0), duration_s=5.0))
+        run_control_rate_study(
+            "c-class", ControlRateSettings(rates_hz=(1000.0, 30000.0)).with_value("run.duration_s", 5.0)
+        )
 
 
 def test_cli_control_rate(tmp_path, capsys):

@@ -17,7 +17,7 @@ from quartercar.studies.published import StudySettings
 
 @pytest.fixture(scope="module")
 def study():
-    return run_published_study(settings=StudySettings(duration_s=20.0))
+    return run_published_study(settings=StudySettings().with_value("run.duration_s", 20.0))
 
 
 def test_variants_and_comparisons(study):

@@ -36,7 +36,7 @@ from ..errors import InputError, ParameterWarning, unknown_name_error
 from ..execution import map_cases
 from ..model.identities import IDENTITIES, PARTS, TOTALS
 from ..model.parameters import SYMBOLS, ParameterSet
-from ..model.statespace import closed_loop
+from ..specs.controllers import StateFeedbackSpec
 
 __all__ = [
     "run_sensitivity",
@@ -92,18 +92,10 @@ def used_parameters(case: Case) -> list[str]:
     return out
 
 
-def metrics(case: Case, parameters: ParameterSet | None = None, fixed_feedback=None) -> dict[str, float]:
-    """The metrics of :data:`METRICS` of ``case`` (with other ``parameters``), exact analytic.
-
-    ``fixed_feedback``: apply these gains instead of redesigning the LQR for the new parameters.
-    """
-    from ..analysis.bands import analytic_band_statistics
-
+def metrics(case: Case, parameters: ParameterSet | None = None) -> dict[str, float]:
+    """The metrics of :data:`METRICS` of ``case`` (with other ``parameters``), exact analytic."""
     c = case if parameters is None else case.replace(parameters=parameters)
-    if fixed_feedback is not None:
-        stats = analytic_band_statistics(closed_loop(c.plant(), fixed_feedback), c.roughness)
-    else:
-        stats = c.bands()
+    stats = c.bands()
     out = {k: v for k, v in stats.indicators().items() if k in METRICS}
     if c.controller.kind != "passive":
         out["force_rms"] = stats.force_rms
@@ -224,9 +216,18 @@ def elasticity(evaluate, value: float, nominal: dict, step: float = STEP, absolu
     return "absolute", {m: (up[m] - nominal[m]) / absolute_step for m in nominal}
 
 
-def _local_row(case, p, name, nominal, keep, feedback, step) -> tuple[str, dict]:
+def with_fixed_gains(case: Case, fixed_gains: bool) -> Case:
+    """The case that is evaluated at other parameters: ``case`` itself (its law redesigned for each vehicle), or
+    with ``fixed_gains`` its nominal state feedback kept as a ``state-feedback`` case (passive: itself)."""
+    feedback = case.feedback() if fixed_gains else None
+    if feedback is None:
+        return case
+    return case.replace(controller=StateFeedbackSpec(gains=feedback.to_dict()))
+
+
+def _local_row(case, p, name, nominal, keep, step) -> tuple[str, dict]:
     def evaluate(value):
-        return metrics(case, _perturbed(p, name, value, keep), feedback)
+        return metrics(case, _perturbed(p, name, value, keep))
 
     return elasticity(evaluate, getattr(p, name), nominal, step, _ABSOLUTE_STEP.get(SYMBOLS[name][1], 1e-3))
 
@@ -253,14 +254,14 @@ def local_sensitivity(
     if not case.is_lti:
         raise InputError(f"controller '{case.controller.kind}' has no analytic form: the local sensitivity needs one")
     names = _check_varied(case, varied)
-    feedback = case.feedback() if fixed_gains and case.controller.kind != "passive" else None
+    evaluated = with_fixed_gains(case, fixed_gains)
     nominal = metrics(case)
     values: dict = {m: {} for m in nominal}
     kind = {}
     p = case.parameters
     for name in names:
         try:
-            kind[name], row = _local_row(case, p, name, nominal, keep_identities, feedback, step)
+            kind[name], row = _local_row(evaluated, p, name, nominal, keep_identities, step)
         except InputError as exc:  # e.g. a top-mount mass takes the force out of the LQR cost
             kind[name], row = f"not evaluated: {exc}", {m: float("nan") for m in nominal}
         for m in nominal:
@@ -357,11 +358,11 @@ def _problem(case: Case, names: list[str], spread: float, distributions: dict | 
 
 def _evaluate(job: tuple) -> list:
     """Metrics of a block of samples (top level, picklable: runs in workers)."""
-    case, names, rows, keep, feedback = job
+    case, names, rows, keep = job
     out: list[dict | None] = []
     for row in rows:
         try:
-            out.append(metrics(case, _with_values(case.parameters, dict(zip(names, map(float, row))), keep), feedback))
+            out.append(metrics(case, _with_values(case.parameters, dict(zip(names, map(float, row))), keep)))
         except InputError:  # an unstable or invalid point (e.g. a negative draw): recorded as missing
             out.append(None)
     return out
@@ -428,11 +429,11 @@ def sobol_sensitivity(
                 raise InputError(f"the distribution of {name}: model '{case.model}' does not use it")
             names.append(name)
     problem = _problem(case, names, spread, distributions)
-    feedback = case.feedback() if fixed_gains and case.controller.kind != "passive" else None
+    evaluated = with_fixed_gains(case, fixed_gains)
 
     def evaluate(x):
         blocks = np.array_split(x, max(1, min(64, len(x) // 64)))
-        jobs = [(case, names, b, keep_identities, feedback) for b in blocks]
+        jobs = [(evaluated, names, b, keep_identities) for b in blocks]
         return [r for block in map_cases(_evaluate, jobs, executor) for r in block]
 
     nominal = metrics(case)

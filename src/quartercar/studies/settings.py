@@ -6,101 +6,142 @@ the :class:`~quartercar.case.Case` of one of its runs.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 from ..case import Case
 from ..errors import InputError, check_finite_number
 from ..model.parameters import ParameterSet
 from ..road.roughness import DEFAULT_N_MIN
-from ..specs.controllers import DEFAULT_FORCE_LIMIT_N, DEFAULT_WEIGHTS, ControllerSpec, LqrSpec, LqrWeights, MpcSpec
-from ..specs.run import DEFAULT_BANDWIDTH_RAD_S, ActuatorSpec, LoopSettings, RoadSpec, RunSpec
+from ..specs.controllers import LqrSpec, LqrWeights, MpcSpec
+from ..specs.run import RoadSpec, RunSpec
 
 __all__ = ["StudySettings", "ControlRateSettings", "ValidationSettings"]
 
 
-@dataclass(frozen=True)
-class StudySettings:
-    """Everything that defines a study run (written into the report).
+def _lqr_base(**run) -> Case:
+    """The base of the studies' runs: LQR of the unified objective on HFM-RB, defaults of every table."""
+    return Case(controller=LqrSpec(), run=RunSpec(**run))
 
-    Attributes
-    ----------
-    road : RoadSpec
-        Default ISO 8608 class C at 20 m/s, ``n_min`` = 0.011 cycles/m.
-    weights : LqrWeights
-    actuator_bandwidth_rad_s : float
-        Of the AD1 first-order actuator [rad/s].
-    control_rate_hz, delay_s, plant_step_s : float
-        The sampled-data loop.
-    duration_s, transient_s : float
-        Record and discarded start-up [s].
-    seed : int
-        Of the road (one road for all variants).
-    mpc_horizon, force_limit_n
-        The MPC of the controller comparison (horizon [periods], bound [N]).
-    time_domain : bool
-        False: analytic results only.
-    """
 
-    road: RoadSpec = field(default_factory=RoadSpec)
-    weights: LqrWeights = DEFAULT_WEIGHTS
-    actuator_bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S
-    control_rate_hz: float = 1000.0
-    delay_s: float = 0.0
-    plant_step_s: float = 1e-4
-    duration_s: float = 100.0
-    transient_s: float = 2.0
-    seed: int = 1
-    mpc_horizon: int = 20
-    force_limit_n: float = DEFAULT_FORCE_LIMIT_N
-    time_domain: bool = True
+class _HoldsACase:
+    """Settings that hold a base :class:`~quartercar.case.Case` and read what it says of the run."""
+
+    base: Case
+
+    def with_value(self, key: str, value):
+        """A copy whose base case has one dotted key set (:meth:`Case.with_value`)."""
+        import dataclasses
+
+        return dataclasses.replace(self, base=self.base.with_value(key, value))
+
+    @property
+    def road(self) -> RoadSpec:
+        return self.base.road
 
     @property
     def roughness(self):
         """The road's :class:`~quartercar.road.roughness.RoadRoughness`."""
-        return self.road.roughness()
+        return self.base.roughness
 
-    def to_dict(self) -> dict:
-        data = asdict(self)
-        data["road"] = self.roughness.to_dict()
-        data["weights"] = list(self.weights.as_tuple())
-        return data
+    @property
+    def weights(self) -> LqrWeights:
+        return self.base.controller.lqr_weights()  # type: ignore[attr-defined]
 
-    def case(self, parameters: ParameterSet, model: str, controller: str = "passive", actuator: str = "ideal") -> Case:
-        """The :class:`~quartercar.case.Case` of one variant: ``controller`` passive, lqr or mpc."""
-        rho, extra = self.weights.as_tuple(), self.weights.command_weight
-        spec: ControllerSpec = ControllerSpec()
-        if controller == "lqr":
-            spec = LqrSpec(weights=rho, command_weight=extra)
-        elif controller == "mpc":
-            spec = MpcSpec(
-                weights=rho, command_weight=extra, horizon=self.mpc_horizon, force_limit_n=self.force_limit_n
-            )
-        return Case(
-            model,
-            parameters,
-            road=self.road,
-            actuator=ActuatorSpec(actuator, self.actuator_bandwidth_rad_s),
-            controller=spec,
-            loop=LoopSettings(self.control_rate_hz, self.delay_s, self.plant_step_s),
-            run=RunSpec(self.duration_s, self.transient_s, self.seed),
-        )
+    @property
+    def actuator_bandwidth_rad_s(self) -> float:
+        return self.base.actuator.bandwidth_rad_s
+
+    @property
+    def duration_s(self) -> float:
+        return self.base.run.duration_s
+
+    @property
+    def transient_s(self) -> float:
+        return self.base.run.transient_s
+
+    @property
+    def seed(self) -> int:
+        return self.base.run.seed
+
+    def _run_dict(self) -> dict:
+        return {
+            "road": self.roughness.to_dict(),
+            "weights": list(self.weights.as_tuple()),
+            "actuator_bandwidth_rad_s": self.actuator_bandwidth_rad_s,
+        }
 
 
 @dataclass(frozen=True)
-class ControlRateSettings:
+class StudySettings(_HoldsACase):
+    """Everything that defines a study run (written into the report).
+
+    Attributes
+    ----------
+    base : Case
+        The run the variants are made from: its road (default ISO 8608 class C at 20 m/s, ``n_min`` = 0.011
+        cycles/m), LQR weights, actuator bandwidth (of the AD1 variant), loop (1 kHz, 0.1 ms plant step) and record
+        (100 s, 2 s start-up, one road seed for all variants). Variants: :meth:`case`; other settings:
+        :meth:`with_value` (``"run.duration_s"``, ``"loop.control_rate_hz"``, ...).
+    mpc : MpcSpec
+        The MPC of the controller comparison (horizon [periods], bound [N]); its weights are the base's.
+    time_domain : bool
+        False: analytic results only.
+    """
+
+    base: Case = field(default_factory=_lqr_base)
+    mpc: MpcSpec = field(default_factory=MpcSpec)
+    time_domain: bool = True
+
+    @property
+    def control_rate_hz(self) -> float:
+        return self.base.loop.control_rate_hz
+
+    @property
+    def mpc_horizon(self) -> int:
+        return self.mpc.horizon
+
+    @property
+    def force_limit_n(self) -> float:
+        return self.mpc.force_limit_n
+
+    def to_dict(self) -> dict:
+        loop = self.base.loop
+        return {
+            **self._run_dict(),
+            "control_rate_hz": loop.control_rate_hz,
+            "delay_s": loop.delay_s,
+            "plant_step_s": loop.plant_step_s,
+            "duration_s": self.duration_s,
+            "transient_s": self.transient_s,
+            "seed": self.seed,
+            "mpc_horizon": self.mpc_horizon,
+            "force_limit_n": self.force_limit_n,
+            "time_domain": self.time_domain,
+        }
+
+    def case(self, parameters: ParameterSet, model: str, controller: str = "passive", actuator: str = "ideal") -> Case:
+        """The :class:`~quartercar.case.Case` of one variant: ``controller`` passive, lqr or mpc."""
+        case = self.base.replace(model=model, parameters=parameters, actuator=self.base.actuator.replace(kind=actuator))
+        if controller == "mpc":
+            lqr = self.base.controller
+            return case.replace(controller=self.mpc.replace(weights=lqr.weights, command_weight=lqr.command_weight))  # type: ignore[attr-defined]
+        return case if controller == "lqr" else case.with_value("controller.kind", controller)
+
+
+@dataclass(frozen=True)
+class ControlRateSettings(_HoldsACase):
     """What the control-rate study sweeps.
 
     Attributes
     ----------
-    model : str
+    base : Case
+        The LQR run of every rate: its model (default HFM-RB), road, weights, actuator bandwidth and record
+        (default 60 s, seed 1); each case sets the actuator, the rate and the delay (:meth:`case`).
     actuators : tuple of str
         ``"ideal"`` and/or ``"first-order"``.
     rates_hz : tuple of float
     delays : tuple of str or float
         Each ``"0"``, ``"period"`` (one control period) or a delay in seconds.
-    road : RoadSpec
-    duration_s, transient_s : float
-    seed : int
     f_max_hz : float
         Analysis limit for lines and peaks [Hz].
     peak_segment_s : float
@@ -112,45 +153,44 @@ class ControlRateSettings:
         is at most this many times the continuous loop's (with every actuator studied).
     """
 
-    model: str = "hfm-rb"
+    base: Case = field(default_factory=lambda: _lqr_base(duration_s=60.0))
     actuators: tuple = ("ideal", "first-order")
     rates_hz: tuple = (100.0, 200.0, 250.0, 500.0, 1000.0, 2000.0)
     delays: tuple = ("0", "period")
-    road: RoadSpec = field(default_factory=RoadSpec)
-    weights: LqrWeights = DEFAULT_WEIGHTS
-    actuator_bandwidth_rad_s: float = DEFAULT_BANDWIDTH_RAD_S
-    duration_s: float = 60.0
-    transient_s: float = 2.0
-    seed: int = 1
     f_max_hz: float = 500.0
     peak_segment_s: float = 1.0
     prominence_db: float = 6.0
     max_excess: float = 1.5
 
     @property
-    def roughness(self):
-        """The road's :class:`~quartercar.road.roughness.RoadRoughness`."""
-        return self.road.roughness()
+    def model(self) -> str:
+        return self.base.model
 
     def case(
         self, parameters: ParameterSet, actuator: str = "ideal", rate_hz: float = 1000.0, delay_s: float = 0.0
     ) -> Case:
-        """The LQR :class:`~quartercar.case.Case` of one rate, delay and actuator (passive for modes)."""
-        return Case(
-            self.model,
-            parameters,
-            road=self.road,
-            actuator=ActuatorSpec(actuator, self.actuator_bandwidth_rad_s),
-            controller=LqrSpec(weights=self.weights.as_tuple(), command_weight=self.weights.command_weight),
-            loop=LoopSettings(rate_hz, delay_s),
-            run=RunSpec(self.duration_s, self.transient_s, self.seed),
+        """The LQR :class:`~quartercar.case.Case` of one rate, delay and actuator."""
+        return self.base.replace(
+            parameters=parameters,
+            actuator=self.base.actuator.replace(kind=actuator),
+            loop=self.base.loop.replace(control_rate_hz=rate_hz, delay_s=delay_s),
         )
 
     def to_dict(self) -> dict:
-        data = asdict(self)
-        data["road"] = self.roughness.to_dict()
-        data["weights"] = list(self.weights.as_tuple())
-        return data
+        return {
+            "model": self.model,
+            "actuators": list(self.actuators),
+            "rates_hz": list(self.rates_hz),
+            "delays": list(self.delays),
+            **self._run_dict(),
+            "duration_s": self.duration_s,
+            "transient_s": self.transient_s,
+            "seed": self.seed,
+            "f_max_hz": self.f_max_hz,
+            "peak_segment_s": self.peak_segment_s,
+            "prominence_db": self.prominence_db,
+            "max_excess": self.max_excess,
+        }
 
     @staticmethod
     def delay_label(delay) -> str:
