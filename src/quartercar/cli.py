@@ -16,7 +16,7 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
-from . import flags
+from . import commands, flags
 from .errors import InputError, ParameterWarning
 from .specs.controllers import LqrSpec
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
@@ -168,7 +168,7 @@ def _cmd_study(args) -> None:
     from .report import write_study
     from .studies import run_published_study
 
-    settings, rates = flags.study_settings(args)
+    settings, rates = commands.study_settings(args)
 
     def log(text: str) -> None:
         print(f"quartercar study: {time.perf_counter() - args.started:5.1f} s  {text}", file=sys.stderr, flush=True)
@@ -188,7 +188,7 @@ def _cmd_control_rate(args) -> None:
     from .studies.control_rate import run_control_rate_study
 
     with executor_for(args.workers) as executor:
-        result = run_control_rate_study(args.parameters, flags.rate_settings(args), executor, progress=None)
+        result = run_control_rate_study(args.parameters, commands.rate_settings(args), executor, progress=None)
     report = write_control_rate(result, args.out, args.overwrite, args.command_line, args.figures)
     from .report.control_rate import recommendation_sentence
 
@@ -354,7 +354,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"quartercar {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name, (add_flags, help_text, description) in flags.COMMANDS.items():
+    for name, (add_flags, help_text, description) in commands.COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=description)
         add_flags(p)
         p.set_defaults(run=_run(name))

@@ -136,7 +136,7 @@ class MpcController:
         self.preview_s = check_finite_number(preview_s, "preview_s", minimum=0.0)
         self.fallback, self.shortcut, self.eps, self.compiled = fallback, shortcut, eps, compiled
         self.stats = SolveStatistics()
-        self._road_force = None
+        self._road_force: np.ndarray | None = None
 
     # -- design ----------------------------------------------------------------------------------
     def reset(self, plant: Model, control_period_s: float) -> None:

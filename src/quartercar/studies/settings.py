@@ -31,8 +31,9 @@ class _HoldsACase:
     def with_value(self, key: str, value):
         """A copy whose base case has one dotted key set (:meth:`Case.with_value`)."""
         import dataclasses
+        from typing import Any, cast
 
-        return dataclasses.replace(self, base=self.base.with_value(key, value))
+        return dataclasses.replace(cast(Any, self), base=self.base.with_value(key, value))
 
     @property
     def road(self) -> RoadSpec:

@@ -145,7 +145,7 @@ def test_any_valid_set_round_trips_exactly(tmp_path_factory, values):
         assert load_parameters(path).values() == p.values()
 
 
-SUV = Path(__file__).parents[1] / "examples" / "suv_corner.toml"
+SUV = Path(__file__).parents[2] / "examples" / "suv_corner.toml"
 
 
 def test_derivation_rebuilds_the_test_vehicle_from_its_published_values(tmp_path):
