@@ -39,7 +39,7 @@ from typing import Any
 from .control.registry import ControllerKind, controller_spec, get_kind
 from .errors import InputError, ParameterWarning, unknown_name_error
 from .model.outputs import DAMPER_OUTPUTS, DEFAULT_OUTPUTS
-from .model.parameter_files import resolve_parameters
+from .model.parameter_files import DEFAULT_PARAMETERS, resolve_parameters
 from .model.parameters import ParameterSet
 from .specs.base import MODEL_NAMES, Spec, model_name
 from .specs.controllers import ControllerSpec
@@ -113,7 +113,7 @@ class Case:
     """
 
     model: str = "hfm-rb"
-    parameters: Any = "c-class"
+    parameters: Any = DEFAULT_PARAMETERS
     road: RoadSpec = field(default_factory=RoadSpec)
     actuator: ActuatorSpec = field(default_factory=ActuatorSpec)
     controller: ControllerSpec = field(default_factory=ControllerSpec)
@@ -191,7 +191,7 @@ class Case:
             road = RoadSpec.from_table({**road.to_table(), "profile": str(Path(base_dir) / road.profile)}, where)
         return cls(
             model=model.get("name", "hfm-rb"),
-            parameters=model.get("parameters", "c-class"),
+            parameters=model.get("parameters", DEFAULT_PARAMETERS),
             road=road,
             actuator=ActuatorSpec.from_table(data.get("actuator", {}), where),
             controller=controller_spec(data.get("controller", {}), where),

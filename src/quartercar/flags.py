@@ -16,7 +16,7 @@ from typing import Any
 
 from .control.registry import _REGISTRY, get_kind, kind_names
 from .errors import InputError, ParameterWarning
-from .model.parameter_files import resolve_parameters
+from .model.parameter_files import DEFAULT_PARAMETERS, resolve_parameters
 from .specs.base import Spec, model_name
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 from .studies.settings import ControlRateSettings
@@ -309,7 +309,7 @@ def model(p, many: bool = False, default: list[str] | None = None) -> None:
     p.add_argument("--model", type=models(many), default=default, required=default is None, help=what + shown)
 
 
-def parameters(p, default: str = "c-class") -> None:
+def parameters(p, default: str = DEFAULT_PARAMETERS) -> None:
     p.add_argument(
         "--parameters",
         type=parameter_set,

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..specs.base import MODEL_NAMES, model_name
 from .network import ROAD, Actuator, Network, Node, OutputRow, damper, kelvin_voigt, spring
-from .parameter_files import resolve_parameters
+from .parameter_files import DEFAULT_PARAMETERS, resolve_parameters
 from .parameters import ParameterSet
 from .statespace import Model
 
@@ -138,7 +138,9 @@ def _standard_outputs(net: Network, p: ParameterSet, damper_link: str) -> dict[s
     return outputs
 
 
-def build_model(name: str, parameters: ParameterSet | str = "c-class", damper_damping: float | None = None) -> Model:
+def build_model(
+    name: str, parameters: ParameterSet | str = DEFAULT_PARAMETERS, damper_damping: float | None = None
+) -> Model:
     """Build a reference model by name from a parameter set.
 
     Parameters

@@ -16,6 +16,7 @@ from .identities import derive_values
 from .parameters import SYMBOLS, ParameterSet, Provenance, check_value
 
 __all__ = [
+    "DEFAULT_PARAMETERS",
     "BUILT_IN",
     "get_parameter_set",
     "parameters_from_dict",
@@ -26,6 +27,9 @@ __all__ = [
 
 
 # -- built-in sets ------------------------------------------------------------------------------
+#: The set a case uses when none is named: the source's C-class passenger car.
+DEFAULT_PARAMETERS = "c-class"
+
 #: The built-in sets: the TOML files of ``quartercar/data/parameters/`` (found by scanning it), read by the same
 #: loader as a user's file.
 BUILT_IN = tuple(

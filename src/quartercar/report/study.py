@@ -27,23 +27,23 @@ def _with_units(frame):
 
 def _differs_from_published(result) -> str:
     """How the study's settings differ from the published ones the claims are judged at ("" when they do not)."""
-    from ..specs.controllers import DEFAULT_WEIGHTS
-    from ..specs.run import RoadSpec
+    from ..studies.reproduction import published_case
 
-    s, published = result.settings, RoadSpec()
-    road = s.road
+    s, published = result.settings, published_case()
+    road, theirs = s.road, published.road
     checks = {
-        f"parameters '{result.parameters.name}'": result.parameters.name != "c-class",
+        f"parameters '{result.parameters.name}'": result.parameters.name != published.parameters.name,
         f"road {s.roughness.label} at {road.speed_mps:g} m/s, n_min {road.n_min:g}": (
             road.road_class,
             road.gd_n0,
             road.speed_mps,
             road.n_min,
         )
-        != (published.road_class, published.gd_n0, published.speed_mps, published.n_min),
-        f"control rate {s.control_rate_hz:g} Hz": s.control_rate_hz != 1000.0,
-        f"LQR weights {list(s.weights.as_tuple())}": s.weights != DEFAULT_WEIGHTS,
-        f"actuator bandwidth {s.actuator_bandwidth_rad_s:g} rad/s": s.actuator_bandwidth_rad_s != 300.0,
+        != (theirs.road_class, theirs.gd_n0, theirs.speed_mps, theirs.n_min),
+        f"control rate {s.control_rate_hz:g} Hz": s.control_rate_hz != published.loop.control_rate_hz,
+        f"LQR weights {list(s.weights.as_tuple())}": s.weights.as_tuple() != tuple(published.controller.weights),  # type: ignore[attr-defined]
+        f"actuator bandwidth {s.actuator_bandwidth_rad_s:g} rad/s": s.actuator_bandwidth_rad_s
+        != published.actuator.bandwidth_rad_s,
     }
     return ", ".join(text for text, differs in checks.items() if differs)
 

@@ -293,14 +293,14 @@ def _run_case(job: tuple) -> tuple:
 
 
 def run_control_rate_study(
-    parameters: ParameterSet | str = "c-class",
+    parameters: ParameterSet | str | None = None,
     settings: ControlRateSettings | None = None,
     executor=None,
     progress: bool | None = False,
 ) -> ControlRateResult:
     """Run the study; independent cases go to ``executor`` (e.g. :func:`quartercar.execution.local_executor`)."""
     s = settings or ControlRateSettings()
-    p = resolve_parameters(parameters)
+    p = resolve_parameters(parameters) if parameters is not None else s.base.parameters
     combos = [(actuator, rate, delay) for actuator in s.actuators for rate in s.rates_hz for delay in s.delays]
     cases = [s.case(p, actuator, rate, s.delay_s(delay, rate)) for actuator, rate, delay in combos]  # all checked first
     modal = Case(s.model, p).modal()

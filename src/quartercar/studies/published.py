@@ -101,7 +101,7 @@ class StudyResult:
 
 
 def run_published_study(
-    parameters: ParameterSet | str = "c-class",
+    parameters: ParameterSet | str | None = None,
     settings: StudySettings | None = None,
     control_rate=None,
     executor=None,
@@ -113,7 +113,7 @@ def run_published_study(
     Parameters
     ----------
     parameters : ParameterSet or str
-        Default the C-class set.
+        Default the parameters of the settings' base case (the C-class set).
     settings : StudySettings, optional
     control_rate : ControlRateSettings, optional
         Also run the control-rate study with these settings (its cases go to ``executor``).
@@ -124,7 +124,7 @@ def run_published_study(
     note = log or (lambda text: None)
     note("modes, frequency responses, LQR and exact band statistics")
     s = settings or StudySettings()
-    p = resolve_parameters(parameters)
+    p = resolve_parameters(parameters) if parameters is not None else s.base.parameters
     variants = {f"P-{_LABEL[n]}": s.case(p, n) for n in REFERENCE_MODELS}
     variants.update({f"A-{_LABEL[n]}": s.case(p, n, "lqr") for n in REFERENCE_MODELS})
     variants["A-HFM-RB-AD1"] = s.case(p, "hfm-rb", "lqr", "first-order")
