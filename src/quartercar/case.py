@@ -53,6 +53,8 @@ _MODEL_KEYS = ("name", "parameters")
 #: What a Case builds once and shares with every Case of the same assembly (model, parameters, actuator,
 #: controller, loop) in this process: sweeps and studies that differ only in road or seed build nothing twice.
 _SHARED: dict = {}
+#: The outputs the exact sampled analysis of a band table needs.
+_SAMPLED_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force", "wheel_acc", "body_acc_wk")
 _SHARED_SIZE = 256
 
 
@@ -466,30 +468,84 @@ class Case:
         self._require_lti("frequency response")
         return frequency_response(self.system(), frequencies_hz, outputs=output, name=self.label)
 
-    def bands(self, method: str = "analytic"):
+    def method(self, method: str = "auto") -> str:
+        """The band method a request resolves to: ``"sampled"``, ``"continuous"`` or ``"time"``.
+
+        ``"auto"``: the exact sampled-data loop when a linear digital law exerts a force (LQR, LQG, fixed gains, a
+        registered linear kind), the continuous loop when none does (passive: the car itself), the time domain
+        for a nonlinear loop (MPC, semi-active, a damper as built, actuator limits) or a deterministic road.
+        ``"analytic"`` is the earlier name of ``"continuous"``.
+
+        Raises
+        ------
+        InputError
+            For an unknown method, or ``"sampled"`` / ``"continuous"`` on a loop that has no such form (naming
+            the time domain).
+        """
+        allowed = ("auto", "sampled", "continuous", "analytic", "time")
+        if method not in allowed:
+            raise unknown_name_error("band method", str(method), allowed)
+        method = "continuous" if method == "analytic" else method
+        if method == "auto":
+            if not self.is_linear or self.roughness is None:
+                return "time"
+            if self.is_lti and self.feedback() is None:
+                return "continuous"
+            return "sampled" if self.kind.sampled is not None else "continuous"
+        if method == "sampled" and (self.kind.sampled is None or not self.is_linear):
+            raise InputError(
+                f"controller '{self.controller.kind}'"
+                + (" with actuator limits" if self.kind.sampled is not None else "")
+                + " is not a linear loop: the exact sampled-data analysis needs one; use the time domain "
+                '(--method time, case.bands(method="time"))'
+            )
+        return method
+
+    def sampled(self, outputs=None):
+        """The digital loop lifted to the control rate (:class:`~quartercar.analysis.sampled.SampledLoop`), for the
+        band statistics' outputs (and ``outputs``)."""
+        from .analysis.sampled import sampled_loop
+
+        self.method("sampled")
+        road = self._random_road("the exact sampled-data analysis")
+        names = sorted({*_SAMPLED_OUTPUTS, *(outputs or ())})
+        law = self._cached("law", lambda: self.kind.sampled(self.controller, self), road=True)  # type: ignore[misc]
+        return self._cached(
+            f"sampled:{','.join(names)}", lambda: sampled_loop(self.plant(), law, self.loop, road, names), road=True
+        )
+
+    def bands(self, method: str = "auto"):
         """Band RMS values, force RMS and W_k comfort (:class:`~quartercar.metrics.bands.BandStatistics`).
 
-        ``"analytic"``: exact integrals of the continuous loop on the random road (LTI kinds; for the LQG
-        its continuous counterpart with the sensor noise as further inputs, ``docs/model.md``);
-        ``"time"``: the sampled-data simulation of :meth:`simulate`.
+        ``method`` (:meth:`method`): ``"sampled"``, exact statistics of the digital loop that runs, without
+        simulation (``docs/model.md``, "Exact sampled-data analysis"; also the wheel-to-body coherence per band);
+        ``"continuous"`` (or ``"analytic"``), exact integrals of the continuous counterpart (for the LQG its
+        Kalman-Bucy form with the sensor noise as further inputs); ``"time"``, the simulation of :meth:`simulate`;
+        ``"auto"`` (default) the exact one that describes the loop as it runs.
         """
+        method = self.method(method)
         if method == "time":
             return self.simulate().metrics()
-        if method != "analytic":
-            raise unknown_name_error("band method", str(method), ("analytic", "time"))
+        if method == "sampled":
+            loop = self.loop
+            settings = {"method": "sampled (exact)", "control_rate_hz": loop.control_rate_hz, "delay_s": loop.delay_s}
+            return self.sampled().statistics(settings={**settings, "road": self.roughness.to_dict()})
         from .analysis.bands import analytic_band_statistics
 
         self._random_road("analytic band statistics")
         system, noise = self.continuous()
         return analytic_band_statistics(system, self.roughness, noise=noise)
 
-    def psd(self, output: str = "body_acc", frequencies_hz=None):
+    def psd(self, output: str = "body_acc", frequencies_hz=None, method: str = "auto"):
         """The one-sided PSD of ``output`` on the random road [unit^2/Hz] (e.g. ``(m/s^2)^2/Hz`` for ``body_acc``).
 
-        Exact, without simulation: ``G_w |s / (s + w_0)|^2 |H(j 2 pi f)|^2`` of the continuous loop (the road's
-        high-pass ``w_0 = 2 pi n_min v`` included), for LTI kinds; for the LQG its continuous counterpart with the
-        sensor noise as further inputs (``docs/model.md``). The sampled loop's own spectrum (with its folded lines)
-        comes from :meth:`simulate` and :meth:`~quartercar.engine.result.SimulationResult.psd`.
+        Exact, without simulation. ``method`` as in :meth:`bands` (``"auto"``: the sampled loop for a digital
+        law, the continuous loop otherwise): ``"sampled"``, the time-averaged PSD of the digital loop, with the
+        folded lines ``|k f_c +- f_m|`` (:meth:`~quartercar.analysis.sampled.SampledLoop.psd`);
+        ``"continuous"``, ``G_w |s / (s + w_0)|^2 |H(j 2 pi f)|^2`` of the continuous loop (the road's high-pass
+        ``w_0 = 2 pi n_min v`` included; for the LQG its continuous counterpart with the sensor noise as further
+        inputs). A simulation's Welch estimate: :meth:`simulate` and
+        :meth:`~quartercar.engine.result.SimulationResult.psd`.
 
         Parameters
         ----------
@@ -497,6 +553,8 @@ class Case:
             An output name (``docs/model.md``, "Outputs").
         frequencies_hz : array_like, optional
             [Hz]; default 0.1-500 Hz on a log grid.
+        method : str
+            ``"auto"``, ``"sampled"`` or ``"continuous"``.
 
         Returns
         -------
@@ -517,6 +575,14 @@ class Case:
         if not isinstance(output, str):
             raise InputError(f"Case.psd takes one output name, got {output!r}")
         f = log_frequency_grid(0.1, 500.0) if frequencies_hz is None else np.asarray(frequencies_hz, dtype=float)
+        method = self.method(method)
+        if method == "time":
+            raise InputError(
+                f"controller '{self.controller.kind}' is not a linear loop: it has no exact PSD; simulate it "
+                "(case.simulate().psd(...))"
+            )
+        if method == "sampled":
+            return self.sampled([output]).psd([output], f)[0]
         road = self._random_road("a PSD")
         system, noise = self.continuous()
         total = analytic_psd(system, road, f, [output])[output]
@@ -525,7 +591,7 @@ class Case:
         return total
 
     def _random_road(self, what: str):
-        if self.kind.continuous is None or not self.kind.linear(self.controller):
+        if not self.is_linear or (self.kind.continuous is None and self.kind.sampled is None):
             self._require_lti(what)
         if self.roughness is None:
             raise InputError(

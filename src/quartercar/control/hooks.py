@@ -34,6 +34,8 @@ __all__ = [
     "checked_controller",
     "damper_setup",
     "lqr_design",
+    "state_feedback_law",
+    "lqg_law",
 ]
 
 
@@ -240,6 +242,27 @@ def damper_setup(spec, case, coefficients):
             k if spec.rebound_clearance_m is not None else 0.0,
         )
     return DamperSetup(tables, getattr(spec, "valve_time_constant_s", 0.0), getattr(spec, "command", "stepped"), stops)
+
+
+# -- digital laws ---------------------------------------------------------------------------------------------
+def state_feedback_law(spec, case):
+    """The kind's state feedback sampled at the control rate: ``u_k = -K x(t_k)`` (no force: ``K = 0``)."""
+    import numpy as np
+
+    from .discrete import state_feedback
+
+    plant, feedback = case.plant(), case.feedback()
+    gain = feedback.aligned(plant.state_names) if feedback is not None else np.zeros(plant.n_states)
+    return state_feedback(gain, plant.state_names)
+
+
+def lqg_law(spec, case):
+    """The LQG as it runs (:class:`~quartercar.control.lqg.LqgController` after its reset) as a discrete system."""
+    from .discrete import from_lqg
+
+    controller, plant = case.make_controller(), case.plant()
+    controller.reset(plant, case.loop.control_period_s)
+    return from_lqg(controller, plant)
 
 
 # -- designs --------------------------------------------------------------------------------------------------

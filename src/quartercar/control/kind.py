@@ -33,6 +33,10 @@ Hooks (each a function; ``spec`` is the kind's spec, ``case`` the :class:`~quart
     permission).
 ``design(spec, case) -> LqrDesign``
     The LQR design behind the law (LQR, MPC, LQG), when it has one.
+``sampled(spec, case) -> DiscreteController``
+    A linear kind's digital law as a discrete state-space system on named measurements
+    (:mod:`quartercar.control.discrete`), for the exact sampled-data analysis. Default: the state feedback of
+    ``feedback`` sampled at the control rate.
 
 This module imports no numpy.
 """
@@ -60,7 +64,7 @@ class ControllerKind:
         ``factory(spec, case)`` -> a fresh controller (a damper law for semi-active kinds).
     spec : type
         A frozen dataclass subclass of :class:`~quartercar.specs.ControllerSpec`.
-    feedback, continuous, plant, runner, linear, outputs, recordable, check, design : callable, optional
+    feedback, continuous, plant, runner, linear, outputs, recordable, check, design, sampled : callable, optional
         The hooks; None takes the default.
     semi_active : bool
         The factory makes a damper law (its spec subclasses :class:`~quartercar.specs.DamperSpec`); the
@@ -86,6 +90,7 @@ class ControllerKind:
     recordable: Callable[[Any, Any], tuple] = None  # type: ignore[assignment]
     check: Callable[[Any, Any], None] = None  # type: ignore[assignment]
     design: Callable[[Any, Any], Any] | None = None
+    sampled: Callable[[Any, Any], Any] | None = None
     force_actuator: bool = True
     label: str = ""
 
@@ -101,9 +106,12 @@ class ControllerKind:
         damper = self.semi_active
         defaults = {
             "continuous": hooks.feedback_loop if self.feedback is not None else None,
+            "sampled": hooks.state_feedback_law if self.feedback is not None else None,
             "plant": hooks.damper_plants if damper else hooks.standard_plant,
             "runner": hooks.run_semi_active if damper else hooks.run_force_loop,
-            "linear": hooks.always(self.feedback is not None or self.continuous is not None),
+            "linear": hooks.always(
+                self.feedback is not None or self.continuous is not None or self.sampled is not None
+            ),
             "outputs": hooks.damper_outputs if damper else hooks.force_outputs,
             "recordable": hooks.damper_signals if damper else hooks.model_outputs,
             "check": hooks.check_damper if damper else hooks.no_check,

@@ -169,6 +169,7 @@ BUILT_IN: tuple[ControllerKind, ...] = (
         continuous=_lqg_continuous,
         plant=hooks.filtered_plant,
         design=hooks.lqr_design,
+        sampled=hooks.lqg_law,
     ),
     *(
         ControllerKind(law, _damper_law, SemiActiveSpec, semi_active=True, description=f"semi-active: {text}")

@@ -1,0 +1,361 @@
+"""The digital loop, exactly: time-averaged spectra and band statistics of the sampled-data loop without simulation.
+
+``docs/model.md``, "Exact sampled-data analysis". The loop the engine runs (plant stepped exactly at ``h``
+with held inputs, a digital controller at ``T = N h`` with its delay ``tau = q T + r h``, the road of the
+engine's white-velocity synthesis) is ``N``-periodic at the plant rate; lifted to the control rate it is linear
+time-invariant (Bamieh & Pearson 1992; Chen & Francis 1995). Its lifted state is
+``S_k = [x(t_k), zeta_k, xi_k, u_(k-1), ..., u_(k-q-1)]`` (plant, road filter, controller, the commands the
+delay still holds), its input ``W_k = [e_(kN), ..., e_(kN+N-1), nu_k]`` unit white (the road's driving noise per
+plant step and the sensors' noise per sample), and its output the ``N`` plant-rate samples of every output in
+the period::
+
+    S_(k+1) = A S_k + B W_k,        Y_k = C S_k + D W_k,        H(z) = D + C (z I - A)^-1 B.
+
+The plant-rate output's time-averaged autocovariance has the PSD (per rad/sample, two-sided)
+
+.. math:: S(\\omega) = \\frac{1}{N} \\left\\| H(e^{jN\\omega})^H \\bar v(\\omega) \\right\\|^2,
+          \\quad v_i(\\omega) = e^{-j \\omega i},
+
+and its time-averaged variance, the integral of ``S`` over the whole band, is ``(1/N) sum_i (C P C' + D D')_ii``
+with ``P`` the discrete Lyapunov solution of the lifted loop (tested to 1e-8 against the integral). Band
+values integrate ``S`` with adaptive Gauss-Kronrod panels seeded at every plant-rate image of the lifted poles
+(the lines ``|k f_c +- f_m|``); ``H^H v`` is evaluated through a complex Schur form of ``A`` by back-substitution,
+thousands of frequencies at once. The W_k-weighted body acceleration is the variance of the plant with the
+ISO 2631-1 filter appended; the RMS force the variance of the ``force`` output.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import InputError
+from ..metrics.bands import BAND_INDICATORS, BANDS, BandStatistics
+from ..model.statespace import Model
+from .integrate import integrate
+
+__all__ = ["SampledLoop", "sampled_loop", "with_wk_output", "COHERENCE_BANDS"]
+
+#: The bands in which the wheel-to-body coherence is reported (as the time domain reports it).
+COHERENCE_BANDS = ("20-50", "50-500")
+#: Relative tolerance of the band integrals.
+RTOL = 1e-10
+
+
+def with_wk_output(plant: Model) -> Model:
+    """``plant`` with the ISO 2631-1 ``W_k`` filter driven by its body acceleration: output ``body_acc_wk``.
+
+    The filter is continuous and acts on the continuous body acceleration (force and road held over each step,
+    as the engine holds them); its states join the plant's (``wk_0``, ...) and nothing feeds back from them.
+    """
+    from dataclasses import replace
+
+    from ..metrics.spectra import wk_state_space
+
+    aw, bw, cw, dw = wk_state_space()
+    c, d_u, d_w = plant.output("body_acc")
+    n, m = plant.n_states, aw.shape[0]
+    A = np.block([[plant.A, np.zeros((n, m))], [np.outer(bw[:, 0], c), aw]])
+    row = np.concatenate([dw[0, 0] * c, cw[0]])
+    return replace(
+        plant,
+        A=A,
+        B_u=np.concatenate([plant.B_u, bw[:, 0] * d_u]),
+        B_w=np.concatenate([plant.B_w, bw[:, 0] * d_w]),
+        C=np.vstack([np.hstack([plant.C, np.zeros((plant.C.shape[0], m))]), row]),
+        D_u=np.concatenate([plant.D_u, [dw[0, 0] * d_u]]),
+        D_w=np.concatenate([plant.D_w, [dw[0, 0] * d_w]]),
+        state_names=plant.state_names + tuple(f"wk_{i}" for i in range(m)),
+        output_names=plant.output_names + ("body_acc_wk",),
+    )
+
+
+@dataclass
+class SampledLoop:
+    """The digital loop lifted to the control rate (see the module docstring).
+
+    Attributes
+    ----------
+    A, B : ndarray
+        Lifted transition ``(n_S, n_S)`` and input ``(n_S, N + n_m)`` maps.
+    C : dict
+        Output name -> ``(N, n_S)``: the output at the ``N`` plant steps of a period from the lifted state.
+    road : dict
+        Output name -> ``(N,)``: the lower-triangular Toeplitz direct map from the period's road noise
+        (entry ``d``: from ``e_(kN+l)`` to the output ``d`` steps later).
+    noise : dict
+        Output name -> ``(N, n_m)``: the direct map from the sensors' noise.
+    steps, step_s : int, float
+        ``N`` and the plant step ``h`` [s].
+    state_names : tuple of str
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: dict
+    road: dict
+    noise: dict
+    steps: int
+    step_s: float
+    state_names: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        # The lifted state mixes metres, newtons and filter states: balance it (a diagonal similarity, which leaves
+        # every transfer unchanged) before anything is factored; unbalanced, the Schur form loses 0.1 % near a
+        # slow estimator mode.
+        _, (scale, _) = scipy.linalg.matrix_balance(self.A, permute=False, separate=True)
+        self.A = self.A * scale[None, :] / scale[:, None]
+        self.B = self.B / scale[:, None]
+        self.C = {name: rows * scale[None, :] for name, rows in self.C.items()}
+        self._check_stable()
+        self._schur = None
+        self._covariance = None
+
+    # -- stability ------------------------------------------------------------------------------------------------
+    def _check_stable(self) -> None:
+        values, vectors = np.linalg.eig(self.A)
+        worst = int(np.argmax(np.abs(values)))
+        radius = float(abs(values[worst]))
+        if radius >= 1.0:
+            mode = self.state_names[int(np.argmax(np.abs(vectors[:, worst])))]
+            z = values[worst]
+            raise InputError(
+                f"the sampled loop is unstable: spectral radius {radius:.6f} >= 1 (discrete pole "
+                f"{z.real:.6f}{z.imag:+.6f}j at the control rate, growing x{radius:.4g} per period), the mode "
+                f"mostly in {mode}; raise the control rate, reduce the delay or the gains"
+            )
+        self.poles = values
+
+    # -- variances ------------------------------------------------------------------------------------------------
+    def _direct(self, name: str) -> np.ndarray:
+        """The full direct map ``(N, N + n_m)`` of an output from ``W_k``."""
+        t = self.road[name]
+        N = self.steps
+        lag = np.arange(N)[:, None] - np.arange(N)[None, :]
+        road = np.where(lag >= 0, t[np.clip(lag, 0, None)], 0.0)
+        return np.hstack([road, self.noise[name]])
+
+    def variance(self, name: str) -> float:
+        """Time-averaged variance of an output over the period [unit^2] (exact: the lifted Lyapunov solution)."""
+        if self._covariance is None:
+            self._covariance = _lyapunov(self.A, self.B @ self.B.T)
+        C, D = self.C[name], self._direct(name)
+        return float((np.einsum("ij,jk,ik->", C, self._covariance, C) + np.sum(D * D)) / self.steps)
+
+    # -- spectra --------------------------------------------------------------------------------------------------
+    def _responses(self, names: Sequence[str], omega: np.ndarray) -> np.ndarray:
+        """``g = H(e^{jN w})^H conj(v(w))`` per output: shape ``(len(names), F, N + n_m)``."""
+        if self._schur is None:
+            T, Z = scipy.linalg.schur(self.A.T, output="complex")  # A' = Z T Z^H
+            self._schur = (T, Z, Z.T @ self.B)
+        T, Z, ZB = self._schur
+        N, n = self.steps, T.shape[0]
+        omega = np.asarray(omega, dtype=float)
+        u = np.exp(1j * np.outer(omega, np.arange(N)))  # conj(v)
+        zbar = np.exp(-1j * N * omega)
+        out = []
+        for name in names:
+            b = u @ (self.C[name] @ np.conj(Z))  # (F, n): Z^H C' conj(v)
+            x = np.empty_like(b)
+            for i in range(n - 1, -1, -1):  # (conj(z) I - T) x = b, T upper triangular
+                x[:, i] = (b[:, i] + x[:, i + 1 :] @ T[i, i + 1 :]) / (zbar - T[i, i])
+            g = x @ ZB
+            t = self.road[name]
+            partial = np.cumsum(u * t[None, :], axis=1)  # sum_{d <= m} e^{j w d} t_d
+            g[:, :N] += u * partial[:, ::-1]
+            g[:, N:] += u @ self.noise[name]
+            out.append(g)
+        return np.array(out)
+
+    def psd(self, names: Sequence[str], frequency_hz) -> np.ndarray:
+        """One-sided time-averaged PSDs of the outputs ``names`` at ``frequency_hz`` [unit^2/Hz], ``(K, F)``."""
+        f = np.asarray(frequency_hz, dtype=float)
+        g = self._responses(names, 2 * math.pi * f * self.step_s)
+        return 2.0 * self.step_s * np.sum(np.abs(g) ** 2, axis=2) / self.steps
+
+    def cross_psd(self, a: str, b: str, frequency_hz) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(G_aa, G_bb, G_ab)``: the one-sided auto- and cross-spectra of two outputs [unit^2/Hz]."""
+        f = np.asarray(frequency_hz, dtype=float)
+        ga, gb = self._responses([a, b], 2 * math.pi * f * self.step_s)
+        scale = 2.0 * self.step_s / self.steps
+        return (
+            scale * np.sum(np.abs(ga) ** 2, axis=1),
+            scale * np.sum(np.abs(gb) ** 2, axis=1),
+            scale * np.sum(ga * np.conj(gb), axis=1),
+        )
+
+    def lines_hz(self, f_low: float, f_high: float, slow: float = 0.2) -> np.ndarray:
+        """Plant-rate frequencies [Hz] in ``[f_low, f_high]`` of the images of the lifted poles (with their
+        half-power offsets): where the spectra peak. Poles with ``|z| < slow`` are broad and left out."""
+        N, h = self.steps, self.step_s
+        points = []
+        for z in self.poles:
+            r = abs(z)
+            if r < slow:
+                continue
+            width = -math.log(r) / N  # half-power half-width [rad per plant step]
+            base = math.atan2(z.imag, z.real) / N
+            period = 2 * math.pi / N
+            k0 = math.floor((2 * math.pi * f_low * h - base) / period) - 1
+            k1 = math.ceil((2 * math.pi * f_high * h - base) / period) + 1
+            for k in range(k0, k1 + 1):
+                w = abs(base + k * period)
+                points.extend(w + width * s for s in (-8.0, -2.0, -0.5, 0.0, 0.5, 2.0, 8.0))
+        f = np.array(points) / (2 * math.pi * h)
+        return f[(f > f_low) & (f < f_high)]
+
+    def band_power(self, names: Sequence[str], f_low: float, f_high: float) -> np.ndarray:
+        """The integrals of the outputs' PSDs over ``[f_low, f_high]`` [unit^2] (adaptive, relative 1e-10)."""
+        return integrate(lambda f: self.psd(names, f).T, f_low, f_high, self.lines_hz(f_low, f_high), RTOL)
+
+    def coherence(self, a: str, b: str, f_low: float, f_high: float) -> float:
+        """The mean over ``[f_low, f_high]`` of the magnitude-squared coherence of two outputs (exact spectra)."""
+
+        def c(f):
+            gaa, gbb, gab = self.cross_psd(a, b, f)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                return np.nan_to_num(np.abs(gab) ** 2 / (gaa * gbb))[:, None]
+
+        lines = self.lines_hz(f_low, f_high)
+        return float(integrate(c, f_low, f_high, lines, 1e-8)[0] / (f_high - f_low))
+
+    def statistics(self, indicators=None, bands=None, settings: dict | None = None) -> BandStatistics:
+        """Band RMS values, RMS force, W_k comfort and the wheel-to-body coherence per band (exact)."""
+        indicators = indicators or BAND_INDICATORS
+        bands = bands or BANDS
+        out = {}
+        for band, names in indicators.items():
+            f1, f2 = bands[band]
+            if f2 > 0.5 / self.step_s:
+                raise InputError(f"band {band} Hz reaches above the plant rate's Nyquist frequency")
+            out[band] = {n: float(np.sqrt(max(v, 0.0))) for n, v in zip(names, self.band_power(list(names), f1, f2))}
+        extra: dict = {}
+        if "body_acc_wk" in self.C:
+            extra["body_acc_wk_rms"] = math.sqrt(self.variance("body_acc_wk"))
+        if "wheel_acc" in self.C and "body_acc" in self.C:
+            for band in COHERENCE_BANDS:
+                if band in bands:
+                    extra[f"coherence {band}"] = self.coherence("wheel_acc", "body_acc", *bands[band])
+        force = math.sqrt(self.variance("force")) if "force" in self.C else 0.0
+        return BandStatistics(out, force, dict(settings or {}), extra)
+
+
+def _lyapunov(A: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    """``P = A P A' + Q = sum_k A^k Q A'^k`` by doubling (Smith's method): ``P <- P + A P A'``, ``A <- A^2``.
+
+    Why not :func:`scipy.linalg.solve_discrete_lyapunov`: the lifted loop mixes a road-filter pole and an
+    estimator mode within 1e-5 of the unit circle with fast ones, and the bilinear solver then leaves relative
+    residuals of 1e-7 (a 1 % error in an LQG's force variance). The doubling sums positive terms: it is as
+    accurate as the products, and ``2^k`` periods are summed after ``k`` steps (60 steps cover any pole with
+    ``1 - |z| > 1e-17``).
+    """
+    P, Ak = Q.copy(), A.copy()
+    for _ in range(64):
+        P = P + Ak @ P @ Ak.T
+        Ak = Ak @ Ak
+        if not np.abs(Ak).max() > 1e-18:  # also ends on an underflow to 0
+            break
+    return 0.5 * (P + P.T)
+
+
+def _road_filter(roughness, step_s: float) -> tuple[float, float, float, float] | None:
+    """The engine's white-velocity road as a discrete state: ``zeta' = a zeta + s e``, ``w = c zeta + d e``
+    (``e`` unit white per plant step); None without the low-frequency cut-off (then ``w = d e``)."""
+    beta2, w0 = roughness.velocity_psd / 2.0, roughness.cutoff_rad_s
+    if w0 == 0:
+        return None
+    a = math.exp(-w0 * step_s)
+    s = math.sqrt(beta2 * (1 - a * a) / (2 * w0))
+    return a, s, (a - 1) / step_s, s / step_s
+
+
+def sampled_loop(plant: Model, law, loop, roughness, outputs: Sequence[str]) -> SampledLoop:
+    """Lift the digital loop of ``plant`` under the discrete ``law`` (a :class:`~quartercar.control.discrete.
+    DiscreteController`) at ``loop``'s rates and delay on the random road ``roughness``, for ``outputs``.
+
+    ``"body_acc_wk"`` among ``outputs`` appends the W_k filter (:func:`with_wk_output`).
+    """
+    from ..engine.lifted import discretize
+
+    if "body_acc_wk" in outputs:
+        plant = with_wk_output(plant)
+    for name in outputs:
+        if name not in plant.output_names:
+            raise InputError(f"output '{name}' is not an output of model '{plant.name}'")
+    h, N = loop.plant_step_s, loop.steps_per_period
+    q, r = loop.delay_steps // N, loop.delay_steps % N
+    phi, gamma = discretize(plant.A, np.column_stack([plant.B_u, plant.B_w]), h)
+    g_u, g_w = gamma[:, 0], gamma[:, 1]
+    n = plant.n_states
+    road = _road_filter(roughness, h)
+    if road is None:
+        n_x = n
+        Phi, G_u, G_e = phi, g_u, g_w * math.sqrt(roughness.velocity_psd / 2.0 / h)
+        C_x, D_e_scale, c_r = plant.C, math.sqrt(roughness.velocity_psd / 2.0 / h), None
+    else:
+        a, s, c_r, d_r = road
+        n_x = n + 1
+        Phi = np.zeros((n_x, n_x))
+        Phi[:n, :n], Phi[:n, n], Phi[n, n] = phi, g_w * c_r, a
+        G_u = np.concatenate([g_u, [0.0]])
+        G_e = np.concatenate([g_w * d_r, [s]])
+        C_x, D_e_scale = np.column_stack([plant.C, plant.D_w * c_r]), d_r
+    powers = [np.eye(n_x)]
+    for _ in range(N):
+        powers.append(powers[-1] @ Phi)
+    P_u = np.array([p @ G_u for p in powers[:N]])  # P_u[m] = Phi^m Gamma_u
+    P_e = np.array([p @ G_e for p in powers[:N]])
+    # the controller: measurements on the plant's states (not the road filter's or W_k's)
+    M_x = np.zeros((law.measured_states.shape[0], n_x))
+    M_x[:, :n] = law.on(plant.state_names)
+    n_c, n_m = law.n_states, M_x.shape[0]
+    n_s = n_x + n_c + q + 1
+    x_, c_, h_ = slice(0, n_x), slice(n_x, n_x + n_c), n_x + n_c  # h_ + j - 1: u_(k-j), j = 1 .. q+1
+    n_w = N + n_m
+    M_S = np.zeros((n_m, n_s))
+    M_S[:, x_] = M_x
+    M_S[:, h_ + q] += law.measured_command  # u_(k-q-1), in force at the sample
+    sigma = np.diag(law.noise_rms)
+    U_S = law.D @ M_S  # u_k = C_c xi_k + D_c m_k
+    U_S[c_] += law.C
+    U_W = np.zeros(n_w)
+    U_W[N:] = law.D @ sigma
+    old_S, old_W = np.eye(n_s)[h_ + q], np.zeros(n_w)
+    new_S, new_W = (np.eye(n_s)[h_ + q - 1], np.zeros(n_w)) if q else (U_S, U_W)
+    g_old = P_u[N - 1 - np.arange(r)].sum(axis=0) if r else np.zeros(n_x)
+    g_new = P_u[N - 1 - np.arange(r, N)].sum(axis=0)
+    A = np.zeros((n_s, n_s))
+    B = np.zeros((n_s, n_w))
+    A[x_, x_] = powers[N]
+    A[x_] += np.outer(g_old, old_S) + np.outer(g_new, new_S)
+    B[x_] += np.outer(g_new, new_W)
+    B[x_, :N] += P_e[::-1].T  # column l: Phi^(N-1-l) Gamma_e
+    A[c_] = law.A @ np.eye(n_s)[c_] + law.B @ M_S
+    B[c_, N:] = law.B @ sigma
+    A[h_], B[h_] = U_S, U_W  # the history shifts: u_k, u_(k-1), ...
+    for j in range(1, q + 1):
+        A[h_ + j, h_ + j - 1] = 1.0
+    names = (
+        tuple(plant.state_names)
+        + (("road_filter",) if road is not None else ())
+        + tuple(f"controller_{i}" for i in range(n_c))
+        + tuple(f"command_{j}_periods_ago" for j in range(1, q + 2))
+    )
+    C, road_maps, noise_maps = {}, {}, {}
+    i = np.arange(N)
+    for name in outputs:
+        k = plant.output_names.index(name)
+        c, d_u = C_x[k], plant.D_u[k]
+        d_e = plant.D_w[k] * D_e_scale
+        cp = np.concatenate([[0.0], np.cumsum(P_u @ c)])  # cp[m] = sum_{j<m} c Phi^j Gamma_u
+        on_old = cp[i] - cp[i - np.minimum(i, r)] + np.where(i < r, d_u, 0.0)
+        on_new = cp[np.maximum(i - r, 0)] + np.where(i >= r, d_u, 0.0)
+        rows = np.array([c @ p for p in powers[:N]]) @ np.eye(n_x, n_s)
+        C[name] = rows + np.outer(on_old, old_S) + np.outer(on_new, new_S)
+        road_maps[name] = np.concatenate([[d_e], (P_e @ c)[: N - 1]])
+        noise_maps[name] = np.outer(on_new, new_W[N:]) + np.outer(on_old, old_W[N:])
+    return SampledLoop(A, B, C, road_maps, noise_maps, N, h, names)
