@@ -113,8 +113,9 @@ def test_analyses_equal_the_library_computed_directly():
     model = build_model("hfm-rb")
     loop = closed_loop(with_first_order_lag(model), design_lqr(model).feedback)
     direct = analytic_band_statistics(loop, RoadRoughness.from_class("D", 25.0))
-    ours = case.bands()
+    ours = case.bands("continuous")
     assert ours.bands == direct.bands and ours.force_rms == direct.force_rms
+    assert case.bands("analytic").bands == direct.bands  # the earlier name
     modes = case.modal()
     assert [m.damped_frequency_hz for m in modes.modes] == [m.damped_frequency_hz for m in modal_analysis(loop).modes]
     f = np.array([1.0, 12.0, 95.0])
@@ -137,14 +138,17 @@ def test_time_bands_agree_with_analytic_for_the_passive_loop():
 )
 def test_cases_without_an_lti_form_refuse_the_analytic_methods(controller):
     case = Case("hfm-rb", controller=controller)
-    for method in (case.modal, case.bands, case.frequency_response):
+    for method in (case.modal, case.frequency_response, lambda: case.bands("continuous")):
         with pytest.raises(InputError, match="not a linear time-invariant loop"):
             method()
+    with pytest.raises(InputError, match=r"is not a linear loop.*use the time domain \(--method time"):
+        case.bands("sampled")
+    assert case.method() == "time"
 
 
 def test_an_event_road_has_no_analytic_statistics():
     with pytest.raises(InputError, match="random road"):
-        Case.from_dict(CASES["event"]).bands()
+        Case.from_dict(CASES["event"]).bands("continuous")
 
 
 def test_a_case_pickles_without_its_cache_and_simulates_the_same():

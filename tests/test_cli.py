@@ -56,12 +56,14 @@ def test_bands_json_shape_and_values(capsys):
         "D",
         "--speed",
         "25",
+        "--method",
+        "continuous",
         "--format",
         "json",
     )
     assert code == 0
     data = json.loads(out)
-    assert set(data) == {"bands", "force_rms", "body_acc_wk_rms", "units", "settings"}
+    assert set(data) == {"bands", "force_rms", "body_acc_wk_rms", "units", "settings"}  # continuous: no coherence
     assert data["units"]["body_acc 0-20"] == "m/s^2" and data["units"]["tire_load 0-20"] == "N"
     assert set(data["bands"]) == {"0-20", "20-50", "50-500"}
     assert set(data["bands"]["0-20"]) == {"body_acc", "susp_defl", "tire_load"}
@@ -250,11 +252,13 @@ def test_the_recorded_command_is_the_argv_main_received(capsys, tmp_path):
     assert manifest["command"] == f"quartercar simulate {scenario} --out {tmp_path / 'o'}"
 
 
-def test_bands_side_by_side_is_analytic_when_every_controller_is_lti(capsys):
+def test_bands_side_by_side_are_exact_when_every_controller_is_linear(capsys):
     code, out, _ = run(capsys, "bands", "--model", "HFM-RB", "--controller", "passive,lqr", "--weights", "10,100,40,16")
     assert code == 0
     header, columns = out.splitlines()[:2]
-    assert "model hfm-rb, parameters c-class, road ISO 8608 class C at 20 m/s" in header and "analytic" in header
+    assert "model hfm-rb, parameters c-class, road ISO 8608 class C at 20 m/s" in header
+    passive, lqr_text = header.split("passive: ")[1].split("; lqr: ")
+    assert "exact integrals of the continuous loop" in passive and "exact, sampled-data loop at 1000 Hz" in lqr_text
     assert columns.split() == ["unit", "passive", "lqr"]
     lqr = qc_case("hfm-rb", controller=LqrSpec(weights=(10, 100, 40, 16))).bands()
     row = next(line for line in out.splitlines() if line.startswith("body_acc 50-500"))
@@ -266,7 +270,7 @@ def test_bands_side_by_side_is_analytic_when_every_controller_is_lti(capsys):
         "passive",
         "lqr",
     ]
-    assert {c["method"] for c in data["settings"]["controllers"].values()} == {"analytic"}
+    assert [c["method"] for c in data["settings"]["controllers"].values()] == ["continuous", "sampled"]
     code, out, _ = run(capsys, "bands", "--model", "lfm", "--controller", "passive,lqr", "--format", "csv")
     assert out.splitlines()[0] == "metric,unit,passive,lqr"
 
@@ -277,7 +281,8 @@ def test_bands_side_by_side_each_kind_uses_its_own_method(capsys):
     assert code == 0, err
     header = out.splitlines()[0]
     lqr, skyhook = header.split("lqr: ")[1].split("; skyhook: ")
-    assert "analytic" in lqr and "time domain: the sampled loop at 1000 Hz" in skyhook and "6 s record" in skyhook
+    assert "exact, sampled-data loop" in lqr and "time domain: the sampled loop at 1000 Hz" in skyhook
+    assert "6 s record" in skyhook
     assert out.splitlines()[1].split() == ["unit", "lqr", "skyhook"]
     assert "damper_force_rms" in out and err == ""  # --c-max goes to skyhook only, no warning
     code, _, err = run(capsys, "bands", "--model", "lfm", "--controller", "lqr,skyhook", "--method", "analytic")
@@ -315,7 +320,7 @@ def test_lqg_sensors_from_the_command_line(capsys):
     assert code == 0, err
     from quartercar.specs.controllers import LqgSpec
 
-    expected = qc_case("hfm-rb", controller=LqgSpec(sensors=("body_acc", "wheel_acc"))).bands()
+    expected = qc_case("hfm-rb", controller=LqgSpec(sensors=("body_acc", "wheel_acc"))).bands("continuous")
     assert json.loads(out)["bands"]["50-500"]["body_acc"] == pytest.approx(expected.value("50-500", "body_acc"))
     code, _, err = run(capsys, "bands", "--model", "hfm-rb", "--controller", "lqg", "--sensors", "body_accel")
     assert code == 2 and "did you mean 'body_acc'" in err and "--sensors" in err

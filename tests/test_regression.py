@@ -7,12 +7,15 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   refactoring); regenerated when the control-rate advice became delay-aware, and again after 92a5083 (the
   newcomer's second day: the study's claims became the reproduction's own, the modal finding and the
   sensitivity's default set changed on purpose; every number of the earlier fixture that still exists was
-  checked unchanged to 1e-12 before replacing it).
+  checked unchanged to 1e-12 before replacing it); regenerated when the exact sampled-data analysis became the
+  default of every digital loop (the study's exact tables, its spectra overlays and the sensitivity of
+  A-HFM-RB now describe the 1 kHz loop that runs instead of its continuous counterpart; the continuous values
+  are still in the study as ``statistics_continuous``; the passive and time-domain numbers did not change).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests).
 * ``sensitivity_reference.json``: ``local_sensitivity`` of A-HFM-RB and P-HFM-RB and a 32-sample Sobol study of
-  P-HFM-RB, same commit.
+  P-HFM-RB, same commit; A-HFM-RB regenerated with the study's fixture (exact sampled statistics).
 * ``sweep_reference.json``: the results table of a 2 x 2 sweep (control rate x bushing stiffness with the
   identities kept, LQR with the lag), without run times, same commit.
 

@@ -30,14 +30,13 @@ A case file (every table and key is optional; the full reference is ``docs/scena
 from __future__ import annotations
 
 import dataclasses
-import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from .control.registry import ControllerKind, controller_spec, get_kind
-from .errors import InputError, ParameterWarning, unknown_name_error
+from .errors import InputError, unknown_name_error
 from .model.outputs import DAMPER_OUTPUTS, DEFAULT_OUTPUTS
 from .model.parameter_files import DEFAULT_PARAMETERS, resolve_parameters
 from .model.parameters import ParameterSet
@@ -56,33 +55,6 @@ _SHARED: dict = {}
 #: The outputs the exact sampled analysis of a band table needs.
 _SAMPLED_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force", "wheel_acc", "body_acc_wk")
 _SHARED_SIZE = 256
-
-
-#: Ranges of the passive body and wheel modes of road vehicles [Hz] (``docs/model.md``, "Plausibility").
-MODE_RANGES_HZ = {"body": (0.5, 3.0), "wheel": (5.0, 25.0)}
-
-
-def _check_modes(model, parameters: str) -> None:
-    """Warn when the passive model has no oscillatory body mode, or a body or wheel mode outside its range."""
-    from .analysis.modal import modal_analysis
-
-    modes = {m.label: m for m in modal_analysis(model).modes}
-    place = f"model '{model.name}' of parameter set '{parameters}'"
-    for label, (low, high) in MODE_RANGES_HZ.items():
-        if label not in modes:
-            warnings.warn(
-                f"{place} has no oscillatory {label} mode (its poles are real): check the stiffness and mass "
-                "units (a spring in N/mm written as N/m?)",
-                ParameterWarning,
-                stacklevel=4,
-            )
-        elif not low <= modes[label].damped_frequency_hz <= high:
-            warnings.warn(
-                f"{place}: the {label} mode at {modes[label].damped_frequency_hz:.3g} Hz is outside the range of "
-                f"road vehicles ({low:g}-{high:g} Hz); check the stiffness and mass units",
-                ParameterWarning,
-                stacklevel=4,
-            )
 
 
 @dataclass(frozen=True)
@@ -108,7 +80,9 @@ class Case:
     >>> case = Case("hfm-rb", controller=LqrSpec(), actuator=ActuatorSpec("first-order"))
     >>> case.label
     'A-HFM-RB-AD1'
-    >>> round(case.bands().value("50-500", "body_acc"), 4)
+    >>> round(case.bands().value("50-500", "body_acc"), 4)  # exact: the digital loop at 1 kHz
+    0.1939
+    >>> round(case.bands("continuous").value("50-500", "body_acc"), 4)  # its continuous counterpart
     0.1752
     >>> case.with_value("loop.control_rate_hz", 500).loop.control_rate_hz
     500
@@ -373,7 +347,9 @@ class Case:
         def build():
             model = build_model(self.model, self.parameters, damper_damping)
             if damper_damping is None:
-                _check_modes(model, self.parameters.name)
+                from .analysis.modal import check_mode_ranges
+
+                check_mode_ranges(model, self.parameters.name)
             return model
 
         return self._cached("model" if damper_damping is None else f"model:{damper_damping!r}", build)
@@ -575,6 +551,7 @@ class Case:
         if not isinstance(output, str):
             raise InputError(f"Case.psd takes one output name, got {output!r}")
         f = log_frequency_grid(0.1, 500.0) if frequencies_hz is None else np.asarray(frequencies_hz, dtype=float)
+        road = self._random_road("a PSD")
         method = self.method(method)
         if method == "time":
             raise InputError(
@@ -583,7 +560,6 @@ class Case:
             )
         if method == "sampled":
             return self.sampled([output]).psd([output], f)[0]
-        road = self._random_road("a PSD")
         system, noise = self.continuous()
         total = analytic_psd(system, road, f, [output])[output]
         for noise_system, level in noise:  # independent white inputs: their spectra add

@@ -141,10 +141,8 @@ def _cmd_bands(args) -> None:
 
 
 def _band_method(case, method: str) -> str:
-    """The method of one case's column: as asked, or with ``auto`` each kind's own (exact where it has one)."""
-    if method != "auto":
-        return method
-    return "analytic" if case.is_lti else "time"
+    """The method of one case's column: as asked, or with ``auto`` each kind's own (:meth:`Case.method`)."""
+    return case.method(method)
 
 
 def _cmd_simulate(args) -> None:

@@ -54,10 +54,12 @@ def _bands_flags(p) -> None:
     flags.add_spec(p, RoadSpec)
     p.add_argument(
         "--method",
-        choices=("auto", "analytic", "time"),
+        choices=("auto", "sampled", "continuous", "analytic", "time"),
         default="auto",
-        help="analytic: exact integrals of the continuous loop; time: the sampled-data simulation; auto (default): "
-        "analytic when every controller has an LTI form, else the whole table from the time domain",
+        help="sampled: exact statistics of the digital loop that runs (linear controllers); continuous (or its "
+        "earlier name analytic): exact integrals of the continuous counterpart; time: the sampled-data simulation; "
+        "auto (default): per controller the exact one that describes the loop as it runs (sampled for a digital "
+        "law, continuous for passive), the time domain for a nonlinear one",
     )
     flags.add_spec(p, LoopSettings, ["control_rate_hz", "delay_s"])
     flags.add_spec(p, RunSpec, ["duration_s", "transient_s", "seed"], duration_s=200.0)

@@ -46,8 +46,8 @@ def test_every_section_and_figure(report):
 
 def test_numbers_equal_the_json(report):
     data = json.loads((report / "study.json").read_text())
-    table = pd.read_csv(report / "bands_passive_analytic.csv", index_col=0)
-    for variant, values in data["bands_passive_analytic"]["values"].items():
+    table = pd.read_csv(report / "bands_passive_exact.csv", index_col=0)
+    for variant, values in data["bands_passive_exact"]["values"].items():
         for indicator, value in values.items():
             assert table.loc[indicator, variant] == pytest.approx(value, rel=1e-9)
     timed = pd.read_csv(report / "bands_active_time.csv", index_col=0)
@@ -73,13 +73,13 @@ def test_the_report_opens_with_key_findings_that_state_the_tables_numbers(report
     assert markdown.index("## Key findings") < markdown.index("## Complex modal analysis")
     findings = _findings(report)
     assert 5 <= len(findings) <= 8
-    passive = pd.read_csv(report / "bands_passive_analytic.csv", index_col=0)
+    passive = pd.read_csv(report / "bands_passive_exact.csv", index_col=0)
     ring = next(f for f in findings if f.startswith("The rigid-ring tire"))
     bushing = next(f for f in findings if f.startswith("The top-mount bushing"))
     for finding, variant in ((ring, "P-HFM-RT"), (bushing, "P-HFM-RB")):
         for band in ("20-50", "50-500"):
             assert f"{100 * passive.loc[f'body_acc {band}', f'dX {variant}']:+.1f} %" in finding
-    active = pd.read_csv(report / "bands_active_analytic.csv", index_col=0)
+    active = pd.read_csv(report / "bands_active_exact.csv", index_col=0)
     lag = next(f for f in findings if f.startswith("The 300 rad/s actuator lag"))
     for variant in ("A-HFM-RB", "A-HFM-RB-AD1"):
         assert f"{active.loc['body_acc 50-500', variant]:.3g}" in lag.split("20-50 Hz and")[1]

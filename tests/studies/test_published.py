@@ -34,23 +34,32 @@ def test_variants_and_comparisons(study):
     assert study.passive.changes[0, -1] > 1.0
 
 
-def test_time_domain_agrees_with_analytic_where_the_loop_is_continuous_enough(study):
+def test_time_domain_agrees_with_the_exact_tables_and_the_continuous_counterpart_underestimates(study):
     """Consistency only (18 s records scatter by up to ~12 % per sigma for susp_defl, whose statistical
-    bandwidth is ~1 Hz; the tight agreement is tested in tests/test_simulation.py with tolerances derived
-    from the record length). The 1 kHz sampled LQR with ideal actuator adds 50-500 Hz content that the
-    continuous analytic loop lacks."""
-    for i, name in enumerate(study.passive.variants):
-        np.testing.assert_allclose(study.passive_time.values[i], study.passive.values[i], rtol=0.4)
+    bandwidth is ~1 Hz; the tight agreement is tested in tests/analysis/test_sampled.py on 400 s records). The
+    exact tables describe the loop that runs, so the simulation agrees with them; the 1 kHz sampled LQR with
+    ideal actuator has 50-500 Hz content that its continuous counterpart lacks."""
+    for exact, timed in ((study.passive, study.passive_time), (study.active, study.active_time)):
+        for i, _ in enumerate(exact.variants):
+            np.testing.assert_allclose(timed.values[i], exact.values[i], rtol=0.4)
     row = study.active.variants.index("A-HFM-RB")
-    assert study.active_time.values[row, -1] > 1.2 * study.active.values[row, -1]
+    assert study.active.values[row, -1] > 1.2 * study.continuous["A-HFM-RB"].value("50-500", "body_acc")
+    assert study.active_time.values[row, -1] == pytest.approx(study.active.values[row, -1], rel=0.1)
 
 
 def test_numbers_equal_direct_computation(study):
     road = RoadRoughness.from_class("C", 20.0)
     model = build_model("hfm-rt")
     stats = analytic_band_statistics(closed_loop(model, design_lqr(model).feedback), road)
+    assert study.continuous["A-HFM-RT"].value("0-20", "body_acc") == pytest.approx(
+        stats.bands["0-20"]["body_acc"], rel=1e-14
+    )
+    from quartercar import Case
+    from quartercar.specs import LqrSpec
+
     row = study.active.variants.index("A-HFM-RT")
-    assert study.active.values[row, 0] == pytest.approx(stats.bands["0-20"]["body_acc"], rel=1e-14)
+    exact = Case("hfm-rt", controller=LqrSpec()).bands("sampled")
+    assert study.active.values[row, 0] == pytest.approx(exact.value("0-20", "body_acc"), rel=1e-12)
 
 
 def test_cli_study_writes_report(tmp_path, study):
@@ -83,13 +92,13 @@ def test_cli_study_writes_report(tmp_path, study):
         "modal.csv",
         "modal_deviation.csv",
         "lqr_gains.csv",
-        "bands_passive_analytic.csv",
-        "bands_active_analytic.csv",
+        "bands_passive_exact.csv",
+        "bands_active_exact.csv",
         "bands_passive_time.csv",
         "bands_active_time.csv",
         "control_effort.csv",
         "bode_passive.png",
-        "radar_passive_analytic.png",
+        "radar_passive_exact.png",
         "radar_active_time.png",
         "psd_passive.png",
         "psd_active.png",
@@ -100,7 +109,7 @@ def test_cli_study_writes_report(tmp_path, study):
         assert (out / name).is_file(), name
     data = json.loads((out / "study.json").read_text())
     np.testing.assert_allclose(
-        [data["bands_passive_analytic"]["values"]["P-HFM-RB"][i] for i in study.passive.indicators],
+        [data["bands_passive_exact"]["values"]["P-HFM-RB"][i] for i in study.passive.indicators],
         study.passive.values[2],
         rtol=1e-12,
     )

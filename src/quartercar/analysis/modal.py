@@ -10,13 +10,23 @@ node gives one, the actuator another) are listed separately.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ..errors import ParameterWarning
 from ..model.statespace import LinearSystem, Model, as_linear_system
 
-__all__ = ["Mode", "RealPole", "ModalResult", "modal_analysis", "modal_deviation"]
+__all__ = [
+    "Mode",
+    "RealPole",
+    "ModalResult",
+    "modal_analysis",
+    "modal_deviation",
+    "check_mode_ranges",
+    "MODE_RANGES_HZ",
+]
 
 
 @dataclass(frozen=True)
@@ -228,3 +238,28 @@ def modal_deviation(
             "damping_ratio_model": mod.damping_ratio,
         }
     return out
+
+
+#: Ranges of the passive body and wheel modes of road vehicles [Hz] (``docs/model.md``, "Plausibility").
+MODE_RANGES_HZ = {"body": (0.5, 3.0), "wheel": (5.0, 25.0)}
+
+
+def check_mode_ranges(model, parameters: str) -> None:
+    """Warn when the passive model has no oscillatory body mode, or a body or wheel mode outside its range."""
+    modes = {m.label: m for m in modal_analysis(model).modes}
+    place = f"model '{model.name}' of parameter set '{parameters}'"
+    for label, (low, high) in MODE_RANGES_HZ.items():
+        if label not in modes:
+            warnings.warn(
+                f"{place} has no oscillatory {label} mode (its poles are real): check the stiffness and mass "
+                "units (a spring in N/mm written as N/m?)",
+                ParameterWarning,
+                stacklevel=4,
+            )
+        elif not low <= modes[label].damped_frequency_hz <= high:
+            warnings.warn(
+                f"{place}: the {label} mode at {modes[label].damped_frequency_hz:.3g} Hz is outside the range of "
+                f"road vehicles ({low:g}-{high:g} Hz); check the stiffness and mass units",
+                ParameterWarning,
+                stacklevel=4,
+            )

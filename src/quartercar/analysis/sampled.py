@@ -112,8 +112,8 @@ class SampledLoop:
         self.B = self.B / scale[:, None]
         self.C = {name: rows * scale[None, :] for name, rows in self.C.items()}
         self._check_stable()
-        self._schur = None
-        self._covariance = None
+        self._schur: tuple | None = None
+        self._covariance: np.ndarray | None = None
 
     # -- stability ------------------------------------------------------------------------------------------------
     def _check_stable(self) -> None:
@@ -143,8 +143,8 @@ class SampledLoop:
         """Time-averaged variance of an output over the period [unit^2] (exact: the lifted Lyapunov solution)."""
         if self._covariance is None:
             self._covariance = _lyapunov(self.A, self.B @ self.B.T)
-        C, D = self.C[name], self._direct(name)
-        return float((np.einsum("ij,jk,ik->", C, self._covariance, C) + np.sum(D * D)) / self.steps)
+        C, D, P = self.C[name], self._direct(name), self._covariance
+        return float((np.einsum("ij,jk,ik->", C, P, C) + np.sum(D * D)) / self.steps)
 
     # -- spectra --------------------------------------------------------------------------------------------------
     def _responses(self, names: Sequence[str], omega: np.ndarray) -> np.ndarray:
@@ -192,7 +192,7 @@ class SampledLoop:
         """Plant-rate frequencies [Hz] in ``[f_low, f_high]`` of the images of the lifted poles (with their
         half-power offsets): where the spectra peak. Poles with ``|z| < slow`` are broad and left out."""
         N, h = self.steps, self.step_s
-        points = []
+        points: list[float] = []
         for z in self.poles:
             r = abs(z)
             if r < slow:

@@ -36,13 +36,20 @@ def _road_text(case) -> str:
 
 def method_text(case, method: str, stats) -> str:
     """What produced one column: the method in words, with its settings."""
-    if method == "analytic":
-        text = "analytic: exact integrals of the continuous loop"
-        if case.controller.kind == "lqg":
-            text += " (the LQG's continuous counterpart: Kalman-Bucy filter and continuous LQR, sensor noise as inputs)"
-        return text
     loop, run = case.loop, case.run
     step = f", {loop.step_note}" if loop.step_note else ""
+    if method == "sampled":
+        return (
+            f"exact, sampled-data loop at {loop.control_rate_hz:g} Hz, delay {loop.delay_s * 1e3:g} ms{step} "
+            "(time-averaged spectra of the lifted loop, no simulation)"
+        )
+    if method in ("continuous", "analytic"):
+        text = "exact integrals of the continuous loop"
+        if case.controller.kind == "lqg":
+            text += " (the LQG's continuous counterpart: Kalman-Bucy filter and continuous LQR, sensor noise as inputs)"
+        elif case.feedback() is not None:
+            text += " (the continuous counterpart of the digital loop, not the loop that runs)"
+        return text
     return (
         f"time domain: the sampled loop at {loop.control_rate_hz:g} Hz, delay {loop.delay_s * 1e3:g} ms{step}, "
         f"{run.duration_s:g} s record ({run.transient_s:g} s discarded), seed {run.seed}, "

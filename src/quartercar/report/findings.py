@@ -95,7 +95,7 @@ def _percent(new: float, old: float) -> float:
 
 
 def _control(result: StudyResult) -> Finding:
-    p, a = result.analytic["P-HFM-RB"], result.analytic["A-HFM-RB"]
+    p, a = result.exact["P-HFM-RB"], result.exact["A-HFM-RB"]
     low = (p.value("0-20", "body_acc"), a.value("0-20", "body_acc"))
     high = (p.value("50-500", "body_acc"), a.value("50-500", "body_acc"))
     text = (
@@ -107,7 +107,7 @@ def _control(result: StudyResult) -> Finding:
 
 
 def _lag(result: StudyResult) -> Finding:
-    a, d = result.analytic["A-HFM-RB"], result.analytic["A-HFM-RB-AD1"]
+    a, d = result.exact["A-HFM-RB"], result.exact["A-HFM-RB-AD1"]
     mid = (a.value("20-50", "body_acc"), d.value("20-50", "body_acc"))
     high = (a.value("50-500", "body_acc"), d.value("50-500", "body_acc"))
     bandwidth = result.settings.actuator_bandwidth_rad_s
@@ -129,13 +129,20 @@ def _lag(result: StudyResult) -> Finding:
 
 
 def _sampled(result: StudyResult) -> Finding:
-    exact, timed = result.analytic["A-HFM-RB-AD1"], result.time_domain["A-HFM-RB-AD1"]
-    values = (exact.value("50-500", "body_acc"), timed.value("50-500", "body_acc"))
+    """The digital loop against its continuous counterpart, exact both (and the simulation's estimate)."""
+    exact, continuous = result.exact["A-HFM-RB-AD1"], result.continuous["A-HFM-RB-AD1"]
+    values = (continuous.value("50-500", "body_acc"), exact.value("50-500", "body_acc"))
     s = result.settings
     text = (
         f"Sampled at {s.control_rate_hz:g} Hz with held commands, A-HFM-RB-AD1 has {values[1]:.3g} m/s^2 of "
-        f"50-500 Hz body acceleration against {values[0]:.3g} m/s^2 for the continuous loop "
-        f"({_percent(values[1], values[0]):+.0f} %; {s.duration_s:g} s record, seed {s.seed})."
+        f"50-500 Hz body acceleration (exact) against {values[0]:.3g} m/s^2 for its continuous counterpart "
+        f"({_percent(values[1], values[0]):+.0f} %)"
+        + (
+            f"; the {s.duration_s:g} s simulation (seed {s.seed}) gives "
+            f"{result.time_domain['A-HFM-RB-AD1'].value('50-500', 'body_acc'):.3g} m/s^2."
+            if result.time_domain
+            else "."
+        )
     )
     return Finding(text, {"continuous 50-500": values[0], "sampled 50-500": values[1]})
 
@@ -181,8 +188,8 @@ def key_findings(result: StudyResult) -> list[Finding]:
         _control(result),
         _lag(result),
     ]
+    findings.append(_sampled(result))
     if result.time_domain:
-        findings.append(_sampled(result))
         findings.append(_mpc(result))
     if result.control_rate is not None:
         findings.append(_rates(result))

@@ -106,7 +106,7 @@ def write_study(
             2, 1, sharex=True, figsize=(8, 6), constrained_layout=True, gridspec_kw={"height_ratios": [2, 1]}
         )
         bode_plot(responses, "body_acc", axes=axes, title=f"Body acceleration per road velocity: {title}")
-        doc.figure(fig, stem, f"Bode plot of body_acc / road velocity, {title} (analytic)")
+        doc.figure(fig, stem, f"Bode plot of body_acc / road velocity, {title} (continuous loop)")
 
     doc.section("LQR gains")
     doc.paragraph(
@@ -115,7 +115,7 @@ def write_study(
     )
     doc.table(pd.concat([d.to_frame() for d in result.lqr.values()], axis=1), "lqr_gains.csv", digits=6)
 
-    for key, names, analytic, timed, title in (
+    for key, names, exact, timed, title in (
         ("passive", PASSIVE, result.passive, result.passive_time, "Passive comparison"),
         ("active", ACTIVE, result.active, result.active_time, "Active (LQR) comparison"),
     ):
@@ -127,11 +127,30 @@ def write_study(
             f"step lowers X by 3.8 % of the {first} value. C is that step's share of all the steps' changes, "
             "C_i = dX_i / sum_j |dX_j| x 100 % (signed)."
         )
-        doc.heading("Analytic (continuous loop, exact)")
-        doc.table(_with_units(analytic.to_frame()), f"bands_{key}_analytic.csv")
+        if key == "passive":
+            doc.heading("Exact (the continuous loop of the passive car)")
+        else:
+            doc.heading(
+                f"Exact (the sampled-data loop at {s.control_rate_hz:g} Hz as it runs: time-averaged spectra of the "
+                "lifted loop, no simulation)"
+            )
+        doc.table(_with_units(exact.to_frame()), f"bands_{key}_exact.csv")
         fig = plt.figure(figsize=(6.5, 6), constrained_layout=True)
-        radar_chart(analytic, ax=fig.add_subplot(projection="polar"), title=f"{title}, analytic")
-        doc.figure(fig, f"radar_{key}_analytic", f"Radar chart, {title.lower()}, analytic")
+        radar_chart(exact, ax=fig.add_subplot(projection="polar"), title=f"{title}, exact")
+        doc.figure(fig, f"radar_{key}_exact", f"Radar chart, {title.lower()}, exact")
+        if key == "active" and result.continuous:
+            import pandas as pd
+
+            doc.heading("The continuous counterpart (what a continuous-time design tool reports)")
+            gap = {
+                n: {
+                    **result.continuous[n].indicators(),
+                    "50-500 Hz body_acc: continuous / exact": result.continuous[n].value("50-500", "body_acc")
+                    / result.exact[n].value("50-500", "body_acc"),
+                }
+                for n in names
+            }
+            doc.table(pd.DataFrame(gap), "bands_active_continuous.csv")
         if timed is not None:
             doc.heading(f"Time domain (sampled loop at {s.control_rate_hz:g} Hz, {s.duration_s:g} s, seed {s.seed})")
             doc.table(_with_units(timed.to_frame()), f"bands_{key}_time.csv")
@@ -142,17 +161,17 @@ def write_study(
             psd_band_panels(
                 {n: result.spectra[n] for n in names},
                 "body_acc",
-                {n: result.analytic_spectra[n] for n in names},
+                {n: result.exact_spectra[n] for n in names},
                 axes=axes,
                 title=f"Body acceleration PSD: {title}",
             )
             doc.figure(
                 fig,
                 f"psd_{key}",
-                f"Body acceleration PSD per band, {title.lower()} (solid: simulation, dashed: analytic)",
+                f"Body acceleration PSD per band, {title.lower()} (solid: simulation, dashed: exact)",
             )
         if key == "active":
-            effort = {n: {"force_rms_analytic_N": result.analytic[n].force_rms} for n in names}
+            effort = {n: {"force_rms_exact_N": result.exact[n].force_rms} for n in names}
             for n in names:
                 if n in result.time_domain:
                     t = result.time_domain[n]

@@ -327,7 +327,7 @@ def run_control_rate_study(
         )
     continuous = {}
     for actuator in s.actuators:  # the reference of the measured check: the continuous (analytic) loop
-        bands = s.case(p, actuator).bands().bands
+        bands = s.case(p, actuator).bands("continuous").bands
         continuous[actuator] = {band: bands[band]["body_acc"] for band in ("20-50", "50-500")}
     recommendation = check_measured(recommend_rates(s.rates_hz, modes, s.f_max_hz), results, continuous, s.max_excess)
     return ControlRateResult(

@@ -2,7 +2,8 @@
 
 Modal tables with deviations, Bode responses, LQR gains, and the band comparisons of the
 passive (P-LFM, P-HFM-RT, P-HFM-RB) and LQR-controlled (A-LFM, A-HFM-RT, A-HFM-RB,
-A-HFM-RB-AD1) variants with ``dX`` and ``C_i``, each both analytic (continuous loop, exact)
+A-HFM-RB-AD1) variants with ``dX`` and ``C_i``, each both exact (the digital loop that runs, without
+simulation; the passive car's continuous loop) and, beside the active variants' continuous counterpart,
 and time domain (the sampled-data loop at the control rate on one shared seeded road), with
 body-acceleration spectra and the actuator force history.
 """
@@ -17,7 +18,6 @@ from typing import Any
 import numpy as np
 
 from .. import __version__
-from ..analysis.bands import analytic_psd
 from ..analysis.frequency import FrequencyResponse
 from ..analysis.modal import ModalResult, modal_deviation
 from ..case import Case
@@ -49,14 +49,15 @@ class StudyResult:
     bode: list[FrequencyResponse]
     bode_active: list[FrequencyResponse]
     lqr: dict[str, LqrDesign]
-    analytic: dict[str, BandStatistics]
+    exact: dict[str, BandStatistics]  # the loop as it runs: sampled-data (LQR variants), continuous (passive)
     passive: Comparison
     active: Comparison
     time_domain: dict[str, BandStatistics] = field(default_factory=dict)
     passive_time: Comparison | None = None
     active_time: Comparison | None = None
     spectra: dict[str, Spectrum] = field(default_factory=dict)
-    analytic_spectra: dict[str, tuple] = field(default_factory=dict)
+    exact_spectra: dict[str, tuple] = field(default_factory=dict)
+    continuous: dict[str, BandStatistics] = field(default_factory=dict)  # the LQR variants' continuous counterpart
     force_window: dict[str, tuple] = field(default_factory=dict)
     controllers: dict[str, BandStatistics] = field(default_factory=dict)
     mpc_solves: dict = field(default_factory=dict)
@@ -76,9 +77,10 @@ class StudyResult:
             "modal": {k: v.to_dict() for k, v in self.modal.items()},
             "modal_deviation": self.modal_deviation,
             "lqr": {k: v.to_dict() for k, v in self.lqr.items()},
-            "bands_passive_analytic": self.passive.to_dict(),
-            "bands_active_analytic": self.active.to_dict(),
-            "statistics_analytic": {k: v.to_dict() for k, v in self.analytic.items()},
+            "bands_passive_exact": self.passive.to_dict(),
+            "bands_active_exact": self.active.to_dict(),
+            "statistics_exact": {k: v.to_dict() for k, v in self.exact.items()},
+            "statistics_continuous": {k: v.to_dict() for k, v in self.continuous.items()},
             "runtime_s": self.runtime_s,
         }
         if self.time_domain and self.passive_time is not None and self.active_time is not None:
@@ -131,7 +133,7 @@ def run_published_study(
     modal = {name: variants[f"P-{_LABEL[name]}"].modal() for name in REFERENCE_MODELS}
     deviation = {name: modal_deviation(modal["lfm"], modal[name]) for name in REFERENCE_MODELS[1:]}
     lqr = {name: variants[f"A-{_LABEL[name]}"].lqr_design() for name in REFERENCE_MODELS}
-    analytic = {name: case.bands() for name, case in variants.items()}
+    exact = {name: case.bands() for name, case in variants.items()}  # each variant's exact method (Case.method)
 
     def comparison(statistics, names):
         return compare_variants({n: statistics[n].indicators() for n in names})
@@ -146,10 +148,11 @@ def run_published_study(
         bode,
         bode_active,
         lqr,
-        analytic,
-        comparison(analytic, PASSIVE),
-        comparison(analytic, ACTIVE),
+        exact,
+        comparison(exact, PASSIVE),
+        comparison(exact, ACTIVE),
     )
+    result.continuous = {name: variants[name].bands("continuous") for name in ACTIVE}
     if s.time_domain:
         note(f"{len(variants) + 1} time-domain runs of {s.duration_s:g} s (sampled loop at {s.control_rate_hz:g} Hz)")
         _time_domain(result, variants, executor, progress)
@@ -219,10 +222,7 @@ def _time_domain(result: StudyResult, variants: dict[str, Case], executor, progr
     for name, case in variants.items():
         result.time_domain[name] = runs[name]["statistics"]
         result.spectra[name] = runs[name]["spectrum"]
-        result.analytic_spectra[name] = (
-            grid,
-            analytic_psd(case.system(), case.roughness, grid, ["body_acc"])["body_acc"],
-        )
+        result.exact_spectra[name] = (grid, case.psd("body_acc", grid))
         if "force_window" in runs[name]:
             result.force_window[name] = runs[name]["force_window"]
     result.passive_time = compare_variants({n: result.time_domain[n].indicators() for n in PASSIVE})

@@ -1,8 +1,9 @@
 """Which parameter drives which band: local elasticities, Sobol indices and parameter uncertainty.
 
-Every value comes from the exact analytic band statistics of the case's continuous loop (milliseconds
-a point), so the derivatives have no sampling noise and a global study of tens of thousands of
-points is affordable (``docs/model.md``, "Sensitivity").
+Every value comes from the case's exact band statistics (:meth:`~quartercar.case.Case.bands`: the sampled-data
+loop as it runs for a digital law, the continuous loop of the passive car; milliseconds a point), so the
+derivatives have no sampling noise and a global study of thousands of points is affordable (``docs/model.md``,
+"Sensitivity").
 
 * **local**: the elasticity ``d ln X / d ln p`` of every metric X with respect to every parameter p the
   model uses, by central differences with the relative step :data:`STEP` (a parameter whose value is
@@ -240,6 +241,10 @@ def _case_settings(case: Case) -> dict:
         "controller": case.controller.kind,
         "actuator": case.actuator.kind,
         "road": case.roughness.to_dict(),
+        "statistics": {
+            "sampled": "exact, the sampled-data loop as it runs",
+            "continuous": "exact, the continuous loop",
+        }.get(case.method(), case.method()),
     }
 
 

@@ -44,7 +44,7 @@ def analytic_evidence(choices: Choices) -> Evidence:
     from ...analysis.modal import modal_deviation
 
     cases = {v: choices.case(v) for v in PASSIVE + ACTIVE}
-    analytic = {v: c.bands() for v, c in cases.items()}
+    analytic = {v: c.bands("continuous") for v, c in cases.items()}  # the claims of the continuous model
     peaks = {c.model: _bode_peaks(c) for v, c in cases.items() if v in PASSIVE}
     modal = {v: cases[v].modal() for v in PASSIVE}
     deviation = {cases[v].model: modal_deviation(modal["P-LFM"], modal[v]) for v in ("P-HFM-RT", "P-HFM-RB")}
