@@ -165,6 +165,27 @@ class DiscreteStateSpaceController:
         self._history = np.zeros(self.q + 1)  # _history[i] = u_(k-1-i)
         self._rng = np.random.default_rng(self.seed)
 
+    def run_compiled(self, lifted, road_force: np.ndarray, limits):
+        """The whole loop compiled (:func:`quartercar.engine.kernels.discrete_loop`): ``(X, U)``, the same numbers
+        as :meth:`command` per period (tested)."""
+        from ..engine.kernels import discrete_loop
+
+        law = self.law
+        if lifted.delay_periods != self.q:
+            raise InputError(
+                f"the controller was made for a delay of {self.q} periods, the loop has {lifted.delay_periods}"
+            )
+        noise = self._rng.standard_normal((road_force.shape[0], law.noise_rms.size)) * law.noise_rms
+        arrays = (lifted.phi_period, lifted.g_old, lifted.g_new, road_force)
+        matrices = (self._rows, law.measured_command, law.A, law.B, law.C, law.D, noise)
+        return discrete_loop(  # type: ignore[call-arg]  # numba types the dispatcher loosely
+            *map(np.ascontiguousarray, arrays),
+            self.q,
+            *(np.ascontiguousarray(a, dtype=float) for a in matrices),
+            limits.force_limit_n or 0.0,
+            (limits.rate_limit_n_per_s or 0.0) * lifted.period_s,
+        )
+
     def command(self, time_s: float, state: np.ndarray) -> float:
         law = self.law
         noise = law.noise_rms * self._rng.standard_normal(law.noise_rms.size)

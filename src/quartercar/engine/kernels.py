@@ -95,6 +95,26 @@ def lqg_loop(
 
 
 @njit(cache=True)
+def discrete_loop(phi_p, go_p, gn_p, road_force, q_p, M_x, M_u, A, B, C, D, noise, force_limit, rate_step):
+    """The closed loop of a :class:`~quartercar.control.discrete.DiscreteController` (``M_x`` on the plant's
+    states; ``noise``: the sensors' noise per period, already scaled)."""
+    n_periods, n = road_force.shape
+    X = np.empty((n_periods, n))
+    U = np.zeros(n_periods)
+    x, scratch = np.zeros(n), np.empty(n)
+    xi = np.zeros(A.shape[0])
+    for k in range(n_periods):
+        X[k] = x
+        held = U[k - q_p - 1] if k - q_p - 1 >= 0 else 0.0
+        m = M_x @ x + M_u * held + noise[k]
+        u = limited(C @ xi + D @ m, U[k - 1] if k > 0 else 0.0, force_limit, rate_step)
+        xi = A @ xi + B @ m
+        U[k] = u
+        advance(phi_p, go_p, gn_p, road_force[k], U, k, q_p, x, scratch)
+    return X, U
+
+
+@njit(cache=True)
 def _blend(F, s, out):
     """The force table at valve state ``s`` (linear between neighbouring levels) into ``out``."""
     L = F.shape[0]
