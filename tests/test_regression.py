@@ -10,7 +10,9 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   checked unchanged to 1e-12 before replacing it); regenerated when the exact sampled-data analysis became the
   default of every digital loop (the study's exact tables, its spectra overlays and the sensitivity of
   A-HFM-RB now describe the 1 kHz loop that runs instead of its continuous counterpart; the continuous values
-  are still in the study as ``statistics_continuous``; the passive and time-domain numbers did not change).
+  are still in the study as ``statistics_continuous``; the passive and time-domain numbers did not change); and
+  again when the control-rate section became the exact dense sweep (no simulation) and the band integrals'
+  tolerance 1e-8 (the exact values moved by ~1e-11 relative, the control-rate section entirely).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests).

@@ -54,7 +54,9 @@ _MODEL_KEYS = ("name", "parameters")
 _SHARED: dict = {}
 #: The outputs the exact sampled analysis of a band table needs.
 _SAMPLED_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force", "wheel_acc", "body_acc_wk")
-_SHARED_SIZE = 256
+_SHARED_SIZE = 1024
+#: The tables an assembled piece may depend on.
+_ASSEMBLY = ("model", "actuator", "controller", "loop")
 
 
 @dataclass(frozen=True)
@@ -279,18 +281,18 @@ class Case:
         return out
 
     # -- the pieces ---------------------------------------------------------------------------------
-    def _cached(self, key: str, make, *, road: bool = False):
-        """``make()`` once per instance, and once per assembly in this process (see ``_SHARED``); ``road``: the
-        item also depends on the road (the LQG's filter assumes its level)."""
+    def _cached(self, key: str, make, *, road: bool = False, tables: tuple = _ASSEMBLY):
+        """``make()`` once per instance, and once per assembly in this process (see ``_SHARED``): what it depends
+        on is ``tables`` of :meth:`to_dict` (the model alone depends on ``[model]``) and, with ``road``, the road (the
+        LQG's filter assumes its level)."""
         if key not in self._cache:
-            if "assembly" not in self._cache:
+            if "tables" not in self._cache:
                 import json
 
                 data = self.to_dict()
-                self._cache["assembly"] = json.dumps(
-                    {k: data[k] for k in ("model", "actuator", "controller", "loop")}, sort_keys=True, default=str
-                )
-            shared = (self._cache["assembly"], key, self.road if road else None)
+                self._cache["tables"] = {k: json.dumps(data[k], sort_keys=True, default=str) for k in _ASSEMBLY}
+            assembly = tuple(self._cache["tables"][t] for t in tables)
+            shared = (assembly, key, self.road if road else None)
             if shared not in _SHARED:
                 while len(_SHARED) >= _SHARED_SIZE:
                     del _SHARED[next(iter(_SHARED))]
@@ -298,9 +300,9 @@ class Case:
             self._cache[key] = _SHARED[shared]
         return self._cache[key]
 
-    def cached(self, key: str, make, *, road: bool = False):
-        """What a kind's hook builds for this case, built once (see :meth:`_cached`)."""
-        return self._cached(f"kind:{key}", make, road=road)
+    def cached(self, key: str, make, *, road: bool = False, tables: tuple = _ASSEMBLY):
+        """What a kind's hook builds for this case, built once per what it depends on (see :meth:`_cached`)."""
+        return self._cached(f"kind:{key}", make, road=road, tables=tables)
 
     @property
     def kind(self) -> ControllerKind:
@@ -352,7 +354,8 @@ class Case:
                 check_mode_ranges(model, self.parameters.name)
             return model
 
-        return self._cached("model" if damper_damping is None else f"model:{damper_damping!r}", build)
+        key = "model" if damper_damping is None else f"model:{damper_damping!r}"
+        return self._cached(key, build, tables=("model",))
 
     def plant(self):
         """The simulated plant, as the kind assembles it: the model with its actuator (and the sensors'
@@ -364,7 +367,7 @@ class Case:
         design = self.kind.design
         if design is None:
             raise InputError(f"controller kind '{self.controller.kind}' has no LQR design")
-        return self._cached("lqr", lambda: design(self.controller, self))
+        return design(self.controller, self)  # the hook caches it (case.cached): it knows what it depends on
 
     def feedback(self):
         """The LTI law as :class:`~quartercar.model.statespace.StateFeedback` (None: no force)."""

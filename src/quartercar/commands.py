@@ -394,7 +394,6 @@ def rate_settings(args, quick: bool = False):
     """The control-rate study's settings from the flags of ``control-rate`` or ``study``."""
     actuators = (args.actuator,) if getattr(args, "actuator", "both") != "both" else ("ideal", "first-order")
     base = _base_case(args, getattr(args, "model", ["hfm-rb"])[0])
-    base = base.replace(run=base.run.replace(duration_s=min(args.rate_duration, 12.0) if quick else args.rate_duration))
     return ControlRateSettings(
         base=base,
         actuators=actuators,

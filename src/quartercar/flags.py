@@ -356,6 +356,12 @@ def workers(p) -> None:
     )
 
 
+def _rates(text: str):
+    if text.strip().lower() == "dense":
+        return "dense"
+    return numbers("--rates", what="rates in Hz, or dense")(text)
+
+
 def rate_study(p) -> None:
     """The flags of the control-rate study (``control-rate`` and ``study``)."""
     from .specs.run import RunSpec
@@ -363,10 +369,11 @@ def rate_study(p) -> None:
     s = ControlRateSettings()
     p.add_argument(
         "--rates",
-        type=numbers("--rates", what="rates in Hz"),
-        metavar="HZ,HZ,...",
+        type=typed(_rates),
+        metavar="HZ,HZ,...|dense",
         default=s.rates_hz,
-        help=f"control rates of the control-rate study [Hz] (default: {','.join(f'{r:g}' for r in s.rates_hz)})",
+        help="control rates of the control-rate study [Hz], or dense: the 200 rates 1/(N h) of the plant step h, "
+        "N = 2 ... 201 (5 kHz down to 50 Hz), each evaluated exactly (default: dense)",
     )
     p.add_argument(
         "--delays",
@@ -374,13 +381,6 @@ def rate_study(p) -> None:
         default=s.delays,
         metavar="D,D,...",
         help=f"delays: 0, period (one control period) or seconds (default: {','.join(s.delays)})",
-    )
-    p.add_argument(
-        "--rate-duration",
-        type=float,
-        default=s.duration_s,
-        metavar="S",
-        help=f"record per control-rate case [s] (default: {s.duration_s:g})",
     )
     workers(p)
     add_spec(p, RoadSpec)

@@ -48,7 +48,7 @@ class BodyDamper:
         self.gain, self.pole = gain, pole
 
     def law(self, state_names) -> DiscreteController:
-        n, row = len(state_names), np.zeros((1, len(state_names)))
+        row = np.zeros((1, len(state_names)))
         row[0, state_names.index("body_vel")] = 1.0
         a = self.pole
         return DiscreteController(

@@ -89,10 +89,12 @@ def test_the_report_opens_with_key_findings_that_state_the_tables_numbers(report
     timed = pd.read_csv(report / "controllers_hfm_rb_ad1.csv", index_col=0)
     mpc = next(f for f in findings if f.startswith("MPC on HFM-RB-AD1"))
     assert f"{timed.loc['MPC', 'body_acc 0-20']:.3g} m/s^2" in mpc and f"{timed.loc['LQR', 'force_rms_N']:.0f} N" in mpc
-    recommended = pd.read_csv(report / "control_rate_recommendation.csv", index_col=0)["every delay"]
-    rates = next(f for f in findings if f.startswith("Recommended for every delay studied"))
-    for rate in recommended[recommended].index:
-        assert f"{rate:g}" in rates
+    import json
+
+    ranges = json.loads((report / "study.json").read_text())["control_rate"]["recommended_ranges_hz"]
+    rates = next(f for f in findings if f.startswith("Recommended (of"))
+    for low, high in ranges["none"]:
+        assert (f"{low:.4g}-{high:.4g} Hz" if low != high else f"{low:.4g} Hz") in rates
 
 
 def test_the_page_explains_its_tables_and_reports_the_wall_time(report):

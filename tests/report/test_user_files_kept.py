@@ -18,7 +18,7 @@ COMMANDS = {
     "study": ["study", "--quick", "--analytic-only", "--figures", "none", "--workers", "1"],
     "control-rate": [
         "control-rate",
-        *("--rates", "1000", "--delays", "0", "--rate-duration", "3", "--actuator", "ideal", "--figures", "none"),
+        *("--rates", "1000", "--delays", "0", "--actuator", "ideal", "--figures", "none"),
         *("--workers", "1"),
     ],
     "validate": [

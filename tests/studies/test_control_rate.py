@@ -52,8 +52,8 @@ def test_recommendation_rules():
 @pytest.fixture(scope="module")
 def study():
     settings = ControlRateSettings(
-        actuators=("ideal",), rates_hz=(100.0, 250.0, 1000.0), delays=("0", "period")
-    ).with_value("run.duration_s", 20.0)
+        actuators=("ideal",), rates_hz=(100.0, 250.0, 1000.0), delays=("0", "period"), figure_rates=(100.0, 1000.0)
+    )
     return run_control_rate_study("c-class", settings)
 
 
@@ -102,9 +102,7 @@ def test_the_recommendation_agrees_with_the_measured_table_at_every_delay(study)
 
 def test_invalid_rates_fail_before_running():
     with pytest.raises(InputError, match="above the plant rate"):
-        run_control_rate_study(
-            "c-class", ControlRateSettings(rates_hz=(1000.0, 30000.0)).with_value("run.duration_s", 5.0)
-        )
+        run_control_rate_study("c-class", ControlRateSettings(rates_hz=(1000.0, 30000.0)))
 
 
 def test_cli_control_rate(tmp_path, capsys):
@@ -120,8 +118,6 @@ def test_cli_control_rate(tmp_path, capsys):
             "100,500",
             "--delays",
             "0",
-            "--rate-duration",
-            "8",
             "--workers",
             "1",
             "--out",
@@ -129,7 +125,7 @@ def test_cli_control_rate(tmp_path, capsys):
         ]
     )
     assert code == 0
-    assert "Recommended for every delay studied:" in capsys.readouterr().out
+    assert "Recommended (of 2 rates from 100 to 500 Hz, exact): for every delay studied" in capsys.readouterr().out
     for name in (
         "report.html",
         "report.md",
@@ -144,3 +140,20 @@ def test_cli_control_rate(tmp_path, capsys):
     assert main(["control-rate", "--rates", "100,abc", "--out", str(tmp_path / "x")]) == 2
     assert main(["control-rate", "--rates", "30000", "--out", str(tmp_path / "y")]) == 2
     assert "above the plant rate" in capsys.readouterr().err
+
+
+def test_the_dense_default_recommends_ranges_of_rates_per_delay():
+    """The 200 rates 10 kHz / N (N = 2 ... 201), exact, at one actuator and delay: the recommendation is the runs of
+    consecutive recommended rates, and every rate inside a range is recommended."""
+    from quartercar.studies.control_rate import rate_ranges
+
+    settings = ControlRateSettings(actuators=("first-order",), delays=("0",), figure_rates=(1000.0,))
+    rates = settings.rate_list()
+    assert len(rates) == 200 and rates[0] == pytest.approx(10000.0 / 201) and rates[-1] == pytest.approx(5000.0)
+    study = run_control_rate_study(None, settings)
+    ranges = study.ranges("none")
+    assert ranges and ranges == rate_ranges(rates, [r["recommended"] for r in study.recommendation])
+    flags = {r["rate_hz"]: r["recommended"] for r in study.recommendation}
+    for low, high in ranges:
+        assert all(flags[r] for r in rates if low <= r <= high)
+    assert study.to_dict()["recommended_ranges_hz"]["none"] == [list(r) for r in ranges]

@@ -76,8 +76,6 @@ def test_cli_study_writes_report(tmp_path, study):
                 "250",
                 "--delays",
                 "0",
-                "--rate-duration",
-                "6",
                 "--workers",
                 "1",
             ]

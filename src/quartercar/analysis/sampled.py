@@ -42,8 +42,8 @@ __all__ = ["SampledLoop", "sampled_loop", "with_wk_output", "COHERENCE_BANDS"]
 
 #: The bands in which the wheel-to-body coherence is reported (as the time domain reports it).
 COHERENCE_BANDS = ("20-50", "50-500")
-#: Relative tolerance of the band integrals.
-RTOL = 1e-10
+#: Relative tolerance of the band integrals (the identity tests hold the spectra themselves to 1e-10).
+RTOL = 1e-8
 
 
 def with_wk_output(plant: Model) -> Model:
@@ -147,40 +147,49 @@ class SampledLoop:
         return float((np.einsum("ij,jk,ik->", C, P, C) + np.sum(D * D)) / self.steps)
 
     # -- spectra --------------------------------------------------------------------------------------------------
-    def _responses(self, names: Sequence[str], omega: np.ndarray) -> np.ndarray:
-        """``g = H(e^{jN w})^H conj(v(w))`` per output: shape ``(len(names), F, N + n_m)``."""
+    def _phases(self, frequency_hz) -> tuple[np.ndarray, np.ndarray]:
+        """``(conj(v), conj(z))`` at the frequencies: ``e^{j w i}`` for the ``N`` steps (products, not ``N``
+        exponentials each) and ``e^{-j N w}``."""
+        omega = 2 * math.pi * np.asarray(frequency_hz, dtype=float) * self.step_s
+        step = np.exp(1j * omega)
+        u = np.empty((omega.size, self.steps), dtype=complex)
+        u[:, 0] = 1.0
+        if self.steps > 1:
+            np.cumprod(np.broadcast_to(step[:, None], (omega.size, self.steps - 1)), axis=1, out=u[:, 1:])
+        return u, np.exp(-1j * self.steps * omega)
+
+    def _responses(self, names: Sequence[str], u: np.ndarray, zbar: np.ndarray) -> np.ndarray:
+        """``g = H(e^{jN w})^H conj(v(w))`` of the outputs, ``(K, F, N + n_m)`` (its squared norm is ``N S(w)``):
+        one back-substitution through the Schur form for all of them."""
         if self._schur is None:
             T, Z = scipy.linalg.schur(self.A.T, output="complex")  # A' = Z T Z^H
             self._schur = (T, Z, Z.T @ self.B)
         T, Z, ZB = self._schur
         N, n = self.steps, T.shape[0]
-        omega = np.asarray(omega, dtype=float)
-        u = np.exp(1j * np.outer(omega, np.arange(N)))  # conj(v)
-        zbar = np.exp(-1j * N * omega)
-        out = []
-        for name in names:
-            b = u @ (self.C[name] @ np.conj(Z))  # (F, n): Z^H C' conj(v)
-            x = np.empty_like(b)
-            for i in range(n - 1, -1, -1):  # (conj(z) I - T) x = b, T upper triangular
-                x[:, i] = (b[:, i] + x[:, i + 1 :] @ T[i, i + 1 :]) / (zbar - T[i, i])
-            g = x @ ZB
-            t = self.road[name]
-            partial = np.cumsum(u * t[None, :], axis=1)  # sum_{d <= m} e^{j w d} t_d
-            g[:, :N] += u * partial[:, ::-1]
-            g[:, N:] += u @ self.noise[name]
-            out.append(g)
-        return np.array(out)
+        rows = np.stack([self.C[name] for name in names], axis=1) @ np.conj(Z)  # (N, K, n)
+        b = np.tensordot(u, rows, axes=(1, 0))  # (F, K, n): Z^H C' conj(v)
+        x = np.empty_like(b)
+        pivots = (zbar[:, None] - np.diag(T)[None, :])[:, None, :]  # (F, 1, n)
+        for i in range(n - 1, -1, -1):  # (conj(z) I - T) x = b, T upper triangular
+            x[:, :, i] = (b[:, :, i] + x[:, :, i + 1 :] @ T[i, i + 1 :]) / pivots[:, :, i]
+        g = np.moveaxis(x @ ZB, 1, 0)  # (K, F, N + n_m)
+        for k, name in enumerate(names):
+            partial = np.cumsum(u * self.road[name][None, :], axis=1)  # sum_{d <= m} e^{j w d} t_d
+            g[k, :, :N] += u * partial[:, ::-1]
+            g[k, :, N:] += u @ self.noise[name]
+        return g
 
     def psd(self, names: Sequence[str], frequency_hz) -> np.ndarray:
         """One-sided time-averaged PSDs of the outputs ``names`` at ``frequency_hz`` [unit^2/Hz], ``(K, F)``."""
-        f = np.asarray(frequency_hz, dtype=float)
-        g = self._responses(names, 2 * math.pi * f * self.step_s)
-        return 2.0 * self.step_s * np.sum(np.abs(g) ** 2, axis=2) / self.steps
+        u, zbar = self._phases(frequency_hz)
+        g = self._responses(names, u, zbar)
+        scale = 2.0 * self.step_s / self.steps
+        return scale * (np.einsum("kfw,kfw->kf", g.real, g.real) + np.einsum("kfw,kfw->kf", g.imag, g.imag))
 
     def cross_psd(self, a: str, b: str, frequency_hz) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(G_aa, G_bb, G_ab)``: the one-sided auto- and cross-spectra of two outputs [unit^2/Hz]."""
-        f = np.asarray(frequency_hz, dtype=float)
-        ga, gb = self._responses([a, b], 2 * math.pi * f * self.step_s)
+        u, zbar = self._phases(frequency_hz)
+        ga, gb = self._responses([a, b], u, zbar)
         scale = 2.0 * self.step_s / self.steps
         return (
             scale * np.sum(np.abs(ga) ** 2, axis=1),
@@ -189,24 +198,22 @@ class SampledLoop:
         )
 
     def lines_hz(self, f_low: float, f_high: float, slow: float = 0.2) -> np.ndarray:
-        """Plant-rate frequencies [Hz] in ``[f_low, f_high]`` of the images of the lifted poles (with their
-        half-power offsets): where the spectra peak. Poles with ``|z| < slow`` are broad and left out."""
+        """Plant-rate frequencies [Hz] in ``[f_low, f_high]`` of the images of the lifted poles: where the spectra
+        peak (the lines ``|k f_c +- f_m|``). Poles with ``|z| < slow``, and those whose peaks are broader than a
+        tenth of the images' spacing, need no breakpoint: the adaptive panels resolve them."""
         N, h = self.steps, self.step_s
+        period = 2 * math.pi / N
         points: list[float] = []
         for z in self.poles:
             r = abs(z)
-            if r < slow:
+            if r < slow or -math.log(r) / N > 0.1 * period:
                 continue
-            width = -math.log(r) / N  # half-power half-width [rad per plant step]
             base = math.atan2(z.imag, z.real) / N
-            period = 2 * math.pi / N
             k0 = math.floor((2 * math.pi * f_low * h - base) / period) - 1
             k1 = math.ceil((2 * math.pi * f_high * h - base) / period) + 1
-            for k in range(k0, k1 + 1):
-                w = abs(base + k * period)
-                points.extend(w + width * s for s in (-8.0, -2.0, -0.5, 0.0, 0.5, 2.0, 8.0))
+            points.extend(abs(base + k * period) for k in range(k0, k1 + 1))
         f = np.array(points) / (2 * math.pi * h)
-        return f[(f > f_low) & (f < f_high)]
+        return np.unique(f[(f > f_low) & (f < f_high)])
 
     def band_power(self, names: Sequence[str], f_low: float, f_high: float) -> np.ndarray:
         """The integrals of the outputs' PSDs over ``[f_low, f_high]`` [unit^2] (adaptive, relative 1e-10)."""
@@ -223,8 +230,10 @@ class SampledLoop:
         lines = self.lines_hz(f_low, f_high)
         return float(integrate(c, f_low, f_high, lines, 1e-8)[0] / (f_high - f_low))
 
-    def statistics(self, indicators=None, bands=None, settings: dict | None = None) -> BandStatistics:
-        """Band RMS values, RMS force, W_k comfort and the wheel-to-body coherence per band (exact)."""
+    def statistics(
+        self, indicators=None, bands=None, settings: dict | None = None, coherence: bool = True
+    ) -> BandStatistics:
+        """Band RMS values, RMS force, W_k comfort and (``coherence``) the wheel-to-body coherence per band (exact)."""
         indicators = indicators or BAND_INDICATORS
         bands = bands or BANDS
         out = {}
@@ -236,7 +245,7 @@ class SampledLoop:
         extra: dict = {}
         if "body_acc_wk" in self.C:
             extra["body_acc_wk_rms"] = math.sqrt(self.variance("body_acc_wk"))
-        if "wheel_acc" in self.C and "body_acc" in self.C:
+        if coherence and "wheel_acc" in self.C and "body_acc" in self.C:
             for band in COHERENCE_BANDS:
                 if band in bands:
                     extra[f"coherence {band}"] = self.coherence("wheel_acc", "body_acc", *bands[band])
@@ -279,7 +288,7 @@ def sampled_loop(plant: Model, law, loop, roughness, outputs: Sequence[str]) -> 
 
     ``"body_acc_wk"`` among ``outputs`` appends the W_k filter (:func:`with_wk_output`).
     """
-    from ..engine.lifted import discretize
+    from ..engine.lifted import discretize_cached
 
     if "body_acc_wk" in outputs:
         plant = with_wk_output(plant)
@@ -288,7 +297,7 @@ def sampled_loop(plant: Model, law, loop, roughness, outputs: Sequence[str]) -> 
             raise InputError(f"output '{name}' is not an output of model '{plant.name}'")
     h, N = loop.plant_step_s, loop.steps_per_period
     q, r = loop.delay_steps // N, loop.delay_steps % N
-    phi, gamma = discretize(plant.A, np.column_stack([plant.B_u, plant.B_w]), h)
+    phi, gamma = discretize_cached(plant.A, np.column_stack([plant.B_u, plant.B_w]), h)
     g_u, g_w = gamma[:, 0], gamma[:, 1]
     n = plant.n_states
     road = _road_filter(roughness, h)

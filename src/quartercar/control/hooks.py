@@ -271,7 +271,14 @@ def lqr_design(spec, case):
     or, with ``include_actuator``, on the plant with its actuator state)."""
     from .lqr import design_discrete_lqr, design_lqr
 
-    model = case.plant() if getattr(spec, "include_actuator", False) else case.build_model()
-    if getattr(spec, "design", "continuous") == "discrete":
-        return design_discrete_lqr(model, case.loop.control_period_s, spec.lqr_weights())
-    return design_lqr(model, spec.lqr_weights())
+    discrete = getattr(spec, "design", "continuous") == "discrete"
+
+    def design():
+        model = case.plant() if getattr(spec, "include_actuator", False) else case.build_model()
+        if discrete:
+            return design_discrete_lqr(model, case.loop.control_period_s, spec.lqr_weights())
+        return design_lqr(model, spec.lqr_weights())
+
+    # a continuous design does not depend on the loop: control-rate sweeps design it once
+    tables = ("model", "actuator", "controller", "loop") if discrete else ("model", "actuator", "controller")
+    return case.cached("lqr-design", design, tables=tables)

@@ -30,6 +30,19 @@ def discretize(A: np.ndarray, B: np.ndarray, step_s: float) -> tuple[np.ndarray,
     return e[:n, :n], e[:n, n:]
 
 
+_DISCRETE: dict = {}
+
+
+def discretize_cached(A: np.ndarray, B: np.ndarray, step_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`discretize`, made once per matrices and step (sweeps over control rates repeat them)."""
+    key = (A.tobytes(), B.tobytes(), A.shape, B.shape, float(step_s))
+    if key not in _DISCRETE:
+        if len(_DISCRETE) >= 64:
+            del _DISCRETE[next(iter(_DISCRETE))]
+        _DISCRETE[key] = discretize(A, B, step_s)
+    return _DISCRETE[key]
+
+
 _LIFTED: dict = {}
 
 

@@ -176,7 +176,7 @@ def _rates(result: StudyResult) -> Finding:
         f" (modulation lines clear of the modes and at most x{rate.settings.max_excess:g} the continuous loop's "
         "20-50 and 50-500 Hz body acceleration)."
     )
-    return Finding(text, {"recommended_hz": rate.recommended()})
+    return Finding(text, {"recommended_ranges_hz": rate.ranges()})
 
 
 def key_findings(result: StudyResult) -> list[Finding]:

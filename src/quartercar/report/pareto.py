@@ -40,13 +40,17 @@ def add_pareto(doc: Document, result: ParetoResult, prefix: str = "pareto") -> N
     case = s.base
     doc.section("Full-band design: the front of comfort against structure-borne vibration")
     doc.paragraph(
-        f"{case.model.upper()} with the {case.actuator.kind} actuator at {case.loop.control_rate_hz:g} Hz, "
-        f"{case.run.duration_s:g} s on {case.roughness.label if case.roughness else case.road.method}. "
+        f"{case.model.upper()} with the {case.actuator.kind} actuator at {case.loop.control_rate_hz:g} Hz on "
+        f"{case.roughness.label if case.roughness else case.road.method}. "
         f"Each controller minimises the unified objective plus rho_hf times the body acceleration through a "
         f"{s.hf_band_hz[0]:g}-{s.hf_band_hz[1]:g} Hz Butterworth band-pass (a shaping-filter state appended to the "
         "design plant; discrete design at the control rate). lqr: every state, noiseless; lqg: the Kalman filter on "
         f"{', '.join(PARETO_CONTROLLERS['lqg'])} with the source's sensor noise. rho_hf = 0 is the unweighted design. "
-        "Values from the sampled-loop simulation (the same road for every point)."
+        + (
+            "Values exact: the sampled-data loop as it runs, without simulation."
+            if result.to_dict()["method"] == "sampled"
+            else f"Values from the sampled-loop simulation ({case.run.duration_s:g} s, the same road for every point)."
+        )
     )
     frame = result.frame()
     axes = pareto_plot(frame)

@@ -2,13 +2,14 @@
 
 A digital controller samples the state at ``f_c`` and holds its command: what the structure
 does at a modal frequency ``f_m`` comes back in the held force at the images ``|k f_c +- f_m|``.
-For each control rate (and delay, and actuator) the study simulates the LQR loop on one road,
-estimates the body-acceleration PSD, detects its peaks above 20 Hz, predicts the modulation
-lines ``|k f_c +- f_m|`` (k = 0, 1, 2, ...; ``f_m`` the passive body, wheel and ring modes) inside
-0-500 Hz, matches detected to predicted peaks, tabulates the band metrics against ``f_c`` and
-recommends the rates whose lines (k >= 1) stay clear of the structural modes and whose measured
-20-50 and 50-500 Hz body acceleration stays within ``max_excess`` (1.5) times the continuous loop's at
-every actuator, per delay (:func:`check_measured`).
+The study evaluates the LQR loop exactly (:mod:`quartercar.analysis.sampled`: no simulation, no seeds) at a
+dense set of control rates (by default the 200 rates ``10 kHz / N``, ``N = 2 ... 201``, 50 Hz to 5 kHz), per
+delay and actuator: the band metrics against ``f_c``, and for a few rates (``figure_rates``) the exact
+body-acceleration PSD with its peaks above 20 Hz matched to the predicted lines ``|k f_c +- f_m|`` (k = 0, 1,
+2, ...; ``f_m`` the passive body, wheel and ring modes). It recommends, per delay, the rates whose lines
+(k >= 1) stay clear of the structural modes and whose 20-50 and 50-500 Hz body acceleration stays within
+``max_excess`` (1.5) times the continuous loop's at every actuator (:func:`check_measured`), and says it as
+ranges of rates (:func:`rate_ranges`).
 
 Clearance (a choice of ours: the published framework is silent): a line is too close to a mode when it falls within
 three half-power half-widths, ``3 zeta_m f_m``, of it (the mode would amplify it); a rate is
@@ -23,12 +24,13 @@ from dataclasses import dataclass, field
 from ..case import Case
 from ..execution import map_cases
 from ..metrics.bands import BandStatistics
-from ..metrics.spectra import Spectrum, find_peaks, welch_psd
+from ..metrics.spectra import Spectrum, find_peaks
 from ..model.parameter_files import resolve_parameters
 from ..model.parameters import ParameterSet
 from .settings import ControlRateSettings
 
 __all__ = [
+    "rate_ranges",
     "check_measured",
     "ControlRateSettings",
     "ControlRateResult",
@@ -99,7 +101,7 @@ def match_peaks(
 
 
 def check_measured(recommendation: list[dict], cases: list, continuous: dict, max_excess: float) -> list[dict]:
-    """Add the measured check to the line-clearance ``recommendation`` (:func:`recommend_rates`), per delay.
+    """Add the exact check to the line-clearance ``recommendation`` (:func:`recommend_rates`), per delay.
 
     At each delay a rate passes when, with every actuator, its 20-50 and 50-500 Hz body acceleration is at
     most ``max_excess`` times the continuous loop's (``continuous[actuator][band]``). A rate is recommended
@@ -108,13 +110,15 @@ def check_measured(recommendation: list[dict], cases: list, continuous: dict, ma
     and a reason in those terms.
     """
     out = []
+    by_rate: dict = {}
+    for c in cases:
+        by_rate.setdefault((c.rate_hz, c.delay), []).append(c)
     for row in recommendation:
         per_delay = {}
         for delay in dict.fromkeys(c.delay for c in cases):
             ratios = {
                 f"{c.actuator} actuator, {band} Hz": c.statistics.value(band, "body_acc") / continuous[c.actuator][band]
-                for c in cases
-                if c.rate_hz == row["rate_hz"] and c.delay == delay
+                for c in by_rate[(row["rate_hz"], delay)]
                 for band in ("20-50", "50-500")
             }
             worst = max(ratios, key=lambda k: ratios[k])
@@ -138,7 +142,7 @@ def check_measured(recommendation: list[dict], cases: list, continuous: dict, ma
                 "lines_clear": row["recommended"],
                 "recommended": all(v["recommended"] for v in per_delay.values()),
                 "per_delay": per_delay,
-                "reason": f"{verdict}. Lines: {row['reason']}. Measured body acceleration: {measured}",
+                "reason": f"{verdict}. Lines: {row['reason']}. Exact body acceleration: {measured}",
             }
         )
     return out
@@ -195,17 +199,38 @@ def recommend_rates(
 
 @dataclass
 class RateCase:
-    """One simulated case of the study."""
+    """One case of the study: its exact statistics, and for a figure rate its exact spectrum and peaks."""
 
     actuator: str
     rate_hz: float
     delay_s: float
     delay: str
     statistics: BandStatistics
-    spectrum: Spectrum
-    peaks: list
-    lines: list
-    matches: list
+    spectrum: Spectrum | None = None
+    peaks: list = field(default_factory=list)
+    lines: list = field(default_factory=list)
+    matches: list = field(default_factory=list)
+
+
+def rate_ranges(rates_hz, flags) -> list[tuple[float, float]]:
+    """The runs of consecutive recommended rates, as ``(lowest, highest)`` [Hz] in increasing order.
+
+    Examples
+    --------
+    >>> rate_ranges([100, 200, 250, 500, 1000], [False, True, True, False, True])
+    [(200, 250), (1000, 1000)]
+    """
+    ranges, start, previous = [], None, None
+    for rate, ok in sorted(zip(rates_hz, flags)):
+        if ok and start is None:
+            start = rate
+        if not ok and start is not None:
+            ranges.append((start, previous))
+            start = None
+        previous = rate
+    if start is not None:
+        ranges.append((start, previous))
+    return ranges
 
 
 @dataclass
@@ -222,6 +247,20 @@ class ControlRateResult:
         if delay is None:
             return [r["rate_hz"] for r in self.recommendation if r["recommended"]]
         return [r["rate_hz"] for r in self.recommendation if r["per_delay"][delay]["recommended"]]
+
+    def ranges(self, delay: str | None = None) -> list[tuple[float, float]]:
+        """The recommended rates as ranges ``(lowest, highest)`` [Hz] (of the rates studied)."""
+        rates = [r["rate_hz"] for r in self.recommendation]
+        flags = [
+            r["recommended"] if delay is None else r["per_delay"][delay]["recommended"] for r in self.recommendation
+        ]
+        return rate_ranges(rates, flags)
+
+    def delays(self) -> list[str]:
+        return list(dict.fromkeys(c.delay for c in self.cases))
+
+    def figure_cases(self) -> list:
+        return [c for c in self.cases if c.spectrum is not None]
 
     def metrics_frame(self):
         import pandas as pd
@@ -244,7 +283,7 @@ class ControlRateResult:
 
         rows = [
             {"actuator": c.actuator, "rate_hz": c.rate_hz, "delay_s": c.delay_s, **m}
-            for c in self.cases
+            for c in self.figure_cases()
             for m in c.matches
         ]
         columns = [
@@ -267,6 +306,7 @@ class ControlRateResult:
             "settings": self.settings.to_dict(),
             "parameters": self.parameters.name,
             "modes": self.modes,
+            "method": "exact sampled-data analysis (no simulation)",
             "cases": [
                 {
                     "actuator": c.actuator,
@@ -274,22 +314,27 @@ class ControlRateResult:
                     "delay": c.delay,
                     "delay_s": c.delay_s,
                     "statistics": c.statistics.to_dict(),
-                    "peaks": c.matches,
-                    "predicted_lines": c.lines,
+                    **({"peaks": c.matches, "predicted_lines": c.lines} if c.spectrum is not None else {}),
                 }
                 for c in self.cases
             ],
             "recommendation": self.recommendation,
+            "recommended_ranges_hz": {d: [list(r) for r in self.ranges(d)] for d in self.delays()},
             "continuous_loop_body_acc": self.continuous,
         }
 
 
-def _run_case(job: tuple) -> tuple:
-    """One simulation and its peak spectrum (top level, picklable, for process pools)."""
-    case, segment_s = job
-    run = case.simulate()
-    spectrum = welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz, segment_s)
-    return run.metrics(), spectrum
+def _exact_statistics(cases: list) -> list:
+    """The exact band statistics of a block of cases (top level, picklable, for process pools)."""
+    return [case.sampled().statistics(coherence=False) for case in cases]
+
+
+def _exact_spectrum(case: Case, f_max_hz: float, resolution_hz: float) -> Spectrum:
+    """The exact body-acceleration PSD on a uniform grid (for the figures and the peaks)."""
+    import numpy as np
+
+    f = np.arange(0.0, f_max_hz + resolution_hz / 2, resolution_hz)
+    return Spectrum(f, {"body_acc": case.psd("body_acc", f, method="sampled")}, 1.0 / resolution_hz)
 
 
 def run_control_rate_study(
@@ -298,38 +343,34 @@ def run_control_rate_study(
     executor=None,
     progress: bool | None = False,
 ) -> ControlRateResult:
-    """Run the study; independent cases go to ``executor`` (e.g. :func:`quartercar.execution.local_executor`)."""
+    """Run the study; blocks of cases go to ``executor`` (e.g. :func:`quartercar.execution.local_executor`)."""
     s = settings or ControlRateSettings()
     p = resolve_parameters(parameters) if parameters is not None else s.base.parameters
-    combos = [(actuator, rate, delay) for actuator in s.actuators for rate in s.rates_hz for delay in s.delays]
+    rates = s.rate_list()
+    combos = [(actuator, rate, delay) for actuator in s.actuators for rate in rates for delay in s.delays]
     cases = [s.case(p, actuator, rate, s.delay_s(delay, rate)) for actuator, rate, delay in combos]  # all checked first
     modal = Case(s.model, p).modal()
     modes = {m.label: (m.damped_frequency_hz, m.damping_ratio) for m in modal.modes}
-    outputs = map_cases(_run_case, [(c, s.peak_segment_s) for c in cases], executor, progress, "control rates")
+    blocks = [cases[i : i + 25] for i in range(0, len(cases), 25)]
+    statistics = [st for block in map_cases(_exact_statistics, blocks, executor, progress, "rates") for st in block]
     results = []
     freqs = {label: f for label, (f, _) in modes.items()}
-    for (actuator, rate, delay), case, (stats, spectrum) in zip(combos, cases, outputs):
-        peaks = find_peaks(spectrum, "body_acc", f_min=20.0, f_max=s.f_max_hz, prominence_db=s.prominence_db)
-        lines = predicted_lines(rate, freqs, s.f_max_hz)
-        tolerance = 2.0 * spectrum.resolution_hz
-        results.append(
-            RateCase(
-                actuator,
-                rate,
-                case.loop.delay_s,
-                s.delay_label(delay),
-                stats,
-                spectrum,
-                peaks,
-                lines,
-                match_peaks(peaks, lines, tolerance_hz=max(2.0, tolerance)),
+    figure = {float(r) for r in s.figure_rates}
+    for (actuator, rate, delay), case, stats in zip(combos, cases, statistics):
+        row = RateCase(actuator, rate, case.loop.delay_s, s.delay_label(delay), stats)
+        if any(abs(rate - r) <= 1e-9 * r for r in figure):
+            row.spectrum = _exact_spectrum(case, s.f_max_hz, s.resolution_hz)
+            row.peaks = find_peaks(
+                row.spectrum, "body_acc", f_min=20.0, f_max=s.f_max_hz, prominence_db=s.prominence_db
             )
-        )
+            row.lines = predicted_lines(rate, freqs, s.f_max_hz)
+            row.matches = match_peaks(row.peaks, row.lines, tolerance_hz=max(2.0, 2 * s.resolution_hz))
+        results.append(row)
     continuous = {}
-    for actuator in s.actuators:  # the reference of the measured check: the continuous (analytic) loop
+    for actuator in s.actuators:  # the reference of the exact check: the continuous loop
         bands = s.case(p, actuator).bands("continuous").bands
         continuous[actuator] = {band: bands[band]["body_acc"] for band in ("20-50", "50-500")}
-    recommendation = check_measured(recommend_rates(s.rates_hz, modes, s.f_max_hz), results, continuous, s.max_excess)
+    recommendation = check_measured(recommend_rates(rates, modes, s.f_max_hz), results, continuous, s.max_excess)
     return ControlRateResult(
         p,
         s,

@@ -1,8 +1,9 @@
 """The full-band front: 0-20 Hz comfort against 50-500 Hz body acceleration as the band weight grows.
 
 For each controller (``lqr``: the full-state discrete LQR; ``lqg``: the Kalman filter on the production
-sensors) and each band weight ``rho_hf`` (:mod:`quartercar.control.bandweight`), one sampled-loop run on
-the same road gives the band metrics, the ISO 2631-1 W_k-weighted body acceleration and the RMS force
+sensors) and each band weight ``rho_hf`` (:mod:`quartercar.control.bandweight`), the exact statistics of the
+sampled-data loop as it runs (:meth:`~quartercar.case.Case.bands`; the time domain when actuator limits make it
+nonlinear) give the band metrics, the ISO 2631-1 W_k-weighted body acceleration and the RMS force
 (``docs/model.md``, "Full-band design"). ``rho_hf = 0`` is the unweighted design.
 """
 
@@ -77,16 +78,23 @@ class ParetoResult:
         return pd.DataFrame(self.points).set_index(["controller", "hf_weight"])
 
     def to_dict(self) -> dict:
-        return {"settings": self.settings.to_dict(), "points": self.points, "elapsed_s": self.elapsed_s}
+        method = self.settings.case(self.settings.controllers[0], self.settings.hf_weights[0]).method()
+        return {
+            "settings": self.settings.to_dict(),
+            "method": method,
+            "points": self.points,
+            "elapsed_s": self.elapsed_s,
+        }
 
 
 def run_pareto(settings: ParetoSettings, log=None) -> ParetoResult:
-    """Every (controller, band weight) run on the base case's road (each ~0.1 s per 30 s, compiled)."""
+    """Every (controller, band weight) point, exact (a few ms each; simulated only for a nonlinear loop)."""
     started = time.perf_counter()
     points = []
     for controller in settings.controllers:
         for weight in settings.hf_weights:
-            stats = settings.case(controller, weight).simulate().metrics()
+            case = settings.case(controller, weight)
+            stats = case.bands(case.method())
             point = {"controller": controller, "hf_weight": float(weight)}
             for name, where in POINT_METRICS.items():
                 point[name] = float(stats.bands[where[0]][where[1]] if isinstance(where, tuple) else stats.extra[where])

@@ -167,7 +167,7 @@ def run_published_study(
         result.reproduction = reproduce(executor=executor, sensitivity=False, duration_s=s.duration_s)
         ad1 = variants["A-HFM-RB-AD1"]  # its front: 3 weights, records of at most 30 s (budget: 1.5 s of the study)
         base = replace(ad1, run=replace(ad1.run, duration_s=min(s.duration_s, 30.0)))
-        note(f"full-band front: LQR and LQG at 3 band weights, {base.run.duration_s:g} s each")
+        note("full-band front: LQR and LQG at 3 band weights, exact")
         result.pareto = run_pareto(ParetoSettings(hf_weights=(0.0, 10.0, 100.0), base=base))
         from .switching import SwitchingSettings, run_switching_study
 

@@ -136,17 +136,21 @@ class ControlRateSettings(_HoldsACase):
     Attributes
     ----------
     base : Case
-        The LQR run of every rate: its model (default HFM-RB), road, weights, actuator bandwidth and record
-        (default 60 s, seed 1); each case sets the actuator, the rate and the delay (:meth:`case`).
+        The LQR loop of every rate: its model (default HFM-RB), road, weights, actuator bandwidth and plant step;
+        each case sets the actuator, the rate and the delay (:meth:`case`).
     actuators : tuple of str
         ``"ideal"`` and/or ``"first-order"``.
-    rates_hz : tuple of float
+    rates_hz : tuple of float or "dense"
+        The rates [Hz]; ``"dense"``: every rate ``1 / (N h)`` of the plant step ``h`` for ``N = 2 ... 201``
+        (0.1 ms: 5 kHz down to 49.75 Hz), 200 rates.
     delays : tuple of str or float
         Each ``"0"``, ``"period"`` (one control period) or a delay in seconds.
+    figure_rates : tuple of float
+        Rates whose exact PSD is shown with its predicted lines and detected peaks (those among ``rates_hz``).
     f_max_hz : float
         Analysis limit for lines and peaks [Hz].
-    peak_segment_s : float
-        Welch segment of the peak spectra [s] (short: many averages, smooth peaks).
+    resolution_hz : float
+        Frequency step of the exact PSDs of the figure rates [Hz].
     prominence_db : float
         Peak prominence threshold [dB].
     max_excess : float
@@ -154,14 +158,25 @@ class ControlRateSettings(_HoldsACase):
         is at most this many times the continuous loop's (with every actuator studied).
     """
 
-    base: Case = field(default_factory=lambda: _lqr_base(duration_s=60.0))
+    base: Case = field(default_factory=_lqr_base)
     actuators: tuple = ("ideal", "first-order")
-    rates_hz: tuple = (100.0, 200.0, 250.0, 500.0, 1000.0, 2000.0)
+    rates_hz: tuple | str = "dense"
     delays: tuple = ("0", "period")
+    figure_rates: tuple = (100.0, 250.0, 1000.0, 2000.0)
     f_max_hz: float = 500.0
-    peak_segment_s: float = 1.0
+    resolution_hz: float = 0.25
     prominence_db: float = 6.0
     max_excess: float = 1.5
+
+    def rate_list(self) -> list[float]:
+        """The rates studied [Hz], increasing; with ``"dense"`` also the figure rates."""
+        if self.rates_hz == "dense":
+            h = self.base.loop.plant_step_s
+            dense = {1.0 / (n * h) for n in range(2, 202)}
+            return sorted(dense | {float(r) for r in self.figure_rates if r * h <= 0.5})
+        if isinstance(self.rates_hz, str):
+            raise InputError(f"rates must be numbers [Hz] or 'dense', got {self.rates_hz!r}")
+        return sorted(float(r) for r in self.rates_hz)
 
     @property
     def model(self) -> str:
@@ -181,14 +196,14 @@ class ControlRateSettings(_HoldsACase):
         return {
             "model": self.model,
             "actuators": list(self.actuators),
-            "rates_hz": list(self.rates_hz),
+            "rates_hz": self.rates_hz if isinstance(self.rates_hz, str) else list(self.rates_hz),
+            "rates_studied": len(self.rate_list()),
             "delays": list(self.delays),
+            "figure_rates_hz": list(self.figure_rates),
             **self._run_dict(),
-            "duration_s": self.duration_s,
-            "transient_s": self.transient_s,
-            "seed": self.seed,
+            "method": "exact sampled-data analysis",
             "f_max_hz": self.f_max_hz,
-            "peak_segment_s": self.peak_segment_s,
+            "resolution_hz": self.resolution_hz,
             "prominence_db": self.prominence_db,
             "max_excess": self.max_excess,
         }
