@@ -220,7 +220,8 @@ def rate_ranges(rates_hz, flags) -> list[tuple[float, float]]:
     >>> rate_ranges([100, 200, 250, 500, 1000], [False, True, True, False, True])
     [(200, 250), (1000, 1000)]
     """
-    ranges, start, previous = [], None, None
+    ranges: list = []
+    start = previous = None
     for rate, ok in sorted(zip(rates_hz, flags)):
         if ok and start is None:
             start = rate
