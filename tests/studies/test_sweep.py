@@ -12,9 +12,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from quartercar import InputError, ParameterWarning
+from quartercar import Case, InputError, ParameterWarning
 from quartercar.cli import main
 from quartercar.execution import local_executor
+from quartercar.specs import ActuatorSpec, LqrSpec
 from quartercar.studies.sweep import load_sweep, run_sweep
 
 EXAMPLES = Path(__file__).parents[2] / "examples"
@@ -223,3 +224,21 @@ def test_keep_identities_rederives_the_strut_per_case():
         assert p.provenance.derived == ("strut_stiffness",)
     with pytest.raises(InputError, match="keep_identities must be true or false"):
         load_sweep({**spec, "keep_identities": "yes"})
+
+
+def test_a_sweep_of_linear_cases_can_take_the_exact_method(tmp_path):
+    """With method = "auto" a linear case's record is its exact statistics (no seed scatter), equal to
+    Case.bands(); a nonlinear one is still simulated."""
+    sweep = load_sweep(
+        {
+            "base": {"model": {"name": "hfm-rb"}, "actuator": {"kind": "first-order"}, "run": {"duration_s": 4.0}},
+            "axes": {"controller.kind": ["lqr", "mpc"]},
+            "method": "auto",
+        }
+    )
+    table = run_sweep(sweep, tmp_path / "s").set_index("axis controller.kind")
+    exact = Case("hfm-rb", controller=LqrSpec(), actuator=ActuatorSpec("first-order")).bands()
+    assert table.loc["lqr", "body_acc 50-500"] == pytest.approx(exact.value("50-500", "body_acc"), rel=1e-12)
+    assert table.loc["lqr", "method"] == "sampled (exact)" and table.loc["mpc", "method"].startswith("time")
+    with pytest.raises(InputError, match="unknown sweep method 'exakt'"):
+        load_sweep({"base": {}, "axes": {"loop.control_rate_hz": [500]}, "method": "exakt"})

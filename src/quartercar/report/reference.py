@@ -99,6 +99,9 @@ def sweep_reference() -> str:
             "| (top) | `base` | a case file (relative to the sweep file) instead of `[base.*]` tables |",
             "| (top) | `keep_identities` | `true`: re-derive the dependent parameters per case (a swept bushing "
             "keeps the static suspension stiffness); default `false`: each swept parameter moves alone |",
+            '| (top) | `method` | `"time"` (default: the sampled-data simulation of every case and seed), `"auto"` '
+            "(exact statistics wherever the loop is linear on a random road, the simulation otherwise), "
+            '`"sampled"`, `"continuous"` |',
             "| `[base.*]` | the tables of a case file | the base case (`docs/scenario.md`) |",
             '| `[axes]` | `"table.key" = [values]` | explicit values of one dotted key |',
             '| `[axes]` | `"table.key" = { from, to, num, scale }` | a range; `scale = "linear"` or `"log"`; '

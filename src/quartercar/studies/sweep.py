@@ -14,6 +14,11 @@ A sweep file (the full reference is ``docs/sweep.md``)::
     [seeds]
     count = 2                    # seeds per case: run.seed, run.seed + 1, ... (or values = [1, 7])
 
+A top-level ``method`` says how each case's metrics are made: ``"time"`` (default: the sampled-data
+simulation, one per seed), ``"auto"`` (the exact statistics of :meth:`~quartercar.case.Case.bands` wherever the
+loop is linear and the road random, the simulation otherwise), ``"sampled"`` or ``"continuous"``. An exact case
+has no seed to vary: its seeds give the same numbers.
+
 A top-level ``keep_identities = true`` re-derives the dependent parameters of each case (a swept
 bushing stiffness then keeps the static suspension stiffness; see
 :meth:`~quartercar.model.parameters.ParameterSet.replace`); by default each swept parameter moves alone.
@@ -54,7 +59,8 @@ from ..tomlfile import read_toml
 __all__ = ["Sweep", "load_sweep", "run_sweep", "run_case", "merge_records", "SAMPLING_METHODS"]
 
 SAMPLING_METHODS = ("grid", "random", "latin-hypercube")
-_TOP = {"base", "axes", "sampling", "seeds", "keep_identities"}
+_TOP = {"base", "axes", "sampling", "seeds", "keep_identities", "method"}
+METHODS = ("time", "auto", "sampled", "continuous")
 
 
 @dataclass(frozen=True)
@@ -98,10 +104,12 @@ class Sweep:
     axes: tuple
     cases: tuple  # of (varied: dict path -> value, seed: int, Case)
     source: str
+    method: str = "time"
 
     def case_id(self, index: int) -> str:
         varied, seed, case = self.cases[index]
-        digest = hashlib.sha1(json.dumps(case.to_dict(), sort_keys=True, default=str).encode()).hexdigest()[:10]
+        settings = {**case.to_dict(), **({"method": self.method} if self.method != "time" else {})}
+        digest = hashlib.sha1(json.dumps(settings, sort_keys=True, default=str).encode()).hexdigest()[:10]
         return f"{index:06d}-{digest}"
 
 
@@ -163,6 +171,9 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
     keep_identities = data.get("keep_identities", False)
     if not isinstance(keep_identities, bool):
         raise InputError(f"{where}: keep_identities must be true or false, got {keep_identities!r}")
+    metrics_method = data.get("method", "time")
+    if metrics_method not in METHODS:
+        raise unknown_name_error("sweep method", str(metrics_method), METHODS, where)
     base = data.get("base", {})
     if isinstance(base, str):
         base_path = Path(base) if Path(base).is_absolute() else folder / base
@@ -228,7 +239,7 @@ def load_sweep(source: str | Path | Mapping[str, Any]) -> Sweep:
             ParameterWarning,
             stacklevel=2,
         )
-    return Sweep(base_case, axes, tuple(cases), where)
+    return Sweep(base_case, axes, tuple(cases), where, metrics_method)
 
 
 def _plain(value):
@@ -236,14 +247,16 @@ def _plain(value):
 
 
 def run_case(job: tuple) -> dict:
-    """Simulate one case and return its record (top level and picklable: it runs in workers)."""
-    varied, seed, case = job
+    """One case's record: its metrics by the sweep's method (top level and picklable: it runs in workers)."""
+    varied, seed, case, method = job
     start = time.perf_counter()
     record = {**{f"axis {k}": v for k, v in varied.items()}, "seed": seed}
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            stats = case.simulate().metrics()  # what the case built before in this worker, it reuses
+            # what the case built before in this worker, it reuses
+            stats = case.simulate().metrics() if method == "time" else case.bands(method)
+            record["method"] = stats.settings.get("method", method)
         record["warnings"] = "; ".join(sorted({str(w.message) for w in caught}))
         record.update(stats.indicators())
         record.update(
@@ -313,7 +326,7 @@ def run_sweep(sweep: Sweep, out: str | Path, executor=None, resume: bool = False
         from tqdm import tqdm
 
         bar = tqdm(total=len(todo), desc="sweep", unit="case", file=sys.stderr)
-    for position, record in imap_cases(run_case, [sweep.cases[i] for i in todo], executor):
+    for position, record in imap_cases(run_case, [(*sweep.cases[i], sweep.method) for i in todo], executor):
         target = cases_dir / f"{sweep.case_id(todo[position])}.json"
         temporary = target.with_suffix(".tmp")
         temporary.write_text(json.dumps(record, default=float))
