@@ -124,6 +124,50 @@ def test_the_exact_values_are_what_a_long_simulation_estimates(name, body_damper
             assert np.sqrt(estimate) == pytest.approx(np.sqrt(value), rel=0.03), (band, output)
 
 
+#: (control rate, record rate) [Hz]: a record at the control rate, above it, and below it (two images fold)
+RECORDS = [(1000.0, 1000.0), (1000.0, 2000.0), (1000.0, 500.0), (2000.0, 1000.0)]
+
+
+@pytest.mark.parametrize("rates", RECORDS)
+def test_a_decimated_record_without_filter_integrates_to_its_kept_phases_variance(rates):
+    """A record that keeps every q-th plant step sees only some phases of the period: the integral of its PSD to
+    its Nyquist frequency is the mean of the Lyapunov variances of the kept phases, to 1e-8."""
+    control, record = rates
+    loop = Case("hfm-rb", controller=LqrSpec(), actuator=AD1, loop=LoopSettings(control, 0.0003)).sampled()
+    kept = loop.decimate(record, anti_alias=False)
+    top = kept.nyquist_hz
+    for name in ("body_acc", "force"):
+        integral = integrate(lambda f: kept.psd([name], f).T, 0.0, top, kept.lines_hz(0.0, top), 1e-11)[0]
+        assert integral == pytest.approx(kept.variance(name), rel=1e-8)
+    assert abs(kept.variance("body_acc") / loop.variance("body_acc") - 1) > 1e-4  # not the time average (by 0.04 %)
+
+
+def test_the_exact_decimated_records_are_what_a_simulations_decimation_gives():
+    """What the reproduction analyses (the signals decimated to 1 kHz, with and without the anti-alias FIR), and
+    a record slower than the control rate: exact against the decimated 400 s simulation, within 3 standard errors
+    and 3 % per band (estimated as above), and the RMS force within 3 %."""
+    case = Case("hfm-rb", controller=LqrSpec(), actuator=AD1, loop=LoopSettings(1000.0, 0.0005))
+    loop = case.sampled()
+    run = case.replace(run=RunSpec(400.0, 5.0, 11)).simulate()
+    for rate, anti_alias in ((1000.0, True), (1000.0, False), (500.0, False)):
+        record, exact = run.decimate(rate, anti_alias), loop.decimate(rate, anti_alias)
+        x = record.steady("body_acc")
+        for f1, f2 in ((0.05, 20.0), (20.0, 50.0), (50.0, exact.nyquist_hz)):
+            value = exact.band_power(["body_acc"], f1, f2)[0]
+            blocks = _block_estimates(x, record.sample_rate_hz, f1, f2)
+            spectrum = welch_psd({"x": x}, record.sample_rate_hz, 5.0)
+            estimate = band_power(spectrum.frequency_hz, spectrum.psd["x"], f1, f2)
+            error = np.std(blocks, ddof=1) / np.sqrt(blocks.size)
+            assert abs(estimate - value) <= 3 * error, (rate, anti_alias, f1, (estimate - value) / error)
+            assert np.sqrt(estimate) == pytest.approx(np.sqrt(value), rel=0.03)
+        force = np.sqrt(np.mean(record.steady("force") ** 2))
+        assert np.sqrt(exact.variance("force")) == pytest.approx(force, rel=0.03)
+    with pytest.raises(InputError, match="exact record at 3000 Hz needs a rate that divides the plant rate"):
+        loop.decimate(3000.0)
+    with pytest.raises(InputError, match="divides, or is a multiple of, the control rate 1000 Hz"):
+        loop.decimate(400.0)
+
+
 def test_as_the_control_rate_rises_the_digital_loop_approaches_the_continuous_one():
     """Without delay the held commands' steps shrink with the period: the gap to the continuous counterpart falls
     as the period, O(T): 10.6 % in 50-500 Hz at 1 kHz, 1.1 % at the plant rate (docs/model.md tabulates it)."""

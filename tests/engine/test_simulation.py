@@ -347,6 +347,23 @@ def test_decimation(rng):
         result.decimate(3000.0)
 
 
+@pytest.mark.parametrize("factor", [10, 20, 100])
+def test_the_anti_alias_taps_are_the_filter_the_decimation_applies(factor):
+    """What the exact analysis of a decimated record assumes: ``decimate(f_s / q)`` keeps sample ``k q`` of the
+    record convolved with :func:`anti_alias_taps` (centred), every stage included (away from the record's ends)."""
+    from quartercar.engine.result import SimulationResult, anti_alias_taps
+
+    x = np.random.default_rng(factor).standard_normal(200 * factor)
+    record = SimulationResult({"x": x}, 10_000.0, np.zeros(1), 1000.0, 0.0)
+    kept = record.decimate(10_000.0 / factor).signals["x"]
+    taps = anti_alias_taps(factor)
+    assert taps.size % 2 == 1 and taps.sum() == pytest.approx(1.0, rel=1e-12)
+    centre = (taps.size - 1) // 2
+    direct = np.convolve(x, taps)[centre::factor][: kept.size]
+    inner = slice(taps.size // factor + 1, -(taps.size // factor + 1))
+    np.testing.assert_allclose(kept[inner], direct[inner], rtol=0, atol=1e-12)
+
+
 def test_memory_holds_only_requested_outputs():
     model = with_first_order_lag(build_model("hfm-rb"))
     road = RoadInput(np.zeros(100_000), 1e-4, {})

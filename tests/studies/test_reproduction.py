@@ -5,8 +5,8 @@ import pytest
 
 from quartercar import Case
 from quartercar.specs.controllers import LqrSpec
-from quartercar.specs.run import ActuatorSpec, RunSpec
-from quartercar.studies.reproduction import CLAIMS, Choices, analytic_evidence, measure, reproduce, verdict
+from quartercar.specs.run import ActuatorSpec
+from quartercar.studies.reproduction import CLAIMS, Choices, continuous_evidence, measure, reproduce, verdict
 
 CLAIM = {c.id: c for c in CLAIMS}
 
@@ -55,10 +55,11 @@ def test_model_values_equal_the_library_computed_directly(result):
     h = np.abs(Case("lfm").frequency_response("body_acc", f).response["body_acc"])
     assert values["modes-body"] == pytest.approx(f[np.argmax(h)], abs=1e-3)
     assert values["actuator-bandwidth"] == pytest.approx(300 / (2 * np.pi))
-    # the RMS forces of the sampled loop, 1 kHz anti-aliased analysis, same record and seed
+    # the RMS forces of the digital loop, exact, through the 1 kHz anti-aliased record (tests/analysis checks it
+    # against the decimated simulation)
     for variant, model, actuator in (("A-LFM", "lfm", "ideal"), ("A-HFM-RB-AD1", "hfm-rb", "first-order")):
-        case = Case(model, actuator=ActuatorSpec(actuator), controller=LqrSpec(), run=RunSpec(20.0, 2.0, 1))
-        direct = case.simulate().decimate(1000, True).metrics().force_rms
+        case = Case(model, actuator=ActuatorSpec(actuator), controller=LqrSpec())
+        direct = np.sqrt(case.sampled().decimate(1000, True).variance("force"))
         assert values["force-rms"][variant] == pytest.approx(direct, rel=1e-12)
     assert values["force-peak"] <= 1500 and result.to_dict()["claims"][16]["beside"]["99.9th percentile"] > 0
 
@@ -69,10 +70,10 @@ def test_choices_change_what_they_say():
     assert 1 / (1 / p.strut_damping + 1 / p.bushing_damping) == pytest.approx(p.suspension_damping)
     assert Choices(top_mount="dual-path").case("P-HFM-RB").model == "hfm-rb-dual-path"
     assert Choices(bushing_damping=0.0).parameters().top_mount_mass == 0.5  # a massless node needs a damper
-    ev = analytic_evidence(Choices(speed_mps=10.0, n_min=0.0))
-    base = analytic_evidence(Choices(n_min=0.0))
+    ev = continuous_evidence(Choices(speed_mps=10.0, n_min=0.0))
+    base = continuous_evidence(Choices(n_min=0.0))
     # white road velocity: the force variance is proportional to G_w = (2 pi n0)^2 G_d v, exactly
-    ratio = ev.analytic["A-LFM"].force_rms / base.analytic["A-LFM"].force_rms
+    ratio = ev.continuous["A-LFM"].force_rms / base.continuous["A-LFM"].force_rms
     assert ratio == pytest.approx(np.sqrt(0.5), rel=1e-9)
     assert measure(CLAIM["passive-ring-20-50"], ev)["value"] == pytest.approx(
         measure(CLAIM["passive-ring-20-50"], base)["value"], abs=0.5

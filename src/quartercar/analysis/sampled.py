@@ -114,6 +114,57 @@ class SampledLoop:
         self._check_stable()
         self._schur: tuple | None = None
         self._covariance: np.ndarray | None = None
+        # the analysed record (decimate): every q-th plant step; the kept steps of a period are `spacing` apart, and
+        # a record slower than the control rate keeps one period in `folds` (its spectrum folds that many images)
+        self._every, self._spacing, self._folds, self._filtered = 1, 1, 1, False
+        self._taps: tuple[np.ndarray, np.ndarray] | None = None  # (shifts s, weights b_(c+s-i)) of a decimated record
+
+    @property
+    def nyquist_hz(self) -> float:
+        """The Nyquist frequency of the analysed record [Hz]."""
+        return 0.5 / (self._every * self.step_s)
+
+    @property
+    def _scale(self) -> float:
+        """From ``|g|^2`` to the one-sided PSD per Hz: ``2 p^2 h / N`` (``N / p`` kept steps per period, ``p h`` apart)."""
+        return 2.0 * self._spacing**2 * self.step_s / self.steps
+
+    def decimate(self, rate_hz: float, anti_alias: bool = True) -> SampledLoop:
+        """The loop seen through the record that :meth:`SimulationResult.decimate(rate_hz, anti_alias)
+        <quartercar.engine.result.SimulationResult.decimate>` makes: every ``q``-th plant step kept
+        (``q = f_s / rate_hz``), after the zero-phase FIR of :func:`~quartercar.engine.result.anti_alias_taps` with
+        ``anti_alias``. ``q`` must divide the ``N`` steps of a control period (a rate that is a multiple of the
+        control rate), so the same phases are kept in every period. The copy's PSDs, band values, variances and
+        coherences are those of that record, exactly (what it folds included); the lifted loop is shared.
+
+        Raises
+        ------
+        InputError
+            For a rate that does not divide the plant rate or whose step does not divide the control period.
+        """
+        import copy
+
+        from ..engine.result import anti_alias_taps
+
+        N = self.steps
+        factor = 1.0 / (rate_hz * self.step_s) if rate_hz > 0 else 0.0
+        q = int(round(factor))
+        if q < 1 or abs(factor - q) > 1e-9 * factor or (N % q and q % N):
+            fs, fc = 1.0 / self.step_s, 1.0 / (N * self.step_s)
+            raise InputError(
+                f"an exact record at {rate_hz:g} Hz needs a rate that divides the plant rate {fs:g} Hz and that "
+                f"divides, or is a multiple of, the control rate {fc:g} Hz"
+            )
+        out = copy.copy(self)
+        b = anti_alias_taps(q) if anti_alias and q > 1 else np.ones(1)
+        c = (b.size - 1) // 2
+        spacing = min(q, N)  # the kept steps of a period; below the control rate, phase 0 of every (q/N)-th period
+        shifts = np.arange(-(c // spacing) * spacing, N + c, spacing)
+        index = c + shifts[:, None] - np.arange(N)[None, :]  # b_(c+s-i)
+        weights = np.where((index >= 0) & (index < b.size), b[np.clip(index, 0, b.size - 1)], 0.0)
+        out._every, out._spacing, out._folds, out._filtered = q, spacing, max(q // N, 1), b.size > 1
+        out._taps = (shifts, weights) if q > 1 else None
+        return out
 
     # -- stability ------------------------------------------------------------------------------------------------
     def _check_stable(self) -> None:
@@ -140,61 +191,79 @@ class SampledLoop:
         return np.hstack([road, self.noise[name]])
 
     def variance(self, name: str) -> float:
-        """Time-averaged variance of an output over the period [unit^2] (exact: the lifted Lyapunov solution)."""
+        """Time-averaged variance of an output over the period [unit^2] (exact: the lifted Lyapunov solution, over
+        the steps the record keeps; through an anti-alias filter, the integral of the record's PSD)."""
+        if self._filtered:
+            return float(self.band_power([name], 0.0, self.nyquist_hz)[0])
         if self._covariance is None:
             self._covariance = _lyapunov(self.A, self.B @ self.B.T)
-        C, D, P = self.C[name], self._direct(name), self._covariance
-        return float((np.einsum("ij,jk,ik->", C, P, C) + np.sum(D * D)) / self.steps)
+        kept = slice(None, None, self._spacing)
+        C, D, P = self.C[name][kept], self._direct(name)[kept], self._covariance
+        return float((np.einsum("ij,jk,ik->", C, P, C) + np.sum(D * D)) / C.shape[0])
 
     # -- spectra --------------------------------------------------------------------------------------------------
     def _phases(self, frequency_hz) -> tuple[np.ndarray, np.ndarray]:
-        """``(conj(v), conj(z))`` at the frequencies: ``e^{j w i}`` for the ``N`` steps (products, not ``N``
-        exponentials each) and ``e^{-j N w}``."""
+        """``(u, conj(z))`` at the frequencies: the weights ``u`` ``(F, N)`` of the period's ``N`` steps in the
+        analysed record, and ``e^{-j N w}``. For the plant-rate record ``u_i = e^{j w i}`` (products, not ``N``
+        exponentials each); for a decimated one (:meth:`decimate`) ``u_i = sum_s b_(c+s-i) e^{j w s}`` over the kept
+        steps ``s`` (multiples of ``q``) with the record's zero-phase taps ``b`` (centre ``c``)."""
         omega = 2 * math.pi * np.asarray(frequency_hz, dtype=float) * self.step_s
+        zbar = np.exp(-1j * self.steps * omega)
+        if self._taps is not None:
+            shifts, weights = self._taps
+            return np.exp(1j * np.outer(omega, shifts)) @ weights, zbar
         step = np.exp(1j * omega)
         u = np.empty((omega.size, self.steps), dtype=complex)
         u[:, 0] = 1.0
         if self.steps > 1:
             np.cumprod(np.broadcast_to(step[:, None], (omega.size, self.steps - 1)), axis=1, out=u[:, 1:])
-        return u, np.exp(-1j * self.steps * omega)
+        return u, zbar
 
     def _responses(self, names: Sequence[str], u: np.ndarray, zbar: np.ndarray) -> np.ndarray:
-        """``g = H(e^{jN w})^H conj(v(w))`` of the outputs, ``(K, F, N + n_m)`` (its squared norm is ``N S(w)``):
-        one back-substitution through the Schur form for all of them."""
+        """``g = H(e^{jN w})^H u`` of the outputs, ``(K, F, N + n_m)`` (its squared norm is the PSD over
+        :attr:`_scale`): one back-substitution through the Schur form for all of them."""
         if self._schur is None:
             T, Z = scipy.linalg.schur(self.A.T, output="complex")  # A' = Z T Z^H
             self._schur = (T, Z, Z.T @ self.B)
         T, Z, ZB = self._schur
         N, n = self.steps, T.shape[0]
         rows = np.stack([self.C[name] for name in names], axis=1) @ np.conj(Z)  # (N, K, n)
-        b = np.tensordot(u, rows, axes=(1, 0))  # (F, K, n): Z^H C' conj(v)
+        b = np.tensordot(u, rows, axes=(1, 0))  # (F, K, n): Z^H C' u
         x = np.empty_like(b)
         pivots = (zbar[:, None] - np.diag(T)[None, :])[:, None, :]  # (F, 1, n)
         for i in range(n - 1, -1, -1):  # (conj(z) I - T) x = b, T upper triangular
             x[:, :, i] = (b[:, :, i] + x[:, :, i + 1 :] @ T[i, i + 1 :]) / pivots[:, :, i]
         g = np.moveaxis(x @ ZB, 1, 0)  # (K, F, N + n_m)
         for k, name in enumerate(names):
-            partial = np.cumsum(u * self.road[name][None, :], axis=1)  # sum_{d <= m} e^{j w d} t_d
-            g[k, :, :N] += u * partial[:, ::-1]
-            g[k, :, N:] += u @ self.noise[name]
+            if self._taps is None:  # u_i = e^{j w i}: sum_{d <= m} e^{j w d} t_d, a running sum
+                partial = np.cumsum(u * self.road[name][None, :], axis=1)
+                g[k, :, :N] += u * partial[:, ::-1]
+                g[k, :, N:] += u @ self.noise[name]
+            else:
+                g[k] += u @ self._direct(name)
         return g
+
+    def _folded(self, names: Sequence[str], frequency_hz) -> list[np.ndarray]:
+        """The responses at ``f + l R`` for the record's ``folds`` images (``R`` its rate; one image but for a
+        record slower than the control rate)."""
+        f = np.asarray(frequency_hz, dtype=float)
+        rate = 2.0 * self.nyquist_hz
+        return [self._responses(names, *self._phases(f + fold * rate)) for fold in range(self._folds)]
 
     def psd(self, names: Sequence[str], frequency_hz) -> np.ndarray:
         """One-sided time-averaged PSDs of the outputs ``names`` at ``frequency_hz`` [unit^2/Hz], ``(K, F)``."""
-        u, zbar = self._phases(frequency_hz)
-        g = self._responses(names, u, zbar)
-        scale = 2.0 * self.step_s / self.steps
-        return scale * (np.einsum("kfw,kfw->kf", g.real, g.real) + np.einsum("kfw,kfw->kf", g.imag, g.imag))
+        return self._scale * sum(
+            np.einsum("kfw,kfw->kf", g.real, g.real) + np.einsum("kfw,kfw->kf", g.imag, g.imag)
+            for g in self._folded(names, frequency_hz)
+        )
 
     def cross_psd(self, a: str, b: str, frequency_hz) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(G_aa, G_bb, G_ab)``: the one-sided auto- and cross-spectra of two outputs [unit^2/Hz]."""
-        u, zbar = self._phases(frequency_hz)
-        ga, gb = self._responses([a, b], u, zbar)
-        scale = 2.0 * self.step_s / self.steps
+        folds = self._folded([a, b], frequency_hz)
         return (
-            scale * np.sum(np.abs(ga) ** 2, axis=1),
-            scale * np.sum(np.abs(gb) ** 2, axis=1),
-            scale * np.sum(ga * np.conj(gb), axis=1),
+            self._scale * sum(np.sum(np.abs(ga) ** 2, axis=1) for ga, _ in folds),
+            self._scale * sum(np.sum(np.abs(gb) ** 2, axis=1) for _, gb in folds),
+            self._scale * sum(np.sum(ga * np.conj(gb), axis=1) for ga, gb in folds),
         )
 
     def lines_hz(self, f_low: float, f_high: float, slow: float = 0.2) -> np.ndarray:
@@ -202,7 +271,7 @@ class SampledLoop:
         peak (the lines ``|k f_c +- f_m|``). Poles with ``|z| < slow``, and those whose peaks are broader than a
         tenth of the images' spacing, need no breakpoint: the adaptive panels resolve them."""
         N, h = self.steps, self.step_s
-        period = 2 * math.pi / N
+        period = 2 * math.pi / (N * self._folds)  # the images' spacing: the control rate, or a slower record's
         points: list[float] = []
         for z in self.poles:
             r = abs(z)
@@ -239,11 +308,21 @@ class SampledLoop:
         out = {}
         for band, names in indicators.items():
             f1, f2 = bands[band]
-            if f2 > 0.5 / self.step_s:
-                raise InputError(f"band {band} Hz reaches above the plant rate's Nyquist frequency")
+            if f2 > self.nyquist_hz * (1 + 1e-12):
+                raise InputError(
+                    f"band {band} Hz reaches above the Nyquist frequency {self.nyquist_hz:g} Hz of the record"
+                )
             out[band] = {n: float(np.sqrt(max(v, 0.0))) for n, v in zip(names, self.band_power(list(names), f1, f2))}
         extra: dict = {}
-        if "body_acc_wk" in self.C:
+        if self._every > 1 and "body_acc" in self.C:  # as the time domain weighs a record's PSD
+            from ..metrics.spectra import wk_weighting
+
+            def weighted(f):
+                return (self.psd(["body_acc"], f)[0] * wk_weighting(f) ** 2)[:, None]
+
+            top = self.nyquist_hz
+            extra["body_acc_wk_rms"] = math.sqrt(integrate(weighted, 0.0, top, self.lines_hz(0.0, top), RTOL)[0])
+        elif "body_acc_wk" in self.C:
             extra["body_acc_wk_rms"] = math.sqrt(self.variance("body_acc_wk"))
         if coherence and "wheel_acc" in self.C and "body_acc" in self.C:
             for band in COHERENCE_BANDS:

@@ -8,7 +8,32 @@ import numpy as np
 
 from ..errors import InputError, unknown_name_error
 
-__all__ = ["SimulationResult"]
+__all__ = ["SimulationResult", "anti_alias_taps", "decimation_stages"]
+
+
+def decimation_stages(factor: int) -> list[int]:
+    """The stages :meth:`SimulationResult.decimate` splits a whole ``factor`` into (scipy recommends at most 13)."""
+    stages, remaining = [], factor
+    while remaining > 1:
+        stage = next(s for s in (10, 8, 5, 4, 3, 2, remaining) if remaining % s == 0)
+        stages.append(stage)
+        remaining //= stage
+    return stages
+
+
+def anti_alias_taps(factor: int) -> np.ndarray:
+    """The one zero-phase FIR, at the original rate, that :meth:`SimulationResult.decimate` applies before it keeps
+    every ``factor``-th sample: ``scipy.signal.decimate``'s filter of each stage (``firwin(20 s + 1, 1 / s)``, Hamming),
+    later stages spread to the original rate, in cascade. Odd length, centred (tested against the decimation)."""
+    from scipy.signal import firwin
+
+    taps, spacing = np.ones(1), 1
+    for stage in decimation_stages(factor):
+        b = firwin(20 * stage + 1, 1.0 / stage, window="hamming")
+        spread = np.zeros(spacing * (b.size - 1) + 1)
+        spread[::spacing] = b
+        taps, spacing = np.convolve(taps, spread), spacing * stage
+    return taps
 
 
 @dataclass
@@ -77,11 +102,8 @@ class SimulationResult:
                 signals[name] = x.copy()
             elif anti_alias:
                 y = x
-                remaining = q
-                while remaining > 1:  # scipy recommends stages of at most 13
-                    stage = next(s for s in (10, 8, 5, 4, 3, 2, remaining) if remaining % s == 0)
+                for stage in decimation_stages(q):
                     y = decimate(y, stage, ftype="fir", zero_phase=True)
-                    remaining //= stage
                 signals[name] = y
             else:
                 signals[name] = x[::q].copy()

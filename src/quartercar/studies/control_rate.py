@@ -31,6 +31,7 @@ from .settings import ControlRateSettings
 
 __all__ = [
     "rate_ranges",
+    "exact_spectrum",
     "check_measured",
     "ControlRateSettings",
     "ControlRateResult",
@@ -330,7 +331,7 @@ def _exact_statistics(cases: list) -> list:
     return [case.sampled().statistics(coherence=False) for case in cases]
 
 
-def _exact_spectrum(case: Case, f_max_hz: float, resolution_hz: float) -> Spectrum:
+def exact_spectrum(case: Case, f_max_hz: float, resolution_hz: float) -> Spectrum:
     """The exact body-acceleration PSD on a uniform grid (for the figures and the peaks)."""
     import numpy as np
 
@@ -360,7 +361,7 @@ def run_control_rate_study(
     for (actuator, rate, delay), case, stats in zip(combos, cases, statistics):
         row = RateCase(actuator, rate, case.loop.delay_s, s.delay_label(delay), stats)
         if any(abs(rate - r) <= 1e-9 * r for r in figure):
-            row.spectrum = _exact_spectrum(case, s.f_max_hz, s.resolution_hz)
+            row.spectrum = exact_spectrum(case, s.f_max_hz, s.resolution_hz)
             row.peaks = find_peaks(
                 row.spectrum, "body_acc", f_min=20.0, f_max=s.f_max_hz, prominence_db=s.prominence_db
             )

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from .choices import ACTIVE, AXES, PASSIVE, Choices, published_case
 from .claims import CLAIMS, Claim, measure
-from .evidence import Evidence, analytic_evidence, evidence
+from .evidence import Evidence, continuous_evidence, evidence
 from .result import ClaimResult, ReproductionResult, force_road
 from .search import sensitivity as _sensitivity
 from .verdict import published_text, shown, verdict
@@ -30,7 +30,7 @@ __all__ = [
     "Evidence",
     "ClaimResult",
     "ReproductionResult",
-    "analytic_evidence",
+    "continuous_evidence",
     "evidence",
     "measure",
     "verdict",
@@ -50,8 +50,9 @@ def reproduce(
 ) -> ReproductionResult:
     """Every claim under the published settings, and the sensitivity of each one not reproduced.
 
-    ``quick``: 20 s records (100 s otherwise) and the time-domain axes on 12 s records; ``duration_s`` sets the
-    records of the published settings instead (the study passes its own).
+    The digital loops are exact; what is simulated (the MPC, the force record whose peak is claimed, a choice of
+    another road synthesis) lasts 20 s with ``quick`` (100 s otherwise; 12 s and 30 s for the choices);
+    ``duration_s`` sets the published settings' records instead (the study passes its own).
     """
     import time
 
@@ -60,7 +61,7 @@ def reproduce(
     published = published_case()
     duration = duration_s if duration_s is not None else 20.0 if quick else published.run.duration_s
     seed = published.run.seed
-    note(f"published settings: exact, and {len(PASSIVE + ACTIVE) + 1} sampled-loop runs of {duration:g} s")
+    note(f"published settings: exact, and 2 simulated runs of {duration:g} s (the MPC, the LQR's force record)")
     base = evidence(Choices(), duration, seed, executor)
     results = []
     for claim in CLAIMS:
@@ -68,7 +69,7 @@ def reproduce(
         v, d = verdict(claim, m["value"])
         results.append(ClaimResult(claim, m["value"], v, d, m.get("beside", {})))
     if sensitivity:
-        note("sensitivity: every open choice, exact where the loop is linear, sampled otherwise")
+        note("sensitivity: every open choice, exact where the loop is linear, simulated otherwise")
         _sensitivity([r for r in results if r.verdict != "reproduced"], quick, executor)
     force_claim = next(c for c in CLAIMS if c.measure == "force-rms")
     w, road = published.actuator.bandwidth_rad_s, published.roughness

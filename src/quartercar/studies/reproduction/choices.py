@@ -156,7 +156,7 @@ class Choices:
         return ", ".join(changed) or "the published settings"
 
 
-#: The open choices: axis -> (values, the Choices field, time domain needed, group)
+#: The open choices: axis -> (values, the Choices field, acts on the digital loop only, group)
 AXES: dict[str, tuple[tuple, str, bool, str]] = {
     "top mount": (("series", "dual-path"), "top_mount", False, "structure"),
     "strut damping c_sr, others fixed [N s/m]": (

@@ -27,7 +27,8 @@ class Claim:
 
     ``kind`` (its verdict rule): "signed" (a band change in %), "frequency" [Hz], "bound" (the model's value
     must be below ``published``), "range" (every value inside ``published = (low, high)``) or "qualitative".
-    ``source``: "analytic" or "time", the evidence the verdict rests on. ``measure``: a key of
+    ``source``: "continuous" or "sampled", the evidence the verdict rests on (the continuous loop, or the digital
+    loop that runs). ``measure``: a key of
     :data:`MEASURES`, with its ``options``; ``groups``: the choice groups (:data:`~.choices.AXES`) that can move it.
     """
 
@@ -68,25 +69,27 @@ def load_claims() -> tuple[str, dict, tuple[Claim, ...]]:
     for claim in claims:
         if claim.measure not in MEASURES:
             raise KeyError(f"claim '{claim.id}': no measure '{claim.measure}'")
+        if claim.source not in ("continuous", "sampled"):
+            raise KeyError(f"claim '{claim.id}': evidence must be 'continuous' or 'sampled', got '{claim.source}'")
         if claim.kind not in data["rules"]:
             raise KeyError(f"claim '{claim.id}': no rule '{claim.kind}'")
     return data["source"], data["rules"], claims
 
 
 # -- the measure functions ---------------------------------------------------------------------------------------
-def _dx(ev: Evidence, variant: str, indicator: str, timed: bool) -> float:
-    stats = ev.timed if timed else ev.analytic
+def _dx(ev: Evidence, variant: str, indicator: str, sampled: bool) -> float:
+    stats = ev.sampled if sampled else ev.continuous
     names = PASSIVE if variant.startswith("P") else ACTIVE
     c = compare_variants({n: stats[n].indicators() for n in names})
     return 100.0 * float(c.changes[c.variants.index(variant) - 1, c.indicators.index(indicator)])
 
 
-def _bode_peak(claim: Claim, ev: Evidence, timed: bool) -> dict:
+def _bode_peak(claim: Claim, ev: Evidence, sampled: bool) -> dict:
     mode = claim.options["mode"]
     return {"value": ev.peaks[claim.options["model"]][mode], "beside": {m: p[mode] for m, p in ev.peaks.items()}}
 
 
-def _modal_deviation(claim: Claim, ev: Evidence, timed: bool) -> dict:
+def _modal_deviation(claim: Claim, ev: Evidence, sampled: bool) -> dict:
     values = {
         f"{model} {label} {what}": 100.0
         * (d["deviation"] if what == "frequency" else d["damping_ratio_model"] / d["damping_ratio_reference"] - 1.0)
@@ -98,24 +101,24 @@ def _modal_deviation(claim: Claim, ev: Evidence, timed: bool) -> dict:
     return {"value": abs(values[worst]), "beside": values, "worst": worst}
 
 
-def _largest_change(claim: Claim, ev: Evidence, timed: bool) -> dict:
-    values = {f"dX {v} {ind}": _dx(ev, v, ind, timed) for v, ind in claim.options["pairs"]}
+def _largest_change(claim: Claim, ev: Evidence, sampled: bool) -> dict:
+    values = {f"dX {v} {ind}": _dx(ev, v, ind, sampled) for v, ind in claim.options["pairs"]}
     worst = max(values, key=lambda k: abs(values[k]))
     return {"value": abs(values[worst]), "beside": values, "worst": worst}
 
 
-def _band_change(claim: Claim, ev: Evidence, timed: bool) -> dict:
+def _band_change(claim: Claim, ev: Evidence, sampled: bool) -> dict:
     variant, indicator = claim.options["variant"], f"body_acc {claim.options['band']}"
-    other = _dx(ev, variant, indicator, not timed) if ev.timed else None
-    return {"value": _dx(ev, variant, indicator, timed), "beside": {"other method": other}}
+    other = _dx(ev, variant, indicator, not sampled) if ev.sampled else None
+    return {"value": _dx(ev, variant, indicator, sampled), "beside": {"other method": other}}
 
 
-def _stats(ev: Evidence, timed: bool) -> dict:
-    return ev.timed if timed else ev.analytic
+def _stats(ev: Evidence, sampled: bool) -> dict:
+    return ev.sampled if sampled else ev.continuous
 
 
-def _lag_effect(claim: Claim, ev: Evidence, timed: bool) -> dict:
-    stats = _stats(ev, timed)
+def _lag_effect(claim: Claim, ev: Evidence, sampled: bool) -> dict:
+    stats = _stats(ev, sampled)
     return {
         "value": {
             band: 100.0
@@ -125,23 +128,23 @@ def _lag_effect(claim: Claim, ev: Evidence, timed: bool) -> dict:
     }
 
 
-def _force_rms(claim: Claim, ev: Evidence, timed: bool) -> dict:
-    return {"value": {v: _stats(ev, timed)[v].force_rms for v in ACTIVE}}
+def _force_rms(claim: Claim, ev: Evidence, sampled: bool) -> dict:
+    return {"value": {v: _stats(ev, sampled)[v].force_rms for v in ACTIVE}}
 
 
-def _force_peak(claim: Claim, ev: Evidence, timed: bool) -> dict:
+def _force_peak(claim: Claim, ev: Evidence, sampled: bool) -> dict:
     return {"value": ev.force.get("peak", float("nan")), "beside": {"99.9th percentile": ev.force.get("p999")}}
 
 
-def _effort_order(claim: Claim, ev: Evidence, timed: bool) -> dict:
-    stats = _stats(ev, timed)
+def _effort_order(claim: Claim, ev: Evidence, sampled: bool) -> dict:
+    stats = _stats(ev, sampled)
     return {"value": {v: stats[v].extra.get("J_u", stats[v].force_rms ** 2) for v in ACTIVE}}
 
 
-def _mpc_against_lqr(claim: Claim, ev: Evidence, timed: bool) -> dict:
-    if "MPC" not in ev.timed:
+def _mpc_against_lqr(claim: Claim, ev: Evidence, sampled: bool) -> dict:
+    if "MPC" not in ev.sampled:
         return {"value": None}
-    lqr, mpc = ev.timed["A-HFM-RB-AD1"], ev.timed["MPC"]
+    lqr, mpc = ev.sampled["A-HFM-RB-AD1"], ev.sampled["MPC"]
     return {
         "value": {
             k: {
@@ -158,16 +161,16 @@ def _mpc_against_lqr(claim: Claim, ev: Evidence, timed: bool) -> dict:
     }
 
 
-def _rate_lines(claim: Claim, ev: Evidence, timed: bool) -> dict:
+def _rate_lines(claim: Claim, ev: Evidence, sampled: bool) -> dict:
     return {"value": ev.rate100 or None}
 
 
-def _actuator_bandwidth(claim: Claim, ev: Evidence, timed: bool) -> dict:
+def _actuator_bandwidth(claim: Claim, ev: Evidence, sampled: bool) -> dict:
     w = ev.choices.case("A-HFM-RB-AD1").actuator.bandwidth_rad_s
     return {"value": w / (2 * np.pi), "beside": {"time constant [ms]": 1e3 / w, "95 % settling [ms]": 3e3 / w}}
 
 
-#: measure name -> ``measure(claim, evidence, timed) -> {"value", "beside", ...}``
+#: measure name -> ``measure(claim, evidence, sampled) -> {"value", "beside", ...}``
 MEASURES = {
     "bode-peak": _bode_peak,
     "modal-deviation": _modal_deviation,
@@ -183,12 +186,12 @@ MEASURES = {
 }
 
 
-def measure(claim: Claim, ev: Evidence, timed: bool | None = None) -> dict:
-    """The model's value of ``claim`` from ``ev`` (``timed``: the sampled loop; default the claim's evidence)."""
-    timed = (claim.source == "time") if timed is None else timed
-    if timed and not ev.timed:
-        timed = False
-    return MEASURES[claim.measure](claim, ev, timed)
+def measure(claim: Claim, ev: Evidence, sampled: bool | None = None) -> dict:
+    """The model's value of ``claim`` from ``ev`` (``sampled``: the digital loop; default the claim's evidence)."""
+    sampled = (claim.source == "sampled") if sampled is None else sampled
+    if sampled and not ev.sampled:
+        sampled = False
+    return MEASURES[claim.measure](claim, ev, sampled)
 
 
 @functools.cache

@@ -1,5 +1,7 @@
-"""The evidence the claims are judged on: the exact continuous loop of every published variant, and their sampled
-loops (with the MPC and the 100 Hz control rate), for one set of :class:`~.choices.Choices`."""
+"""The evidence the claims are judged on, for one set of :class:`~.choices.Choices`: the exact continuous loop of
+every published variant, and their digital loops: exact (the lifted sampled-data loop, through the record the
+analysis takes) on the engine's white-velocity road, simulated on another road, with the simulated MPC and the
+force record of A-HFM-RB-AD1 (a peak is a property of a record)."""
 
 from __future__ import annotations
 
@@ -12,7 +14,10 @@ from ...case import Case
 from ...execution import map_cases
 from .choices import ACTIVE, PASSIVE, Choices
 
-__all__ = ["Evidence", "analytic_evidence", "evidence", "timed_evidence"]
+__all__ = ["Evidence", "RECORDS", "continuous_evidence", "evidence", "sampled_evidence"]
+
+#: Choices.analysis -> the record the digital loop's metrics come from: (rate [Hz], anti-alias) or the plant rate
+RECORDS = {"10 kHz": None, "1 kHz anti-aliased": (1000.0, True), "1 kHz sampled": (1000.0, False)}
 
 
 @dataclass
@@ -20,12 +25,12 @@ class Evidence:
     """What the claims are judged on, for one set of choices."""
 
     choices: Choices
-    analytic: dict  # variant -> BandStatistics (continuous loop, exact)
+    continuous: dict  # variant -> BandStatistics (continuous loop, exact)
     peaks: dict  # model -> {"body", "wheel", "ring"} Bode peak of body_acc / road velocity [Hz]
     modal_deviation: dict  # "hfm-rt" | "hfm-rb" -> the deviations of modal_deviation
-    timed: dict = field(default_factory=dict)  # variant (and "MPC") -> BandStatistics of the sampled loop
-    force: dict = field(default_factory=dict)  # "peak", "p999" [N] of A-HFM-RB-AD1, "seed"
-    rate100: dict = field(default_factory=dict)  # the 100 Hz run: largest peak, matched share above 100 Hz
+    sampled: dict = field(default_factory=dict)  # variant (and "MPC") -> BandStatistics of the digital loop
+    force: dict = field(default_factory=dict)  # "peak", "p999" [N] of A-HFM-RB-AD1's record, "seed"
+    rate100: dict = field(default_factory=dict)  # the 100 Hz loop: largest peak, matched share above 100 Hz
 
 
 def _bode_peaks(case: Case) -> dict:
@@ -39,41 +44,49 @@ def _bode_peaks(case: Case) -> dict:
     return out
 
 
-def analytic_evidence(choices: Choices) -> Evidence:
-    """The exact (continuous-loop) evidence of one set of choices: milliseconds."""
+def continuous_evidence(choices: Choices) -> Evidence:
+    """The exact continuous-loop evidence of one set of choices: milliseconds."""
     from ...analysis.modal import modal_deviation
 
     cases = {v: choices.case(v) for v in PASSIVE + ACTIVE}
-    analytic = {v: c.bands("continuous") for v, c in cases.items()}  # the claims of the continuous model
+    continuous = {v: c.bands("continuous") for v, c in cases.items()}  # the claims of the continuous model
     peaks = {c.model: _bode_peaks(c) for v, c in cases.items() if v in PASSIVE}
     modal = {v: cases[v].modal() for v in PASSIVE}
     deviation = {cases[v].model: modal_deviation(modal["P-LFM"], modal[v]) for v in ("P-HFM-RT", "P-HFM-RB")}
-    return Evidence(choices, analytic, peaks, deviation)
+    return Evidence(choices, continuous, peaks, deviation)
 
 
-def _timed_run(job: tuple) -> dict:
-    """One sampled-loop run (top level, picklable): statistics per analysis, and the force record's figures."""
+def _exact(choices: Choices, variant: str):
+    """The exact statistics of a variant's digital loop, through the record of ``choices.analysis``; ``J_u`` the
+    expectation of ``int u^2 dt`` over the published record after its transient."""
+    case = choices.case(variant)
+    record = RECORDS[choices.analysis]
+    loop = case.sampled().decimate(*record) if record else case.sampled()
+    stats = loop.statistics(settings={"method": f"sampled (exact), {choices.analysis}"})
+    stats.extra["J_u"] = stats.force_rms**2 * (case.run.duration_s - case.run.transient_s)
+    return stats
+
+
+def _simulated(job: tuple) -> dict:
+    """One simulated digital loop (top level, picklable): its statistics through the analysis record, and the force
+    record's figures."""
     choices, variant, duration_s, seed, controller = job
     run = choices.case(variant, duration_s, seed, controller).simulate()
-    out = {
-        "10 kHz": run.metrics(),
-        "1 kHz anti-aliased": run.decimate(1000, True).metrics(),
-        "1 kHz sampled": run.decimate(1000, False).metrics(),
-    }
+    record = RECORDS[choices.analysis]
+    statistics = (run.decimate(*record) if record else run).metrics()
     force = np.abs(run.steady("force"))
-    return {"statistics": out, "force_peak": float(force.max()), "force_p999": float(np.percentile(force, 99.9))}
+    return {"statistics": statistics, "force_peak": float(force.max()), "force_p999": float(np.percentile(force, 99.9))}
 
 
-def _rate100_run(job: tuple) -> dict:
-    """A-HFM-RB-AD1 at a 100 Hz control rate: the body-acceleration peaks above 20 Hz against the lines."""
-    from ...metrics.spectra import find_peaks, welch_psd
-    from ..control_rate import match_peaks, predicted_lines
+def _rate100(choices: Choices) -> dict:
+    """A-HFM-RB-AD1 at a 100 Hz control rate: the peaks of its exact body-acceleration PSD above 20 Hz (0.25 Hz
+    grid) against the predicted lines. The exact PSD has no estimation scatter: a maximum 3 dB above its
+    surroundings is a resonance (the ring's stands 5.9 dB above the valley toward the wheel-hop slope)."""
+    from ...metrics.spectra import find_peaks
+    from ..control_rate import exact_spectrum, match_peaks, predicted_lines
 
-    choices, duration_s, seed = job
-    case = dataclasses.replace(choices, control_rate_hz=100.0).case("A-HFM-RB-AD1", duration_s, seed)
-    run = case.simulate()
-    spectrum = welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz, 1.0)
-    peaks = find_peaks(spectrum, "body_acc", f_min=20.0, f_max=500.0)
+    case = dataclasses.replace(choices, control_rate_hz=100.0).case("A-HFM-RB-AD1")
+    peaks = find_peaks(exact_spectrum(case, 500.0, 0.25), "body_acc", f_min=20.0, f_max=500.0, prominence_db=3.0)
     modes = {m.label: m.damped_frequency_hz for m in Case("hfm-rb", case.parameters).modal().modes}
     matches = match_peaks(peaks, predicted_lines(100.0, modes), tolerance_hz=2.0)
     largest = max(peaks, key=lambda p: p["psd"]) if peaks else None
@@ -91,24 +104,29 @@ def evidence(
     duration_s: float = 100.0,
     seed: int = 1,
     executor=None,
-    time_domain: bool = True,
+    digital: bool = True,
     mpc: bool = True,
     rate100: bool = True,
 ) -> Evidence:
-    """The full evidence: exact, and the sampled loop of every variant (and the MPC, and the 100 Hz run)."""
-    ev = analytic_evidence(choices)
-    if not time_domain:
+    """The full evidence: the continuous loops, and (``digital``) the digital loop of every variant, exact on the
+    white-velocity road (simulated on another), with the simulated force record of A-HFM-RB-AD1, the simulated
+    MPC (``mpc``) and the exact 100 Hz loop (``rate100``). Simulations last ``duration_s`` with ``seed``."""
+    ev = continuous_evidence(choices)
+    if not digital:
         return ev
-    jobs = [(choices, v, duration_s, seed, "") for v in PASSIVE + ACTIVE]
+    exact = choices.road_method == "white-velocity"  # the road the exact analysis lifts
+    if exact:
+        ev.sampled = {v: _exact(choices, v) for v in PASSIVE + ACTIVE}
+    jobs = [(choices, v, duration_s, seed, "") for v in (("A-HFM-RB-AD1",) if exact else PASSIVE + ACTIVE)]
     if mpc:
         jobs.append((choices, "A-HFM-RB-AD1", duration_s, seed, "mpc"))
-    runs = map_cases(_timed_run, jobs, executor)
-    for (_, variant, _, _, controller), run in zip(jobs, runs):
-        ev.timed["MPC" if controller else variant] = run["statistics"][choices.analysis]
+    for (_, variant, _, _, controller), run in zip(jobs, map_cases(_simulated, jobs, executor)):
+        if controller or not exact:
+            ev.sampled["MPC" if controller else variant] = run["statistics"]
         if variant == "A-HFM-RB-AD1" and not controller:
             ev.force = {"peak": run["force_peak"], "p999": run["force_p999"], "seed": seed, "duration_s": duration_s}
     if rate100:
-        ev.rate100 = _rate100_run((choices, min(duration_s, 60.0), seed))
+        ev.rate100 = _rate100(choices)
     return ev
 
 
@@ -122,7 +140,7 @@ def _or_error(function, *args):
         return f"not evaluated: {exc}"
 
 
-def timed_evidence(job: tuple):
-    """The sampled-loop evidence of one choice (top level, picklable); short records."""
+def sampled_evidence(job: tuple):
+    """The digital-loop evidence of one choice (top level, picklable); short simulated records."""
     choices, duration = job
     return _or_error(evidence, choices, duration, 1, None, True, False, False)

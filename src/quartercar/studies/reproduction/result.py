@@ -34,7 +34,7 @@ class ClaimResult:
             "verdict": self.verdict,
             "explanation": c.explanation,
             "closest": self.closest,
-            "source": "exact analytic" if c.source == "analytic" else "sampled loop",
+            "source": "continuous loop (exact)" if c.source == "continuous" else "digital loop",
             "value": self.value,
             "beside": self.beside,
             "sensitivity": {
@@ -80,7 +80,7 @@ def force_road(ev: Evidence, claim: Claim) -> dict:
     ``n_min v``, so speed and roughness are confounded only approximately (the speed axis shows it).
     """
     low, high = claim.published
-    forces = {v: ev.analytic[v].force_rms for v in ACTIVE}
+    forces = {v: ev.continuous[v].force_rms for v in ACTIVE}
     lo = max((low / f) ** 2 for f in forces.values())
     hi = min((high / f) ** 2 for f in forces.values())
     road = ev.choices.case("A-LFM").roughness

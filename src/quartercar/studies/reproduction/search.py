@@ -9,7 +9,7 @@ import numpy as np
 from ...execution import map_cases
 from .choices import AXES, Choices
 from .claims import measure
-from .evidence import _or_error, analytic_evidence, timed_evidence
+from .evidence import _or_error, continuous_evidence, sampled_evidence
 from .result import ClaimResult
 from .verdict import scalar, shown, verdict
 
@@ -17,43 +17,44 @@ __all__ = ["sensitivity"]
 
 
 def sensitivity(open_claims: list, quick: bool, executor) -> None:
-    """Each claim not reproduced against every open choice of its groups, one at a time (exact where the loop is
-    linear, the sampled loop on short records otherwise), and the nearest combination of the exact ones."""
+    """Each claim not reproduced against every open choice of its groups, one at a time (the continuous loop, or
+    the digital loop where the choice acts only there: exact, simulated on short records where the road is not the
+    one the exact analysis lifts), and the nearest combination of the continuous-loop choices."""
     if not open_claims:
         return
     duration = 12.0 if quick else 30.0
-    exact: dict = {}
-    timed: dict = {}
-    for axis, (values, name, needs_time, _) in AXES.items():
+    continuous: dict = {}
+    digital: dict = {}
+    for axis, (values, name, on_loop, _) in AXES.items():
         for value in values:
             choices = dataclasses.replace(Choices(), **{name: value})
-            if not needs_time:
-                exact[(axis, value)] = _or_error(analytic_evidence, choices)
+            if not on_loop:
+                continuous[(axis, value)] = _or_error(continuous_evidence, choices)
     groups = {g for r in open_claims for g in r.claim.groups}
-    time_jobs = [
+    digital_jobs = [
         (axis, value)
-        for axis, (values, _, needs_time, group) in AXES.items()
-        if needs_time and group in groups
+        for axis, (values, _, on_loop, group) in AXES.items()
+        if on_loop and group in groups
         for value in values
     ]
-    if time_jobs:
+    if digital_jobs:
         evs = map_cases(
-            timed_evidence,
-            [(dataclasses.replace(Choices(), **{AXES[a][1]: v}), duration) for a, v in time_jobs],
+            sampled_evidence,
+            [(dataclasses.replace(Choices(), **{AXES[a][1]: v}), duration) for a, v in digital_jobs],
             executor,
         )
-        timed = dict(zip(time_jobs, evs))
+        digital = dict(zip(digital_jobs, evs))
     for r in open_claims:
-        for axis, (values, _, needs_time, group) in AXES.items():
+        for axis, (values, _, on_loop, group) in AXES.items():
             if group not in r.claim.groups:
                 continue
             rows: list[tuple] = []
             for value in values:
-                ev = timed[(axis, value)] if needs_time else exact[(axis, value)]
+                ev = digital[(axis, value)] if on_loop else continuous[(axis, value)]
                 if isinstance(ev, str):  # e.g. the loop is unstable with this choice
                     rows.append((value, ev, "not evaluated", float("inf")))
                     continue
-                m = measure(r.claim, ev, timed=needs_time)["value"]
+                m = measure(r.claim, ev, sampled=on_loop)["value"]
                 vd, dist = verdict(r.claim, m)
                 rows.append(
                     (value, scalar(r.claim, m) if scalar(r.claim, m) is not None else shown(r.claim, m), vd, dist)
@@ -83,10 +84,10 @@ def _combined(r: ClaimResult, best: list) -> dict:
         trial = dataclasses.replace(current, **{name: value})
         if trial.strut_damping is not None and trial.strut_damping_identity is not None:
             continue  # two readings of the same damper
-        ev = _or_error(analytic_evidence, trial)
+        ev = _or_error(continuous_evidence, trial)
         if isinstance(ev, str):
             continue
-        m = measure(r.claim, ev, timed=False)["value"]
+        m = measure(r.claim, ev, sampled=False)["value"]
         vd, dist = verdict(r.claim, m)
         if dist < distance:
             current, distance, shown_value = trial, dist, shown(r.claim, m)
@@ -95,6 +96,8 @@ def _combined(r: ClaimResult, best: list) -> dict:
     return {
         "combination": current.describe(),
         "combination_model": shown_value,
-        "combination_verdict": verdict(r.claim, measure(r.claim, analytic_evidence(current), timed=False)["value"])[0],
+        "combination_verdict": verdict(r.claim, measure(r.claim, continuous_evidence(current), sampled=False)["value"])[
+            0
+        ],
         "combination_distance": distance,
     }
