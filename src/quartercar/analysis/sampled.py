@@ -126,7 +126,7 @@ class SampledLoop:
 
     @property
     def _scale(self) -> float:
-        """From ``|g|^2`` to the one-sided PSD per Hz: ``2 p^2 h / N`` (``N / p`` kept steps per period, ``p h`` apart)."""
+        """From ``|g|^2`` to the one-sided PSD per Hz: ``2 p^2 h / N`` (``N / p`` kept steps, ``p h`` apart)."""
         return 2.0 * self._spacing**2 * self.step_s / self.steps
 
     def decimate(self, rate_hz: float, anti_alias: bool = True) -> SampledLoop:
