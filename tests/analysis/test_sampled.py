@@ -41,6 +41,26 @@ def test_the_psd_integrates_to_the_periodic_lyapunov_variance(name):
     np.testing.assert_allclose(integral, variance, rtol=1e-8)
 
 
+@pytest.mark.parametrize("name", list(_identity_cases()) + ["lqr at 49.75 Hz", "lqg with accelerometers"])
+def test_the_plant_rate_form_equals_the_lifted_form(name):
+    """Two evaluations of the same spectra: the plant-rate transfers with the held command (cost independent of N,
+    what psd uses) and the lifted responses H(e^{jNw})^H v (cost proportional to N), auto- and cross-spectra, from
+    0 to the plant's Nyquist frequency, agree to 1e-7 relative (measured: 3e-8 at most), or 1e-12 of the spectrum's
+    peak in the notches at k f_c where the hold's zeros take the PSD 15 decades down (both forms round there)."""
+    extra = {
+        "lqr at 49.75 Hz": Case("hfm-rb", controller=LqrSpec(), actuator=AD1, loop=LoopSettings(10_000 / 201)),
+        "lqg with accelerometers": Case("hfm-rb", controller=LqgSpec(sensors=("body_acc", "wheel_acc")), actuator=AD1),
+    }
+    loop = {**_identity_cases(), **extra}[name].sampled()
+    f = np.linspace(0.01, 0.5 / loop.step_s - 0.01, 5001)
+    names = ["body_acc", "tire_load", "wheel_acc"]
+    plant_rate = (*loop.psd(names, f), *loop.cross_psd("wheel_acc", "body_acc", f))
+    loop.held = None  # what psd falls back to (a decimated record)
+    lifted = (*loop.psd(names, f), *loop.cross_psd("wheel_acc", "body_acc", f))
+    for ours, theirs in zip(plant_rate, lifted):
+        np.testing.assert_allclose(ours, theirs, rtol=1e-7, atol=1e-12 * np.abs(theirs).max())
+
+
 class BodyDamper:
     """A user's linear digital law: u_k = -c y_k, y a first-order low-pass of the sampled body velocity (state)."""
 

@@ -27,7 +27,7 @@ ISO 2631-1 filter appended; the RMS force the variance of the ``force`` output.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,6 +36,7 @@ import scipy.linalg
 from ..errors import InputError
 from ..metrics.bands import BAND_INDICATORS, BANDS, BandStatistics
 from ..model.statespace import Model
+from .held import HeldPlant
 from .integrate import integrate
 
 __all__ = ["SampledLoop", "sampled_loop", "with_wk_output", "COHERENCE_BANDS"]
@@ -102,6 +103,8 @@ class SampledLoop:
     steps: int
     step_s: float
     state_names: tuple[str, ...]
+    held: HeldPlant | None = None
+    command: tuple[np.ndarray, np.ndarray] | None = None  # (U_S, U_W): c_k = U_S S_k + U_W W_k
 
     def __post_init__(self) -> None:
         # The lifted state mixes metres, newtons and filter states: balance it (a diagonal similarity, which leaves
@@ -111,8 +114,12 @@ class SampledLoop:
         self.A = self.A * scale[None, :] / scale[:, None]
         self.B = self.B / scale[:, None]
         self.C = {name: rows * scale[None, :] for name, rows in self.C.items()}
+        self._scaling = scale
+        if self.command is not None:
+            self.command = (self.command[0] * scale, self.command[1])
         self._check_stable()
-        self._schur: tuple | None = None
+        self._solver: tuple | None = None
+        self._inverse: np.ndarray | None = None
         self._covariance: np.ndarray | None = None
         # the analysed record (decimate): every q-th plant step; the kept steps of a period are `spacing` apart, and
         # a record slower than the control rate keeps one period in `folds` (its spectrum folds that many images)
@@ -219,21 +226,34 @@ class SampledLoop:
             np.cumprod(np.broadcast_to(step[:, None], (omega.size, self.steps - 1)), axis=1, out=u[:, 1:])
         return u, zbar
 
+    def _resolvent(self) -> tuple:
+        """How ``(conj(z) I - A')^-1`` is applied: ``("modal", lambda, W^-T, W' B)`` with the eigenvectors ``W`` of
+        ``A'`` when they are well conditioned (one division per mode and frequency), else ``("schur", T, conj(Z),
+        Z' B)`` with ``A' = Z T Z^H`` (a back-substitution: exact for any ``A``, ``n`` times slower)."""
+        if self._solver is None:
+            values, W = np.linalg.eig(self.A.T)
+            if np.linalg.cond(W) < 1e6:
+                self._solver = ("modal", values, np.linalg.inv(W).T, W.T @ self.B)
+            else:
+                T, Z = scipy.linalg.schur(self.A.T, output="complex")
+                self._solver = ("schur", T, np.conj(Z), Z.T @ self.B)
+        return self._solver
+
     def _responses(self, names: Sequence[str], u: np.ndarray, zbar: np.ndarray) -> np.ndarray:
         """``g = H(e^{jN w})^H u`` of the outputs, ``(K, F, N + n_m)`` (its squared norm is the PSD over
-        :attr:`_scale`): one back-substitution through the Schur form for all of them."""
-        if self._schur is None:
-            T, Z = scipy.linalg.schur(self.A.T, output="complex")  # A' = Z T Z^H
-            self._schur = (T, Z, Z.T @ self.B)
-        T, Z, ZB = self._schur
-        N, n = self.steps, T.shape[0]
-        rows = np.stack([self.C[name] for name in names], axis=1) @ np.conj(Z)  # (N, K, n)
-        b = np.tensordot(u, rows, axes=(1, 0))  # (F, K, n): Z^H C' u
-        x = np.empty_like(b)
-        pivots = (zbar[:, None] - np.diag(T)[None, :])[:, None, :]  # (F, 1, n)
-        for i in range(n - 1, -1, -1):  # (conj(z) I - T) x = b, T upper triangular
-            x[:, :, i] = (b[:, :, i] + x[:, :, i + 1 :] @ T[i, i + 1 :]) / pivots[:, :, i]
-        g = np.moveaxis(x @ ZB, 1, 0)  # (K, F, N + n_m)
+        :attr:`_scale`), for all of them at once."""
+        kind, T, left, right = self._resolvent()
+        N = self.steps
+        rows = np.stack([self.C[name] for name in names], axis=1) @ left  # (N, K, n)
+        b = np.tensordot(u, rows, axes=(1, 0))  # (F, K, n): the right-hand side C' u in the modal or Schur basis
+        if kind == "modal":
+            x = b / (zbar[:, None, None] - T[None, None, :])
+        else:
+            x = np.empty_like(b)
+            pivots = (zbar[:, None] - np.diag(T)[None, :])[:, None, :]  # (F, 1, n)
+            for i in range(T.shape[0] - 1, -1, -1):  # (conj(z) I - T) x = b, T upper triangular
+                x[:, :, i] = (b[:, :, i] + x[:, :, i + 1 :] @ T[i, i + 1 :]) / pivots[:, :, i]
+        g = np.moveaxis(x @ right, 1, 0)  # (K, F, N + n_m)
         for k, name in enumerate(names):
             if self._taps is None:  # u_i = e^{j w i}: sum_{d <= m} e^{j w d} t_d, a running sum
                 partial = np.cumsum(u * self.road[name][None, :], axis=1)
@@ -242,6 +262,49 @@ class SampledLoop:
             else:
                 g[k] += u @ self._direct(name)
         return g
+
+    def _command_spectra(self, omega: np.ndarray, road: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(S_c, sigma)`` of the lifted command at ``omega`` (:mod:`.held`): with ``q = U_S (z I - A)^-1``
+        (``z = e^{jNw}``, through the modal or the Schur form), ``T_c = q B + U_W``, ``S_c = |T_c|^2`` by its Gram
+        terms and ``sigma = q (B_road v)`` from the plant-rate geometric sum ``road``."""
+        kind, T, left, _ = self._resolvent()
+        u_s, u_w = self.command  # type: ignore[misc]
+        z = np.exp(1j * self.steps * omega)
+        if kind == "modal":  # A' = W diag(lambda) W^-1, left = W^-T: A = left diag(lambda) left^-1
+            if self._inverse is None:
+                self._inverse = np.linalg.inv(left)
+            q = ((u_s @ left)[None, :] / (z[:, None] - T[None, :])) @ self._inverse
+        else:  # A' = Z T Z^H, left = conj(Z): q' = Z (z I - T)^-1 Z^H U_S'
+            b = np.broadcast_to(u_s @ left, (z.size, T.shape[0]))
+            x = np.empty(b.shape, dtype=complex)
+            for i in range(T.shape[0] - 1, -1, -1):
+                x[:, i] = (b[:, i] + x[:, i + 1 :] @ T[i, i + 1 :]) / (z - T[i, i])
+            q = x @ np.conj(left).T
+        gram, cross = self.B @ self.B.T, self.B @ u_w
+        s_c = np.sum((q @ gram) * np.conj(q), axis=1).real + 2 * (q @ cross).real + float(u_w @ u_w)
+        n_x = road.shape[1]  # B_road v lives on the plant's (balanced) states
+        return s_c, np.einsum("fi,fi->f", q[:, :n_x], road / self._scaling[None, :n_x])
+
+    def _held_spectra(self, names: Sequence[str], frequency_hz) -> Callable | None:
+        """``pair(i, j) = N sum_l a_l^(i) conj(a_l^(j))`` of the outputs ``names`` from the plant-rate transfers
+        (:mod:`.held`), ``(F,)`` each; None when only the lifted responses can do it (a decimated record, an
+        ill-conditioned lifted loop)."""
+        if self._taps is not None or self._folds != 1 or self.held is None or self.command is None:
+            return None
+        omega = 2 * math.pi * np.asarray(frequency_hz, dtype=float) * self.step_s
+        e, p, road = self.held.transfers(names, omega)
+        s_c, sigma = self._command_spectra(omega, road)
+        N = self.steps
+
+        def pair(i: int, j: int) -> np.ndarray:
+            return (
+                N * e[i] * np.conj(e[j])
+                + e[i] * np.conj(p[j] * sigma)
+                + p[i] * sigma * np.conj(e[j])
+                + p[i] * np.conj(p[j]) * s_c
+            )
+
+        return pair
 
     def _folded(self, names: Sequence[str], frequency_hz) -> list[np.ndarray]:
         """The responses at ``f + l R`` for the record's ``folds`` images (``R`` its rate; one image but for a
@@ -252,6 +315,9 @@ class SampledLoop:
 
     def psd(self, names: Sequence[str], frequency_hz) -> np.ndarray:
         """One-sided time-averaged PSDs of the outputs ``names`` at ``frequency_hz`` [unit^2/Hz], ``(K, F)``."""
+        held = self._held_spectra(names, frequency_hz)
+        if held is not None:
+            return self._scale * np.array([held(k, k).real for k in range(len(names))])
         return self._scale * sum(
             np.einsum("kfw,kfw->kf", g.real, g.real) + np.einsum("kfw,kfw->kf", g.imag, g.imag)
             for g in self._folded(names, frequency_hz)
@@ -259,6 +325,9 @@ class SampledLoop:
 
     def cross_psd(self, a: str, b: str, frequency_hz) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(G_aa, G_bb, G_ab)``: the one-sided auto- and cross-spectra of two outputs [unit^2/Hz]."""
+        held = self._held_spectra([a, b], frequency_hz)
+        if held is not None:
+            return self._scale * held(0, 0).real, self._scale * held(1, 1).real, self._scale * held(1, 0)
         folds = self._folded([a, b], frequency_hz)
         return (
             self._scale * sum(np.sum(np.abs(ga) ** 2, axis=1) for ga, _ in folds),
@@ -392,11 +461,11 @@ def sampled_loop(plant: Model, law, loop, roughness, outputs: Sequence[str]) -> 
         G_u = np.concatenate([g_u, [0.0]])
         G_e = np.concatenate([g_w * d_r, [s]])
         C_x, D_e_scale = np.column_stack([plant.C, plant.D_w * c_r]), d_r
-    powers = [np.eye(n_x)]
-    for _ in range(N):
-        powers.append(powers[-1] @ Phi)
-    P_u = np.array([p @ G_u for p in powers[:N]])  # P_u[m] = Phi^m Gamma_u
-    P_e = np.array([p @ G_e for p in powers[:N]])
+    powers = np.empty((N + 1, n_x, n_x))
+    powers[0] = np.eye(n_x)
+    for m in range(N):
+        np.matmul(powers[m], Phi, out=powers[m + 1])
+    P_u, P_e = powers[:N] @ G_u, powers[:N] @ G_e  # P_u[m] = Phi^m Gamma_u
     # the controller: measurements on the plant's states (not the road filter's or W_k's)
     M_x = np.zeros((law.measured_states.shape[0], n_x))
     M_x[:, :n] = law.on(plant.state_names)
@@ -433,17 +502,19 @@ def sampled_loop(plant: Model, law, loop, roughness, outputs: Sequence[str]) -> 
         + tuple(f"controller_{i}" for i in range(n_c))
         + tuple(f"command_{j}_periods_ago" for j in range(1, q + 2))
     )
-    C, road_maps, noise_maps = {}, {}, {}
+    C, road_maps, noise_maps, held = {}, {}, {}, {}
     i = np.arange(N)
     for name in outputs:
         k = plant.output_names.index(name)
         c, d_u = C_x[k], plant.D_u[k]
         d_e = plant.D_w[k] * D_e_scale
+        held[name] = (c, d_u, d_e)
         cp = np.concatenate([[0.0], np.cumsum(P_u @ c)])  # cp[m] = sum_{j<m} c Phi^j Gamma_u
         on_old = cp[i] - cp[i - np.minimum(i, r)] + np.where(i < r, d_u, 0.0)
         on_new = cp[np.maximum(i - r, 0)] + np.where(i >= r, d_u, 0.0)
-        rows = np.array([c @ p for p in powers[:N]]) @ np.eye(n_x, n_s)
+        rows = (c @ powers[:N]) @ np.eye(n_x, n_s)  # c Phi^i
         C[name] = rows + np.outer(on_old, old_S) + np.outer(on_new, new_S)
         road_maps[name] = np.concatenate([[d_e], (P_e @ c)[: N - 1]])
         noise_maps[name] = np.outer(on_new, new_W[N:]) + np.outer(on_old, old_W[N:])
-    return SampledLoop(A, B, C, road_maps, noise_maps, N, h, names)
+    plant_rate = HeldPlant(Phi, powers[N], G_u, G_e, held, N, q * N + r)
+    return SampledLoop(A, B, C, road_maps, noise_maps, N, h, names, plant_rate, (U_S, U_W))

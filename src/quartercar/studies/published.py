@@ -179,8 +179,9 @@ def run_published_study(
     if control_rate is not None:
         from .control_rate import run_control_rate_study
 
-        runs = len(control_rate.rates_hz) * len(control_rate.delays) * len(control_rate.actuators)
-        note(f"control-rate study: {runs} runs of {control_rate.duration_s:g} s")
+        rates = control_rate.rate_list()
+        loops = len(rates) * len(control_rate.delays) * len(control_rate.actuators)
+        note(f"control-rate study: {loops} exact sampled loops ({min(rates):g} to {max(rates):g} Hz)")
         result.control_rate = run_control_rate_study(p, control_rate, executor, progress)
     result.runtime_s = time.perf_counter() - start
     import osqp
