@@ -370,8 +370,9 @@ COMMANDS: dict[str, tuple] = {
         _pareto_flags,
         "the full-band front: 0-20 Hz comfort against 50-500 Hz vibration as a band weight grows",
         "Design LQR (full state) and LQG (production sensors) with the unified objective plus rho_hf times the "
-        "50-500 Hz body acceleration, simulate each on the same road, and write the front (report.html, "
-        "pareto.json, pareto.csv, figure).",
+        "50-500 Hz body acceleration, evaluate each exactly on the digital loop that runs (the sampled-data "
+        "analysis; --duration and --seed only for a nonlinear loop, which is simulated), and write the front "
+        "(report.html, pareto.json, pareto.csv, figure).",
     ),
     "semiactive-study": (
         _semiactive_study_flags,

@@ -188,6 +188,28 @@ def test_the_exact_decimated_records_are_what_a_simulations_decimation_gives():
         loop.decimate(400.0)
 
 
+def test_the_exact_objective_is_what_a_long_simulation_averages():
+    """The unified objective of the discrete LQR with the actuator state (the LQG's control law) on the loop that
+    runs: exact against the time average of the weighted squares of a 400 s simulation, within 3 standard errors
+    (the spread of 16 blocks' averages over 4) and 3 %. The full-state law beats the LQG built on it, which beats
+    the emulated continuous LQR (what docs/model.md tabulates)."""
+    from quartercar.specs.controllers import DEFAULT_WEIGHTS
+
+    weights = DEFAULT_WEIGHTS.output_weights()
+    case = Case("hfm-rb", controller=LqrSpec(design="discrete", include_actuator=True), actuator=AD1)
+    exact = case.sampled(outputs=list(weights)).objective()
+    run = case.replace(run=RunSpec(400.0, 5.0, 11, outputs=tuple(weights))).simulate()
+    squares = sum(w * run.steady(name) ** 2 for name, w in weights.items())
+    blocks = np.array([b.mean() for b in np.array_split(squares, 16)])
+    assert abs(squares.mean() - exact) <= 3 * np.std(blocks, ddof=1) / 4
+    assert squares.mean() == pytest.approx(exact, rel=0.03)
+    lqg = Case("hfm-rb", controller=LqgSpec(), actuator=AD1).sampled(outputs=list(weights)).objective()
+    emulated = Case("hfm-rb", controller=LqrSpec(), actuator=AD1).sampled(outputs=list(weights)).objective()
+    assert exact < lqg < emulated
+    with pytest.raises(InputError, match=r"lifted without \['tire_defl', 'body_vel', 'hub_vel'\]: case.sampled"):
+        Case("hfm-rb", controller=LqrSpec(), actuator=AD1).sampled().objective()
+
+
 def test_as_the_control_rate_rises_the_digital_loop_approaches_the_continuous_one():
     """Without delay the held commands' steps shrink with the period: the gap to the continuous counterpart falls
     as the period, O(T): 10.6 % in 50-500 Hz at 1 kHz, 1.1 % at the plant rate (docs/model.md tabulates it)."""

@@ -120,3 +120,26 @@ def test_sampled_cost_closed_form():
     assert phi[0, 0] == pytest.approx(np.exp(a * T))
     assert gamma[0, 0] == pytest.approx(b * (np.exp(a * T) - 1) / a)
     assert q_d[0, 0] == pytest.approx(q * (np.exp(2 * a * T) - 1) / (2 * a), rel=1e-12)
+
+
+@pytest.mark.parametrize("a", [-2.0, -3e3, -8e6])
+def test_sampled_cost_of_a_stiff_mode_stays_exact(a):
+    """The same closed form for a mode that decays in a tiny fraction of the period (a light top mount:
+    |a| T = 8 000): Van Loan's block exponential would hold e^{8000}; the halved period and the doubling keep
+    the cost exact to 1e-12, and the process noise likewise."""
+    from quartercar.control.lqg import _process_noise
+    from quartercar.control.lqr import discretize_cost, van_loan_halvings
+
+    b, q, T = 1.0, 3.0, 1e-3
+    A = np.array([[a]])
+    phi, gamma, q_d, r_d, n_d = discretize_cost(
+        A, np.array([[b]]), np.array([[q]]), np.zeros((1, 1)), np.zeros((1, 1)), T
+    )
+    assert q_d[0, 0] == pytest.approx(q * np.expm1(2 * a * T) / (2 * a), rel=1e-12)
+    assert gamma[0, 0] == pytest.approx(b * np.expm1(a * T) / a, rel=1e-12)
+    assert r_d[0, 0] == pytest.approx(
+        q * (b / a) ** 2 * (T - 2 * np.expm1(a * T) / a + np.expm1(2 * a * T) / (2 * a)), rel=1e-9
+    )
+    w = _process_noise(A, np.array([b]), T, 2.0 * q)  # intensity q: int_0^T e^{2 a s} q b^2 ds
+    assert w[0, 0] == pytest.approx(q * b * b * np.expm1(2 * a * T) / (2 * a), rel=1e-12)
+    assert (van_loan_halvings(A, T) > 0) == (abs(a) * T > 4)

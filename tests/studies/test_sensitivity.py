@@ -9,7 +9,7 @@ from quartercar import Case, InputError
 from quartercar.analysis import total_variance
 from quartercar.model.network import ROAD, Network, Node, kelvin_voigt
 from quartercar.model.statespace import LinearSystem
-from quartercar.specs.controllers import LqrSpec
+from quartercar.specs import ActuatorSpec, LqgSpec, LqrSpec, MpcSpec
 from quartercar.studies.sensitivity import (
     elasticity,
     load_distributions,
@@ -119,14 +119,7 @@ def test_sobol_on_the_model_first_order_indices_sum_to_at_most_one():
         (lambda: sobol_sensitivity(Case("lfm"), ["sprung_mass"], spread=1.0, samples=8), "between 0 and 100"),
         (lambda: sobol_sensitivity(Case("lfm"), ["sprung_mass"], samples=100), "power of two"),
         (lambda: sobol_sensitivity(Case("lfm"), ["tire_damping"], samples=8), "is 0 in 'c-class'"),
-        (
-            lambda: local_sensitivity(
-                Case("lfm", controller=LqrSpec().replace(kind="lqr")).replace(
-                    controller=__import__("quartercar.specs", fromlist=["MpcSpec"]).MpcSpec()
-                )
-            ),
-            "no analytic form",
-        ),
+        (lambda: local_sensitivity(Case("lfm", controller=MpcSpec())), "no exact statistics.*--time-domain"),
     ],
 )
 def test_bad_input_is_a_clean_error(call, message):
@@ -189,8 +182,25 @@ def test_the_sampled_loop_sensitivity_uses_common_random_numbers_and_resumes(tmp
     exact = local_sensitivity(Case("hfm-rb"), ["hub_mass"]).values["body_acc 50-500"]["hub_mass"]
     timed = first.values["body_acc 50-500"]["hub_mass"]
     assert np.sign(timed) == np.sign(exact) and abs(timed - exact) < 0.3
-    with pytest.raises(InputError, match="Sobol needs an LTI case"):
+    with pytest.raises(InputError, match="Sobol needs exact statistics"):
         run_sensitivity(case, "sobol", runs=tmp_path / "r1")
+
+
+def test_a_digital_lqg_has_exact_local_and_sobol_sensitivities():
+    """The LQG is linear but no continuous state feedback: its sensitivities come from the exact sampled loop
+    (no simulation). Its elasticity equals a central difference of Case.bands done here, and a Sobol study runs;
+    a light top mount (a stiff mode, |lambda| T in the thousands) is designed without overflow."""
+    case = Case("hfm-rb", controller=LqgSpec(), actuator=ActuatorSpec("first-order"))
+    result = local_sensitivity(case, ["hub_mass", "top_mount_mass"])
+    assert result.settings["statistics"] == "exact, the sampled-data loop as it runs"
+    m = case.parameters.hub_mass
+    up, down = (case.replace(parameters=case.parameters.replace(hub_mass=m * (1 + s))) for s in (1e-3, -1e-3))
+    value = lambda c: c.bands().value("50-500", "body_acc")  # noqa: E731
+    central = (np.log(value(up)) - np.log(value(down))) / (np.log(1 + 1e-3) - np.log(1 - 1e-3))
+    assert result.values["body_acc 50-500"]["hub_mass"] == pytest.approx(central, rel=1e-4)
+    assert np.isfinite(result.values["body_acc 50-500"]["top_mount_mass"])
+    sobol = sobol_sensitivity(case, ["hub_mass", "sprung_mass"], samples=8, second_order=False)
+    assert np.all(np.isfinite(sobol.values["body_acc 50-500"]["hub_mass"]))
 
 
 def test_the_values_a_user_knows_vary_on_hfm_rb_with_their_parts():

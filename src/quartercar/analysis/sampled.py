@@ -208,6 +208,19 @@ class SampledLoop:
         C, D, P = self.C[name][kept], self._direct(name)[kept], self._covariance
         return float((np.einsum("ij,jk,ik->", C, P, C) + np.sum(D * D)) / C.shape[0])
 
+    def objective(self, weights=None) -> float:
+        """The unified objective on the loop that runs: the time-averaged ``body_acc^2 + rho_1 susp_defl^2 + rho_2
+        tire_defl^2 + rho_3 body_vel^2 + rho_4 hub_vel^2`` [(m/s^2)^2] (``weights`` an
+        :class:`~quartercar.specs.controllers.LqrWeights`, default ``(40, 100, 40, 16)``; the loop must have those
+        outputs: ``case.sampled(outputs=[...])``). Exact: the lifted Lyapunov variances."""
+        from ..specs.controllers import DEFAULT_WEIGHTS
+
+        terms = (weights or DEFAULT_WEIGHTS).output_weights()
+        missing = [name for name in terms if name not in self.C]
+        if missing:
+            raise InputError(f"the sampled loop was lifted without {missing}: case.sampled(outputs={missing})")
+        return sum(w * self.variance(name) for name, w in terms.items())
+
     # -- spectra --------------------------------------------------------------------------------------------------
     def _phases(self, frequency_hz) -> tuple[np.ndarray, np.ndarray]:
         """``(u, conj(z))`` at the frequencies: the weights ``u`` ``(F, N)`` of the period's ``N`` steps in the

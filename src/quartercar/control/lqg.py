@@ -28,6 +28,7 @@ import scipy.linalg
 from ..errors import InputError, check_finite_number, unknown_name_error
 from ..model.statespace import Model
 from ..specs.controllers import HF_BAND_HZ, SENSORS
+from .lqr import van_loan_halvings
 from .sensors import DEFAULT_NOISE_RMS, measured_rows, sensor_rows, with_anti_alias_filters
 
 __all__ = [
@@ -52,15 +53,21 @@ def road_process_noise(model: Model, period_s: float, velocity_psd: float) -> np
 
 
 def _process_noise(A: np.ndarray, B_w: np.ndarray, period_s: float, velocity_psd: float) -> np.ndarray:
+    """Van Loan's block exponential holds ``e^{-A T}``, which overflows for a stiff mode: then it is taken over
+    ``T / 2^k`` and the period assembled by doubling, ``W(2t) = W(t) + e^{A t} W(t) e^{A' t}``."""
     n = A.shape[0]
     q = np.outer(B_w, B_w) * velocity_psd / 2.0
     block = np.zeros((2 * n, 2 * n))
     block[:n, :n] = -A
     block[:n, n:] = q
     block[n:, n:] = A.T
-    e = scipy.linalg.expm(block * period_s)
-    phi_t = e[n:, n:]
-    W = phi_t.T @ e[:n, n:]
+    halvings = van_loan_halvings(A, period_s)
+    e = scipy.linalg.expm(block * (period_s / 2**halvings))
+    phi = e[n:, n:].T  # e^{A t}
+    W = phi @ e[:n, n:]
+    for _ in range(halvings):
+        W = W + phi @ W @ phi.T
+        phi = phi @ phi
     return 0.5 * (W + W.T)
 
 

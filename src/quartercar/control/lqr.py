@@ -12,6 +12,7 @@ velocity is an unknown disturbance (zero in the design).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -152,13 +153,24 @@ def design_lqr(model: Model, weights: LqrWeights = DEFAULT_WEIGHTS) -> LqrDesign
     return LqrDesign(feedback, P, weights, model.name, poles)
 
 
+def van_loan_halvings(A: np.ndarray, period_s: float) -> int:
+    """How many times to halve ``period_s`` before a Van Loan block exponential (which holds ``e^{-A' T}``, and
+    loses ``e^{2 |lambda| T}`` of its digits to cancellation): none while the fastest decay ``max |Re lambda| T``
+    stays below 4 (the built-in models at 1 kHz: 0.6), enough to bring it there otherwise (a light top mount:
+    8 000)."""
+    fastest = float(np.abs(np.linalg.eigvals(A).real).max(initial=0.0)) * period_s
+    return math.ceil(math.log2(fastest / 4.0)) if fastest > 4.0 else 0
+
+
 def discretize_cost(
     A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, N: np.ndarray, period_s: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """ZOH plant and exact sampled cost over one period (Van Loan).
 
     With ``u`` held over ``[0, T)``, ``int_0^T [x; u]' [[Q, N], [N', R]] [x; u] dt =
-    [x_0; u]' [[Q_d, N_d], [N_d', R_d]] [x_0; u]``.
+    [x_0; u]' [[Q_d, N_d], [N_d', R_d]] [x_0; u]``. Van Loan's block exponential holds ``e^{-A' T}``, which
+    overflows for a stiff mode (a light top mount: ``|lambda| T`` in the thousands); then it is taken over
+    ``T / 2^k`` and the period assembled by doubling, ``cost(2t) = cost(t) + Phi(t)' cost(t) Phi(t)``.
 
     Returns
     -------
@@ -173,9 +185,13 @@ def discretize_cost(
     van_loan[:size, :size] = -a_aug.T
     van_loan[:size, size:] = q_aug
     van_loan[size:, size:] = a_aug
-    e = scipy.linalg.expm(van_loan * period_s)
+    halvings = van_loan_halvings(a_aug, period_s)
+    e = scipy.linalg.expm(van_loan * (period_s / 2**halvings))
     phi_aug = e[size:, size:]
     cost = phi_aug.T @ e[:size, size:]
+    for _ in range(halvings):
+        cost = cost + phi_aug.T @ cost @ phi_aug
+        phi_aug = phi_aug @ phi_aug
     cost = 0.5 * (cost + cost.T)
     return phi_aug[:n, :n], phi_aug[:n, n:], cost[:n, :n], cost[n:, n:], cost[:n, n:]
 

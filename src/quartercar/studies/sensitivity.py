@@ -94,7 +94,7 @@ def used_parameters(case: Case) -> list[str]:
 
 
 def metrics(case: Case, parameters: ParameterSet | None = None) -> dict[str, float]:
-    """The metrics of :data:`METRICS` of ``case`` (with other ``parameters``), exact analytic."""
+    """The metrics of :data:`METRICS` of ``case`` (with other ``parameters``), exact (:meth:`Case.bands`)."""
     c = case if parameters is None else case.replace(parameters=parameters)
     stats = c.bands()
     out = {k: v for k, v in stats.indicators().items() if k in METRICS}
@@ -256,8 +256,11 @@ def local_sensitivity(
     step: float = STEP,
 ) -> SensitivityResult:
     """Elasticities ``d ln X / d ln p`` (``dX/dp`` for a parameter at 0) by central (forward) differences."""
-    if not case.is_lti:
-        raise InputError(f"controller '{case.controller.kind}' has no analytic form: the local sensitivity needs one")
+    if case.method() == "time":
+        raise InputError(
+            f"controller '{case.controller.kind}' has no exact statistics (a nonlinear loop): the local sensitivity "
+            "needs them; use the time domain (--time-domain)"
+        )
     names = _check_varied(case, varied)
     evaluated = with_fixed_gains(case, fixed_gains)
     nominal = metrics(case)
@@ -417,8 +420,8 @@ def sobol_sensitivity(
     ``samples`` is the base sample count N (a power of two); SALib evaluates N (2 D + 2) points
     (N (D + 2) without ``second_order``).
     """
-    if not case.is_lti:
-        raise InputError(f"controller '{case.controller.kind}' has no analytic form: this Sobol study needs one")
+    if case.method() == "time":
+        raise InputError(f"controller '{case.controller.kind}' is a nonlinear loop: Sobol needs exact statistics")
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 2 or samples & (samples - 1):
         raise InputError(f"--samples must be a power of two (Sobol' sequences), got {samples!r}")
     if not 0 < spread < 1:
@@ -578,13 +581,14 @@ def run_sensitivity(
     fixed_gains: bool = False,
     executor=None,
 ) -> SensitivityResult:
-    """One entry for every sensitivity study: ``method`` "local" or "sobol" on the exact statistics, or
-    ``time_domain`` (and every case without an LTI form) local from the sampled loop, its runs in ``runs``."""
+    """One entry for every sensitivity study: ``method`` "local" or "sobol" on the exact statistics (the sampled
+    loop's for a digital law, :meth:`Case.bands`), or ``time_domain`` (and every nonlinear loop) local from
+    simulations, its runs in ``runs``."""
     if method not in ("local", "sobol"):
         raise unknown_name_error("sensitivity method", str(method), ("local", "sobol"))
-    if time_domain or not case.is_lti:
+    if time_domain or case.method() == "time":
         if method == "sobol":
-            raise InputError("the sampled-loop sensitivity is local (--method local); Sobol needs an LTI case")
+            raise InputError("the time-domain sensitivity is local (--method local); Sobol needs exact statistics")
         if runs is None:
             raise InputError("a sampled-loop sensitivity needs a folder for its runs")
         return time_sensitivity(case, runs, varied, keep_identities=keep_identities, executor=executor, resume=resume)
