@@ -15,7 +15,8 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   tolerance 1e-8 (the exact values moved by ~1e-11 relative, the control-rate section entirely); with the
   reproduction's when its digital loops became exact; and when the exact spectra came from the plant-rate form
   (analysis/held.py; the exact band values moved by at most 3e-9 relative, inside the integrals' tolerance 1e-8,
-  the sensitivity's finite differences of them by up to 1e-4 relative on elasticities below 1e-4).
+  the sensitivity's finite differences of them by up to 1e-4 relative on elasticities below 1e-4); and when the
+  parameter sets gained the tire radius (the settings' parameter tables and provenance only; no number moved).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the

@@ -399,30 +399,25 @@ class Case:
     def n_steps(self) -> int:
         return int(round(self.run.duration_s / self.loop.plant_step_s))
 
-    def road_input(self):
-        """The road velocity record (:class:`~quartercar.road.record.RoadInput`; seeded: the same every call)."""
-        from .road.events import event_road
-        from .road.profiles import load_profile_csv
-        from .road.synthesis import synthesize_road
+    @property
+    def enveloping(self):
+        """How the tire meets this road (:class:`~quartercar.road.enveloping.Enveloping`, :func:`~quartercar.road.
+        drive.resolve_enveloping`: ``auto`` is the tandem cam on a surface or an event, the point contact on the
+        random road)."""
+        if "enveloping" not in self._cache:
+            from .road.drive import resolve_enveloping
 
-        r, h, n, seed = self.road, self.loop.plant_step_s, self.n_steps, self.run.seed
-        if r.is_random:
-            options = {"n_max": r.n_max} if r.method == "harmonic" else {}
-            return synthesize_road(r.method, self.roughness, n, h, seed, **options)
-        if r.method == "event":
-            return event_road(
-                r.event,
-                n,
-                h,
-                r.speed_mps,
-                height_m=r.height_m,
-                length_m=r.length_m,
-                start_s=r.start_s,
-                frequency_hz=r.frequency_hz,
-                end_frequency_hz=r.end_frequency_hz,
-                amplitude_m=r.amplitude_m,
-            )
-        return load_profile_csv(r.profile, n, h, r.speed_mps)
+            self._cache["enveloping"] = resolve_enveloping(self.road, self.parameters)
+        return self._cache["enveloping"]
+
+    def road_input(self):
+        """The road velocity record (:class:`~quartercar.road.record.RoadInput`; seeded: the same every call): the
+        random road, the event or the surface as the tire feels it (:func:`~quartercar.road.drive.road_record`)."""
+        from .road.drive import road_record
+
+        return road_record(
+            self.road, self.roughness, self.enveloping, self.loop.plant_step_s, self.n_steps, self.run.seed
+        )
 
     # -- what a case answers --------------------------------------------------------------------------
     def _require_lti(self, what: str) -> None:

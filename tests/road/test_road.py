@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from quartercar import InputError
+from quartercar import InputError, ParameterWarning
 from quartercar.metrics.spectra import welch_psd
 from quartercar.road.events import event_road
 from quartercar.road.profiles import load_profile_csv, profile_road
@@ -92,7 +92,7 @@ def test_profile_csv(tmp_path):
     path = tmp_path / "profile.csv"
     x = np.linspace(0, 50, 501)
     path.write_text("distance_m,elevation_m\n" + "\n".join(f"{a},{0.01 * np.sin(a)}" for a in x))
-    road = load_profile_csv(path, 20_000, H, 20.0)  # 2 s at 20 m/s = 40 m
+    road = profile_road(*load_profile_csv(path), 20_000, H, 20.0)  # 2 s at 20 m/s = 40 m, point contact
     z = road.displacement()
     xs = 20.0 * H * np.arange(z.size)
     np.testing.assert_allclose(z, np.interp(xs, x, 0.01 * np.sin(x)) - 0.0, atol=1e-15)
@@ -110,7 +110,7 @@ def test_bad_profile_files(tmp_path, text, message):
     path = tmp_path / "p.csv"
     path.write_text(text)
     with pytest.raises(InputError, match=message):
-        load_profile_csv(path, 100, H, 10.0)
+        load_profile_csv(path)
 
 
 def test_bad_profiles():
@@ -118,10 +118,12 @@ def test_bad_profiles():
         profile_road(np.array([0, 1, 1, 2.0]), np.zeros(4), 10, H, 1.0)
     with pytest.raises(InputError, match="non-finite value in data row 2"):
         profile_road(np.array([0, 1, 2.0]), np.array([0, np.nan, 0]), 10, H, 1.0)
-    with pytest.raises(InputError, match="covers 2 m but 20 m are needed"):
-        profile_road(np.array([0, 1, 2.0]), np.zeros(3), 100_000, H, 2.0)
+    with pytest.warns(ParameterWarning, match="ends after 2 m: the run stops at 1 s of the 10 s asked"):
+        assert profile_road(np.array([0, 1, 2.0]), np.zeros(3), 100_000, H, 2.0).velocity.size == 10_000
+    with pytest.raises(InputError, match="leaves no road"):
+        profile_road(np.array([0, 1e-5]), np.zeros(2), 100, H, 2.0)
     with pytest.raises(InputError, match="does not exist"):
-        load_profile_csv("nope.csv", 10, H, 1.0)
+        load_profile_csv("nope.csv")
 
 
 def test_synthesis_errors():

@@ -48,6 +48,7 @@ SYMBOLS: dict[str, tuple[str, str, str]] = {
     "strut_stiffness": ("k_sr", "N/m", "residual strut stiffness (HFM-RB)"),
     "strut_damping": ("c_sr", "N s/m", "residual strut damping (HFM-RB)"),
     "top_mount_mass": ("m_0", "kg", "mass of the top-mount node z_0 (0: massless node)"),
+    "tire_radius": ("r_0", "m", "unloaded tire radius: the contact length and the enveloping cams"),
 }
 
 
@@ -62,10 +63,13 @@ _POSITIVE = (
     "contact_stiffness",
     "bushing_stiffness",
     "strut_stiffness",
+    "tire_radius",
 )
 
 
-_OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0}
+#: A passenger tire's unloaded radius [m] when a set gives none: 205/55 R16, (16 x 25.4 / 2 + 0.55 x 205) mm.
+DEFAULT_TIRE_RADIUS_M = 0.316
+_OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0, "tire_radius": DEFAULT_TIRE_RADIUS_M}
 
 
 #: Values of road vehicles, per corner (``docs/model.md``, "Plausibility"): name -> (low, high, the unit a value
@@ -161,6 +165,7 @@ class ParameterSet:
     strut_damping: float
     tire_damping: float = 0.0
     top_mount_mass: float = 0.0
+    tire_radius: float = DEFAULT_TIRE_RADIUS_M
     name: str = "user"
     provenance: Provenance = field(default_factory=Provenance)
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from ..model.outputs import metric_unit
 
 __all__ = ["band_values", "band_frame", "describe_bands", "bands_document"]
@@ -26,11 +28,13 @@ def band_frame(columns: dict):
 
 
 def _road_text(case) -> str:
-    road = case.roughness
+    road, contact = case.roughness, f"tire contact: {case.enveloping.describe()}"
     if road is None:
-        return f"a {case.road.event + ' ' if case.road.method == 'event' else ''}{case.road.method} road"
+        what = case.road.event + " event" if case.road.method == "event" else f"profile {Path(case.road.profile).name}"
+        return f"road: {what} at {case.road.speed_mps:g} m/s, {contact}"
     return (
-        f"road {road.label} at {road.speed_mps:g} m/s (G_d(n0) = {road.gd_n0:.4g} m^3, n_min = {road.n_min:g} cycles/m)"
+        f"road {road.label} at {road.speed_mps:g} m/s (G_d(n0) = {road.gd_n0:.4g} m^3, n_min = {road.n_min:g} "
+        f"cycles/m), {contact}"
     )
 
 

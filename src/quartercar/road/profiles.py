@@ -1,10 +1,13 @@
-"""Measured road profiles (distance, elevation), resampled in distance and converted by speed."""
+"""Measured road profiles (distance, elevation): resampled in distance, enveloped by the tire, converted by speed."""
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
-from ..errors import InputError, check_finite_number
+from ..errors import InputError, ParameterWarning, check_finite_number
+from .enveloping import Enveloping
 from .record import RoadInput, from_displacement
 
 __all__ = ["profile_road", "load_profile_csv"]
@@ -17,14 +20,23 @@ def profile_road(
     step_s: float,
     speed_mps: float,
     source: str = "profile",
+    enveloping: Enveloping | None = None,
+    repeat: bool = False,
 ) -> RoadInput:
-    """A measured profile (distance, elevation) resampled in distance at ``v h`` and driven at ``v``.
+    """A measured profile (distance, elevation) resampled in distance at ``v h``, enveloped, driven at ``v``.
+
+    The surface is sampled at the engine's spacing ``v h`` (linear interpolation) over the run and the enveloping's
+    reach on both sides (where the surface has them; beyond its ends the end values hold), the effective height
+    taken there (:class:`~quartercar.road.enveloping.Enveloping`; default the point contact), and its change per
+    step is the road velocity. A profile shorter than the run stops it at its end with a
+    :class:`~quartercar.errors.ParameterWarning`, or with ``repeat`` is repeated, each copy starting where the
+    last ended (no step at the joint).
 
     Raises
     ------
     InputError
-        If the distances are not strictly increasing, values are not finite, or the profile is
-        shorter than ``v n h``.
+        If the distances are not strictly increasing, values are not finite, or the profile leaves no road (fewer
+        than two steps at this speed).
     """
     x = np.asarray(distance_m, dtype=float)
     z = np.asarray(elevation_m, dtype=float)
@@ -39,18 +51,41 @@ def profile_road(
         raise InputError(
             f"{source}: distance must increase strictly; data row {steps[0] + 2} ({x[steps[0] + 1]:g} m) does not"
         )
-    needed = v * n_steps * step_s
-    if x[-1] - x[0] < needed:
-        raise InputError(
-            f"{source}: profile covers {x[-1] - x[0]:g} m but {needed:g} m are needed "
-            f"({n_steps * step_s:g} s at {v:g} m/s)"
-        )
-    xs = x[0] + v * step_s * np.arange(n_steps + 1)
-    return from_displacement(np.interp(xs, x, z), step_s, {"method": "profile", "source": source, "speed_mps": v})
+    spacing = v * step_s
+    length = x[-1] - x[0]
+    description = {"method": "profile", "source": source, "speed_mps": v}
+    if v * n_steps * step_s > length + 1e-9 * spacing:
+        if repeat:
+            copies = int(np.ceil(v * n_steps * step_s / length)) + 1
+            shifts = np.arange(copies)
+            x = np.concatenate([x[:-1] + k * length for k in shifts] + [[x[-1] + (copies - 1) * length]])
+            rise = z[-1] - z[0]
+            z = np.concatenate([z[:-1] + k * rise for k in shifts] + [[z[-1] + (copies - 1) * rise]])
+            description["repeated"] = copies
+        else:
+            available = int(np.floor(length / spacing + 1e-9))
+            if available < 2:
+                raise InputError(
+                    f"{source}: a profile of {length:g} m leaves no road at {v:g} m/s (step {spacing:g} m)"
+                )
+            warnings.warn(
+                f"{source}: the surface ends after {length:g} m: the run stops at {available * step_s:g} s of the "
+                f"{n_steps * step_s:g} s asked ([road] repeat = true repeats it)",
+                ParameterWarning,
+                stacklevel=2,
+            )
+            description["stopped_at_s"] = available * step_s
+            n_steps = available
+    enveloping = enveloping or Enveloping()
+    margin = int(np.ceil(enveloping.reach_m / spacing)) if enveloping.kind != "none" else 0
+    xs = x[0] + spacing * np.arange(-margin, n_steps + 1 + margin)
+    height = enveloping.apply(np.interp(xs, x, z), spacing)[margin : margin + n_steps + 1]
+    description["enveloping"] = enveloping.describe()
+    return from_displacement(height, step_s, description)
 
 
-def load_profile_csv(path, n_steps: int, step_s: float, speed_mps: float) -> RoadInput:
-    """Load a CSV of two columns, distance [m] and elevation [m] (a header line is allowed)."""
+def load_profile_csv(path) -> tuple[np.ndarray, np.ndarray]:
+    """``(distance [m], elevation [m])`` of a CSV of two columns (a header line is allowed)."""
     from pathlib import Path
 
     path = Path(path)
@@ -77,4 +112,4 @@ def load_profile_csv(path, n_steps: int, step_s: float, speed_mps: float) -> Roa
     if len(rows) < 2:
         raise InputError(f"{path}: fewer than 2 data rows")
     data = np.array(rows)
-    return profile_road(data[:, 0], data[:, 1], n_steps, step_s, speed_mps, source=str(path))
+    return data[:, 0], data[:, 1]

@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-from ..errors import InputError, ParameterWarning, unknown_name_error
+from ..errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
 from ..road.roughness import DEFAULT_N_MIN
 from ..units import Quantity
 from .base import REL, Spec, SpecType, is_int, option
@@ -24,6 +24,7 @@ __all__ = [
     "MAX_PLAUSIBLE_SPEED_MPS",
     "ROAD_METHODS",
     "EVENT_KINDS",
+    "ENVELOPING_KINDS",
     "ACTUATOR_KINDS",
     "RoadSpec",
     "ActuatorSpec",
@@ -50,6 +51,11 @@ ROAD_METHODS = ("white-velocity", "harmonic", "event", "profile")
 
 
 EVENT_KINDS = ("bump", "pothole", "step", "sine", "swept-sine")
+
+
+#: How the tire meets the road (``road/enveloping.py``); ``auto``: the tandem cam on measured surfaces and events,
+#: the point contact on the ISO 8608 random road.
+ENVELOPING_KINDS = ("auto", "none", "moving-mean", "tandem-cam")
 
 
 ACTUATOR_KINDS = ("ideal", "first-order")
@@ -86,7 +92,34 @@ class RoadSpec(Spec):
     frequency_hz: float = option(1.0, "Hz", "sine frequency (start of the swept sine)")
     end_frequency_hz: float = option(100.0, "Hz", "end frequency of the swept sine")
     amplitude_m: float = option(0.01, "m", "sine amplitude")
-    profile: str | None = option(None, "", "measured profile CSV (distance_m, elevation_m), relative to the case file")
+    profile: str | None = option(
+        None,
+        "",
+        "measured surface: a CSV (distance_m, elevation_m) or an OpenCRG file (.crg), relative to the case file",
+    )
+    track_v_m: float = option(0.0, "m", "the wheel's lateral position on a CRG surface (0: its reference line; + left)")
+    track_start_m: float | None = option(None, "m", "where along the surface the run starts (default: its first point)")
+    track_length_m: float | None = option(None, "m", "how much of the surface to use (default: to its end)")
+    repeat: bool = option(
+        False, "", "repeat a surface shorter than the run (joined without a step); else the run stops"
+    )
+    enveloping: str = option(
+        "auto",
+        "",
+        "how the tire meets the road: auto (tandem-cam on surfaces and events, none on the random road) | none "
+        "(point contact) | moving-mean | tandem-cam",
+        flag="--enveloping",
+    )
+    contact_length_m: float | None = option(
+        None,
+        "m",
+        "contact length (default 2 sqrt(2 r_0 delta), delta the static tire deflection)",
+        flag="--contact-length",
+    )
+    cam_length_m: float | None = option(None, "m", "tandem-cam semi-axis a_e (default: the tire radius r_0)")
+    cam_height_m: float | None = option(None, "m", "tandem-cam semi-axis b_e (default: the tire radius r_0)")
+    cam_order: float = option(1.8, "", "tandem-cam exponent c_e (MF-Swift ELLIPS_ORDER; 2: an ellipse)")
+    cam_shift: float = option(0.8, "", "cams p_ls a apart, a the half contact length (MF-Swift ELLIPS_SHIFT)")
 
     def __post_init__(self) -> None:
         self._choice("method", ROAD_METHODS)
@@ -113,9 +146,20 @@ class RoadSpec(Spec):
         elif self.method == "event":
             self._choice("event", EVENT_KINDS)
         elif self.profile is None:
-            raise InputError('[road] method = "profile" needs profile = "path/to/profile.csv"')
+            raise InputError('[road] method = "profile" needs profile = "path/to/profile.csv" (or "surface.crg")')
         if self.profile is not None and not isinstance(self.profile, str):
-            raise InputError(f"[road] profile must be the path of a CSV file, got {self.profile!r}")
+            raise InputError(f"[road] profile must be the path of a CSV or CRG file, got {self.profile!r}")
+        self._choice("enveloping", ENVELOPING_KINDS)
+        for name in ("track_v_m", "track_start_m"):  # any side of the reference line, any point along it
+            if getattr(self, name) is not None:
+                check_finite_number(getattr(self, name), self._where(name))
+        self._number("track_length_m", optional=True)
+        for name in ("contact_length_m", "cam_length_m", "cam_height_m"):
+            self._number(name, optional=True)
+        self._number("cam_order")
+        self._number("cam_shift")
+        if not isinstance(self.repeat, bool):
+            raise InputError(f"[road] repeat must be true or false, got {self.repeat!r}")
 
     @classmethod
     def from_table(cls: type[SpecType], table: Mapping[str, Any], where: str = "") -> SpecType:

@@ -1,0 +1,89 @@
+"""The road a case drives on: the random road, an event or a measured surface, as the tire feels it.
+
+From the ``[road]`` table (:class:`~quartercar.specs.run.RoadSpec`) and the vehicle's parameters: the enveloping
+resolved (:func:`resolve_enveloping`), the surface along the wheel's track (:func:`surface`: a CSV profile or an
+OpenCRG file), and the road velocity record per plant step (:func:`road_record`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from ..errors import InputError
+from .enveloping import Enveloping, static_contact_length
+from .record import RoadInput
+
+__all__ = ["resolve_enveloping", "surface", "road_record"]
+
+
+def resolve_enveloping(road, parameters) -> Enveloping:
+    """``[road] enveloping`` with its dimensions: ``auto`` is the tandem cam on a measured surface or an event and
+    the point contact on the ISO 8608 random road; the contact length follows from the static deflection unless
+    given; the cams' semi-axes default to the tire radius (MF-Swift's estimate)."""
+    kind = road.enveloping if road.enveloping != "auto" else ("none" if road.is_random else "tandem-cam")
+    length = road.contact_length_m if road.contact_length_m is not None else static_contact_length(parameters)[0]
+    return Enveloping(
+        kind,
+        float(length),
+        float(road.cam_length_m if road.cam_length_m is not None else parameters.tire_radius),
+        float(road.cam_height_m if road.cam_height_m is not None else parameters.tire_radius),
+        float(road.cam_order),
+        float(road.cam_shift),
+    )
+
+
+def surface(road) -> tuple[np.ndarray, np.ndarray]:
+    """``(distance [m], elevation [m])`` of the measured surface along the wheel's track: a CSV profile, or an
+    OpenCRG file's track (:func:`~quartercar.road.crg.load_crg_track`), from ``track_start_m`` for
+    ``track_length_m``."""
+    from .crg import load_crg_track
+    from .profiles import load_profile_csv
+
+    if road.method != "profile":
+        raise InputError(f'[road] method = "{road.method}" has no measured surface')
+    if str(road.profile).lower().endswith(".crg"):
+        u, z, _ = load_crg_track(road.profile, road.track_v_m, road.track_start_m, road.track_length_m)
+        return u, z
+    u, z = load_profile_csv(road.profile)
+    keep = np.ones(u.size, bool)
+    start = road.track_start_m if road.track_start_m is not None else u[0]
+    if road.track_start_m is not None:
+        keep &= u >= start
+    if road.track_length_m is not None:
+        keep &= u <= start + road.track_length_m
+    return u[keep], z[keep]
+
+
+def road_record(road, roughness, enveloping: Enveloping, step_s: float, n_steps: int, seed: int) -> RoadInput:
+    """The road velocity held per plant step: the random road's synthesis, the event or the surface driven at the
+    road's speed through ``enveloping``."""
+    from .events import event_road
+    from .profiles import profile_road
+    from .synthesis import synthesize_road
+
+    h, n = step_s, n_steps
+    if road.is_random:
+        options = {"n_max": road.n_max} if road.method == "harmonic" else {}
+        return synthesize_road(road.method, roughness, n, h, seed, **options)
+    if road.method == "event":
+        event = event_road(
+            road.event,
+            n,
+            h,
+            road.speed_mps,
+            height_m=road.height_m,
+            length_m=road.length_m,
+            start_s=road.start_s,
+            frequency_hz=road.frequency_hz,
+            end_frequency_hz=road.end_frequency_hz,
+            amplitude_m=road.amplitude_m,
+        )
+        if enveloping.kind == "none":
+            return event
+        distance = road.speed_mps * h * np.arange(n + 1)  # the event's surface, as the tire feels it
+        felt = profile_road(distance, event.displacement(), n, h, road.speed_mps, f"{road.event} event", enveloping)
+        return dataclasses.replace(felt, description={**event.description, "enveloping": enveloping.describe()})
+    distance, elevation = surface(road)
+    return profile_road(distance, elevation, n, h, road.speed_mps, str(road.profile), enveloping, road.repeat)

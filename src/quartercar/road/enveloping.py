@@ -1,0 +1,170 @@
+"""The road the tire feels: an effective road height from the surface under the contact patch.
+
+``docs/model.md``, "The road the tire feels". A tire does not follow road wavelengths shorter than its contact
+patch; it envelops them. Two effective-road models act on a surface sampled along the wheel's track, before it
+enters the tire model:
+
+* ``"moving-mean"``: the mean height over the contact length ``L`` centred on the wheel, the simple reference
+  (|H(n)|^2 = sinc^2(pi n L));
+* ``"tandem-cam"``: the tire industry's effective road (Schmeitz 2004, TU Delft; Pacejka, *Tire and Vehicle
+  Dynamics*, 3rd ed. 2012, section 10.2; MF-Swift's ``ELLIPS_*``): two cams, a distance ``l_s = p_ls a`` apart
+  (``a = L / 2``), each a super-ellipse ``|x / a_e|^c_e + |z / b_e|^c_e = 1`` resting on the surface (its
+  lowest point at the largest height that keeps the contour above the surface), the effective height their mean.
+
+``"none"`` is the point contact. The contact length follows by default from the static tire deflection,
+``L = 2 sqrt(2 r_0 delta)``, ``delta`` = static wheel load / tire stiffness. Near a record's ends the window
+holds the end values.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError, check_finite_number, unknown_name_error
+
+__all__ = ["ENVELOPING", "Enveloping", "static_contact_length"]
+
+#: The effective-road models.
+ENVELOPING = ("none", "moving-mean", "tandem-cam")
+#: Standard gravity [m/s^2].
+GRAVITY = 9.81
+
+
+def static_contact_length(parameters) -> tuple[float, float]:
+    """``(L, delta)``: the contact length ``2 sqrt(2 r_0 delta)`` [m] of the static deflection ``delta`` [m] under
+    the corner's static wheel load (every mass of the quarter car times g) on the static tire stiffness."""
+    p = parameters
+    load = (p.sprung_mass + p.hub_mass + p.ring_mass + p.top_mount_mass) * GRAVITY
+    delta = load / p.tire_stiffness
+    return 2.0 * math.sqrt(2.0 * p.tire_radius * delta), delta
+
+
+@dataclass(frozen=True)
+class Enveloping:
+    """An effective-road model and its dimensions.
+
+    Attributes
+    ----------
+    kind : {"none", "moving-mean", "tandem-cam"}
+    contact_length_m : float
+        ``L`` [m]: the moving mean's window and the tandem's scale (``a = L / 2``).
+    cam_length_m, cam_height_m : float
+        The cams' semi-axes ``a_e``, ``b_e`` [m] (MF-Swift's estimate: the unloaded radius).
+    cam_order : float
+        ``c_e`` (MF-Swift's ``ELLIPS_ORDER`` default 1.8; 2 is an ellipse).
+    cam_shift : float
+        ``p_ls``: the cams are ``p_ls a`` apart (MF-Swift's ``ELLIPS_SHIFT`` default 0.8).
+    """
+
+    kind: str = "none"
+    contact_length_m: float = 0.15
+    cam_length_m: float = 0.316
+    cam_height_m: float = 0.316
+    cam_order: float = 1.8
+    cam_shift: float = 0.8
+
+    def __post_init__(self) -> None:
+        if self.kind not in ENVELOPING:
+            raise unknown_name_error("[road] enveloping", str(self.kind), ENVELOPING)
+        for name in ("contact_length_m", "cam_length_m", "cam_height_m", "cam_order", "cam_shift"):
+            check_finite_number(getattr(self, name), f"[road] {name}", strictly_positive=True)
+        if self.cam_order < 1.0:
+            raise InputError(f"[road] cam_order must be at least 1 (1: a diamond, 2: an ellipse), got {self.cam_order}")
+
+    @property
+    def reach_m(self) -> float:
+        """How far from the wheel the surface matters [m]: the window's half-length."""
+        if self.kind == "moving-mean":
+            return self.contact_length_m / 2.0
+        return self.cam_length_m + self.cam_distance_m / 2.0 if self.kind == "tandem-cam" else 0.0
+
+    @property
+    def cam_distance_m(self) -> float:
+        """``l_s = p_ls L / 2`` [m], the distance between the cams."""
+        return self.cam_shift * self.contact_length_m / 2.0
+
+    def describe(self) -> str:
+        """The tire contact in words, with its dimensions (for headers)."""
+        if self.kind == "none":
+            return "point contact"
+        length = f"contact length {self.contact_length_m * 100:.3g} cm"
+        if self.kind == "moving-mean":
+            return f"moving mean over the {length}"
+        return (
+            f"tandem cam ({length}, cams {self.cam_distance_m * 100:.3g} cm apart, a_e {self.cam_length_m * 100:.3g} "
+            f"cm, b_e {self.cam_height_m * 100:.3g} cm, c_e {self.cam_order:g})"
+        )
+
+    def to_dict(self) -> dict:
+        out = {"kind": self.kind, "description": self.describe()}
+        if self.kind != "none":
+            out["contact_length_m"] = self.contact_length_m
+        if self.kind == "tandem-cam":
+            out.update(
+                cam_length_m=self.cam_length_m,
+                cam_height_m=self.cam_height_m,
+                cam_order=self.cam_order,
+                cam_shift=self.cam_shift,
+                cam_distance_m=self.cam_distance_m,
+            )
+        return out
+
+    # -- on a surface ------------------------------------------------------------------------------------------
+    def apply(self, height_m: np.ndarray, spacing_m: float) -> np.ndarray:
+        """The effective height on a uniform grid of ``spacing_m`` [m] (the same grid), ends held."""
+        z = np.asarray(height_m, dtype=float)
+        if self.kind == "none":
+            return z.copy()
+        if self.kind == "moving-mean":
+            return _moving_mean(z, self.contact_length_m, spacing_m)
+        cam = self._cam(z, spacing_m)
+        half = int(round(self.cam_distance_m / 2.0 / spacing_m))
+        padded = np.pad(cam, half, mode="edge")
+        return 0.5 * (padded[2 * half :] + padded[: padded.size - 2 * half])
+
+    def cam_contour(self, x_m: np.ndarray) -> np.ndarray:
+        """The cam's height above its lowest point at ``x_m`` from it [m] (``b_e`` beyond ``a_e``)."""
+        a, b, c = self.cam_length_m, self.cam_height_m, self.cam_order
+        r = np.minimum(np.abs(np.asarray(x_m, dtype=float)) / a, 1.0)
+        return b - b * (1.0 - r**c) ** (1.0 / c)
+
+    def _cam(self, z: np.ndarray, dx: float) -> np.ndarray:
+        """One cam resting on the surface at every grid point: ``max_x [z(X + x) - contour(x)]``."""
+        span = float(z.max() - z.min())
+        reach = min(self.cam_length_m, _contour_reach(self, span))  # beyond it no point can lift the cam
+        k_max = int(math.ceil(reach / dx))
+        padded = np.pad(z, k_max, mode="edge")
+        n = z.size
+        cam = z.copy()
+        lift = self.cam_contour(np.arange(1, k_max + 1) * dx)
+        for k in range(1, k_max + 1):
+            np.maximum(cam, padded[k_max + k : k_max + k + n] - lift[k - 1], out=cam)
+            np.maximum(cam, padded[k_max - k : k_max - k + n] - lift[k - 1], out=cam)
+        return cam
+
+
+def _contour_reach(enveloping: Enveloping, span: float) -> float:
+    """The offset [m] at which the cam's contour has risen by ``span`` (the surface's whole height range)."""
+    a, b, c = enveloping.cam_length_m, enveloping.cam_height_m, enveloping.cam_order
+    if span >= b:
+        return a
+    return a * (1.0 - (1.0 - span / b) ** c) ** (1.0 / c)
+
+
+def _moving_mean(z: np.ndarray, length_m: float, dx: float) -> np.ndarray:
+    """The mean of the piecewise-linear surface over ``[X - L/2, X + L/2]`` at every grid point, exactly."""
+    half = length_m / 2.0 / dx  # in samples
+    whole = int(math.floor(half))
+    padded = np.pad(z, whole + 2, mode="edge")
+    integral = np.concatenate([[0.0], np.cumsum(0.5 * (padded[1:] + padded[:-1]))])  # of the linear interpolant
+
+    def primitive(position: np.ndarray) -> np.ndarray:  # int from the padded start to a fractional sample
+        i = np.clip(np.floor(position).astype(int), 0, padded.size - 2)
+        t = position - i
+        return integral[i] + padded[i] * t + 0.5 * (padded[i + 1] - padded[i]) * t * t
+
+    centre = np.arange(z.size) + whole + 2.0
+    return (primitive(centre + half) - primitive(centre - half)) / (2.0 * half)
