@@ -99,7 +99,7 @@ class Enveloping:
         )
 
     def to_dict(self) -> dict:
-        out = {"kind": self.kind, "description": self.describe()}
+        out: dict = {"kind": self.kind, "description": self.describe()}
         if self.kind != "none":
             out["contact_length_m"] = self.contact_length_m
         if self.kind == "tandem-cam":
