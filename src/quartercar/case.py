@@ -323,9 +323,15 @@ class Case:
 
     @property
     def roughness(self):
-        """The :class:`~quartercar.road.roughness.RoadRoughness` of a random road, or None (events, profiles)."""
+        """The :class:`~quartercar.road.roughness.RoadRoughness` of a random road, with the tire's enveloping as
+        its spectral gain when asked (:func:`~quartercar.road.drive.random_road`), or None (events, profiles)."""
         if "roughness" not in self._cache:
-            self._cache["roughness"] = self.road.roughness()
+            roughness = self.road.roughness()  # imports no numpy: a Case is made at parser build
+            if roughness is not None and self.road.enveloping not in ("auto", "none"):  # auto: point contact
+                from .road.drive import random_road
+
+                roughness = random_road(self.road, self.enveloping)
+            self._cache["roughness"] = roughness
         return self._cache["roughness"]
 
     @property

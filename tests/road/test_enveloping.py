@@ -1,6 +1,9 @@
 """The road the tire feels: the tandem cam and the moving mean on steps, cleats and long waves, their laws for any
 surface, the contact length; OpenCRG surfaces read back as written; cases and the CLI on a surface; errors."""
 
+import dataclasses
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -9,8 +12,8 @@ from hypothesis import strategies as st
 from quartercar import Case, InputError, ParameterWarning
 from quartercar.model.parameter_files import get_parameter_set
 from quartercar.road.crg import load_crg_track
-from quartercar.road.enveloping import Enveloping, static_contact_length
-from quartercar.specs import RoadSpec, RunSpec
+from quartercar.road.enveloping import Enveloping, RoadEnvelope, static_contact_length
+from quartercar.specs import ActuatorSpec, LoopSettings, LqgSpec, LqrSpec, RoadSpec, RunSpec
 
 DX = 1e-3
 CLASS_C = get_parameter_set("c-class")
@@ -239,3 +242,121 @@ def test_events_are_enveloped_by_default_and_the_random_road_is_not():
     felt, point = case.road_input(), case.with_value("road.enveloping", "none").road_input()
     assert felt.displacement().max() < 0.8 * point.displacement().max()
     assert felt.description["method"] == "bump" and felt.description["enveloping"].startswith("tandem cam")
+
+
+# -- the random road: the same filtering in spatial frequency ----------------------------------------------------
+class _Flat(RoadEnvelope):
+    """A unit gain through the enveloped paths: they must then give the point contact's numbers."""
+
+    def gain2(self, n):
+        return np.ones_like(np.asarray(n, dtype=float))
+
+
+def test_with_a_unit_gain_the_enveloped_paths_give_the_point_contact():
+    """Two new evaluations against the established ones: the continuous loop's weighted quadrature against its
+    partial fractions (bands 1e-10; force and W_k over 0-inf 1e-8: the quadrature's tolerance 1e-9 and the tail
+    beyond 100 kHz it leaves out), and the exact sampled loop's harmonic form against the lifted
+    and plant-rate forms (1e-7, PSD and cross-spectrum, LQR with 2.7 ms of delay at 250 Hz, LQG with noise)."""
+    from quartercar.analysis.bands import analytic_band_statistics
+    from quartercar.analysis.sampled import sampled_loop
+
+    lqr = Case("hfm-rb", controller=LqrSpec(), actuator=ActuatorSpec("first-order"))
+    flat = dataclasses.replace(lqr.roughness, envelope=_Flat("moving-mean", 1.0))
+    exact, weighted = (
+        analytic_band_statistics(lqr.system(), lqr.roughness),
+        analytic_band_statistics(lqr.system(), flat),
+    )
+    for band, values in exact.bands.items():
+        for name, value in values.items():
+            assert weighted.value(band, name) == pytest.approx(value, rel=1e-10)
+    assert weighted.force_rms == pytest.approx(exact.force_rms, rel=1e-8)
+    assert weighted.extra["body_acc_wk_rms"] == pytest.approx(exact.extra["body_acc_wk_rms"], rel=1e-8)
+    f = np.linspace(0.01, 4999.0, 3001)
+    for case in (
+        lqr.replace(loop=LoopSettings(250.0, 0.0027)),
+        Case("hfm-rb", controller=LqgSpec(sensors=("body_acc", "wheel_acc")), actuator=ActuatorSpec("first-order")),
+    ):
+        lifted = case.sampled()
+        law = case.kind.sampled(case.controller, case)
+        harmonic = sampled_loop(case.plant(), law, case.loop, flat, sorted(lifted.C))
+        assert harmonic.harmonic is not None
+        names = ["body_acc", "tire_load", "force"]
+        for ours, theirs in zip(
+            (*harmonic.psd(names, f), *harmonic.cross_psd("wheel_acc", "body_acc", f)),
+            (*lifted.psd(names, f), *lifted.cross_psd("wheel_acc", "body_acc", f)),
+        ):
+            np.testing.assert_allclose(ours, theirs, rtol=1e-7, atol=1e-12 * np.abs(theirs).max())
+
+
+def test_the_moving_mean_in_frequency_is_the_moving_mean_of_a_synthesised_road():
+    """The point-contact road synthesised for 200 s (20 m/s), made a surface and averaged over the contact length in
+    space (Enveloping.apply), has the road-velocity band powers that G_w |high-pass|^2 sinc^2(f L / v) gives: within
+    3 standard errors (16 blocks) and 3 % per band."""
+    from quartercar.analysis.integrate import integrate
+    from quartercar.metrics.spectra import band_power, welch_psd
+    from quartercar.road.synthesis import white_velocity_road
+
+    case = Case("hfm-rb").with_value("road.enveloping", "moving-mean")
+    roughness, h, v = case.roughness, case.loop.plant_step_s, case.road.speed_mps
+    point = white_velocity_road(dataclasses.replace(roughness, envelope=None), 2_000_000, h, 4)
+    felt = np.diff(Enveloping("moving-mean", case.enveloping.contact_length_m).apply(point.displacement(), v * h)) / h
+    w0 = roughness.cutoff_rad_s
+
+    def model(f):
+        w = 2 * np.pi * f
+        return (roughness.velocity_psd * w**2 / (w**2 + w0**2) * roughness.envelope_gain2(f))[:, None]
+
+    for f1, f2 in ((0.05, 20.0), (20.0, 50.0), (50.0, 500.0)):
+        nulls = v * roughness.envelope.nulls(f1 / v, f2 / v)
+        expected = integrate(model, f1, f2, nulls, 1e-10)[0]
+        spectrum = welch_psd({"w": felt}, 1 / h, 5.0)
+        estimate = band_power(spectrum.frequency_hz, spectrum.psd["w"], f1, f2)
+        blocks = [
+            band_power(*(lambda s: (s.frequency_hz, s.psd["w"]))(welch_psd({"w": b}, 1 / h, 5.0)), f1, f2)
+            for b in np.array_split(felt, 16)
+        ]
+        assert abs(estimate - expected) <= 3 * np.std(blocks, ddof=1) / 4, (f1, estimate / expected)
+        assert estimate == pytest.approx(expected, rel=0.03)
+
+
+def test_the_tandem_cams_fitted_gain_is_its_time_domain_response():
+    """One cam's fitted gain 1 / (1 + (n / n_c)^p) against the gain the nonlinear cam has on 400 m of a class C road
+    (the estimate it is fitted to): band means within 5 % from 0.2 to 125 cycles/m (wavelengths 5 m to 8 mm)."""
+    from quartercar.road.enveloping import cam_gain_estimate, fit_cam_gain
+
+    n, estimate = cam_gain_estimate(CAM, 256e-6, 0.011)
+    corner, slope = fit_cam_gain(CAM, 256e-6, 0.011)
+    fitted = 1.0 / (1.0 + (n / corner) ** slope)
+    for low, high in ((0.2, 2.0), (2.0, 10.0), (10.0, 30.0), (30.0, 60.0), (60.0, 125.0)):
+        band = (n >= low) & (n < high)
+        assert fitted[band].mean() == pytest.approx(estimate[band].mean(), rel=0.05), (low, high)
+    assert 10.0 < corner < 40.0 and 1.5 < slope < 3.0
+
+
+@pytest.mark.parametrize("enveloping", ["moving-mean", "tandem-cam"])
+def test_the_exact_loop_on_an_enveloped_random_road_is_what_a_simulation_gives(enveloping):
+    """LQR on A-HFM-RB-AD1 at 1 kHz on the enveloped class C road: the exact sampled values (harmonic form) against
+    a 400 s simulation of the same road (synthesised, then filtered by the same gain), within 3 standard errors and
+    3 % per band; enveloping lowers 50-500 Hz and leaves 0-20 Hz within 2 %."""
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).parents[1] / "analysis"))
+    from test_sampled import _block_estimates
+
+    from quartercar.metrics.spectra import band_power, welch_psd
+
+    base = Case("hfm-rb", controller=LqrSpec(), actuator=ActuatorSpec("first-order"))
+    case = base.with_value("road.enveloping", enveloping)
+    exact = case.bands()
+    assert exact.settings["method"] == "sampled (exact)"
+    run = case.replace(run=RunSpec(400.0, 5.0, 11)).simulate()
+    x = run.steady("body_acc")
+    for band, (f1, f2) in {"0-20": (0.05, 20.0), "20-50": (20.0, 50.0), "50-500": (50.0, 500.0)}.items():
+        value = case.sampled().band_power(["body_acc"], f1, f2)[0]
+        spectrum = welch_psd({"x": x}, run.sample_rate_hz, 5.0)
+        estimate = band_power(spectrum.frequency_hz, spectrum.psd["x"], f1, f2)
+        error = np.std(_block_estimates(x, run.sample_rate_hz, f1, f2), ddof=1) / 4
+        assert abs(estimate - value) <= 3 * error and np.sqrt(estimate / value) == pytest.approx(1.0, abs=0.03)
+    point = base.bands()
+    assert exact.value("50-500", "body_acc") < 0.7 * point.value("50-500", "body_acc")
+    assert exact.value("0-20", "body_acc") == pytest.approx(point.value("0-20", "body_acc"), rel=0.02)

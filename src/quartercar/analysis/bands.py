@@ -167,21 +167,58 @@ def analytic_band_statistics(
     indicators = indicators or BAND_INDICATORS
     bands = bands or BANDS
     inputs = [(with_road_shape(system, road), road.velocity_psd), *noise]  # independent: variances add
-    system = inputs[0][0]
+    system = as_linear_system(inputs[0][0], "analytic_band_statistics: system")
+    # the road's variance of outputs over [f1, f2]: closed form, or with the tire's enveloping its weighted integral
+    road_power = _enveloped_power(system, road) if road.envelope is not None else None
+
+    def closed(s, psd, f1, f2):  # exact, by partial fractions (over 0-inf: the Lyapunov variance)
+        return total_variance(s, psd) if np.isinf(f2) else psd * band_integral(s, f1, f2)
+
+    def variance(select, f1, f2, names) -> np.ndarray:
+        terms = [closed(select(s, names), psd, f1, f2) for s, psd in inputs[1 if road_power else 0 :]]
+        return (road_power(select(system, names), f1, f2) if road_power else 0.0) + sum(terms)
+
     out = {}
     for band, names in indicators.items():
         if band not in bands:
             raise InputError(f"band '{band}' has no edges; known: {', '.join(bands)}")
-        variance = sum(psd * band_integral(s.select(list(names)), *bands[band]) for s, psd in inputs)
-        out[band] = {name: float(v) for name, v in zip(names, np.sqrt(variance))}
+        chosen = variance(lambda s, n: s.select(list(n)), *bands[band], names)
+        out[band] = {name: float(v) for name, v in zip(names, np.sqrt(chosen))}
     force_rms = 0.0
     if "force" in system.output_names:
-        force_rms = float(np.sqrt(sum(total_variance(s.select("force"), psd)[0] for s, psd in inputs)))
+        force_rms = float(np.sqrt(variance(lambda s, n: s.select("force"), 0.0, np.inf, ["force"])[0]))
     extra = {}
     if "body_acc" in system.output_names:
-        wk = sum(total_variance(wk_weighted(s.select("body_acc")), psd)[0] for s, psd in inputs)
+        wk = variance(lambda s, n: wk_weighted(s.select("body_acc")), 0.0, np.inf, ["body_acc"])[0]
         extra["body_acc_wk_rms"] = float(np.sqrt(wk))
-    return BandStatistics(out, force_rms, {"system": system.name, "method": "analytic", "road": road.to_dict()}, extra)
+    settings = {"system": system.name, "method": "analytic", "road": road.to_dict()}
+    return BandStatistics(out, force_rms, settings, extra)
+
+
+def _enveloped_power(shaped: LinearSystem, road: RoadRoughness):
+    """``power(system, f1, f2)``: ``G_w int |H(j 2 pi f)|^2 |H_env(f / v)|^2 df`` per output of a system driven by
+    the shaped road velocity, by adaptive quadrature (:mod:`.integrate`) with panels at its modes and at the
+    envelope's nulls; ``f2 = inf`` means far above every mode (1000 times the fastest, and 100 kHz)."""
+    from .integrate import integrate
+
+    def power(system: LinearSystem, f1: float, f2: float) -> np.ndarray:
+        values, V = np.linalg.eig(system.A)
+        left, right = system.C @ V, np.linalg.solve(V, system.B)
+        modes = np.abs(values) / (2 * np.pi)
+        top = max(1e5, 1e3 * float(modes.max(initial=1.0))) if np.isinf(f2) else f2
+        points = [*modes, *(road.speed_mps * road.envelope.nulls(f1 / road.speed_mps, top / road.speed_mps))]
+        if np.isinf(f2):
+            points += list(np.geomspace(max(f1, 1e-3), top, 80))
+
+        def integrand(f):
+            s = 2j * np.pi * np.asarray(f)
+            h = (left[None, :, :] * right[None, None, :] / (s[:, None, None] - values[None, None, :])).sum(-1)
+            h = h + system.D[None, :]
+            return road.velocity_psd * np.abs(h) ** 2 * road.envelope_gain2(f)[:, None]
+
+        return integrate(integrand, f1, top, [p for p in points if f1 < p < top], 1e-9)
+
+    return power
 
 
 def with_road_shape(system: LinearSystem | Model, road: RoadRoughness) -> LinearSystem:
@@ -241,4 +278,5 @@ def analytic_psd(
 
     shaped = with_road_shape(system, road)
     response = frequency_response(shaped, frequency_hz, outputs=outputs)
-    return {name: road.velocity_psd * np.abs(h) ** 2 for name, h in response.response.items()}
+    weight = road.velocity_psd * road.envelope_gain2(frequency_hz)  # the tire's enveloping, if any
+    return {name: weight * np.abs(h) ** 2 for name, h in response.response.items()}

@@ -36,6 +36,7 @@ import scipy.linalg
 from ..errors import InputError
 from ..metrics.bands import BAND_INDICATORS, BANDS, BandStatistics
 from ..model.statespace import Model
+from .harmonic import HarmonicLoop
 from .held import HeldPlant
 from .integrate import integrate
 
@@ -105,6 +106,7 @@ class SampledLoop:
     state_names: tuple[str, ...]
     held: HeldPlant | None = None
     command: tuple[np.ndarray, np.ndarray] | None = None  # (U_S, U_W): c_k = U_S S_k + U_W W_k
+    harmonic: HarmonicLoop | None = None  # a road of another spectral shape (the tire's enveloping)
 
     def __post_init__(self) -> None:
         # The lifted state mixes metres, newtons and filter states: balance it (a diagonal similarity, which leaves
@@ -200,7 +202,7 @@ class SampledLoop:
     def variance(self, name: str) -> float:
         """Time-averaged variance of an output over the period [unit^2] (exact: the lifted Lyapunov solution, over
         the steps the record keeps; through an anti-alias filter, the integral of the record's PSD)."""
-        if self._filtered:
+        if self._filtered or self.harmonic is not None:
             return float(self.band_power([name], 0.0, self.nyquist_hz)[0])
         if self._covariance is None:
             self._covariance = _lyapunov(self.A, self.B @ self.B.T)
@@ -298,6 +300,14 @@ class SampledLoop:
         n_x = road.shape[1]  # B_road v lives on the plant's (balanced) states
         return s_c, np.einsum("fi,fi->f", q[:, :n_x], road / self._scaling[None, :n_x])
 
+    def _harmonic_spectra(self, names: Sequence[str], frequency_hz) -> Callable | None:
+        """The harmonic form's ``pair`` (:mod:`.harmonic`) for a road of another spectral shape, else None."""
+        if self.harmonic is None:
+            return None
+        if self._every != 1:
+            raise InputError("a decimated record of an enveloped random road is not built; analyse the plant rate")
+        return self.harmonic.pair_function(names, 2 * math.pi * np.asarray(frequency_hz, dtype=float) * self.step_s)
+
     def _held_spectra(self, names: Sequence[str], frequency_hz) -> Callable | None:
         """``pair(i, j) = N sum_l a_l^(i) conj(a_l^(j))`` of the outputs ``names`` from the plant-rate transfers
         (:mod:`.held`), ``(F,)`` each; None when only the lifted responses can do it (a decimated record, an
@@ -328,6 +338,9 @@ class SampledLoop:
 
     def psd(self, names: Sequence[str], frequency_hz) -> np.ndarray:
         """One-sided time-averaged PSDs of the outputs ``names`` at ``frequency_hz`` [unit^2/Hz], ``(K, F)``."""
+        harmonic = self._harmonic_spectra(names, frequency_hz)
+        if harmonic is not None:
+            return 2.0 * self.step_s * np.array([harmonic(k, k).real for k in range(len(names))])
         held = self._held_spectra(names, frequency_hz)
         if held is not None:
             return self._scale * np.array([held(k, k).real for k in range(len(names))])
@@ -338,6 +351,10 @@ class SampledLoop:
 
     def cross_psd(self, a: str, b: str, frequency_hz) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(G_aa, G_bb, G_ab)``: the one-sided auto- and cross-spectra of two outputs [unit^2/Hz]."""
+        harmonic = self._harmonic_spectra([a, b], frequency_hz)
+        if harmonic is not None:
+            scale = 2.0 * self.step_s
+            return scale * harmonic(0, 0).real, scale * harmonic(1, 1).real, scale * harmonic(1, 0)
         held = self._held_spectra([a, b], frequency_hz)
         if held is not None:
             return self._scale * held(0, 0).real, self._scale * held(1, 1).real, self._scale * held(1, 0)
@@ -530,4 +547,27 @@ def sampled_loop(plant: Model, law, loop, roughness, outputs: Sequence[str]) -> 
         road_maps[name] = np.concatenate([[d_e], (P_e @ c)[: N - 1]])
         noise_maps[name] = np.outer(on_new, new_W[N:]) + np.outer(on_old, old_W[N:])
     plant_rate = HeldPlant(Phi, powers[N], G_u, G_e, held, N, q * N + r)
-    return SampledLoop(A, B, C, road_maps, noise_maps, N, h, names, plant_rate, (U_S, U_W))
+    harmonic = None
+    if roughness.envelope is not None:  # a road of another spectral shape: the harmonic form
+        index = {name: plant.output_names.index(name) for name in outputs}
+        rows = {name: (plant.C[k], plant.D_u[k], plant.D_w[k]) for name, k in index.items()}
+        gain2 = _road_gain2(roughness, h)
+        harmonic = HarmonicLoop(phi, g_u, g_w, rows, law, law.on(plant.state_names), N, q * N + r, q, gain2)
+    return SampledLoop(A, B, C, road_maps, noise_maps, N, h, names, plant_rate, (U_S, U_W), harmonic)
+
+
+def _road_gain2(roughness, step_s: float):
+    """``|F(w)|^2`` of the road velocity per unit white noise at ``w`` [rad/step]: the engine's high-pass
+    (:func:`_road_filter`) times the enveloping's gain at the frequency the record's FFT filter gives it."""
+    road = _road_filter(roughness, step_s)
+
+    def gain2(omega: np.ndarray) -> np.ndarray:
+        if road is None:
+            high_pass = np.full(np.shape(omega), roughness.velocity_psd / 2.0 / step_s)
+        else:
+            a, s, c, d = road
+            high_pass = np.abs(d + c * s / (np.exp(1j * omega) - a)) ** 2
+        principal = np.abs(np.angle(np.exp(1j * omega)))  # folded to [0, pi]
+        return high_pass * roughness.envelope_gain2(principal / (2 * math.pi * step_s))
+
+    return gain2

@@ -12,10 +12,10 @@ import dataclasses
 import numpy as np
 
 from ..errors import InputError
-from .enveloping import Enveloping, static_contact_length
+from .enveloping import Enveloping, road_envelope, static_contact_length
 from .record import RoadInput
 
-__all__ = ["resolve_enveloping", "surface", "road_record"]
+__all__ = ["resolve_enveloping", "random_road", "surface", "road_record"]
 
 
 def resolve_enveloping(road, parameters) -> Enveloping:
@@ -32,6 +32,15 @@ def resolve_enveloping(road, parameters) -> Enveloping:
         float(road.cam_order),
         float(road.cam_shift),
     )
+
+
+def random_road(road, enveloping: Enveloping):
+    """The :class:`~quartercar.road.roughness.RoadRoughness` of a random ``[road]`` with ``enveloping`` as its
+    spectral gain (:func:`~quartercar.road.enveloping.road_envelope`); None for events and surfaces."""
+    roughness = road.roughness()
+    if roughness is None or enveloping.kind == "none":
+        return roughness
+    return dataclasses.replace(roughness, envelope=road_envelope(enveloping, roughness.gd_n0, roughness.n_min))
 
 
 def surface(road) -> tuple[np.ndarray, np.ndarray]:

@@ -18,6 +18,7 @@ holds the end values.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -25,7 +26,15 @@ import numpy as np
 
 from ..errors import InputError, check_finite_number, unknown_name_error
 
-__all__ = ["ENVELOPING", "Enveloping", "static_contact_length"]
+__all__ = [
+    "ENVELOPING",
+    "Enveloping",
+    "RoadEnvelope",
+    "static_contact_length",
+    "road_envelope",
+    "fit_cam_gain",
+    "cam_gain_estimate",
+]
 
 #: The effective-road models.
 ENVELOPING = ("none", "moving-mean", "tandem-cam")
@@ -168,3 +177,104 @@ def _moving_mean(z: np.ndarray, length_m: float, dx: float) -> np.ndarray:
 
     centre = np.arange(z.size) + whole + 2.0
     return (primitive(centre + half) - primitive(centre - half)) / (2.0 * half)
+
+
+# -- on the ISO 8608 random road: the same filtering in spatial frequency ------------------------------------------
+@dataclass(frozen=True)
+class RoadEnvelope:
+    """The enveloping of a random road as a gain on its spatial spectrum, ``|H(n)|^2`` (n in cycles/m).
+
+    A road has one input, so its statistics through any linear loop depend on ``|H|^2`` alone; every method uses
+    this same gain (the continuous loop as a weight in its band integrals, the exact sampled loop in its harmonic
+    form, the time domain as a zero-phase filter of the synthesised road).
+
+    * moving mean: ``sinc^2(n L)``, exact;
+    * tandem cam: ``cos^2(pi n l_s) / (1 + (n / n_c)^p)``: the two cams' mean, exact, times one cam's effective gain,
+      fitted (:func:`fit_cam_gain`) to the gain the nonlinear cam has on this road (its level and cut-off).
+    """
+
+    kind: str
+    contact_length_m: float
+    cam_distance_m: float = 0.0
+    cam_corner: float = math.inf  # n_c [cycles/m]
+    cam_slope: float = 2.0  # p
+
+    def gain2(self, n) -> np.ndarray:
+        """``|H(n)|^2`` at spatial frequencies ``n`` [cycles/m] (any sign)."""
+        n = np.abs(np.asarray(n, dtype=float))
+        if self.kind == "moving-mean":
+            return np.sinc(n * self.contact_length_m) ** 2
+        pair = np.cos(math.pi * n * self.cam_distance_m) ** 2
+        return pair / (1.0 + (n / self.cam_corner) ** self.cam_slope)
+
+    def nulls(self, n_low: float, n_high: float) -> np.ndarray:
+        """The spatial frequencies [cycles/m] in ``[n_low, n_high]`` where the gain is 0 (panel breakpoints)."""
+        if self.kind == "moving-mean":
+            first, spacing = 1.0 / self.contact_length_m, 1.0 / self.contact_length_m
+        else:
+            first, spacing = 0.5 / self.cam_distance_m, 1.0 / self.cam_distance_m
+        count = int(max(0.0, (n_high - first) // spacing)) + 1
+        points = first + spacing * np.arange(min(count, 100_000))
+        return points[(points >= n_low) & (points <= n_high)]
+
+    def describe(self) -> str:
+        if self.kind == "moving-mean":
+            return f"moving mean over {self.contact_length_m * 100:.3g} cm: |H|^2 = sinc^2(n L)"
+        return (
+            f"tandem cam: |H|^2 = cos^2(pi n {self.cam_distance_m * 100:.3g} cm) / (1 + (n / {self.cam_corner:.3g} "
+            f"cycles/m)^{self.cam_slope:.3g}), one cam's gain fitted on this road"
+        )
+
+
+def road_envelope(enveloping: Enveloping, gd_n0: float, n_min: float) -> RoadEnvelope | None:
+    """The :class:`RoadEnvelope` of ``enveloping`` on an ISO 8608 road of level ``gd_n0`` [m^3] and cut-off
+    ``n_min`` [cycles/m]; None for the point contact."""
+    if enveloping.kind == "none":
+        return None
+    if enveloping.kind == "moving-mean":
+        return RoadEnvelope("moving-mean", enveloping.contact_length_m)
+    corner, slope = fit_cam_gain(enveloping, gd_n0, n_min)
+    return RoadEnvelope("tandem-cam", enveloping.contact_length_m, enveloping.cam_distance_m, corner, slope)
+
+
+@functools.lru_cache(maxsize=64)
+def fit_cam_gain(enveloping: Enveloping, gd_n0: float, n_min: float) -> tuple[float, float]:
+    """``(n_c, p)`` of one cam's effective gain ``1 / (1 + (n / n_c)^p)`` on a random road: the nonlinear cam
+    (:meth:`Enveloping._cam`) run over 400 m of a synthesised road of this level (seed 0, 1 mm grid), its
+    Welch spectrum over the road's, fitted in log between 0.2 cycles/m and a quarter of the grid's Nyquist
+    frequency (:func:`cam_gain_estimate` gives the estimate itself)."""
+    from scipy.optimize import least_squares
+
+    n, ratio = cam_gain_estimate(enveloping, gd_n0, n_min)
+    keep = (n >= 0.2) & (n <= 125.0) & (ratio > 0)
+
+    def residual(params):
+        corner, slope = np.exp(params)
+        return np.log(ratio[keep]) + np.log1p((n[keep] / corner) ** slope)
+
+    fit = least_squares(residual, np.log([20.0, 2.0]))
+    corner, slope = np.exp(fit.x)
+    return float(corner), float(slope)
+
+
+def cam_gain_estimate(enveloping: Enveloping, gd_n0: float, n_min: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(n [cycles/m], S_cam / S_road)``: one cam's gain on 400 m of a synthesised road (seed 0, 1 mm grid, Welch
+    segments of 16 m): the estimate :func:`fit_cam_gain` fits."""
+    from scipy.signal import welch
+
+    from .roughness import REFERENCE_WAVENUMBER
+
+    dx, count = 1e-3, 400_000
+    rng = np.random.default_rng(0)
+    slope_psd = (2 * math.pi * REFERENCE_WAVENUMBER) ** 2 * gd_n0  # white slope [1/(cycles/m)], one-sided
+    slope = rng.standard_normal(count) * math.sqrt(slope_psd / 2.0 / dx)
+    if n_min > 0:  # the road's high-pass, as the synthesis makes it
+        a = math.exp(-2 * math.pi * n_min * dx)
+        from scipy.signal import lfilter
+
+        slope = lfilter([1.0, -1.0], [1.0, -a], slope)
+    z = np.cumsum(slope) * dx
+    cam = enveloping._cam(z, dx)
+    n, road = welch(np.diff(z) / dx, fs=1.0 / dx, nperseg=2**14)
+    _, felt = welch(np.diff(cam) / dx, fs=1.0 / dx, nperseg=2**14)
+    return n[1:], felt[1:] / road[1:]

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from ..errors import InputError, check_finite_number, unknown_name_error
 
@@ -64,12 +65,16 @@ class RoadRoughness:
     n_min : float
         Low-frequency cut-off [cycles/m]: the road velocity is white above ``f_0 = n_min v`` and
         falls as a first-order high-pass below (``G_w f^2 / (f^2 + f_0^2)``); 0 for white velocity.
+    envelope : RoadEnvelope, optional
+        The tire's enveloping as a gain ``|H(n)|^2`` on the road's spatial spectrum
+        (:class:`~quartercar.road.enveloping.RoadEnvelope`); None: the point contact.
     """
 
     gd_n0: float
     speed_mps: float
     label: str = ""
     n_min: float = DEFAULT_N_MIN
+    envelope: Any = None
 
     def __post_init__(self) -> None:
         check_finite_number(self.gd_n0, "gd_n0 [m^3]", strictly_positive=True)
@@ -103,11 +108,21 @@ class RoadRoughness:
         """One-sided road-velocity PSD ``G_w = (2 pi n0)^2 G_d(n0) v`` [m^2/s^2/Hz]."""
         return (2.0 * math.pi * REFERENCE_WAVENUMBER) ** 2 * self.gd_n0 * self.speed_mps
 
+    def envelope_gain2(self, frequency_hz):
+        """The enveloping's gain ``|H|^2`` at temporal frequencies [Hz] (1 for the point contact)."""
+        import numpy as np
+
+        f = np.abs(np.asarray(frequency_hz, dtype=float))
+        return np.ones_like(f) if self.envelope is None else self.envelope.gain2(f / self.speed_mps)
+
     def to_dict(self) -> dict:
-        return {
+        out = {
             "gd_n0_m3": self.gd_n0,
             "speed_mps": self.speed_mps,
             "label": self.label,
             "n_min_cycles_per_m": self.n_min,
             "velocity_psd_m2_s2_hz": self.velocity_psd,
         }
+        if self.envelope is not None:
+            out["envelope"] = self.envelope.describe()
+        return out

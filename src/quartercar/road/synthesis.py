@@ -11,7 +11,7 @@ from ..errors import InputError, check_finite_number, unknown_name_error
 from .record import RoadInput, check_steps, checked_record, from_displacement
 from .roughness import REFERENCE_WAVENUMBER, RoadRoughness
 
-__all__ = ["SYNTHESIS_METHODS", "white_velocity_road", "harmonic_road", "synthesize_road"]
+__all__ = ["SYNTHESIS_METHODS", "white_velocity_road", "harmonic_road", "synthesize_road", "enveloped"]
 
 
 # -- time-domain synthesis ------------------------------------------------------------------------
@@ -52,8 +52,23 @@ def white_velocity_road(roughness: RoadRoughness, n_steps: int, step_s: float, s
         a = np.exp(-w0 * step_s)
         s = np.sqrt(beta2 * (1 - a * a) / (2 * w0))
         e[0] *= np.sqrt(beta2 / (2 * w0)) / s  # start in the stationary distribution
-        return checked_record(_ar1_velocity(e, float(a), float(s), step_s), step_s, description)
-    return from_displacement(z, step_s, description)
+        velocity = _ar1_velocity(e, float(a), float(s), step_s)
+        return checked_record(enveloped(velocity, roughness, step_s), step_s, description)
+    record = from_displacement(z, step_s, description)
+    if roughness.envelope is None:
+        return record
+    return checked_record(enveloped(record.velocity, roughness, step_s), step_s, description)
+
+
+def enveloped(velocity: np.ndarray, roughness: RoadRoughness, step_s: float) -> np.ndarray:
+    """The road velocity record as the tire feels it: filtered by the enveloping's gain ``|H(f / v)|``
+    (:class:`~quartercar.road.enveloping.RoadEnvelope`), zero-phase, over the whole record at once (one real FFT;
+    the record is taken as periodic, which touches its first and last milliseconds, inside the transient)."""
+    if roughness.envelope is None:
+        return velocity
+    spectrum = np.fft.rfft(velocity)
+    spectrum *= np.sqrt(roughness.envelope_gain2(np.fft.rfftfreq(velocity.size, step_s)))
+    return np.fft.irfft(spectrum, velocity.size)
 
 
 _AR1 = None
@@ -133,6 +148,7 @@ def harmonic_road(
     phase = rng.uniform(0.0, 2 * np.pi, k.size)
     amplitude = np.zeros(k.size)
     amplitude[band] = np.sqrt(2 * roughness.gd_n0 * (n[band] / REFERENCE_WAVENUMBER) ** -2 * dn)
+    amplitude *= np.sqrt(roughness.envelope_gain2(n * v))  # the tire's enveloping, if any
     spectrum = amplitude * np.exp(1j * phase) * (n_steps / 2.0)
     z = np.fft.irfft(spectrum, n_steps)
     z = np.append(z, z[0])  # periodic: the step after the last sample returns to the start
