@@ -16,8 +16,11 @@ from quartercar.specs.controllers import LqrSpec
 
 
 def run(capsys, *argv):
+    """Exit code, stdout and stderr; stderr without the road-model notes every default road gives (ISO 8608
+    extrapolated in 50-500 Hz at 20 m/s: tested in tests/road/test_enveloping.py)."""
     code = main(list(argv))
     out, err = capsys.readouterr()
+    err = "".join(line for line in err.splitlines(keepends=True) if "ISO 8608 defines the road spectrum" not in line)
     return code, out, err
 
 

@@ -117,7 +117,7 @@ def test_any_bytes_as_toml_case_csv_and_mat(tmp_path, content):
         ("fuzz.toml", Case.from_toml),
         ("fuzz.csv", lambda p: load_measurement(p, {"wheel": "w", "body": "b"}, time_column="t", units="g")),
         ("fuzz.mat", lambda p: load_measurement(p, {"wheel": "w", "body": "b"}, sample_rate_hz=100.0, units="g")),
-        ("fuzz_profile.csv", lambda p: profile_road(*load_profile_csv(p), 100, 1e-3, 10.0)),
+        ("fuzz_profile.csv", lambda p: profile_road(*load_profile_csv(p), 100, 1e-3, 10.0, str(p))),
     ):
         path = tmp_path / name
         path.write_bytes(content)
@@ -134,7 +134,7 @@ def test_measured_and_profile_csv_tables(tmp_path, rows, header):
     path = tmp_path / "fuzz_table.csv"
     path.write_text(text)
     _check(lambda p: load_measurement(p, {"wheel": "w", "body": "b"}, time_column="t", units="m/s2"), path)
-    _check(lambda p: profile_road(*load_profile_csv(p), 50, 1e-3, 5.0), path)
+    _check(lambda p: profile_road(*load_profile_csv(p), 50, 1e-3, 5.0, str(p)), path)
 
 
 def test_a_corrupt_mat_file_is_an_input_error(tmp_path):

@@ -28,7 +28,8 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
 * ``sensitivity_reference.json``: ``local_sensitivity`` of A-HFM-RB and P-HFM-RB and a 32-sample Sobol study of
   P-HFM-RB, same commit; A-HFM-RB regenerated with the study's fixture (exact sampled statistics), both times.
 * ``sweep_reference.json``: the results table of a 2 x 2 sweep (control rate x bushing stiffness with the
-  identities kept, LQR with the lag), without run times, same commit.
+  identities kept, LQR with the lag), without run times, same commit. Regenerated when every record's warnings
+  gained the road-model note (ISO 8608 extrapolated in 50-500 Hz at 20 m/s; no number moved).
 
 Every number must agree to 1e-12 relative (same seeds). A change that alters the numbers on purpose
 regenerates the fixture in its own commit and says why (``python tests/test_regression.py NAME``).

@@ -12,6 +12,7 @@ __version__ = "0.1.0"
 _LAZY = {
     "InputError": "errors",
     "ParameterWarning": "errors",
+    "RoadModelWarning": "errors",
     "ParameterSet": "model.parameters",
     "get_parameter_set": "model.parameter_files",
     "load_parameters": "model.parameter_files",

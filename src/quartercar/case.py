@@ -416,6 +416,25 @@ class Case:
             self._cache["enveloping"] = resolve_enveloping(self.road, self.parameters)
         return self._cache["enveloping"]
 
+    def road_model_notes(self) -> list[str]:
+        """Where the bands need the road beyond its model's range (:func:`~quartercar.road.drive.road_model_notes`);
+        each is also a :class:`~quartercar.errors.RoadModelWarning` when the road is used."""
+        from .metrics.bands import BANDS
+        from .road.drive import road_model_notes
+
+        step = self.road_input().description.get("surface_step_m") if self.road.method == "profile" else None
+        return road_model_notes(self.road, BANDS, self.enveloping, step)
+
+    def _warn_road_model(self) -> None:
+        """The random road's notes as warnings (a surface's come with its record, :func:`road_record`)."""
+        if self.road.is_random:
+            import warnings
+
+            from .errors import RoadModelWarning
+
+            for note in self.road_model_notes():
+                warnings.warn(note, RoadModelWarning, stacklevel=3)
+
     def road_input(self):
         """The road velocity record (:class:`~quartercar.road.record.RoadInput`; seeded: the same every call): the
         random road, the event or the surface as the tire feels it (:func:`~quartercar.road.drive.road_record`)."""
@@ -506,6 +525,7 @@ class Case:
         method = self.method(method)
         if method == "time":
             return self.simulate().metrics()
+        self._warn_road_model()
         if method == "sampled":
             loop = self.loop
             settings = {"method": "sampled (exact)", "control_rate_hz": loop.control_rate_hz, "delay_s": loop.delay_s}
@@ -519,27 +539,11 @@ class Case:
     def psd(self, output: str = "body_acc", frequencies_hz=None, method: str = "auto"):
         """The one-sided PSD of ``output`` on the random road [unit^2/Hz] (e.g. ``(m/s^2)^2/Hz`` for ``body_acc``).
 
-        Exact, without simulation. ``method`` as in :meth:`bands` (``"auto"``: the sampled loop for a digital
-        law, the continuous loop otherwise): ``"sampled"``, the time-averaged PSD of the digital loop, with the
-        folded lines ``|k f_c +- f_m|`` (:meth:`~quartercar.analysis.sampled.SampledLoop.psd`);
-        ``"continuous"``, ``G_w |s / (s + w_0)|^2 |H(j 2 pi f)|^2`` of the continuous loop (the road's high-pass
-        ``w_0 = 2 pi n_min v`` included; for the LQG its continuous counterpart with the sensor noise as further
-        inputs). A simulation's Welch estimate: :meth:`simulate` and
-        :meth:`~quartercar.engine.result.SimulationResult.psd`.
-
-        Parameters
-        ----------
-        output : str
-            An output name (``docs/model.md``, "Outputs").
-        frequencies_hz : array_like, optional
-            [Hz]; default 0.1-500 Hz on a log grid.
-        method : str
-            ``"auto"``, ``"sampled"`` or ``"continuous"``.
-
-        Returns
-        -------
-        ndarray
-            The PSD at ``frequencies_hz`` [unit^2/Hz].
+        Exact, without simulation, at ``frequencies_hz`` (default 0.1-500 Hz, log grid). ``method`` as in
+        :meth:`bands`: ``"sampled"``, the time-averaged PSD of the digital loop with its folded lines ``|k f_c +-
+        f_m|`` (:meth:`~quartercar.analysis.sampled.SampledLoop.psd`); ``"continuous"``, ``G_w |s / (s + w_0)|^2
+        |H(j 2 pi f)|^2`` of the continuous loop (with the road's high-pass, its enveloping, and for the LQG the
+        sensor noise). A simulation's Welch estimate: :meth:`~quartercar.engine.result.SimulationResult.psd`.
 
         Examples
         --------
@@ -587,4 +591,5 @@ class Case:
         controller's own records afterwards (e.g. the MPC's solve statistics).
         """
         plant, controller = prepared or self.prepare()
+        self._warn_road_model()
         return self.kind.runner(self, plant, controller, progress)

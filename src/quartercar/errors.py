@@ -12,7 +12,14 @@ import difflib
 import math
 from collections.abc import Iterable
 
-__all__ = ["InputError", "ParameterWarning", "did_you_mean", "unknown_name_error", "check_finite_number"]
+__all__ = [
+    "InputError",
+    "ParameterWarning",
+    "RoadModelWarning",
+    "did_you_mean",
+    "unknown_name_error",
+    "check_finite_number",
+]
 
 
 class InputError(ValueError):
@@ -21,6 +28,10 @@ class InputError(ValueError):
 
 class ParameterWarning(UserWarning):
     """A parameter set is valid but inconsistent (e.g. a series identity does not hold)."""
+
+
+class RoadModelWarning(ParameterWarning):
+    """A band needs the road where its model is extrapolated (ISO 8608 beyond its range, a surface beyond its grid)."""
 
 
 def did_you_mean(name: str, allowed: Iterable[str]) -> str:

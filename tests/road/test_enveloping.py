@@ -360,3 +360,32 @@ def test_the_exact_loop_on_an_enveloped_random_road_is_what_a_simulation_gives(e
     point = base.bands()
     assert exact.value("50-500", "body_acc") < 0.7 * point.value("50-500", "body_acc")
     assert exact.value("0-20", "body_acc") == pytest.approx(point.value("0-20", "body_acc"), rel=0.02)
+
+
+def test_where_the_road_model_stops_is_said():
+    """A band beyond ISO 8608's range at the speed (2.83 cycles/m: 56.6 Hz at 20 m/s) is a RoadModelWarning naming
+    the range and the band's spatial frequencies; a surface's grid likewise; the CLI prints it once."""
+    from quartercar import RoadModelWarning
+    from quartercar.metrics.bands import BANDS
+    from quartercar.road.drive import road_model_notes
+
+    case = Case("hfm-rb")
+    (note,) = case.road_model_notes()
+    assert "ISO 8608" in note and "beyond" in note and "0.011-2.83 cycles/m" in note and "50-500 Hz (2.5-25" in note
+    with pytest.warns(RoadModelWarning, match="ISO 8608 defines the road spectrum"):
+        case.bands()
+    slow = case.with_value("road.speed_mps", 5.0).road_model_notes()[0]
+    assert "the bands 0-20 Hz (0-4 cycles/m), 20-50 Hz" in slow
+    assert not road_model_notes(case.road, {"0-20": (0.0, 20.0)})  # 1 cycle/m: inside
+    surface = RoadSpec(method="profile", profile="x.csv", speed_mps=20.0)
+    assert road_model_notes(surface, BANDS, None, 0.01) == []  # a 1 cm grid resolves 50 cycles/m: 25 is inside
+    coarse = road_model_notes(surface, BANDS, None, 0.05)
+    assert coarse and "grid of 5 cm resolves up to 10 cycles/m" in coarse[0]
+
+
+def test_the_cli_prints_the_road_model_note_once(capsys):
+    from quartercar.cli import main
+
+    assert main(["bands", "--model", "hfm-rb", "--controller", "passive,lqr"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("ISO 8608 defines the road spectrum") == 1 and "beyond" in err

@@ -8,14 +8,67 @@ OpenCRG file), and the road velocity record per plant step (:func:`road_record`)
 from __future__ import annotations
 
 import dataclasses
+import warnings
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, RoadModelWarning
 from .enveloping import Enveloping, road_envelope, static_contact_length
 from .record import RoadInput
 
-__all__ = ["resolve_enveloping", "random_road", "surface", "road_record"]
+__all__ = [
+    "ISO_8608_RANGE",
+    "CAM_FIT_RANGE",
+    "road_model_notes",
+    "resolve_enveloping",
+    "random_road",
+    "surface",
+    "road_record",
+]
+
+#: The spatial frequencies [cycles/m] on which ISO 8608 defines and classifies a road's displacement PSD (ISO
+#: 8608:2016, the fitted range 0.011 <= n <= 2.83 cycles/m: wavelengths 91 m to 35 cm).
+ISO_8608_RANGE = (0.011, 2.83)
+#: Where one cam's gain is fitted on a random road [cycles/m] (:func:`~quartercar.road.enveloping.fit_cam_gain`).
+CAM_FIT_RANGE = (0.2, 125.0)
+
+
+def road_model_notes(
+    road, bands, enveloping: Enveloping | None = None, surface_step_m: float | None = None
+) -> list[str]:
+    """Where a band needs the road beyond the range its model is defined or fitted on, in words: the ISO 8608
+    range for the random road (and the cam gain's fitted range when it envelops), the surface's grid for a measured
+    surface (its Nyquist spatial frequency). Empty when every band lies inside."""
+    v = float(road.speed_mps)
+
+    def beyond(limit: float) -> str:  # "the band X lies" / "the bands X, Y lie", or ""
+        outside = [f"{b} Hz ({f1 / v:.3g}-{f2 / v:.3g} cycles/m)" for b, (f1, f2) in bands.items() if f2 / v > limit]
+        if not outside:
+            return ""
+        return f"the band {outside[0]} lies" if len(outside) == 1 else f"the bands {', '.join(outside)} lie"
+
+    notes = []
+    if road.is_random:
+        outside = beyond(ISO_8608_RANGE[1])
+        if outside:
+            low, high = ISO_8608_RANGE
+            notes.append(
+                f"ISO 8608 defines the road spectrum for {low:g}-{high:g} cycles/m; at {v:g} m/s {outside} beyond "
+                "it, where the n^-2 spectrum is extrapolated"
+            )
+        outside = beyond(CAM_FIT_RANGE[1])
+        if enveloping is not None and enveloping.kind == "tandem-cam" and outside:
+            low, high = CAM_FIT_RANGE
+            notes.append(f"the tandem cam's gain is fitted on {low:g}-{high:g} cycles/m; at {v:g} m/s {outside} beyond")
+    elif surface_step_m:
+        top = 0.5 / surface_step_m
+        outside = beyond(top)
+        if outside:
+            notes.append(
+                f"the surface's grid of {surface_step_m * 100:.3g} cm resolves up to {top:.3g} cycles/m; at {v:g} m/s "
+                f"{outside} beyond it, where it is interpolated linearly"
+            )
+    return notes
 
 
 def resolve_enveloping(road, parameters) -> Enveloping:
@@ -95,4 +148,10 @@ def road_record(road, roughness, enveloping: Enveloping, step_s: float, n_steps:
         felt = profile_road(distance, event.displacement(), n, h, road.speed_mps, f"{road.event} event", enveloping)
         return dataclasses.replace(felt, description={**event.description, "enveloping": enveloping.describe()})
     distance, elevation = surface(road)
-    return profile_road(distance, elevation, n, h, road.speed_mps, str(road.profile), enveloping, road.repeat)
+    record = profile_road(distance, elevation, n, h, road.speed_mps, str(road.profile), enveloping, road.repeat)
+    step = float(np.median(np.diff(distance)))
+    from ..metrics.bands import BANDS
+
+    for note in road_model_notes(road, BANDS, enveloping, step):
+        warnings.warn(note, RoadModelWarning, stacklevel=3)
+    return dataclasses.replace(record, description={**record.description, "surface_step_m": step})

@@ -141,26 +141,49 @@ class Enveloping:
         return b - b * (1.0 - r**c) ** (1.0 / c)
 
     def _cam(self, z: np.ndarray, dx: float) -> np.ndarray:
-        """One cam resting on the surface at every grid point: ``max_x [z(X + x) - contour(x)]``."""
-        span = float(z.max() - z.min())
-        reach = min(self.cam_length_m, _contour_reach(self, span))  # beyond it no point can lift the cam
-        k_max = int(math.ceil(reach / dx))
-        padded = np.pad(z, k_max, mode="edge")
-        n = z.size
-        cam = z.copy()
-        lift = self.cam_contour(np.arange(1, k_max + 1) * dx)
-        for k in range(1, k_max + 1):
-            np.maximum(cam, padded[k_max + k : k_max + k + n] - lift[k - 1], out=cam)
-            np.maximum(cam, padded[k_max - k : k_max - k + n] - lift[k - 1], out=cam)
-        return cam
+        """One cam resting on the surface at every grid point: ``max_x [z(X + x) - contour(x)]`` over
+        ``|x| <= a_e`` (compiled: each point stops at the offset where the contour has risen above the highest
+        surface point within ``a_e``, which no farther point can then lift)."""
+        from scipy.ndimage import maximum_filter1d
+
+        k_max = int(math.ceil(self.cam_length_m / dx))
+        padded = np.pad(np.asarray(z, dtype=float), k_max, mode="edge")
+        highest = maximum_filter1d(padded, 2 * k_max + 1, mode="nearest")
+        lift = self.cam_contour(np.arange(k_max + 1) * dx)
+        return _cam_kernel()(padded, highest, lift, k_max)[k_max : k_max + np.size(z)]
 
 
-def _contour_reach(enveloping: Enveloping, span: float) -> float:
-    """The offset [m] at which the cam's contour has risen by ``span`` (the surface's whole height range)."""
-    a, b, c = enveloping.cam_length_m, enveloping.cam_height_m, enveloping.cam_order
-    if span >= b:
-        return a
-    return a * (1.0 - (1.0 - span / b) ** c) ** (1.0 / c)
+_CAM = None
+
+
+def _cam_kernel():
+    """The compiled cam (numba, cached on disk)."""
+    global _CAM
+    if _CAM is None:
+        from numba import njit
+
+        @njit(cache=True)
+        def cam(padded, highest, lift, k_max):
+            out = padded.copy()
+            n = padded.size
+            for i in range(k_max, n - k_max):
+                best = padded[i]
+                top = highest[i]
+                for k in range(1, k_max + 1):
+                    rise = lift[k]
+                    if rise > top - best:
+                        break
+                    a = padded[i + k] - rise
+                    b = padded[i - k] - rise
+                    if a > best:
+                        best = a
+                    if b > best:
+                        best = b
+                out[i] = best
+            return out
+
+        _CAM = cam
+    return _CAM
 
 
 def _moving_mean(z: np.ndarray, length_m: float, dx: float) -> np.ndarray:
