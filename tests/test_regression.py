@@ -16,7 +16,8 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   reproduction's when its digital loops became exact; and when the exact spectra came from the plant-rate form
   (analysis/held.py; the exact band values moved by at most 3e-9 relative, inside the integrals' tolerance 1e-8,
   the sensitivity's finite differences of them by up to 1e-4 relative on elasticities below 1e-4); and when the
-  parameter sets gained the tire radius (the settings' parameter tables and provenance only; no number moved).
+  parameter sets gained the tire radius (the settings' parameter tables and provenance only; no number moved);
+  and when it gained the section on the road the tire feels (new keys; no earlier number moved).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the
@@ -24,7 +25,8 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   anti-aliased record instead of 20 s simulations: the verdict of active-ring-0-20 moved from reproduced, 1.21 %,
   to differs, 1.52 % against the bound 1.5 %, the earlier value being a record's scatter; J_u the expectation over
   the published record; the 100 Hz loop's peaks from the exact PSD; the continuous-loop claims unchanged), and
-  with the study's for the plant-rate form.
+  with the study's for the plant-rate form, and when the choice of the tire contact joined the open choices (the
+  point contact pinned; new sensitivity rows only).
 * ``sensitivity_reference.json``: ``local_sensitivity`` of A-HFM-RB and P-HFM-RB and a 32-sample Sobol study of
   P-HFM-RB, same commit; A-HFM-RB regenerated with the study's fixture (exact sampled statistics), both times.
 * ``sweep_reference.json``: the results table of a 2 x 2 sweep (control rate x bushing stiffness with the

@@ -17,6 +17,7 @@ SECTIONS = [
     "Active (LQR) comparison",
     "LQR vs MPC vs passive on HFM-RB with actuator lag",
     "Control-rate study",
+    "The road the tire feels",
     "Settings and provenance",
 ]
 
@@ -60,6 +61,23 @@ def test_numbers_equal_the_json(report):
     rates = pd.read_csv(report / "control_rate_metrics.csv")
     assert len(rates) == len(data["control_rate"]["cases"])
     assert data["settings"]["seed"] == 1 and "numpy" in data["environment"]
+
+
+def test_the_road_the_tire_feels_section_states_its_tables(report):
+    """The enveloped band values and the claims per contact come from the JSON; the section says which claims keep
+    their verdict and where the road model stops (ISO 8608 beyond 2.83 cycles/m)."""
+    data = json.loads((report / "study.json").read_text())["road_felt"]
+    bands = pd.read_csv(report / "road_felt_bands.csv", index_col=[0, 1])
+    point = data["bands"]["none"]["A-HFM-RB-AD1"]["bands"]["50-500"]["body_acc"]
+    cam = data["bands"]["tandem-cam"]["A-HFM-RB-AD1"]["bands"]["50-500"]["body_acc"]
+    assert bands.loc[("A-HFM-RB-AD1", "tandem cam"), "body_acc 50-500 [m/s^2]"] == pytest.approx(cam, rel=1e-9)
+    assert cam < 0.7 * point
+    claims = pd.read_csv(report / "road_felt_claims.csv", index_col=0)
+    assert len(claims) == len(data["claims"]) and "(reproduced)" in claims.loc["modes-ring", "tandem cam"]
+    section = (report / "report.md").read_text().split("## The road the tire feels", 1)[1].split("\n## ", 1)[0]
+    kept = sum(row["tandem-cam"]["verdict"] == row["none"]["verdict"] for row in data["claims"])
+    assert f"{kept} keep their verdict with the tandem cam" in section
+    assert "Where the road model stops: ISO 8608" in section and "beyond" in section
 
 
 def _findings(report) -> list[str]:

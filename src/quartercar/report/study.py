@@ -13,6 +13,7 @@ from .document import Document
 from .findings import key_findings
 from .output import OutputDirectory
 from .pareto import add_pareto
+from .road_felt import add_road_felt
 from .switching import add_switching
 
 __all__ = ["write_study"]
@@ -229,6 +230,9 @@ def write_study(
                 f" max {m['solve_time_max_s'] * 1e6:.0f} us against the {m['control_period_s'] * 1e3:g} ms period."
             )
         doc.paragraph(text)
+
+    if result.road_felt is not None:
+        add_road_felt(doc, result.road_felt)
 
     if result.control_rate is not None:
         add_control_rate(doc, result.control_rate)

@@ -66,6 +66,7 @@ class StudyResult:
     drivers: dict = field(default_factory=dict)  # "P-HFM-RB" | "A-HFM-RB" -> local SensitivityResult
     pareto: Any = None  # the full-band front of A-HFM-RB-AD1 (ParetoResult)
     switching: Any = None  # the compact semi-active switching study (SwitchingResult)
+    road_felt: Any = None  # the random road with and without the tire's enveloping (RoadFeltResult)
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
 
@@ -99,6 +100,8 @@ class StudyResult:
             data["pareto"] = self.pareto.to_dict()
         if self.switching is not None:
             data["switching"] = self.switching.to_dict()
+        if self.road_felt is not None:
+            data["road_felt"] = self.road_felt.to_dict()
         return data
 
 
@@ -159,6 +162,10 @@ def run_published_study(
     from .sensitivity import local_sensitivity
 
     result.drivers = {name: local_sensitivity(variants[name]) for name in ("P-HFM-RB", "A-HFM-RB")}
+    from .road_felt import run_road_felt
+
+    note("the road the tire feels: point contact, moving mean and tandem cam, exact")
+    result.road_felt = run_road_felt(variants)
     if s.time_domain:
         from .pareto import ParetoSettings, run_pareto
         from .reproduction import reproduce

@@ -85,6 +85,7 @@ def reproduce(
         "analysis": Choices().analysis,
         "seed": seed,
         "duration_s": duration,
+        "tire_contact": "point contact, as in the source ([road] enveloping = none)",
         "note": "speed and n_min are not stated by the source: the study's defaults",
     }
     return ReproductionResult(results, settings, force_road(base, force_claim), time.perf_counter() - start)

@@ -16,7 +16,7 @@ from ...case import Case
 from ...errors import ParameterWarning
 from ...model.parameters import ParameterSet
 from ...specs.controllers import LqrSpec, PassiveSpec, StateFeedbackSpec
-from ...specs.run import ActuatorSpec
+from ...specs.run import ActuatorSpec, RoadSpec
 
 __all__ = ["PASSIVE", "ACTIVE", "HIDDEN_STATES", "published_case", "Choices", "AXES"]
 
@@ -31,8 +31,10 @@ HIDDEN_STATES = ("ring_rel_disp", "ring_vel", "top_mount_rel_disp", "top_mount_v
 def published_case() -> Case:
     """The published settings: the C-class set on an ISO 8608 class C road, LQR of the unified objective (weights
     40, 100, 40, 16) at 1 kHz with ZOH and a 0.1 ms plant step, the 300/(s+300) actuator, 100 s records from seed 1.
-    The source states no speed and no low-frequency cut-off: the defaults (20 m/s, n_min = 0.011 cycles/m)."""
-    return Case("hfm-rb", "c-class", actuator=ActuatorSpec("first-order"), controller=LqrSpec())
+    The source states no speed and no low-frequency cut-off: the defaults (20 m/s, n_min = 0.011 cycles/m). The tire
+    meets the road at a point, as in the source (``[road] enveloping = "none"``)."""
+    road = RoadSpec(enveloping="none")
+    return Case("hfm-rb", "c-class", road=road, actuator=ActuatorSpec("first-order"), controller=LqrSpec())
 
 
 def _published(get):
@@ -58,6 +60,8 @@ class Choices:
     speed_mps, n_min : float
         Road speed [m/s] and low-frequency cut-off [cycles/m] (default: the published case's).
     road_method : {"white-velocity", "harmonic"}
+    enveloping : {"none", "moving-mean", "tandem-cam"}
+        How the tire meets the road (the source: a point).
     design : {"continuous", "discrete", "with-actuator"}
         LQR: continuous design emulated, dlqr at the control rate, or designed with the actuator state.
     hidden_gains : bool
@@ -75,6 +79,7 @@ class Choices:
     speed_mps: float = _published(lambda c: c.road.speed_mps)
     n_min: float = _published(lambda c: c.road.n_min)
     road_method: str = _published(lambda c: c.road.method)
+    enveloping: str = _published(lambda c: c.road.enveloping)
     design: str = _published(lambda c: c.controller.design)
     hidden_gains: bool = True
     analysis: str = "1 kHz anti-aliased"
@@ -116,7 +121,9 @@ class Choices:
         case = base.replace(
             model=model,
             parameters=self.parameters(),
-            road=base.road.replace(speed_mps=self.speed_mps, n_min=self.n_min, method=self.road_method),
+            road=base.road.replace(
+                speed_mps=self.speed_mps, n_min=self.n_min, method=self.road_method, enveloping=self.enveloping
+            ),
             actuator=base.actuator if lag else ActuatorSpec("ideal", base.actuator.bandwidth_rad_s),
             controller=self._controller(model, lag, active),
             loop=base.loop.replace(
@@ -184,6 +191,7 @@ AXES: dict[str, tuple[tuple, str, bool, str]] = {
     "gains on ring and top-mount states": ((True, False), "hidden_gains", False, "controller"),
     "analysis signals": (("10 kHz", "1 kHz anti-aliased", "1 kHz sampled"), "analysis", True, "analysis"),
     "road synthesis": (("white-velocity", "harmonic"), "road_method", True, "road"),
+    "tire contact": (("none", "moving-mean", "tandem-cam"), "enveloping", False, "road"),
     "control rate [Hz]": ((500.0, 1000.0, 2000.0), "control_rate_hz", True, "controller"),
     "delay [control periods]": ((0.0, 1.0), "delay_periods", True, "controller"),
 }

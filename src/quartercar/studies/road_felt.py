@@ -1,0 +1,66 @@
+"""The road the tire feels, in the study: the random road's band values with and without the tire's enveloping,
+and which published conclusions (those of the continuous loop) still hold with it.
+
+``docs/model.md``, "The road the tire feels". The published comparison is made at a point contact; a tire
+envelops road wavelengths shorter than its contact patch. Each variant is evaluated exactly (its own method) at
+a point contact, through the moving mean and through the tandem cam; every claim judged on the continuous loop
+is judged again with each enveloping (the reproduction's choice "tire contact" does the same for the claims not
+reproduced).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..case import Case
+
+__all__ = ["CONTACTS", "RoadFeltResult", "run_road_felt"]
+
+#: The tire contacts compared.
+CONTACTS = ("none", "moving-mean", "tandem-cam")
+
+
+@dataclass
+class RoadFeltResult:
+    """The band values per contact and variant, each contact's description, and the claims' verdicts per contact."""
+
+    bands: dict  # contact -> variant -> BandStatistics
+    contacts: dict  # contact -> its description (with its dimensions)
+    claims: list = field(default_factory=list)  # {"id", "claim", contact: {"value", "verdict"}, ...}
+    notes: list = field(default_factory=list)  # where the road model stops
+
+    def held(self, contact: str) -> list[str]:
+        """The claims whose verdict with ``contact`` is the point contact's."""
+        return [c["id"] for c in self.claims if c[contact]["verdict"] == c["none"]["verdict"]]
+
+    def to_dict(self) -> dict:
+        return {
+            "contacts": self.contacts,
+            "bands": {c: {v: s.to_dict() for v, s in per.items()} for c, per in self.bands.items()},
+            "claims": self.claims,
+            "notes": self.notes,
+        }
+
+
+def run_road_felt(variants: dict[str, Case], names=("P-HFM-RB", "A-HFM-RB-AD1")) -> RoadFeltResult:
+    """Each of ``names`` at every contact (its exact method), and the continuous-loop claims per contact."""
+    import warnings
+
+    from ..errors import RoadModelWarning
+    from .reproduction import CLAIMS, Choices, continuous_evidence, measure, shown, verdict
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RoadModelWarning)  # said once, in the section (notes)
+        bands = {c: {n: variants[n].with_value("road.enveloping", c).bands() for n in names} for c in CONTACTS}
+        evidence = {c: continuous_evidence(Choices(enveloping=c)) for c in CONTACTS}
+    contacts = {c: variants[names[0]].with_value("road.enveloping", c).enveloping.describe() for c in CONTACTS}
+    claims = []
+    for claim in CLAIMS:
+        if claim.source != "continuous":
+            continue
+        row: dict = {"id": claim.id, "claim": claim.claim}
+        for c in CONTACTS:
+            value = measure(claim, evidence[c])["value"]
+            row[c] = {"value": shown(claim, value), "verdict": verdict(claim, value)[0]}
+        claims.append(row)
+    return RoadFeltResult(bands, contacts, claims, variants[names[0]].road_model_notes())
