@@ -158,6 +158,15 @@ def _cmd_simulate(args) -> None:
     what = describe_bands([case], {case.controller.kind: "time"}, {case.controller.kind: stats})
     print(f"quartercar simulate {args.scenario}: {what}")
     _emit(band_frame({"value": stats}), "table")
+    if case.road.method == "profile":
+        from .road.drive import track_spectrum
+
+        s = track_spectrum(case.road)
+        low, high = s["fit_range_cycles_per_m"]
+        print(
+            f"surface: G_d(n0) = {s['gd_n0_m3']:.3g} m^3, ISO 8608 class {s['iso8608_class']} (estimated on "
+            f"{low:.3g}-{high:.3g} cycles/m; its PSD: surface_psd.csv)"
+        )
     print(f"simulated {result.n_samples / result.sample_rate_hz:g} s; results in {folder}")
 
 

@@ -389,3 +389,21 @@ def test_the_cli_prints_the_road_model_note_once(capsys):
     assert main(["bands", "--model", "hfm-rb", "--controller", "passive,lqr"]) == 0
     err = capsys.readouterr().err
     assert err.count("ISO 8608 defines the road spectrum") == 1 and "beyond" in err
+
+
+def test_a_surfaces_own_spectrum_and_iso_class_are_shown_beside_the_result(cobbles, tmp_path, capsys):
+    """The track's displacement PSD and its ISO 8608 class: a synthesised class C surface is estimated within 10 %
+    (the log's bias removed); quartercar simulate prints the estimate and writes the PSD beside the result."""
+    import json
+
+    from quartercar.cli import main
+    from quartercar.road.profiles import surface_spectrum
+
+    rng, dx = np.random.default_rng(0), 0.01
+    slope = rng.standard_normal(20_000) * np.sqrt((2 * np.pi * 0.1) ** 2 * 256e-6 / 2 / dx)
+    estimate = surface_spectrum(np.arange(20_000) * dx, np.cumsum(slope) * dx)
+    assert estimate["iso8608_class"] == "C" and estimate["gd_n0_m3"] == pytest.approx(256e-6, rel=0.1)
+    assert main(["simulate", str(cobbles / "case.toml"), "--out", str(tmp_path / "run"), "--figures", "none"]) == 0
+    assert "surface: G_d(n0) = " in capsys.readouterr().out
+    metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
+    assert metrics["surface"]["iso8608_class"] in "ABCDEFGH" and (tmp_path / "run" / "surface_psd.csv").is_file()

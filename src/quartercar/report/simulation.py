@@ -24,9 +24,22 @@ def write_simulation(case, result, out: str | Path, overwrite: bool = False, com
     folder = OutputDirectory(out, overwrite=overwrite, command=command)
     stats = result.metrics()
     np.savez(folder.file("signals.npz"), time_s=result.time, **result.signals)
-    folder.write_json(
-        "metrics.json", {"bands": stats.bands, "force_rms": stats.force_rms, **stats.extra, "settings": case.to_dict()}
-    )
+    data = {"bands": stats.bands, "force_rms": stats.force_rms, **stats.extra, "settings": case.to_dict()}
+    data["road_model"] = case.road_model_notes()
+    from ..road.drive import track_spectrum
+
+    surface = track_spectrum(case.road) if case.road.method == "profile" else None
+    if surface is not None:  # the track's own spectrum beside the result
+        data["surface"] = {k: v for k, v in surface.items() if k not in ("n_cycles_per_m", "psd_m3")}
+        np.savetxt(
+            folder.file("surface_psd.csv"),
+            np.column_stack([surface["n_cycles_per_m"], surface["psd_m3"]]),
+            fmt="%.10g",
+            delimiter=",",
+            header="n_cycles_per_m,displacement_psd_m3",
+            comments="",
+        )
+    folder.write_json("metrics.json", data)
     spectrum = result.psd()
     names = list(spectrum.psd)
     table = np.column_stack([spectrum.frequency_hz, *(spectrum.psd[n] for n in names)])

@@ -23,6 +23,7 @@ __all__ = [
     "resolve_enveloping",
     "random_road",
     "surface",
+    "track_spectrum",
     "road_record",
 ]
 
@@ -116,6 +117,14 @@ def surface(road) -> tuple[np.ndarray, np.ndarray]:
     if road.track_length_m is not None:
         keep &= u <= start + road.track_length_m
     return u[keep], z[keep]
+
+
+def track_spectrum(road) -> dict:
+    """The measured surface's own displacement PSD along the track and its ISO 8608 class estimate
+    (:func:`~quartercar.road.profiles.surface_spectrum`)."""
+    from .profiles import surface_spectrum
+
+    return surface_spectrum(*surface(road))
 
 
 def road_record(road, roughness, enveloping: Enveloping, step_s: float, n_steps: int, seed: int) -> RoadInput:

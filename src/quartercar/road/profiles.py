@@ -10,7 +10,51 @@ from ..errors import InputError, ParameterWarning, check_finite_number
 from .enveloping import Enveloping
 from .record import RoadInput, from_displacement
 
-__all__ = ["profile_road", "load_profile_csv"]
+__all__ = ["profile_road", "load_profile_csv", "surface_spectrum"]
+
+
+def surface_spectrum(distance_m: np.ndarray, elevation_m: np.ndarray) -> dict:
+    """The surface's own displacement PSD along the track and its ISO 8608 class estimate.
+
+    The elevation resampled on its median step and detrended (a grade is no roughness), its Welch PSD (Hann,
+    segments of a quarter of the track, 50 % overlap: 7 segments, ``nu = 2 K / (1 + 2 x 0.167^2)`` degrees of
+    freedom), and ``G_d(n0)`` fitted with the standard's slope ``(n / n0)^-2`` in log over the part of ISO 8608's
+    range (0.011-2.83 cycles/m) the surface resolves (from 4 / its length to a quarter of its grid's Nyquist
+    frequency), less the log's bias ``psi(nu/2) - log(nu/2)`` (as the validation's fit).
+
+    Returns
+    -------
+    dict
+        ``n_cycles_per_m``, ``psd_m3`` (arrays), ``gd_n0_m3``, ``iso8608_class``, ``fit_range_cycles_per_m``.
+    """
+    from scipy.signal import welch
+
+    from .drive import ISO_8608_RANGE
+    from .roughness import REFERENCE_WAVENUMBER, nearest_class
+
+    x, z = np.asarray(distance_m, dtype=float), np.asarray(elevation_m, dtype=float)
+    step = float(np.median(np.diff(x)))
+    grid = np.arange(x[0], x[-1], step)
+    height = np.interp(grid, x, z)
+    height = height - np.polyval(np.polyfit(grid, height, 1), grid)
+    n, psd = welch(height, fs=1.0 / step, nperseg=max(16, grid.size // 4))
+    low, high = max(ISO_8608_RANGE[0], 4.0 / (x[-1] - x[0])), min(ISO_8608_RANGE[1], 0.125 / step)
+    band = (n >= low) & (n <= high) & (psd > 0)
+    if not band.any():
+        raise InputError(f"the surface ({x[-1] - x[0]:g} m, step {step:g} m) resolves no part of ISO 8608's range")
+    from scipy.special import digamma
+
+    segments = 2 * (grid.size // max(16, grid.size // 4)) - 1
+    dof = 2 * segments / (1 + 2 * 0.167**2)
+    log_gd = np.mean(np.log(psd[band] * (n[band] / REFERENCE_WAVENUMBER) ** 2)) - (digamma(dof / 2) - np.log(dof / 2))
+    gd_n0 = float(np.exp(log_gd))
+    return {
+        "n_cycles_per_m": n,
+        "psd_m3": psd,
+        "gd_n0_m3": gd_n0,
+        "iso8608_class": nearest_class(gd_n0),
+        "fit_range_cycles_per_m": (float(n[band][0]), float(n[band][-1])),
+    }
 
 
 def profile_road(

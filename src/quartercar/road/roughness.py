@@ -15,7 +15,14 @@ from typing import Any
 
 from ..errors import InputError, check_finite_number, unknown_name_error
 
-__all__ = ["REFERENCE_WAVENUMBER", "ISO8608_CLASSES", "class_gd_n0", "class_limits", "RoadRoughness"]
+__all__ = [
+    "REFERENCE_WAVENUMBER",
+    "ISO8608_CLASSES",
+    "class_gd_n0",
+    "nearest_class",
+    "class_limits",
+    "RoadRoughness",
+]
 
 
 #: Default lowest spatial frequency of the road [cycles/m] (longest wavelength ~91 m), the
@@ -42,6 +49,11 @@ def class_gd_n0(road_class: str) -> float:
     if key not in ISO8608_CLASSES:
         raise unknown_name_error("ISO 8608 road class", road_class, ISO8608_CLASSES)
     return ISO8608_CLASSES[key]
+
+
+def nearest_class(gd_n0: float) -> str:
+    """The ISO 8608 class whose geometric-mean level is nearest ``gd_n0`` [m^3] (in log: within its limits)."""
+    return min(ISO8608_CLASSES, key=lambda c: abs(math.log(ISO8608_CLASSES[c] / gd_n0)))
 
 
 def class_limits(road_class: str) -> tuple[float, float]:

@@ -26,7 +26,7 @@ from ..metrics.measurements import G, Measurement, psd_with_confidence, resample
 from ..metrics.spectra import Spectrum
 from ..model.parameter_files import resolve_parameters
 from ..model.parameters import ParameterSet
-from ..road.roughness import DEFAULT_N_MIN, ISO8608_CLASSES, RoadRoughness
+from ..road.roughness import DEFAULT_N_MIN, RoadRoughness, nearest_class
 from ..specs.run import RoadSpec, RunSpec
 from .settings import ValidationSettings
 
@@ -136,7 +136,7 @@ def _peak(f, p, band):
 
 
 def _nearest_class(gd_n0: float) -> str:
-    return min(ISO8608_CLASSES, key=lambda c: abs(np.log(ISO8608_CLASSES[c] / gd_n0)))
+    return nearest_class(gd_n0)
 
 
 def validate(
