@@ -15,6 +15,7 @@ import numpy as np
 from ..errors import InputError, RoadModelWarning
 from .enveloping import Enveloping, road_envelope, static_contact_length
 from .record import RoadInput
+from .roughness import ISO_8608_RANGE
 
 __all__ = [
     "ISO_8608_RANGE",
@@ -27,9 +28,6 @@ __all__ = [
     "road_record",
 ]
 
-#: The spatial frequencies [cycles/m] on which ISO 8608 defines and classifies a road's displacement PSD (ISO
-#: 8608:2016, the fitted range 0.011 <= n <= 2.83 cycles/m: wavelengths 91 m to 35 cm).
-ISO_8608_RANGE = (0.011, 2.83)
 #: Where one cam's gain is fitted on a random road [cycles/m] (:func:`~quartercar.road.enveloping.fit_cam_gain`).
 CAM_FIT_RANGE = (0.2, 125.0)
 

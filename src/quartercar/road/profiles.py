@@ -29,8 +29,7 @@ def surface_spectrum(distance_m: np.ndarray, elevation_m: np.ndarray) -> dict:
     """
     from scipy.signal import welch
 
-    from .drive import ISO_8608_RANGE
-    from .roughness import REFERENCE_WAVENUMBER, nearest_class
+    from .roughness import ISO_8608_RANGE, REFERENCE_WAVENUMBER, nearest_class
 
     x, z = np.asarray(distance_m, dtype=float), np.asarray(elevation_m, dtype=float)
     step = float(np.median(np.diff(x)))

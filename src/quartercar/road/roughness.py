@@ -29,6 +29,10 @@ __all__ = [
 #: cut-off of the usual filtered-white-noise road model.
 DEFAULT_N_MIN = 0.011
 
+#: The spatial frequencies [cycles/m] on which ISO 8608 defines and classifies a road's displacement PSD (ISO
+#: 8608:2016, the fitted range 0.011 <= n <= 2.83 cycles/m: wavelengths 91 m to 35 cm).
+ISO_8608_RANGE = (0.011, 2.83)
+
 #: Reference spatial frequency n0 [cycles/m].
 REFERENCE_WAVENUMBER = 0.1
 
