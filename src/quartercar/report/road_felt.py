@@ -56,6 +56,21 @@ def add_road_felt(doc: Document, result: RoadFeltResult) -> None:
     table = pd.DataFrame(rows).T
     table.index.names = ["variant", "tire contact"]
     doc.table(table, "road_felt_bands.csv")
+    if result.cam_gain:
+        import matplotlib.pyplot as plt
+
+        g = result.cam_gain
+        fig, ax = plt.subplots(figsize=(7, 4), constrained_layout=True)
+        keep = g["n"] >= 0.1
+        ax.loglog(g["n"][keep], g["estimate"][keep], ".", ms=2, color="0.6", label="one cam on the road (Welch)")
+        ax.loglog(g["n"][keep], g["fitted"][keep], "-", color="C0", label="one cam, fitted 1 / (1 + (n / n_c)^p)")
+        ax.loglog(g["n"][keep], g["tandem"][keep], "-", color="C1", lw=0.8, label="tandem: cos^2(pi n l_s) x fit")
+        ax.set(xlabel="spatial frequency n [cycles/m]", ylabel="|H(n)|^2", ylim=(1e-4, 2.0))
+        ax.set_title("Tandem-cam gain on the random road: fit vs time-domain response", fontsize=10)
+        ax.legend(fontsize=8)
+        ax.grid(True, which="both", alpha=0.3)
+        doc.figure(fig, "road_felt_cam_gain", "One cam's gain on 400 m of the road, its fit, and the tandem's gain")
+        plt.close(fig)
     doc.heading("The published conclusions with the enveloping (claims judged on the continuous loop)")
     claims = pd.DataFrame(
         {

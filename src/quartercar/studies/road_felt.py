@@ -28,6 +28,7 @@ class RoadFeltResult:
     contacts: dict  # contact -> its description (with its dimensions)
     claims: list = field(default_factory=list)  # {"id", "claim", contact: {"value", "verdict"}, ...}
     notes: list = field(default_factory=list)  # where the road model stops
+    cam_gain: dict = field(default_factory=dict)  # n, the nonlinear cam's gain estimate, its fit, the tandem's gain
 
     def held(self, contact: str) -> list[str]:
         """The claims whose verdict with ``contact`` is the point contact's."""
@@ -39,6 +40,7 @@ class RoadFeltResult:
             "bands": {c: {v: s.to_dict() for v, s in per.items()} for c, per in self.bands.items()},
             "claims": self.claims,
             "notes": self.notes,
+            "cam_gain": {k: [float(x) for x in v] for k, v in self.cam_gain.items()},
         }
 
 
@@ -63,4 +65,12 @@ def run_road_felt(variants: dict[str, Case], names=("P-HFM-RB", "A-HFM-RB-AD1"))
             value = measure(claim, evidence[c])["value"]
             row[c] = {"value": shown(claim, value), "verdict": verdict(claim, value)[0]}
         claims.append(row)
-    return RoadFeltResult(bands, contacts, claims, variants[names[0]].road_model_notes())
+    from ..road.enveloping import cam_gain_estimate
+
+    cam = variants[names[0]].with_value("road.enveloping", "tandem-cam")
+    roughness = cam.roughness
+    n, estimate = cam_gain_estimate(cam.enveloping, roughness.gd_n0, roughness.n_min)
+    envelope = roughness.envelope
+    fitted = 1.0 / (1.0 + (n / envelope.cam_corner) ** envelope.cam_slope)
+    gain = {"n": n, "estimate": estimate, "fitted": fitted, "tandem": envelope.gain2(n)}
+    return RoadFeltResult(bands, contacts, claims, variants[names[0]].road_model_notes(), gain)
