@@ -125,7 +125,9 @@ def test_cli_study_writes_report(tmp_path, study):
         "Settings and provenance",
     ):
         assert title in page
-    assert page.count("data:image/png;base64,") == 14  # 9 + control-rate PSDs (2) + metrics + front + switching
+    assert (
+        page.count("data:image/png;base64,") == 15
+    )  # 9 + control-rate PSDs (2) + metrics + front + switching + cam gain
     assert main(["study", "--out", str(out), "--analytic-only"]) == 0  # a quartercar folder may be rewritten
 
 
