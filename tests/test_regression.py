@@ -17,7 +17,11 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   (analysis/held.py; the exact band values moved by at most 3e-9 relative, inside the integrals' tolerance 1e-8,
   the sensitivity's finite differences of them by up to 1e-4 relative on elasticities below 1e-4); and when the
   parameter sets gained the tire radius (the settings' parameter tables and provenance only; no number moved);
-  and when it gained the section on the road the tire feels (new keys; no earlier number moved).
+  and when it gained the section on the road the tire feels (new keys; no earlier number moved); and when the
+  flexible-ring tire (HFM-FR) came: the section on the tire above 100 Hz and the parameter sets' ring and cavity
+  values and ``[tire]`` table (new keys), and the continuous Lyapunov variance solved in balanced coordinates
+  (its residual on A-HFM-RB's loop fell from 5e-8 to 4e-11 relative: the variances moved by at most ~1e-9
+  relative, the sensitivity's finite differences of them by up to 5e-5 relative on elasticities below 0.05).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the
@@ -26,12 +30,15 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   to differs, 1.52 % against the bound 1.5 %, the earlier value being a record's scatter; J_u the expectation over
   the published record; the 100 Hz loop's peaks from the exact PSD; the continuous-loop claims unchanged), and
   with the study's for the plant-rate form, and when the choice of the tire contact joined the open choices (the
-  point contact pinned; new sensitivity rows only).
+  point contact pinned; new sensitivity rows only), and when the choice of the tire above 100 Hz (rigid or
+  flexible ring) joined them, with the balanced Lyapunov variance (new rows; moves of ~1e-9 relative).
 * ``sensitivity_reference.json``: ``local_sensitivity`` of A-HFM-RB and P-HFM-RB and a 32-sample Sobol study of
-  P-HFM-RB, same commit; A-HFM-RB regenerated with the study's fixture (exact sampled statistics), both times.
+  P-HFM-RB, same commit; A-HFM-RB regenerated with the study's fixture (exact sampled statistics), both times,
+  and with it for the balanced Lyapunov variance.
 * ``sweep_reference.json``: the results table of a 2 x 2 sweep (control rate x bushing stiffness with the
   identities kept, LQR with the lag), without run times, same commit. Regenerated when every record's warnings
-  gained the road-model note (ISO 8608 extrapolated in 50-500 Hz at 20 m/s; no number moved).
+  gained the road-model note (ISO 8608 extrapolated in 50-500 Hz at 20 m/s; no number moved), and for the
+  parameter sets' ring and cavity values and the ``[tire]`` table (new columns only, if any).
 
 Every number must agree to 1e-12 relative (same seeds). A change that alters the numbers on purpose
 regenerates the fixture in its own commit and says why (``python tests/test_regression.py NAME``).

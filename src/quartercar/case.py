@@ -9,7 +9,7 @@ the sampled-data simulation) and the simulation itself. Like pvlib's ``ModelChai
 A case file (every table and key is optional; the full reference is ``docs/scenario.md``)::
 
     [model]
-    name = "hfm-rb"              # lfm | hfm-rt | hfm-rb | hfm-rb-dual-path
+    name = "hfm-rb"              # lfm | hfm-rt | hfm-rb | hfm-rb-dual-path | hfm-fr
     parameters = "c-class"       # a built-in set, a parameter TOML path (relative to this file),
                                  # or a table { base = "c-class", bushing_stiffness = 5e5 }
     [road]
@@ -36,18 +36,25 @@ from pathlib import Path
 from typing import Any
 
 from .control.registry import ControllerKind, controller_spec, get_kind
-from .errors import InputError, unknown_name_error
+from .errors import InputError, ParameterWarning, unknown_name_error
 from .model.outputs import DAMPER_OUTPUTS, DEFAULT_OUTPUTS
 from .model.parameter_files import DEFAULT_PARAMETERS, resolve_parameters
 from .model.parameters import ParameterSet
 from .specs.base import MODEL_NAMES, Spec, model_name
 from .specs.controllers import ControllerSpec
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
+from .specs.tire import TireSpec
 
 __all__ = ["Case", "MODEL_NAMES", "TABLES", "DEFAULT_OUTPUTS", "DAMPER_OUTPUTS", "controller_spec"]
 
 #: The tables of a case file and their specs ([model] and [controller] are handled by Case).
-TABLES: dict[str, type[Spec]] = {"road": RoadSpec, "actuator": ActuatorSpec, "loop": LoopSettings, "run": RunSpec}
+TABLES: dict[str, type[Spec]] = {
+    "tire": TireSpec,
+    "road": RoadSpec,
+    "actuator": ActuatorSpec,
+    "loop": LoopSettings,
+    "run": RunSpec,
+}
 _MODEL_KEYS = ("name", "parameters")
 #: What a Case builds once and shares with every Case of the same assembly (model, parameters, actuator,
 #: controller, loop) in this process: sweeps and studies that differ only in road or seed build nothing twice.
@@ -56,7 +63,7 @@ _SHARED: dict = {}
 _SAMPLED_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force", "wheel_acc", "body_acc_wk")
 _SHARED_SIZE = 1024
 #: The tables an assembled piece may depend on.
-_ASSEMBLY = ("model", "actuator", "controller", "loop")
+_ASSEMBLY = ("model", "tire", "actuator", "controller", "loop")
 
 
 @dataclass(frozen=True)
@@ -66,13 +73,14 @@ class Case:
     Parameters
     ----------
     model : str
-        ``"lfm"``, ``"hfm-rt"``, ``"hfm-rb"`` or ``"hfm-rb-dual-path"`` (case-insensitive).
+        ``"lfm"``, ``"hfm-rt"``, ``"hfm-rb"``, ``"hfm-rb-dual-path"`` or ``"hfm-fr"`` (case-insensitive).
     parameters : ParameterSet or str or Path or dict
         Resolved once, at construction: a built-in name, a TOML path (relative to ``base_dir``), a
         table, or a :class:`~quartercar.model.parameters.ParameterSet`.
-    road, actuator, controller, loop, run : specs
+    road, actuator, controller, loop, run, tire : specs
         See :mod:`quartercar.specs`; defaults: ISO 8608 class C at 20 m/s, ideal actuator, passive,
-        1 kHz without delay at a 0.1 ms plant step, 100 s with 2 s start-up and seed 1.
+        1 kHz without delay at a 0.1 ms plant step, 100 s with 2 s start-up and seed 1; HFM-FR's tire with 8
+        flexural modes, its cavity, over the contact patch.
     source : str
         Where it came from (a path, or "dict"); a relative user-controller file is looked up next to it.
 
@@ -97,6 +105,7 @@ class Case:
     controller: ControllerSpec = field(default_factory=ControllerSpec)
     loop: LoopSettings = field(default_factory=LoopSettings)
     run: RunSpec = field(default_factory=RunSpec)
+    tire: TireSpec = field(default_factory=TireSpec)
     source: str = field(default="dict", compare=False)
     base_dir: Any = field(default=None, compare=False, repr=False)
     _cache: dict = field(default_factory=dict, init=False, compare=False, repr=False)
@@ -111,18 +120,17 @@ class Case:
             except InputError as exc:  # a parameter file's own error names that file: say which case named it
                 raise InputError(str(exc) if where in str(exc) else f"{where} [model] parameters: {exc}") from None
             set_(self, "parameters", resolved)
-        for name, spec in (
-            ("road", RoadSpec),
-            ("actuator", ActuatorSpec),
-            ("controller", ControllerSpec),
-            ("loop", LoopSettings),
-            ("run", RunSpec),
-        ):
+        specs: dict[str, type[Spec]] = {"controller": ControllerSpec, **TABLES}
+        for name, spec in specs.items():
             if not isinstance(getattr(self, name), spec):
                 raise TypeError(f"Case.{name} must be a {spec.__name__}, got {type(getattr(self, name)).__name__}")
         if type(self.controller) is not self.kind.spec:  # e.g. ControllerSpec() for passive: the kind's own spec
             set_(self, "controller", controller_spec(self.controller.to_table(), where))
         self.kind.check(self.controller, self)  # an unknown kind fails here; then the kind's own checks
+        if self.model != "hfm-fr" and self.tire != TireSpec():
+            import warnings
+
+            warnings.warn(f"{where}: [tire] applies to hfm-fr only (ignored for {self.model})", ParameterWarning, 2)
         if self.road.is_random and self.roughness is None:  # building the roughness checks the level
             raise InputError(f"{where}: [road] needs a level")
         if round(self.run.duration_s / self.loop.plant_step_s) < 2:
@@ -171,10 +179,8 @@ class Case:
             model=model.get("name", "hfm-rb"),
             parameters=model.get("parameters", DEFAULT_PARAMETERS),
             road=road,
-            actuator=ActuatorSpec.from_table(data.get("actuator", {}), where),
             controller=controller_spec(data.get("controller", {}), where),
-            loop=LoopSettings.from_table(data.get("loop", {}), where),
-            run=RunSpec.from_table(data.get("run", {}), where),
+            **{name: spec.from_table(data.get(name, {}), where) for name, spec in TABLES.items() if name != "road"},  # type: ignore[arg-type]
             source=source,
             base_dir=base_dir,
         )
@@ -194,11 +200,8 @@ class Case:
         """
         return {
             "model": {"name": self.model, "parameters": self.parameters.to_dict()},
-            "road": self.road.to_table(),
-            "actuator": self.actuator.to_table(),
             "controller": self.controller.to_table(),
-            "loop": self.loop.to_table(),
-            "run": self.run.to_table(),
+            **{name: getattr(self, name).to_table() for name in TABLES},
         }
 
     def to_toml(self, path: str | Path, *, overwrite: bool = False) -> Path:
@@ -353,7 +356,7 @@ class Case:
         from .model.models import build_model
 
         def build():
-            model = build_model(self.model, self.parameters, damper_damping)
+            model = build_model(self.model, self.parameters, damper_damping, self.tire)
             if damper_damping is None:
                 from .analysis.modal import check_mode_ranges
 
@@ -361,7 +364,7 @@ class Case:
             return model
 
         key = "model" if damper_damping is None else f"model:{damper_damping!r}"
-        return self._cached(key, build, tables=("model",))
+        return self._cached(key, build, tables=("model", "tire"))
 
     def plant(self):
         """The simulated plant, as the kind assembles it: the model with its actuator (and the sensors'

@@ -20,6 +20,7 @@ from . import commands, flags
 from .errors import InputError, ParameterWarning
 from .specs.controllers import LqrSpec
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
+from .specs.tire import TireSpec
 
 __all__ = ["main", "build_parser"]
 
@@ -32,6 +33,7 @@ def _case(args, model: str, **specs):
         specs["actuator"] = flags.spec_from(args, ActuatorSpec)
     if "controller" not in specs:
         specs["controller"] = flags.controller_from(args)
+    specs.setdefault("tire", flags.spec_from(args, TireSpec))
     return flags.as_flags(lambda: Case(model, args.parameters, **specs))
 
 
@@ -330,6 +332,8 @@ def _cmd_semiactive_study(args) -> None:
 
 
 def _cmd_parameters(args) -> None:
+    if args.action == "fit-ring":
+        return _fit_ring(args)
     p = args.name
     if args.format == "toml":
         import tomli_w
@@ -340,6 +344,46 @@ def _cmd_parameters(args) -> None:
     else:
         print(f"{p.name}: {p.provenance.source}")
         _emit(p.to_frame(), "table")
+
+
+def _fit_ring(args) -> None:
+    import pandas as pd
+
+    from .model.tire import fit_ring, static_contact_length
+
+    base = args.base
+    fit = fit_ring(
+        args.frequencies,
+        ring_mass=base.ring_mass,
+        radius=base.tire_radius,
+        belt_width=base.belt_width,
+        inflation_pressure=args.pressure,
+        static_stiffness=base.tire_stiffness,
+        half_angle=static_contact_length(base)[0] / (2 * base.tire_radius),
+    )
+    source = f"quartercar parameters fit-ring on '{base.name}': free-ring modes {args.frequencies} Hz"
+    data = {
+        "name": f"{base.name} (ring fitted)",
+        "base": base.name,
+        "provenance": {"source": source, "notes": f"largest frequency misfit {fit.residual:.3g}"},
+        "parameters": fit.values,
+    }
+    if args.format == "toml":
+        import tomli_w
+
+        sys.stdout.write(tomli_w.dumps(data))
+        return
+    misfit = pd.DataFrame(
+        {"measured_hz": fit.measured_hz, "fitted_hz": fit.fitted_hz}, index=pd.Index(sorted(fit.measured_hz), name="n")
+    )
+    if args.format == "json":
+        _emit({**data, "frequencies": misfit.reset_index().to_dict("records"), "residual": fit.residual}, "json")
+        return
+    print(f"ring fitted on '{base.name}' (belt mass {base.ring_mass:g} kg, radius {base.tire_radius:g} m):")
+    _emit(misfit, "table")
+    for key, value in fit.values.items():
+        print(f"  {key} = {value:.6g}")
+    print(f"largest frequency misfit {fit.residual:.3g}; HFM-FR's contact stiffness {fit.contact_stiffness:.6g} N/m")
 
 
 def _run(name: str):

@@ -11,6 +11,7 @@ from .model.outputs import describe as describe_outputs
 from .specs.controllers import MpcSpec
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 from .studies.settings import ControlRateSettings, StudySettings, ValidationSettings
+from .units import parse_quantity
 
 __all__ = ["COMMANDS", "rate_settings", "study_settings"]
 
@@ -296,11 +297,44 @@ def _semiactive_study_flags(p) -> None:
 
 
 def _parameters_flags(p) -> None:
-    show = p.add_subparsers(dest="action", metavar="ACTION", required=True).add_parser(
+    actions = p.add_subparsers(dest="action", metavar="ACTION", required=True)
+    show = actions.add_parser(
         "show", help="print a parameter set", description="Print a parameter set (table, TOML or JSON)."
     )
     show.add_argument("name", type=flags.parameter_set, metavar="NAME|FILE", help="built-in set or parameter TOML file")
     flags.output_format(show, ("table", "toml", "json"))
+    fit = actions.add_parser(
+        "fit-ring",
+        help="fit HFM-FR's ring stiffnesses to measured tire modes",
+        description="Fit the flexible ring's bending stiffness, pretension (without --pressure) and radial and "
+        "tangential sidewall stiffness to the free-ring modal frequencies of a tire on a fixed rim (a hammer "
+        "test), with the belt mass, radius and width of --base; shows the misfit per mode. --format toml writes "
+        "a parameter file on --base with the fitted values.",
+    )
+    fit.add_argument(
+        "--frequencies",
+        required=True,
+        type=flags.typed(flags.mode_frequencies),
+        metavar="N:HZ,...",
+        help="measured free-ring modes by circumferential order, e.g. 1:81,2:109,3:131,4:155 (n = 1: the ring's "
+        "translation on the rim)",
+    )
+    fit.add_argument(
+        "--base",
+        type=flags.parameter_set,
+        default="c-class",
+        metavar="NAME|FILE",
+        help="the set whose ring mass, radius, belt width and tire stiffness the fit uses (default: c-class)",
+    )
+    fit.add_argument(
+        "--pressure",
+        type=flags.typed(lambda t: parse_quantity(t, "Pa", "--pressure")),
+        default=None,
+        metavar="PA",
+        help="inflation pressure [Pa; or with a unit, e.g. 2.3bar]; without it the "
+        "pretension is fitted too (then give 4 modes or more)",
+    )
+    flags.output_format(fit, ("table", "toml", "json"))
 
 
 #: command -> (its flags, help, description); :mod:`quartercar.cli` says what each one does
@@ -383,9 +417,9 @@ COMMANDS: dict[str, tuple] = {
     ),
     "parameters": (
         _parameters_flags,
-        "show a parameter set (the start of your own vehicle's file)",
-        "Print a built-in or file parameter set with its provenance. Its --format toml output, saved to a "
-        "file, is a valid --parameters FILE.",
+        "show a parameter set (the start of your own vehicle's file), or fit the tire ring to measured modes",
+        "Print a built-in or file parameter set with its provenance (show), or fit HFM-FR's ring to measured "
+        "modal frequencies (fit-ring). Their --format toml output, saved to a file, is a valid --parameters FILE.",
     ),
 }
 

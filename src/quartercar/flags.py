@@ -17,8 +17,9 @@ from typing import Any
 from .control.registry import _REGISTRY, get_kind, kind_names
 from .errors import InputError, ParameterWarning
 from .model.parameter_files import DEFAULT_PARAMETERS, resolve_parameters
-from .specs.base import Spec, model_name
+from .specs.base import MODEL_NAMES, Spec, model_name
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
+from .specs.tire import TireSpec
 from .studies.settings import ControlRateSettings
 from .units import has_units, parse_quantity
 
@@ -60,6 +61,19 @@ def typed(convert):
     return parse
 
 
+def mode_frequencies(text: str) -> dict[int, float]:
+    """``--frequencies 1:81,2:109Hz``: modal frequencies [Hz] by circumferential order."""
+    out: dict[int, float] = {}
+    for item in (t.strip() for t in text.split(",") if t.strip()):
+        order, _, value = item.partition(":")
+        if not order.strip().isdigit() or not value.strip():
+            raise InputError(f"--frequencies needs N:HZ pairs (order : frequency), e.g. 1:81,2:109; got '{item}'")
+        out[int(order)] = parse_quantity(value, "Hz", f"--frequencies {order.strip()}")
+    if not out:
+        raise InputError("--frequencies needs N:HZ pairs, e.g. 1:81,2:109,3:131")
+    return out
+
+
 def numbers(flag: str, count: int | None = None, what: str = "numbers"):
     def numbers(text: str) -> tuple:
         try:
@@ -80,8 +94,8 @@ def models(many: bool):
         names = [n.strip() for n in text.split(",") if n.strip()]
         if not names or (len(names) > 1 and not many):
             raise InputError(
-                f"--model needs {'one or more comma-separated' if many else 'one'} of lfm, hfm-rt, "
-                f"hfm-rb, hfm-rb-dual-path, got '{text}'"
+                f"--model needs {'one or more comma-separated' if many else 'one'} of {', '.join(MODEL_NAMES)}, "
+                f"got '{text}'"
             )
         return [model_name(n, "--model") for n in names]
 
@@ -205,7 +219,14 @@ def in_flags(text: str, *specs: type[Spec]) -> str:
 def as_flags(make, *specs: type[Spec]):
     """``make()``, its errors and warnings speaking of flags (:func:`in_flags`; by default of every table's and
     every registered controller kind's flags)."""
-    specs = specs or (RoadSpec, ActuatorSpec, LoopSettings, RunSpec, *(kind.spec for kind in _REGISTRY.values()))
+    specs = specs or (
+        RoadSpec,
+        ActuatorSpec,
+        LoopSettings,
+        RunSpec,
+        TireSpec,
+        *(kind.spec for kind in _REGISTRY.values()),
+    )
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -303,10 +324,11 @@ def controller_from(args):
 
 # -- flag groups shared by the commands ---------------------------------------------------------------------------
 def model(p, many: bool = False, default: list[str] | None = None) -> None:
-    names = "lfm, hfm-rt, hfm-rb or hfm-rb-dual-path (case-insensitive)"
+    names = f"{', '.join(MODEL_NAMES[:-1])} or {MODEL_NAMES[-1]} (case-insensitive)"
     what = f"comma-separated models: {names}" if many else f"model: {names}"
     shown = f" (default: {','.join(default)})" if default else ""
     p.add_argument("--model", type=models(many), default=default, required=default is None, help=what + shown)
+    add_spec(p, TireSpec)
 
 
 def parameters(p, default: str = DEFAULT_PARAMETERS) -> None:

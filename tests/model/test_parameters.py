@@ -136,7 +136,9 @@ positive = st.floats(min_value=1e-3, max_value=1e7, allow_nan=False, allow_infin
 
 
 @settings(max_examples=25, deadline=None)
-@given(st.fixed_dictionaries({k: positive for k in SYMBOLS}))
+@given(
+    st.fixed_dictionaries({k: st.floats(0.0, 1.0) if k == "sidewall_tangential_share" else positive for k in SYMBOLS})
+)
 def test_any_valid_set_round_trips_exactly(tmp_path_factory, values):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ParameterWarning)  # random values break the identities
@@ -160,7 +162,12 @@ def test_derivation_rebuilds_the_test_vehicle_from_its_published_values(tmp_path
     derived, shipped = load_parameters(path), get_parameter_set("test-vehicle-front")
     for name, value in shipped.values().items():
         assert derived.values()[name] == pytest.approx(value, rel=1e-12), name
-    independent = {"tire_damping", "top_mount_mass", "tire_radius"}
+    from quartercar.model.parameters import RING_DEFAULTS
+
+    independent = {"tire_damping", "top_mount_mass", "tire_radius", *RING_DEFAULTS} - {
+        "cavity_mean_radius",
+        "cavity_height",
+    }
     assert set(derived.provenance.derived) == set(shipped.provenance.assumed) - independent
 
 

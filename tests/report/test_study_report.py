@@ -80,6 +80,20 @@ def test_the_road_the_tire_feels_section_states_its_tables(report):
     assert "Where the road model stops: ISO 8608" in section and "beyond" in section
 
 
+def test_the_tire_above_100_hz_section_states_its_tables(report):
+    """HFM-FR's modes, the bands per tire from the JSON, the claims per tire, and the sentence's count."""
+    data = json.loads((report / "study.json").read_text())["tire_ring"]
+    modes = pd.read_csv(report / "tire_ring_modes.csv", index_col=0)
+    assert "cavity" in modes.index and "ring n=2" in modes.index
+    bands = pd.read_csv(report / "tire_ring_bands.csv", index_col=[0, 1])
+    flexible = data["bands"]["flexible-ring"]["P-HFM-RB"]["bands"]["50-500"]["body_acc"]
+    row = ("P-HFM-RB", "flexible ring + cavity (HFM-FR)")
+    assert bands.loc[row, "body_acc 50-500 [m/s^2]"] == pytest.approx(flexible, rel=1e-9)
+    section = (report / "report.md").read_text().split("## The tire above 100 Hz", 1)[1].split("\n## ", 1)[0]
+    kept = sum(row["flexible-ring"]["verdict"] == row["rigid-ring"]["verdict"] for row in data["claims"])
+    assert f"{kept} keep their verdict" in section
+
+
 def _findings(report) -> list[str]:
     markdown = (report / "report.md").read_text()
     block = markdown.split("## Key findings", 1)[1].split("\n## ", 1)[0]

@@ -122,6 +122,7 @@ def test_cli_study_writes_report(tmp_path, study):
         "Control-rate study",
         "Full-band design",
         "Semi-active switching and the valve",
+        "The tire above 100 Hz",
         "Settings and provenance",
     ):
         assert title in page

@@ -122,12 +122,17 @@ def total_variance(system: LinearSystem | Model, velocity_psd: float) -> np.ndar
     """Variance over 0-inf of every output for white road velocity ``G_w`` [m^2/s^2/Hz].
 
     Lyapunov: ``A P + P A' + (G_w / 2) B B' = 0``, variance ``C P C'``; infinite for
-    an output with feedthrough (``D != 0``).
+    an output with feedthrough (``D != 0``). Solved in balanced coordinates (``scipy.linalg.matrix_balance``: a
+    diagonal scaling, exact): a stiff flexible ring's states span ten decades, where Bartels-Stewart unscaled
+    loses digits.
     """
     system = as_linear_system(system, "total_variance: system")
     check_stable(system)
-    P = scipy.linalg.solve_continuous_lyapunov(system.A, -0.5 * velocity_psd * np.outer(system.B, system.B))
-    var = np.einsum("pi,ij,pj->p", system.C, P, system.C)
+    A, (scale, _) = scipy.linalg.matrix_balance(system.A, permute=False, separate=True)
+    B = system.B / scale
+    P = scipy.linalg.solve_continuous_lyapunov(A, -0.5 * velocity_psd * np.outer(B, B))
+    C = system.C * scale
+    var = np.einsum("pi,ij,pj->p", C, P, C)
     return np.where(system.D != 0, np.inf, var)
 
 

@@ -78,7 +78,9 @@ def derive_values(base: Mapping[str, float], given: Mapping[str, float], where: 
     the unsprung mass, the sidewall and the bushing keep ``k_b / k_t``, ``k_sb / k_s`` and
     ``c_sb / c_s``, and the hub mass, contact stiffness and residual strut follow from the identity
     (when one part is given, the other follows from the identity instead);
-    the sidewall damping keeps the ring's damping ratio ``c_b / (2 sqrt(k_b m_tb))``. A total that is
+    the sidewall damping keeps the ring's damping ratio ``c_b / (2 sqrt(k_b m_tb))``; the air cavity's mean
+    radius and height (HFM-FR) keep their ratios to the tire radius (the flexible ring's own values need no
+    derivation: it takes its ``n = 1`` mode from the ring mass and sidewall). A total that is
     not given but both of whose parts are is their sum (series). A given value always wins.
 
     Returns
@@ -132,4 +134,7 @@ def derive_values(base: Mapping[str, float], given: Mapping[str, float], where: 
         ("sidewall_stiffness", "ring_mass"),
         lambda: zeta_b * 2.0 * math.sqrt(values["sidewall_stiffness"] * values["ring_mass"]),
     )
+    for name in ("cavity_mean_radius", "cavity_height"):  # the cavity scales with the tire's size
+        size = base[name] / base["tire_radius"]
+        derive(name, ("tire_radius",), lambda r=size: r * values["tire_radius"])
     return values, tuple(derived)

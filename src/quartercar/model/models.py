@@ -8,6 +8,10 @@
   strut (k_sr || c_sr || actuator) - hub - sidewall - ring - contact - road.
 * ``"hfm-rb-dual-path"``: the other common top-mount design: the suspension spring k_s goes
   straight to the body, the damper c_s and the actuator through the bushing.
+* ``"hfm-fr"``: HFM-RB's strut side on a flexible-ring tire (:mod:`quartercar.model.tire`): the ring's
+  translation (``n = 1``, HFM-RB's ring on its sidewall), its flexural modes ``n = 2 .. modes + 1`` as deformation
+  coordinates, the air cavity's mode between ring and rim, and a residual contact stiffness at the contact (the
+  patch mean of every mode's shape) that keeps the static tire stiffness.
 
 Variants without equations: ``tire_damping`` > 0 adds a damper parallel to the tire
 (LFM) or contact (HFM) spring; ``top_mount_mass`` > 0 gives the node ``z_0`` a mass.
@@ -21,15 +25,17 @@ from collections.abc import Callable
 import numpy as np
 
 from ..specs.base import MODEL_NAMES, model_name
-from .network import ROAD, Actuator, Network, Node, OutputRow, damper, kelvin_voigt, spring
+from ..specs.tire import TireSpec
+from .network import FIXED, ROAD, Actuator, Network, Node, OutputRow, Point, damper, kelvin_voigt, spring
 from .parameter_files import DEFAULT_PARAMETERS, resolve_parameters
 from .parameters import ParameterSet
 from .statespace import Model
+from .tire import Cavity, Ring, check_cavity, residual_contact_stiffness, static_contact_length
 
 __all__ = ["MODEL_NAMES", "DAMPERS", "build_model", "network_for", "top_mount_dynamic_stiffness"]
 
 
-def _lfm_network(p: ParameterSet, damping: float) -> Network:
+def _lfm_network(p: ParameterSet, damping: float, tire: TireSpec) -> Network:
     return Network(
         [Node("body", p.sprung_mass, "body"), Node("hub", p.unsprung_mass, "wheel")],
         [
@@ -49,7 +55,7 @@ def _tire_ring(p: ParameterSet) -> tuple[list[Node], list]:
     return nodes, links
 
 
-def _hfm_rt_network(p: ParameterSet, damping: float) -> Network:
+def _hfm_rt_network(p: ParameterSet, damping: float, tire: TireSpec) -> Network:
     tire_nodes, tire_links = _tire_ring(p)
     return Network(
         [Node("body", p.sprung_mass, "body"), *tire_nodes],
@@ -58,7 +64,7 @@ def _hfm_rt_network(p: ParameterSet, damping: float) -> Network:
     )
 
 
-def _hfm_rb_network(p: ParameterSet, damping: float) -> Network:
+def _hfm_rb_network(p: ParameterSet, damping: float, tire: TireSpec) -> Network:
     tire_nodes, tire_links = _tire_ring(p)
     return Network(
         [Node("body", p.sprung_mass, "body"), Node("top_mount", p.top_mount_mass, "top-mount"), *tire_nodes],
@@ -71,7 +77,7 @@ def _hfm_rb_network(p: ParameterSet, damping: float) -> Network:
     )
 
 
-def _hfm_rb_dual_path_network(p: ParameterSet, damping: float) -> Network:
+def _hfm_rb_dual_path_network(p: ParameterSet, damping: float, tire: TireSpec) -> Network:
     tire_nodes, tire_links = _tire_ring(p)
     return Network(
         [Node("body", p.sprung_mass, "body"), Node("top_mount", p.top_mount_mass, "top-mount"), *tire_nodes],
@@ -85,11 +91,53 @@ def _hfm_rb_dual_path_network(p: ParameterSet, damping: float) -> Network:
     )
 
 
-_NETWORKS: dict[str, Callable[[ParameterSet, float], Network]] = {
+def flexible_ring(p: ParameterSet, tire: TireSpec, rim: str = "hub") -> tuple[list[Node], list, list[Point]]:
+    """HFM-FR's tire on the node ``rim``: nodes, links and the contact point (``rim = ROAD`` with no road contact
+    link is the free ring on a fixed rim). The contact's link is the last one."""
+    half_angle = static_contact_length(p)[0] / (2 * p.tire_radius) if tire.contact == "patch" else 0.0
+    modes = Ring.from_parameters(p).flexural_modes(tire.modes, half_angle)
+    nodes = [Node("ring", p.ring_mass, "ring")]
+    links = [kelvin_voigt("sidewall", "ring", rim, p.sidewall_stiffness, p.sidewall_damping)]
+    for mode in modes:
+        belt = f"belt_{mode.order}"
+        nodes.append(Node(belt, mode.mass, f"ring n={mode.order}", translates=False))
+        links.append(kelvin_voigt(belt, belt, FIXED, mode.stiffness, mode.damping))
+    points = [Point("contact", (("ring", 1.0), *((f"belt_{m.order}", m.participation) for m in modes)))]
+    if tire.cavity:
+        cavity = Cavity.from_parameters(p)
+        nodes.append(Node("cavity", cavity.mass, "cavity", translates=False))
+        points.append(Point("ring_on_rim", (("ring", 1.0),) if rim == ROAD else (("ring", 1.0), (rim, -1.0))))
+        links.append(kelvin_voigt("cavity", "cavity", "ring_on_rim", cavity.stiffness, cavity.damping))
+    contact = residual_contact_stiffness(p.tire_stiffness, p.sidewall_stiffness, modes)
+    links.append(kelvin_voigt("contact", "contact", ROAD, contact, p.tire_damping))
+    return nodes, links, points
+
+
+def _hfm_fr_network(p: ParameterSet, damping: float, tire: TireSpec) -> Network:
+    tire_nodes, tire_links, points = flexible_ring(p, tire)
+    return Network(
+        [
+            Node("body", p.sprung_mass, "body"),
+            Node("top_mount", p.top_mount_mass, "top-mount"),
+            Node("hub", p.hub_mass, "wheel"),
+            *tire_nodes,
+        ],
+        [
+            kelvin_voigt("bushing", "body", "top_mount", p.bushing_stiffness, p.bushing_damping),
+            kelvin_voigt("strut", "top_mount", "hub", p.strut_stiffness, damping),
+            *tire_links,
+        ],
+        Actuator("top_mount", "hub"),
+        points,
+    )
+
+
+_NETWORKS: dict[str, Callable[[ParameterSet, float, TireSpec], Network]] = {
     "lfm": _lfm_network,
     "hfm-rt": _hfm_rt_network,
     "hfm-rb": _hfm_rb_network,
     "hfm-rb-dual-path": _hfm_rb_dual_path_network,
+    "hfm-fr": _hfm_fr_network,
 }
 assert tuple(_NETWORKS) == MODEL_NAMES, "quartercar.specs.base.MODEL_NAMES lists the reference models"
 
@@ -100,17 +148,23 @@ DAMPERS = {
     "hfm-rt": ("suspension", "suspension_damping"),
     "hfm-rb": ("strut", "strut_damping"),
     "hfm-rb-dual-path": ("damper", "suspension_damping"),
+    "hfm-fr": ("strut", "strut_damping"),
 }
+#: The links of each model's tire that hold the hub (the spindle force is theirs).
+_TIRE_LINKS = ("tire", "sidewall", "cavity")
 
 
-def network_for(name: str, parameters: ParameterSet, damper_damping: float | None = None) -> Network:
+def network_for(
+    name: str, parameters: ParameterSet, damper_damping: float | None = None, tire: TireSpec | None = None
+) -> Network:
     """The :class:`~quartercar.model.network.Network` of a reference model.
 
-    ``damper_damping`` [N s/m] replaces the coefficient of the model's damper (:data:`DAMPERS`).
+    ``damper_damping`` [N s/m] replaces the coefficient of the model's damper (:data:`DAMPERS`); ``tire`` says
+    which of the tire's dynamics HFM-FR keeps (default :class:`~quartercar.specs.tire.TireSpec`).
     """
     name = model_name(name)
     damping = getattr(parameters, DAMPERS[name][1]) if damper_damping is None else damper_damping
-    return _NETWORKS[name](parameters, damping)
+    return _NETWORKS[name](parameters, damping, tire or TireSpec())
 
 
 def _standard_outputs(net: Network, p: ParameterSet, damper_link: str) -> dict[str, OutputRow]:
@@ -131,6 +185,10 @@ def _standard_outputs(net: Network, p: ParameterSet, damper_link: str) -> dict[s
     }
     if "ring" in node_names:
         outputs["ring_acc"] = net.acceleration("ring")
+    spindle = OutputRow(np.zeros(len(net.state_names)))
+    for link in (k.name for k in net.links if k.name in _TIRE_LINKS):
+        spindle = spindle + net.force_on("hub", link)
+    outputs["spindle_force"] = spindle
     outputs["force"] = net.actuator_force()
     damper = next(k for k in net.links if k.name == damper_link)
     outputs["damper_vel"] = net.velocity(damper.upper) - net.velocity(damper.lower)
@@ -139,19 +197,24 @@ def _standard_outputs(net: Network, p: ParameterSet, damper_link: str) -> dict[s
 
 
 def build_model(
-    name: str, parameters: ParameterSet | str = DEFAULT_PARAMETERS, damper_damping: float | None = None
+    name: str,
+    parameters: ParameterSet | str = DEFAULT_PARAMETERS,
+    damper_damping: float | None = None,
+    tire: TireSpec | None = None,
 ) -> Model:
     """Build a reference model by name from a parameter set.
 
     Parameters
     ----------
-    name : {"lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path"}
+    name : {"lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path", "hfm-fr"}
         Case-insensitive (``"HFM-RB"``).
     parameters : ParameterSet or str
         A set, a built-in name or a TOML path.
     damper_damping : float, optional
         Coefficient [N s/m] of the model's damper (:data:`DAMPERS`), e.g. one level of a
         semi-active damper; default the parameter set's value.
+    tire : TireSpec, optional
+        HFM-FR's flexural modes, cavity and contact (default: 8 modes, the cavity, the patch).
 
     Returns
     -------
@@ -159,7 +222,8 @@ def build_model(
         With outputs ``body_acc`` [m/s^2], ``body_vel``, ``hub_vel`` [m/s], ``susp_defl``
         [m] (sensed: ``z_0 - z_hub`` when there is a top mount), ``tire_defl`` [m]
         (dynamic tire load / k_t), ``tire_load`` [N] (compression positive),
-        ``hub_acc`` = ``wheel_acc`` [m/s^2], ``ring_acc`` [m/s^2] (HFM), ``force`` [N] (actuator),
+        ``hub_acc`` = ``wheel_acc`` [m/s^2], ``ring_acc`` [m/s^2] (HFM), ``spindle_force`` [N] (the tire's
+        force on the hub, up positive), ``force`` [N] (actuator),
         ``damper_vel`` [m/s] (extension rate of the damper) and ``damper_force`` [N] (its
         tension, ``c x damper_vel``: dissipative, ``damper_force x damper_vel >= 0``).
 
@@ -171,7 +235,10 @@ def build_model(
     """
     p = resolve_parameters(parameters)
     name = model_name(name)
-    net = network_for(name, p, damper_damping)
+    tire = tire or TireSpec()
+    if name == "hfm-fr" and tire.cavity:
+        check_cavity(p, f"parameter set '{p.name}'")
+    net = network_for(name, p, damper_damping, tire)
     return net.model(
         _standard_outputs(net, p, DAMPERS[name][0]),
         name=name,

@@ -2,26 +2,32 @@
 
 A :class:`Network` is a list of :class:`Node` (with mass, or massless) and
 :class:`Link` (a spring, a damper or both in parallel: Kelvin-Voigt) between two
-nodes or between a node and the road, plus one :class:`Actuator`. It assembles
+nodes or between a node and the road, plus one :class:`Actuator`. A node may also be a
+deformation coordinate (a modal amplitude of a flexible body: ``Node(translates=False)``) and a
+link may end at a :class:`Point`, a weighted sum of node displacements (a place on a flexible
+body, as the tire's contact point on a flexible ring), or at :data:`FIXED`, where a deformation
+coordinate's own modal spring ends. It assembles
 the state-space equations in the convention of ``docs/model.md`` ("State convention") and
 provides output rows (displacement, velocity, acceleration, deflection, link
 force) from which a :class:`~quartercar.model.statespace.Model` is made.
 
 Notes
 -----
-With ``y`` the node displacements relative to the road (``y_i = z_i - z_r``),
-``v`` the absolute node velocities and ``w = dz_r/dt``, the force balance is
+With ``y`` the node displacements relative to the road (``y_i = z_i - r_i z_r``: ``r_i = 1`` for a
+node that translates with the car, 0 for a deformation coordinate), ``v`` the absolute node
+velocities and ``w = dz_r/dt``, the force balance is
 
 .. math:: M \\dot v = -K y - C_d v + c_r w + b u
 
-where ``K`` and ``C_d`` are the stiffness and damping matrices of the network
-(a link to the road adds to the diagonal only), ``c_r`` the damping to the road
-and ``b`` the actuator's force distribution (+1 upper node, -1 lower node). The
-road displacement cancels because ``K 1`` equals the stiffness to the road.
+where ``K = sum k a a^T`` and ``C_d = sum c a a^T`` over the links, ``a`` a link's incidence
+(upper end's weights minus lower end's), ``c_r = sum c a`` over the links to the road and ``b``
+the actuator's force distribution (+1 upper node, -1 lower node). The road displacement cancels
+because every link stretches by ``a . y``: a rigid translation ``r`` stretches a link to the road
+by 1 and any other link by 0 (``a . r``, checked).
 Massless nodes have ``M_mm = 0``: their velocities follow from
 ``C_mm v_m = -K_m y - C_ma v_a + c_{r,m} w + b_m u`` (``C_mm`` must be invertible:
 every massless node needs a damper), which makes ``y_m`` a first-order state.
-Finally ``\\dot y = v - 1 w``.
+Finally ``\\dot y = v - r w``.
 """
 
 from __future__ import annotations
@@ -34,10 +40,24 @@ import numpy as np
 from ..errors import InputError, check_finite_number, unknown_name_error
 from .statespace import DegreeOfFreedom, Model
 
-__all__ = ["ROAD", "Node", "Link", "Actuator", "OutputRow", "Network", "spring", "damper", "kelvin_voigt"]
+__all__ = [
+    "ROAD",
+    "FIXED",
+    "Node",
+    "Point",
+    "Link",
+    "Actuator",
+    "OutputRow",
+    "Network",
+    "spring",
+    "damper",
+    "kelvin_voigt",
+]
 
 #: Name of the road: the lower end of the links that touch it.
 ROAD = "road"
+#: The lower end of a deformation coordinate's own (modal) spring: the undeformed shape, which does not move.
+FIXED = "fixed"
 
 
 @dataclass(frozen=True)
@@ -53,11 +73,16 @@ class Node:
     label : str, optional
         Name of the modes this node dominates (e.g. ``"wheel"`` for the hub);
         defaults to ``name``.
+    translates : bool
+        True (default): a point of the car, moved by a rigid translation of the whole car; its state is its
+        displacement relative to the road. False: a deformation coordinate (a modal amplitude of a flexible
+        body, with its modal mass), which a rigid translation leaves at zero; its state is itself.
     """
 
     name: str
     mass: float = 0.0
     label: str | None = None
+    translates: bool = True
 
     @property
     def mode_label(self) -> str:
@@ -65,8 +90,18 @@ class Node:
 
 
 @dataclass(frozen=True)
+class Point:
+    """A place whose displacement is ``sum(weight * z_node)`` [m], e.g. the contact point of a flexible ring
+    (its translation plus each mode's shape there); a link may end at it by its name."""
+
+    name: str
+    weights: tuple[tuple[str, float], ...]
+
+
+@dataclass(frozen=True)
 class Link:
-    """A spring [N/m] and a damper [N s/m] in parallel between ``upper`` and ``lower``."""
+    """A spring [N/m] and a damper [N s/m] in parallel between ``upper`` and ``lower`` (nodes, points, the road
+    or, below a deformation coordinate, :data:`FIXED`)."""
 
     name: str
     upper: str
@@ -125,15 +160,18 @@ class Network:
     ----------
     nodes : iterable of Node
     links : iterable of Link
-        Each between two nodes, or a node (``upper``) and :data:`ROAD` (``lower``).
+        Each between two nodes or points, or a node or point (``upper``) and :data:`ROAD` (``lower``), or a
+        deformation coordinate and :data:`FIXED`.
     actuator : Actuator, optional
         Without one, the model's ``B_u`` is zero.
+    points : iterable of Point, optional
+        Named weighted sums of node displacements that links may end at.
 
     Raises
     ------
     InputError
         For duplicate or unknown names, negative values, a network not attached
-        to the road, or a massless node without a damper.
+        to the road, a link that a rigid translation of the car would stretch, or a massless node without a damper.
 
     Examples
     --------
@@ -147,10 +185,17 @@ class Network:
            [-100.,   -1.]])
     """
 
-    def __init__(self, nodes: Iterable[Node], links: Iterable[Link], actuator: Actuator | None = None):
+    def __init__(
+        self,
+        nodes: Iterable[Node],
+        links: Iterable[Link],
+        actuator: Actuator | None = None,
+        points: Iterable[Point] = (),
+    ):
         self.nodes = tuple(nodes)
         self.links = tuple(links)
         self.actuator = actuator
+        self.points = {point.name: point for point in points}
         self._validate()
         self._assemble()
 
@@ -161,21 +206,32 @@ class Network:
             raise InputError("a network needs at least one node")
         if len(set(names)) != len(names):
             raise InputError(f"node names must be unique, got {names}")
-        if ROAD in names:
-            raise InputError(f"'{ROAD}' is reserved for the road and cannot name a node")
+        for reserved in (ROAD, FIXED):
+            if reserved in names or reserved in self.points:
+                raise InputError(f"'{reserved}' is reserved and cannot name a node or a point")
         for node in self.nodes:
             check_finite_number(node.mass, "mass", minimum=0.0, where=f"node '{node.name}'")
+            if not node.translates and node.mass <= 0:
+                raise InputError(f"node '{node.name}': a deformation coordinate needs its modal mass (> 0)")
+        for point in self.points.values():
+            if point.name in names:
+                raise InputError(f"point '{point.name}' has the name of a node")
+            for end, weight in point.weights:
+                if end not in names:
+                    raise unknown_name_error("node", end, names, f"point '{point.name}'")
+                check_finite_number(weight, "weight", where=f"point '{point.name}'")
         link_names = [k.name for k in self.links]
         if len(set(link_names)) != len(link_names):
             raise InputError(f"link names must be unique, got {link_names}")
+        ends = names + list(self.points) + [ROAD, FIXED]
         for link in self.links:
             for end in (link.upper, link.lower):
-                if end not in names and end != ROAD:
-                    raise unknown_name_error("node", end, names + [ROAD], f"link '{link.name}'")
+                if end not in ends:
+                    raise unknown_name_error("node", end, ends, f"link '{link.name}'")
             if link.upper == link.lower:
                 raise InputError(f"link '{link.name}' connects node '{link.upper}' to itself")
-            if link.upper == ROAD:
-                raise InputError(f"link '{link.name}': put the road at the lower end")
+            if link.upper in (ROAD, FIXED):
+                raise InputError(f"link '{link.name}': put the {link.upper} at the lower end")
             check_finite_number(link.stiffness, "stiffness", minimum=0.0, where=f"link '{link.name}'")
             check_finite_number(link.damping, "damping", minimum=0.0, where=f"link '{link.name}'")
             if link.stiffness == 0 and link.damping == 0:
@@ -188,23 +244,38 @@ class Network:
                     raise unknown_name_error("node", end, names + [ROAD], "the actuator")
 
     # -- assembly -----------------------------------------------------------------------------
+    def _weights(self, end: str) -> np.ndarray:
+        """The displacement of a link's end as weights over the nodes (the road and FIXED: none)."""
+        a = np.zeros(len(self.nodes))
+        if end in self.points:
+            for node, weight in self.points[end].weights:
+                a[self._index[node]] += weight
+        elif end not in (ROAD, FIXED):
+            a[self._index[end]] = 1.0
+        return a
+
     def _assemble(self) -> None:
-        index = {n.name: i for i, n in enumerate(self.nodes)}
+        index = self._index = {n.name: i for i, n in enumerate(self.nodes)}
         n = len(self.nodes)
+        translation = np.array([1.0 if node.translates else 0.0 for node in self.nodes])
         K = np.zeros((n, n))
         Cd = np.zeros((n, n))
         c_road = np.zeros(n)
+        self._incidence = {}
         for link in self.links:
-            i = index[link.upper]
-            j = index.get(link.lower)
-            for matrix, value in ((K, link.stiffness), (Cd, link.damping)):
-                matrix[i, i] += value
-                if j is not None:
-                    matrix[j, j] += value
-                    matrix[i, j] -= value
-                    matrix[j, i] -= value
-            if j is None:
-                c_road[i] += link.damping
+            a = self._weights(link.upper) - self._weights(link.lower)
+            stretch = float(a @ translation) - (link.lower == ROAD)  # by a rigid translation of car and road
+            if abs(stretch) > 1e-9:
+                raise InputError(
+                    f"link '{link.name}' ({link.upper} to {link.lower}) would be stretched by a rigid translation "
+                    "of the whole car and road: a link to the road must end at a point of the car (weights summing "
+                    "to 1 over the nodes that translate), FIXED only below deformation coordinates"
+                )
+            self._incidence[link.name] = a
+            K += link.stiffness * np.outer(a, a)
+            Cd += link.damping * np.outer(a, a)
+            if link.lower == ROAD:
+                c_road += link.damping * a
         b = np.zeros(n)
         if self.actuator is not None:
             for end, sign in ((self.actuator.upper, 1.0), (self.actuator.lower, -1.0)):
@@ -241,7 +312,7 @@ class Network:
         B_w = np.zeros(n_x)
         A[:n] = vel_x
         B_u[:n] = vel_u
-        B_w[:n] = vel_w - 1.0
+        B_w[:n] = vel_w - translation
         inv_m = 1.0 / masses[heavy]
         A[n:, :n] = -K[heavy] * inv_m[:, None]
         A[n:] -= (Cd[heavy] @ vel_x) * inv_m[:, None]
@@ -249,9 +320,11 @@ class Network:
         B_w[n:] = (c_road[heavy] - Cd[heavy] @ vel_w) * inv_m
         self.A, self.B_u, self.B_w = A, B_u, B_w
         self.stiffness_matrix, self.damping_matrix, self.masses = K, Cd, masses
-        self._index, self._heavy, self._vel = index, [int(h) for h in heavy], (vel_x, vel_u, vel_w)
+        self.translation = translation
+        self._heavy, self._vel = [int(h) for h in heavy], (vel_x, vel_u, vel_w)
         self.state_names = tuple(
-            [f"{node.name}_rel_disp" for node in self.nodes] + [f"{self.nodes[i].name}_vel" for i in heavy]
+            [f"{node.name}_rel_disp" if node.translates else f"{node.name}_disp" for node in self.nodes]
+            + [f"{self.nodes[i].name}_vel" for i in heavy]
         )
 
     # -- output rows --------------------------------------------------------------------------
@@ -260,22 +333,39 @@ class Network:
             raise unknown_name_error("node", name, self._index)
         return self._index[name]
 
+    def _end_row(self, end: str, row) -> OutputRow:
+        """A node's or point's output row from the per-node ``row`` function."""
+        if end in self.points:
+            total = OutputRow(np.zeros(len(self.state_names)))
+            for node, weight in self.points[end].weights:
+                total = total + row(node) * weight
+            return total
+        return row(end)
+
     def displacement(self, node: str) -> OutputRow:
-        """Displacement of ``node`` relative to the road [m]."""
+        """Displacement of a node or point relative to the road [m] (a deformation coordinate: itself)."""
+        if node in self.points:
+            return self._end_row(node, self.displacement)
         c = np.zeros(len(self.state_names))
         c[self._node(node)] = 1.0
         return OutputRow(c)
 
     def velocity(self, node: str) -> OutputRow:
-        """Absolute velocity of ``node`` [m/s] (the road: ``w``)."""
+        """Absolute velocity of a node or point [m/s] (the road: ``w``; FIXED: 0)."""
         if node == ROAD:
             return OutputRow(np.zeros(len(self.state_names)), 0.0, 1.0)
+        if node == FIXED:
+            return OutputRow(np.zeros(len(self.state_names)))
+        if node in self.points:
+            return self._end_row(node, self.velocity)
         i = self._node(node)
         vel_x, vel_u, vel_w = self._vel
         return OutputRow(vel_x[i].copy(), float(vel_u[i]), float(vel_w[i]))
 
     def acceleration(self, node: str) -> OutputRow:
-        """Absolute acceleration of a node with mass [m/s^2] (a row of ``A``, ``B_u``, ``B_w``)."""
+        """Absolute acceleration of a node with mass, or a point of them [m/s^2] (a row of ``A``, ``B_u``, ``B_w``)."""
+        if node in self.points:
+            return self._end_row(node, self.acceleration)
         i = self._node(node)
         if self.masses[i] == 0:
             raise InputError(f"node '{node}' is massless: its acceleration is not a finite output")
@@ -283,9 +373,9 @@ class Network:
         return OutputRow(self.A[row].copy(), float(self.B_u[row]), float(self.B_w[row]))
 
     def deflection(self, upper: str, lower: str) -> OutputRow:
-        """Extension ``z_upper - z_lower`` [m] (positive when the two nodes move apart)."""
+        """Extension ``z_upper - z_lower`` [m] (positive when the two ends move apart)."""
         row = self.displacement(upper)
-        return row - self.displacement(lower) if lower != ROAD else row
+        return row - self.displacement(lower) if lower not in (ROAD, FIXED) else row
 
     def link_force(self, name: str) -> OutputRow:
         """Force in a link [N], positive in tension (``k (z_u - z_l) + c (v_u - v_l)``)."""
@@ -297,6 +387,10 @@ class Network:
             self.deflection(link.upper, link.lower) * link.stiffness
             + (self.velocity(link.upper) - self.velocity(link.lower)) * link.damping
         )
+
+    def force_on(self, node: str, link: str) -> OutputRow:
+        """The force [N] a link exerts on a node, positive up (along the node's displacement)."""
+        return self.link_force(link) * -float(self._incidence[link][self._node(node)])
 
     def actuator_force(self) -> OutputRow:
         """The actuator force [N] (equal to the input ``u``)."""
@@ -310,7 +404,8 @@ class Network:
     def dofs(self) -> tuple[DegreeOfFreedom, ...]:
         """The displacement degrees of freedom with node, mode label and mass."""
         return tuple(
-            DegreeOfFreedom(node.name, node.mode_label, node.mass, f"{node.name}_rel_disp") for node in self.nodes
+            DegreeOfFreedom(node.name, node.mode_label, node.mass, state)
+            for node, state in zip(self.nodes, self.state_names)
         )
 
     def model(self, outputs: Mapping[str, OutputRow], name: str = "", notes: dict | None = None) -> Model:
@@ -334,7 +429,8 @@ class Network:
     def static_displacement(self, gravity: float = 9.81) -> dict[str, float]:
         """Static displacement of every node under its own weight [m] (negative: down).
 
-        Solves ``K y = -m g`` (massless nodes carry no weight).
+        Solves ``K y = -m g`` (massless nodes carry no weight, nor do deformation coordinates: the weight of a
+        flexible body is in its translation).
         """
-        y = np.linalg.solve(self.stiffness_matrix, -self.masses * gravity)
+        y = np.linalg.solve(self.stiffness_matrix, -self.masses * self.translation * gravity)
         return {node.name: float(v) for node, v in zip(self.nodes, y)}

@@ -35,6 +35,7 @@ OUTPUTS: dict[str, tuple[str, str]] = {
     "hub_acc": ("m/s^2", "hub vertical acceleration"),
     "wheel_acc": ("m/s^2", "wheel-centre acceleration (= hub_acc, the measured signal)"),
     "ring_acc": ("m/s^2", "rigid-ring (tire belt) acceleration (HFM only)"),
+    "spindle_force": ("N", "the tire's vertical force on the hub (wheel centre), up positive"),
     "force": ("N", "actuator force"),
     "damper_vel": ("m/s", "extension rate of the (controllable) damper"),
     "damper_force": ("N", "damper tension c x damper_vel"),

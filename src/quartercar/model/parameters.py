@@ -27,7 +27,7 @@ from ..errors import InputError, ParameterWarning, check_finite_number, unknown_
 from ..units import parse_quantity
 from .identities import IDENTITIES, IDENTITY_TOLERANCE, PARTS, TOTALS, combine, derive_values, identity_text, remainder
 
-__all__ = ["SYMBOLS", "PLAUSIBLE_RANGES", "Provenance", "ParameterSet", "check_value"]
+__all__ = ["SYMBOLS", "PLAUSIBLE_RANGES", "RING_DEFAULTS", "Provenance", "ParameterSet", "check_value"]
 
 
 #: Full name -> (symbol, unit, meaning).
@@ -48,7 +48,17 @@ SYMBOLS: dict[str, tuple[str, str, str]] = {
     "strut_stiffness": ("k_sr", "N/m", "residual strut stiffness (HFM-RB)"),
     "strut_damping": ("c_sr", "N s/m", "residual strut damping (HFM-RB)"),
     "top_mount_mass": ("m_0", "kg", "mass of the top-mount node z_0 (0: massless node)"),
-    "tire_radius": ("r_0", "m", "unloaded tire radius: the contact length and the enveloping cams"),
+    "tire_radius": ("r_0", "m", "unloaded tire radius: the contact length, the enveloping cams, the ring (HFM-FR)"),
+    "belt_bending_stiffness": ("EI", "N m^2", "in-plane bending stiffness of the belt (HFM-FR)"),
+    "inflation_pressure": ("p_0", "Pa", "inflation pressure: the belt's pretension p_0 b r_0, the cavity's air"),
+    "belt_width": ("b", "m", "belt width (HFM-FR: the pretension p_0 b r_0)"),
+    "sidewall_tangential_share": ("s_t", "-", "share of k_b and c_b in the sidewall's tangential springs (HFM-FR)"),
+    "cavity_mean_radius": ("r_c", "m", "mean radius of the air cavity (HFM-FR: its mode c / (2 pi r_c))"),
+    "cavity_height": ("h_c", "m", "radial height of the air cavity, rim to belt (HFM-FR)"),
+    "cavity_width": ("b_c", "m", "axial width of the air cavity (HFM-FR)"),
+    "sound_speed": ("c_0", "m/s", "speed of sound in the cavity's air (343.2 m/s at 20 degC)"),
+    "cavity_split": ("df_c", "Hz", "split of the cavity mode under load: the vertical one lies df_c / 2 higher"),
+    "cavity_damping_ratio": ("zeta_c", "-", "damping ratio of the cavity mode (HFM-FR)"),
 }
 
 
@@ -64,12 +74,33 @@ _POSITIVE = (
     "bushing_stiffness",
     "strut_stiffness",
     "tire_radius",
+    "belt_width",
+    "cavity_mean_radius",
+    "cavity_height",
+    "cavity_width",
+    "sound_speed",
 )
+#: Values that are shares: 0 <= value <= 1.
+_SHARES = ("sidewall_tangential_share",)
 
 
 #: A passenger tire's unloaded radius [m] when a set gives none: 205/55 R16, (16 x 25.4 / 2 + 0.55 x 205) mm.
 DEFAULT_TIRE_RADIUS_M = 0.316
-_OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0, "tire_radius": DEFAULT_TIRE_RADIUS_M}
+#: The flexible ring's and the cavity's values when a set gives none: a 205/55 R16 passenger tire (the origin of
+#: each in ``docs/model.md``, "The tire above 100 Hz"; the built-in sets list them as assumed).
+RING_DEFAULTS = {
+    "belt_bending_stiffness": 6.0,
+    "inflation_pressure": 2.3e5,
+    "belt_width": 0.16,
+    "sidewall_tangential_share": 0.11,
+    "cavity_mean_radius": 0.2536,
+    "cavity_height": 0.1008,
+    "cavity_width": 0.17,
+    "sound_speed": 343.2,
+    "cavity_split": 0.0,
+    "cavity_damping_ratio": 0.015,
+}
+_OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0, "tire_radius": DEFAULT_TIRE_RADIUS_M, **RING_DEFAULTS}
 
 
 #: Values of road vehicles, per corner (``docs/model.md``, "Plausibility"): name -> (low, high, the unit a value
@@ -81,6 +112,7 @@ PLAUSIBLE_RANGES: dict[str, tuple[float, float, str, float]] = {
     "suspension_stiffness": (5e3, 5e5, "N/mm", 1e3),
     "suspension_damping": (100.0, 3e4, "N s/mm", 1e3),
     "tire_stiffness": (5e4, 3e6, "N/mm", 1e3),
+    "inflation_pressure": (1e5, 5e5, "bar", 1e5),
 }
 
 
@@ -88,7 +120,10 @@ def check_value(key: str, value: object, where: str) -> float:
     """Masses and stiffnesses > 0, damping and optional masses >= 0, all finite numbers (text may carry a unit,
     ``"19 N/mm"``)."""
     value = parse_quantity(value, SYMBOLS[key][1], f"{where} {key}")
-    return check_finite_number(value, key, where=where, strictly_positive=key in _POSITIVE, minimum=0.0)
+    value = check_finite_number(value, key, where=where, strictly_positive=key in _POSITIVE, minimum=0.0)
+    if key in _SHARES and value > 1:
+        raise InputError(f"{where}: {key} is a share between 0 and 1, got {value:g}")
+    return value
 
 
 def _plausibility_hint(key: str, value: float) -> str:
@@ -166,6 +201,16 @@ class ParameterSet:
     tire_damping: float = 0.0
     top_mount_mass: float = 0.0
     tire_radius: float = DEFAULT_TIRE_RADIUS_M
+    belt_bending_stiffness: float = RING_DEFAULTS["belt_bending_stiffness"]
+    inflation_pressure: float = RING_DEFAULTS["inflation_pressure"]
+    belt_width: float = RING_DEFAULTS["belt_width"]
+    sidewall_tangential_share: float = RING_DEFAULTS["sidewall_tangential_share"]
+    cavity_mean_radius: float = RING_DEFAULTS["cavity_mean_radius"]
+    cavity_height: float = RING_DEFAULTS["cavity_height"]
+    cavity_width: float = RING_DEFAULTS["cavity_width"]
+    sound_speed: float = RING_DEFAULTS["sound_speed"]
+    cavity_split: float = RING_DEFAULTS["cavity_split"]
+    cavity_damping_ratio: float = RING_DEFAULTS["cavity_damping_ratio"]
     name: str = "user"
     provenance: Provenance = field(default_factory=Provenance)
 

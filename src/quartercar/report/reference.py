@@ -15,6 +15,7 @@ from ..control.registry import _REGISTRY
 from ..specs.base import MODEL_NAMES, Spec
 from ..specs.controllers import ControllerSpec
 from ..specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
+from ..specs.tire import TireSpec
 
 __all__ = ["scenario_reference", "sweep_reference", "write_references"]
 
@@ -66,7 +67,7 @@ def scenario_reference() -> str:
         'table `{ base = "c-class", bushing_stiffness = 5e5 }` |',
         "",
     ]
-    for spec in (RoadSpec, ActuatorSpec, LoopSettings, RunSpec):
+    for spec in (TireSpec, RoadSpec, ActuatorSpec, LoopSettings, RunSpec):
         summary = (spec.__doc__ or "").strip().splitlines()[0].replace("``", "`")
         lines += [f"## [{spec.TABLE}]", "", summary, "", *_table(spec), ""]
     lines += [

@@ -5,7 +5,7 @@ from __future__ import annotations
 from ..studies.road_felt import CONTACTS, RoadFeltResult
 from .document import Document
 
-__all__ = ["add_road_felt", "road_felt_sentence"]
+__all__ = ["add_road_felt", "road_felt_sentence", "bands_table", "claims_table"]
 
 _LABEL = {"none": "point contact", "moving-mean": "moving mean", "tandem-cam": "tandem cam"}
 
@@ -32,9 +32,40 @@ def road_felt_sentence(result: RoadFeltResult) -> str:
     return text + (f"; with the tandem cam the verdict changes for {', '.join(changed)}." if changed else ".")
 
 
+def bands_table(bands: dict, labels: dict, level: str):
+    """The band values of ``{choice: {variant: BandStatistics}}`` as a frame indexed by variant and ``level``."""
+    import pandas as pd
+
+    rows = {}
+    for choice, per in bands.items():
+        for variant, stats in per.items():
+            rows[(variant, labels[choice])] = {
+                "body_acc 0-20 [m/s^2]": stats.value("0-20", "body_acc"),
+                "tire_load 0-20 [N]": stats.value("0-20", "tire_load"),
+                "body_acc 20-50 [m/s^2]": stats.value("20-50", "body_acc"),
+                "body_acc 50-500 [m/s^2]": stats.value("50-500", "body_acc"),
+            }
+    table = pd.DataFrame(rows).T
+    table.index.names = ["variant", level]
+    return table
+
+
+def claims_table(claims: list, labels: dict):
+    """The claims judged per choice (:func:`~quartercar.studies.reproduction.verdict.judge_continuous`) as a frame."""
+    import pandas as pd
+
+    table = pd.DataFrame(
+        {
+            row["id"]: {"text": row["claim"], **{labels[c]: f"{row[c]['value']} ({row[c]['verdict']})" for c in labels}}
+            for row in claims
+        }
+    ).T
+    table.index.name = "claim"
+    return table
+
+
 def add_road_felt(doc: Document, result: RoadFeltResult) -> None:
     """Section: the band table per contact, the claims per contact, where the road model stops."""
-    import pandas as pd
 
     doc.section("The road the tire feels")
     doc.paragraph(
@@ -44,18 +75,7 @@ def add_road_felt(doc: Document, result: RoadFeltResult) -> None:
         + "; ".join(result.contacts[c] for c in CONTACTS)
         + "."
     )
-    rows = {}
-    for contact, per in result.bands.items():
-        for variant, stats in per.items():
-            rows[(variant, _LABEL[contact])] = {
-                "body_acc 0-20 [m/s^2]": stats.value("0-20", "body_acc"),
-                "tire_load 0-20 [N]": stats.value("0-20", "tire_load"),
-                "body_acc 20-50 [m/s^2]": stats.value("20-50", "body_acc"),
-                "body_acc 50-500 [m/s^2]": stats.value("50-500", "body_acc"),
-            }
-    table = pd.DataFrame(rows).T
-    table.index.names = ["variant", "tire contact"]
-    doc.table(table, "road_felt_bands.csv")
+    doc.table(bands_table(result.bands, _LABEL, "tire contact"), "road_felt_bands.csv")
     if result.cam_gain:
         import matplotlib.pyplot as plt
 
@@ -72,17 +92,7 @@ def add_road_felt(doc: Document, result: RoadFeltResult) -> None:
         doc.figure(fig, "road_felt_cam_gain", "One cam's gain on 400 m of the road, its fit, and the tandem's gain")
         plt.close(fig)
     doc.heading("The published conclusions with the enveloping (claims judged on the continuous loop)")
-    claims = pd.DataFrame(
-        {
-            row["id"]: {
-                "text": row["claim"],
-                **{f"{_LABEL[c]}": f"{row[c]['value']} ({row[c]['verdict']})" for c in CONTACTS},
-            }
-            for row in result.claims
-        }
-    ).T
-    claims.index.name = "claim"
-    doc.table(claims, "road_felt_claims.csv")
+    doc.table(claims_table(result.claims, {c: _LABEL[c] for c in CONTACTS}), "road_felt_claims.csv")
     doc.paragraph(road_felt_sentence(result))
     for note in result.notes:
         doc.paragraph(f"Where the road model stops: {note}.")

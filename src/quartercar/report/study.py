@@ -15,6 +15,7 @@ from .output import OutputDirectory
 from .pareto import add_pareto
 from .road_felt import add_road_felt
 from .switching import add_switching
+from .tire_ring import add_tire_ring
 
 __all__ = ["write_study"]
 
@@ -233,6 +234,8 @@ def write_study(
 
     if result.road_felt is not None:
         add_road_felt(doc, result.road_felt)
+    if result.tire_ring is not None:
+        add_tire_ring(doc, result.tire_ring)
 
     if result.control_rate is not None:
         add_control_rate(doc, result.control_rate)

@@ -25,12 +25,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError, check_finite_number, unknown_name_error
+from ..model.tire import static_contact_length
 
 __all__ = [
     "ENVELOPING",
     "Enveloping",
     "RoadEnvelope",
-    "static_contact_length",
+    "static_contact_length",  # re-exported from quartercar.model.tire, the tire's geometry
     "road_envelope",
     "fit_cam_gain",
     "cam_gain_estimate",
@@ -38,17 +39,6 @@ __all__ = [
 
 #: The effective-road models.
 ENVELOPING = ("none", "moving-mean", "tandem-cam")
-#: Standard gravity [m/s^2].
-GRAVITY = 9.81
-
-
-def static_contact_length(parameters) -> tuple[float, float]:
-    """``(L, delta)``: the contact length ``2 sqrt(2 r_0 delta)`` [m] of the static deflection ``delta`` [m] under
-    the corner's static wheel load (every mass of the quarter car times g) on the static tire stiffness."""
-    p = parameters
-    load = (p.sprung_mass + p.hub_mass + p.ring_mass + p.top_mount_mass) * GRAVITY
-    delta = load / p.tire_stiffness
-    return 2.0 * math.sqrt(2.0 * p.tire_radius * delta), delta
 
 
 @dataclass(frozen=True)

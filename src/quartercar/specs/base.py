@@ -19,7 +19,7 @@ __all__ = ["MODEL_NAMES", "model_name", "option", "Spec"]
 
 
 #: Names of the reference models (``docs/model.md``, "Topologies"); case-insensitive on input.
-MODEL_NAMES = ("lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path")
+MODEL_NAMES = ("lfm", "hfm-rt", "hfm-rb", "hfm-rb-dual-path", "hfm-fr")
 
 
 REL = 1e-9  # tolerance for "a whole multiple of the plant step"

@@ -67,6 +67,7 @@ class StudyResult:
     pareto: Any = None  # the full-band front of A-HFM-RB-AD1 (ParetoResult)
     switching: Any = None  # the compact semi-active switching study (SwitchingResult)
     road_felt: Any = None  # the random road with and without the tire's enveloping (RoadFeltResult)
+    tire_ring: Any = None  # the rigid ring against the flexible ring with its cavity (TireRingResult)
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
 
@@ -102,6 +103,8 @@ class StudyResult:
             data["switching"] = self.switching.to_dict()
         if self.road_felt is not None:
             data["road_felt"] = self.road_felt.to_dict()
+        if self.tire_ring is not None:
+            data["tire_ring"] = self.tire_ring.to_dict()
         return data
 
 
@@ -166,6 +169,10 @@ def run_published_study(
 
     note("the road the tire feels: point contact, moving mean and tandem cam, exact")
     result.road_felt = run_road_felt(variants)
+    from .tire_ring import run_tire_ring
+
+    note("the tire above 100 Hz: rigid ring against flexible ring with its cavity, exact")
+    result.tire_ring = run_tire_ring(variants)
     if s.time_domain:
         from .pareto import ParetoSettings, run_pareto
         from .reproduction import reproduce

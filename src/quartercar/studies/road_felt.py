@@ -40,8 +40,7 @@ class RoadFeltResult:
             "bands": {c: {v: s.to_dict() for v, s in per.items()} for c, per in self.bands.items()},
             "claims": self.claims,
             "notes": self.notes,
-            "cam_gain": {k: [float(x) for x in v] for k, v in self.cam_gain.items()},
-        }
+        }  # the cam gain's arrays (thousands of points) stay with the figure
 
 
 def run_road_felt(variants: dict[str, Case], names=("P-HFM-RB", "A-HFM-RB-AD1")) -> RoadFeltResult:
@@ -49,22 +48,15 @@ def run_road_felt(variants: dict[str, Case], names=("P-HFM-RB", "A-HFM-RB-AD1"))
     import warnings
 
     from ..errors import RoadModelWarning
-    from .reproduction import CLAIMS, Choices, continuous_evidence, measure, shown, verdict
+    from .reproduction import Choices, continuous_evidence
+    from .reproduction.verdict import judge_continuous
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RoadModelWarning)  # said once, in the section (notes)
         bands = {c: {n: variants[n].with_value("road.enveloping", c).bands() for n in names} for c in CONTACTS}
         evidence = {c: continuous_evidence(Choices(enveloping=c)) for c in CONTACTS}
     contacts = {c: variants[names[0]].with_value("road.enveloping", c).enveloping.describe() for c in CONTACTS}
-    claims = []
-    for claim in CLAIMS:
-        if claim.source != "continuous":
-            continue
-        row: dict = {"id": claim.id, "claim": claim.claim}
-        for c in CONTACTS:
-            value = measure(claim, evidence[c])["value"]
-            row[c] = {"value": shown(claim, value), "verdict": verdict(claim, value)[0]}
-        claims.append(row)
+    claims = judge_continuous(evidence)
     from ..road.enveloping import cam_gain_estimate
 
     cam = variants[names[0]].with_value("road.enveloping", "tandem-cam")

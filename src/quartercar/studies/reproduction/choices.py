@@ -62,6 +62,9 @@ class Choices:
     road_method : {"white-velocity", "harmonic"}
     enveloping : {"none", "moving-mean", "tandem-cam"}
         How the tire meets the road (the source: a point).
+    tire : {"rigid-ring", "flexible-ring"}
+        HFM-RB's tire as the source has it, or HFM-FR's flexible ring with its cavity (``docs/model.md``, "The
+        tire above 100 Hz").
     design : {"continuous", "discrete", "with-actuator"}
         LQR: continuous design emulated, dlqr at the control rate, or designed with the actuator state.
     hidden_gains : bool
@@ -80,6 +83,7 @@ class Choices:
     n_min: float = _published(lambda c: c.road.n_min)
     road_method: str = _published(lambda c: c.road.method)
     enveloping: str = _published(lambda c: c.road.enveloping)
+    tire: str = "rigid-ring"
     design: str = _published(lambda c: c.controller.design)
     hidden_gains: bool = True
     analysis: str = "1 kHz anti-aliased"
@@ -117,6 +121,8 @@ class Choices:
         model = _MODEL[name]
         if model == "hfm-rb" and self.top_mount == "dual-path":
             model = "hfm-rb-dual-path"
+        if model == "hfm-rb" and self.tire == "flexible-ring":
+            model = "hfm-fr"
         lag = variant.endswith("-AD1")
         case = base.replace(
             model=model,
@@ -192,6 +198,7 @@ AXES: dict[str, tuple[tuple, str, bool, str]] = {
     "analysis signals": (("10 kHz", "1 kHz anti-aliased", "1 kHz sampled"), "analysis", True, "analysis"),
     "road synthesis": (("white-velocity", "harmonic"), "road_method", True, "road"),
     "tire contact": (("none", "moving-mean", "tandem-cam"), "enveloping", False, "road"),
+    "tire above 100 Hz": (("rigid-ring", "flexible-ring"), "tire", False, "structure"),
     "control rate [Hz]": ((500.0, 1000.0, 2000.0), "control_rate_hz", True, "controller"),
     "delay [control periods]": ((0.0, 1.0), "delay_periods", True, "controller"),
 }

@@ -12,7 +12,7 @@ import numpy as np
 
 from ...case import Case
 from ...execution import map_cases
-from .choices import ACTIVE, PASSIVE, Choices
+from .choices import _MODEL, ACTIVE, PASSIVE, Choices
 
 __all__ = ["Evidence", "RECORDS", "continuous_evidence", "evidence", "sampled_evidence"]
 
@@ -50,9 +50,9 @@ def continuous_evidence(choices: Choices) -> Evidence:
 
     cases = {v: choices.case(v) for v in PASSIVE + ACTIVE}
     continuous = {v: c.bands("continuous") for v, c in cases.items()}  # the claims of the continuous model
-    peaks = {c.model: _bode_peaks(c) for v, c in cases.items() if v in PASSIVE}
+    peaks = {_MODEL[v[2:]]: _bode_peaks(c) for v, c in cases.items() if v in PASSIVE}  # by the published model
     modal = {v: cases[v].modal() for v in PASSIVE}
-    deviation = {cases[v].model: modal_deviation(modal["P-LFM"], modal[v]) for v in ("P-HFM-RT", "P-HFM-RB")}
+    deviation = {_MODEL[v[2:]]: modal_deviation(modal["P-LFM"], modal[v]) for v in ("P-HFM-RT", "P-HFM-RB")}
     return Evidence(choices, continuous, peaks, deviation)
 
 

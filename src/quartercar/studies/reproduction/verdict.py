@@ -128,3 +128,20 @@ def scalar(claim: Claim, value) -> float | None:
     if claim.kind == "range" and value:
         return float(max(value.values()))
     return None
+
+
+def judge_continuous(evidence: dict) -> list[dict]:
+    """Every claim judged on the continuous loop under each of several choices: ``evidence`` is ``{label: Evidence}``;
+    per claim ``{"id", "claim", label: {"value", "verdict"}, ...}`` (the study's sections on the road and the tire)."""
+    from .claims import CLAIMS, measure
+
+    rows = []
+    for claim in CLAIMS:
+        if claim.source != "continuous":
+            continue
+        row: dict = {"id": claim.id, "claim": claim.claim}
+        for label, ev in evidence.items():
+            value = measure(claim, ev)["value"]
+            row[label] = {"value": shown(claim, value), "verdict": verdict(claim, value)[0]}
+        rows.append(row)
+    return rows

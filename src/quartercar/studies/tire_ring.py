@@ -1,0 +1,60 @@
+"""The tire above 100 Hz, in the study: HFM-RB's rigid ring against HFM-FR's flexible ring with its air cavity.
+
+``docs/model.md``, "The tire above 100 Hz". The published comparison's tire is a rigid ring, one belt mode near
+90 Hz; above it the belt deforms in its flexural modes and the cavity resonates near 215 Hz. The passive car and
+the LQR at 1 kHz with the lagging actuator are evaluated exactly (the digital loop) with each tire, HFM-FR's ring
+and cavity modes are listed, and every claim judged on the continuous loop is judged again with the flexible ring
+(the reproduction's choice "tire above 100 Hz" does the same for the claims not reproduced).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..case import Case
+
+__all__ = ["TIRES", "TireRingResult", "run_tire_ring"]
+
+#: The tires compared: the choice's name -> the model of the published HFM-RB variants.
+TIRES = {"rigid-ring": "hfm-rb", "flexible-ring": "hfm-fr"}
+
+
+@dataclass
+class TireRingResult:
+    """The band values per tire and variant, HFM-FR's tire modes, and the claims' verdicts per tire."""
+
+    bands: dict  # tire -> variant -> BandStatistics
+    modes: list = field(default_factory=list)  # {"label", "frequency_hz", "damping_ratio"} of the ring and cavity
+    claims: list = field(default_factory=list)  # {"id", "claim", tire: {"value", "verdict"}, ...}
+
+    def held(self) -> list[str]:
+        """The claims whose verdict with the flexible ring is the rigid ring's."""
+        return [c["id"] for c in self.claims if c["flexible-ring"]["verdict"] == c["rigid-ring"]["verdict"]]
+
+    def to_dict(self) -> dict:
+        return {
+            "bands": {t: {v: s.to_dict() for v, s in per.items()} for t, per in self.bands.items()},
+            "modes": self.modes,
+            "claims": self.claims,
+        }
+
+
+def run_tire_ring(variants: dict[str, Case], names=("P-HFM-RB", "A-HFM-RB-AD1")) -> TireRingResult:
+    """Each of ``names`` with each tire (its exact method), HFM-FR's modes, and the continuous-loop claims per tire."""
+    import warnings
+
+    from ..errors import RoadModelWarning
+    from .reproduction import Choices, continuous_evidence
+    from .reproduction.verdict import judge_continuous
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RoadModelWarning)  # said once, in the road's section
+        bands = {t: {n: variants[n].replace(model=m).bands() for n in names} for t, m in TIRES.items()}
+        evidence = {t: continuous_evidence(Choices(tire=t)) for t in TIRES}
+    modal = variants[names[0]].replace(model="hfm-fr").modal()
+    modes = [
+        {"label": m.label, "frequency_hz": m.damped_frequency_hz, "damping_ratio": m.damping_ratio}
+        for m in modal.modes
+        if m.label.startswith("ring") or m.label == "cavity"
+    ]
+    return TireRingResult(bands, modes, judge_continuous(evidence))
