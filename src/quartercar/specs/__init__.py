@@ -39,6 +39,7 @@ from .run import (
     RunSpec,
     fitting_plant_step,
 )
+from .tire import MAX_RING_MODES, TIRE_CONTACTS, TireSpec
 
 __all__ = [
     "MODEL_NAMES",
@@ -58,6 +59,9 @@ __all__ = [
     "fitting_plant_step",
     "LoopSettings",
     "RunSpec",
+    "TireSpec",
+    "MAX_RING_MODES",
+    "TIRE_CONTACTS",
     "DEFAULT_FORCE_LIMIT_N",
     "LqrWeights",
     "DEFAULT_WEIGHTS",
