@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import pandas as pd
 import pytest
 
 from quartercar import Case as qc_case
@@ -126,6 +127,10 @@ def test_bode_writes_and_refuses_to_overwrite(capsys, tmp_path):
         (["pareto", "--out", "p", "--hf-weights", "0,-1"], "must be finite and >= 0"),
         (["semiactive-study", "--out", "p", "--laws", "skyhok"], "did you mean 'skyhook'"),
         (["semiactive-study", "--out", "p", "--valve-ms", "-5"], "must be finite and >= 0"),
+        (["noise", "--model", "hfm-rb", "--out", "p"], "needs --ntf FILE"),
+        (["noise", "--model", "hfm-rb", "--out", "p", "--ntf", "x.csv", "--references", "wheel_accel"], "wheel_acc'?"),
+        (["noise", "--model", "hfm-rb", "--out", "p", "--ntf", "missing.csv"], "NTF file 'missing.csv' does not exist"),
+        (["noise", "--model", "lfm", "--out", "p", "--ntf", "x.csv", "--references", "ring_acc"], "not an output"),
     ],
 )
 def test_user_errors_exit_2_with_a_message(capsys, argv, message):
@@ -428,3 +433,28 @@ def test_a_spring_in_the_wrong_unit_warns_with_the_users_own_value(capsys, tmp_p
     vehicle.write_text('base = "c-class"\n[parameters]\nsuspension_stiffness = "19 N/mm"\n')
     code, out, err = run(capsys, "modal", "--model", "lfm", "--parameters", str(vehicle), "--format", "json")
     assert code == 0 and "outside the range" not in err
+
+
+def test_noise_writes_levels_and_rnc_potential(capsys, tmp_path):
+    from quartercar.acoustics import EXAMPLE_NTF
+
+    out = tmp_path / "ear"
+    code, stdout, _ = run(
+        capsys,
+        "noise",
+        "--model",
+        "hfm-rb",
+        "--ntf",
+        str(EXAMPLE_NTF),
+        "--controller",
+        "passive,lqr",
+        "--out",
+        str(out),
+    )
+    assert code == 0 and "dB(A) at the ear" in stdout
+    data = json.loads((out / "noise.json").read_text())
+    assert set(data) == {"P-HFM-RB", "A-HFM-RB"} and data["P-HFM-RB"]["units"]["LA_dBA"] == "dB(A)"
+    table = pd.read_csv(out / "noise.csv", index_col=0)
+    assert table.loc["A-HFM-RB", "LA 0-500 [dB(A)]"] == pytest.approx(data["A-HFM-RB"]["bands"]["0-500"]["LA_dBA"])
+    for name in ("noise_third_octaves.csv", "spectrum_P-HFM-RB.csv", "noise_ear.png", "report.html"):
+        assert (out / name).is_file(), name

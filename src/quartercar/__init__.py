@@ -27,6 +27,7 @@ _LAZY = {
     "SimulationResult": "engine.result",
     "simulate_loop": "engine.loop",
     "Case": "case",
+    "interior_noise": "studies.interior_noise",
     "Scenario": "scenario",
     "load_scenario": "scenario",
     "simulate": "scenario",

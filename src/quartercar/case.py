@@ -1,10 +1,8 @@
-"""One run, composed: :class:`Case` (model + parameters + road + actuator + controller + loop + run).
+"""One run, composed: :class:`Case` (model + parameters + tire + road + actuator + controller + loop + run + noise).
 
-Every front end builds a Case: a case file, the CLI's flags, the studies and each case of a sweep
-(a base Case with :meth:`Case.with_value` per axis). The Case then answers everything about its
-run: the modes and frequency responses of its loop, its band statistics (exact analytic, or from
-the sampled-data simulation) and the simulation itself. Like pvlib's ``ModelChain`` and PyBaMM's
-``Simulation``: a new controller kind or plant variant is added in one place.
+Every front end builds a Case (a case file, the CLI's flags, the studies, each case of a sweep: a base Case with
+:meth:`Case.with_value` per axis), which answers everything about its run: modes, frequency responses, band
+statistics, spectra, the sound at the ear, the simulation. Like pvlib's ``ModelChain`` and PyBaMM's ``Simulation``.
 
 A case file (every table and key is optional; the full reference is ``docs/scenario.md``)::
 
@@ -25,6 +23,8 @@ A case file (every table and key is optional; the full reference is ``docs/scena
     [run]
     duration_s = 100
     seed = 1
+    [noise]
+    ntf = "strut-to-ear.csv"     # measured NTF [Pa/N] (docs/model.md, "At the ear")
 """
 
 from __future__ import annotations
@@ -42,6 +42,7 @@ from .model.parameter_files import DEFAULT_PARAMETERS, resolve_parameters
 from .model.parameters import ParameterSet
 from .specs.base import MODEL_NAMES, Spec, model_name
 from .specs.controllers import ControllerSpec
+from .specs.noise import NoiseSpec
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 from .specs.tire import TireSpec
 
@@ -54,6 +55,7 @@ TABLES: dict[str, type[Spec]] = {
     "actuator": ActuatorSpec,
     "loop": LoopSettings,
     "run": RunSpec,
+    "noise": NoiseSpec,
 }
 _MODEL_KEYS = ("name", "parameters")
 #: What a Case builds once and shares with every Case of the same assembly (model, parameters, actuator,
@@ -77,10 +79,10 @@ class Case:
     parameters : ParameterSet or str or Path or dict
         Resolved once, at construction: a built-in name, a TOML path (relative to ``base_dir``), a
         table, or a :class:`~quartercar.model.parameters.ParameterSet`.
-    road, actuator, controller, loop, run, tire : specs
+    road, actuator, controller, loop, run, tire, noise : specs
         See :mod:`quartercar.specs`; defaults: ISO 8608 class C at 20 m/s, ideal actuator, passive,
         1 kHz without delay at a 0.1 ms plant step, 100 s with 2 s start-up and seed 1; HFM-FR's tire with 8
-        flexural modes, its cavity, over the contact patch.
+        flexural modes, its cavity, over the contact patch; no NTF, the wheel accelerometer as RNC reference.
     source : str
         Where it came from (a path, or "dict"); a relative user-controller file is looked up next to it.
 
@@ -106,6 +108,7 @@ class Case:
     loop: LoopSettings = field(default_factory=LoopSettings)
     run: RunSpec = field(default_factory=RunSpec)
     tire: TireSpec = field(default_factory=TireSpec)
+    noise: NoiseSpec = field(default_factory=NoiseSpec)
     source: str = field(default="dict", compare=False)
     base_dir: Any = field(default=None, compare=False, repr=False)
     _cache: dict = field(default_factory=dict, init=False, compare=False, repr=False)
@@ -143,11 +146,8 @@ class Case:
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
-        state["_cache"] = {}  # rebuilt on demand in the receiving process
+        state["_cache"] = {}  # rebuilt on demand in the receiving process (unpickling updates __dict__)
         return state
-
-    def __setstate__(self, state: dict) -> None:
-        self.__dict__.update(state)
 
     # -- construction ------------------------------------------------------------------------------
     @classmethod
@@ -172,15 +172,16 @@ class Case:
         for key in model:
             if key not in _MODEL_KEYS:
                 raise unknown_name_error("key in [model]", key, _MODEL_KEYS, where)
-        road = RoadSpec.from_table(data.get("road", {}), where)
-        if road.profile is not None and base_dir is not None and not Path(road.profile).is_absolute():
-            road = RoadSpec.from_table({**road.to_table(), "profile": str(Path(base_dir) / road.profile)}, where)
+        tables = {name: spec.from_table(data.get(name, {}), where) for name, spec in TABLES.items()}
+        for table, key in (("road", "profile"), ("noise", "ntf")):  # a file named in a case file is next to it
+            path = getattr(tables[table], key)
+            if path is not None and base_dir is not None and not Path(path).is_absolute():
+                tables[table] = tables[table].replace(**{key: str(Path(base_dir) / path)})
         return cls(
             model=model.get("name", "hfm-rb"),
             parameters=model.get("parameters", DEFAULT_PARAMETERS),
-            road=road,
             controller=controller_spec(data.get("controller", {}), where),
-            **{name: spec.from_table(data.get(name, {}), where) for name, spec in TABLES.items() if name != "road"},  # type: ignore[arg-type]
+            **tables,  # type: ignore[arg-type]
             source=source,
             base_dir=base_dir,
         )
@@ -404,9 +405,7 @@ class Case:
         """The plant (as the kind assembles it) and a fresh controller."""
         return self.plant(), self.make_controller()
 
-    @property
-    def n_steps(self) -> int:
-        return int(round(self.run.duration_s / self.loop.plant_step_s))
+    n_steps = property(lambda self: int(round(self.run.duration_s / self.loop.plant_step_s)))
 
     @property
     def enveloping(self):
@@ -542,11 +541,10 @@ class Case:
     def psd(self, output: str = "body_acc", frequencies_hz=None, method: str = "auto"):
         """The one-sided PSD of ``output`` on the random road [unit^2/Hz] (e.g. ``(m/s^2)^2/Hz`` for ``body_acc``).
 
-        Exact, without simulation, at ``frequencies_hz`` (default 0.1-500 Hz, log grid). ``method`` as in
-        :meth:`bands`: ``"sampled"``, the time-averaged PSD of the digital loop with its folded lines ``|k f_c +-
-        f_m|`` (:meth:`~quartercar.analysis.sampled.SampledLoop.psd`); ``"continuous"``, ``G_w |s / (s + w_0)|^2
-        |H(j 2 pi f)|^2`` of the continuous loop (with the road's high-pass, its enveloping, and for the LQG the
-        sensor noise). A simulation's Welch estimate: :meth:`~quartercar.engine.result.SimulationResult.psd`.
+        Exact, at ``frequencies_hz`` (default 0.1-500 Hz, log grid); ``method`` as in :meth:`bands`: ``"sampled"``,
+        the digital loop's time-averaged PSD with its folded lines ``|k f_c +- f_m|``; ``"continuous"``, the
+        continuous loop's (with the road's high-pass and enveloping, the LQG's sensor noise). A simulation's:
+        :meth:`~quartercar.engine.result.SimulationResult.psd`.
 
         Examples
         --------
@@ -556,8 +554,8 @@ class Case:
         """
         import numpy as np
 
-        from .analysis.bands import analytic_psd
-        from .analysis.frequency import frequency_response, log_frequency_grid
+        from .analysis.frequency import log_frequency_grid
+        from .analysis.spectral import continuous_spectral_matrix
 
         if not isinstance(output, str):
             raise InputError(f"Case.psd takes one output name, got {output!r}")
@@ -572,10 +570,7 @@ class Case:
         if method == "sampled":
             return self.sampled([output]).psd([output], f)[0]
         system, noise = self.continuous()
-        total = analytic_psd(system, road, f, [output])[output]
-        for noise_system, level in noise:  # independent white inputs: their spectra add
-            total = total + level * np.abs(frequency_response(noise_system, f, outputs=output).response[output]) ** 2
-        return total
+        return continuous_spectral_matrix(system, road, f, [output], noise)[:, 0, 0].real
 
     def _random_road(self, what: str):
         if not self.is_linear or (self.kind.continuous is None and self.kind.sampled is None):

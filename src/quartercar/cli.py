@@ -19,6 +19,7 @@ from pathlib import Path
 from . import commands, flags
 from .errors import InputError, ParameterWarning
 from .specs.controllers import LqrSpec
+from .specs.noise import NoiseSpec
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 from .specs.tire import TireSpec
 
@@ -140,6 +141,34 @@ def _cmd_bands(args) -> None:
     if args.format == "table":
         print(f"quartercar bands: {describe_bands(cases, methods, results)}")
     _emit(band_frame(results if len(results) > 1 else {"value": next(iter(results.values()))}), args.format)
+
+
+def _cmd_noise(args) -> None:
+    from .acoustics.ntf import EXAMPLE_NTF
+    from .report.interior_noise import noise_sentence, write_noise
+    from .studies.interior_noise import interior_noise
+
+    if args.noise_ntf is None:
+        raise InputError(f"needs --ntf FILE, a noise transfer function [Pa/N] (a synthetic example: {EXAMPLE_NTF})")
+    road, loop, run, actuator, noise = (
+        flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec, ActuatorSpec, NoiseSpec)
+    )
+    results = {}
+    for spec in flags.controllers_from(args):
+        has_actuator = not flags.get_kind(spec.kind).semi_active
+        case = _case(
+            args,
+            args.model[0],
+            road=road,
+            loop=loop,
+            run=run,
+            noise=noise,
+            controller=spec,
+            actuator=actuator if has_actuator else ActuatorSpec(),
+        )
+        results[case.label] = flags.as_flags(lambda case=case: interior_noise(case, args.method), NoiseSpec)
+    report = write_noise(results, args.out, args.overwrite, args.command_line, args.figures)
+    print(f"quartercar noise: {noise_sentence(results)} Report: {report}")
 
 
 def _band_method(case, method: str) -> str:

@@ -9,6 +9,7 @@ from __future__ import annotations
 from . import flags
 from .model.outputs import describe as describe_outputs
 from .specs.controllers import MpcSpec
+from .specs.noise import NoiseSpec
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 from .studies.settings import ControlRateSettings, StudySettings, ValidationSettings
 from .units import parse_quantity
@@ -65,6 +66,25 @@ def _bands_flags(p) -> None:
     flags.add_spec(p, LoopSettings, ["control_rate_hz", "delay_s"])
     flags.add_spec(p, RunSpec, ["duration_s", "transient_s", "seed"], duration_s=200.0)
     flags.output_format(p)
+
+
+def _noise_flags(p) -> None:
+    flags.model(p)
+    flags.parameters(p)
+    flags.add_controller(p, many=True)
+    flags.add_spec(p, NoiseSpec)
+    p.add_argument(
+        "--method",
+        choices=("auto", "sampled", "continuous", "time"),
+        default="auto",
+        help="as for bands: auto (default) is per controller the exact form of the loop that runs (sampled for a "
+        "digital law, continuous for passive), the simulation (Welch estimates) for a nonlinear one",
+    )
+    flags.add_spec(p, RoadSpec)
+    flags.add_spec(p, LoopSettings, ["control_rate_hz", "delay_s"])
+    flags.add_spec(p, RunSpec, ["duration_s", "transient_s", "seed"], duration_s=200.0)
+    flags.out(p)
+    flags.figures(p)
 
 
 def _study_flags(p) -> None:
@@ -359,6 +379,14 @@ COMMANDS: dict[str, tuple] = {
         "frequency-banded RMS metrics on an ISO 8608 road",
         "Band RMS values (0-20 Hz: body_acc [m/s^2], susp_defl [m], tire_load [N]; 20-50 and 50-500 Hz: "
         "body_acc [m/s^2]) and RMS force [N], in SI units.",
+    ),
+    "noise": (
+        _noise_flags,
+        "the sound at the ear in dB(A) and what road-noise cancellation can take away",
+        "The mount force through a noise transfer function (--ntf, CSV [Pa/N]) to the driver's ear: pressure PSD, "
+        "levels per 1/3-octave (IEC 61260-1) and per band, A-weighted (IEC 61672-1); the multiple coherence of the RNC "
+        "references with the ear and the attainable attenuation -10 log10(1 - gamma^2). Writes report.html, "
+        "noise.json, noise.csv, the 1/3-octaves and the spectra as CSV, and a figure.",
     ),
     "simulate": (
         _simulate_flags,

@@ -138,7 +138,7 @@ def _flag_type(spec: type[Spec], f: dataclasses.Field):
         return None
     if isinstance(default, int):
         return int
-    if isinstance(default, str) or f.name == "road_class":
+    if isinstance(default, str) or f.name == "road_class" or str(f.type).startswith("str"):
         return str
     if has_units(f.metadata.get("unit", "")):
         return quantity(f.metadata["flag"], f.metadata["unit"])
@@ -153,6 +153,8 @@ def _metavar(f: dataclasses.Field, default: Any) -> str:
         return ",".join(f"R{i + 1}" for i in range(len(default)))
     if f.name == "road_class":
         return "A-H"
+    if default is None and str(f.type).startswith("str"):
+        return "FILE"
     unit = f.metadata.get("unit", "")
     if unit in ("", "-"):
         return f.metadata["flag"].lstrip("-").replace("-", "_").upper()

@@ -136,3 +136,21 @@ def test_the_sampled_loop_lowers_the_wheel_to_body_coherence():
     held = Case("hfm-rb", controller=LqrSpec(), loop=LoopSettings(100.0), run=RunSpec(20.0)).bands("time").extra
     assert passive["coherence 50-500"] > 0.99 and passive["coherence 20-50"] > 0.99
     assert held["coherence 50-500"] < passive["coherence 50-500"] - 0.05
+
+
+def test_the_welch_matrix_has_welch_psd_on_its_diagonal_and_band_coherence_off_it():
+    from quartercar.metrics.spectra import band_coherence, welch_matrix, welch_psd
+
+    rng = np.random.default_rng(4)
+    x = rng.normal(size=40_000)
+    y = np.convolve(x, [0.5, 0.3, -0.2], mode="same") + 0.3 * rng.normal(size=x.size)
+    f, g, segments = welch_matrix({"x": x, "y": y}, 1000.0, 1.0)
+    psd = welch_psd({"x": x, "y": y}, 1000.0, 1.0)
+    assert np.allclose(g[:, 0, 0].real, psd.psd["x"], rtol=1e-5) and np.allclose(
+        g[:, 1, 1].real, psd.psd["y"], rtol=1e-5
+    )
+    assert np.allclose(g[:, 0, 1], np.conj(g[:, 1, 0]))
+    coherence = np.abs(g[:, 0, 1]) ** 2 / (g[:, 0, 0].real * g[:, 1, 1].real)
+    means, info = band_coherence(x, y, 1000.0, {"b": (50.0, 400.0)})
+    sel = (f >= 50) & (f <= 400)
+    assert np.mean(coherence[sel]) == pytest.approx(means["b"], rel=1e-9) and segments == info["segments"]

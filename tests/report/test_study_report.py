@@ -18,6 +18,8 @@ SECTIONS = [
     "LQR vs MPC vs passive on HFM-RB with actuator lag",
     "Control-rate study",
     "The road the tire feels",
+    "The tire above 100 Hz",
+    "At the ear",
     "Settings and provenance",
 ]
 
@@ -92,6 +94,21 @@ def test_the_tire_above_100_hz_section_states_its_tables(report):
     section = (report / "report.md").read_text().split("## The tire above 100 Hz", 1)[1].split("\n## ", 1)[0]
     kept = sum(row["flexible-ring"]["verdict"] == row["rigid-ring"]["verdict"] for row in data["claims"])
     assert f"{kept} keep their verdict" in section
+
+
+def test_the_at_the_ear_section_states_its_table(report):
+    """dB(A) per band and the RNC's reduction beside each, from the JSON; the synthetic NTF is named as such."""
+    data = json.loads((report / "study.json").read_text())["at_the_ear"]
+    assert set(data) == {"P-HFM-RB", "A-HFM-RB-AD1", "LQG-HFM-RB-AD1", "SKYHOOK-HFM-RB"}
+    table = pd.read_csv(report / "at_the_ear.csv", index_col=0)
+    for variant, values in data.items():
+        for band in ("20-50", "50-500", "0-500"):
+            assert table.loc[variant, f"LA {band} [dB(A)]"] == pytest.approx(values["bands"][band]["LA_dBA"], rel=1e-9)
+            assert table.loc[variant, f"RNC {band} [dB]"] == pytest.approx(values["bands"][band]["rnc_dBA"], rel=1e-9)
+    assert data["SKYHOOK-HFM-RB"]["settings"]["method"] == "time"
+    assert data["LQG-HFM-RB-AD1"]["settings"]["method"] == "sampled"
+    section = (report / "report.md").read_text().split("## At the ear", 1)[1].split("\n## ", 1)[0]
+    assert "SYNTHETIC, not measured" in section and "at_the_ear_third_octaves.csv" in section
 
 
 def _findings(report) -> list[str]:

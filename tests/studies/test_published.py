@@ -123,12 +123,13 @@ def test_cli_study_writes_report(tmp_path, study):
         "Full-band design",
         "Semi-active switching and the valve",
         "The tire above 100 Hz",
+        "At the ear",
         "Settings and provenance",
     ):
         assert title in page
     assert (
-        page.count("data:image/png;base64,") == 15
-    )  # 9 + control-rate PSDs (2) + metrics + front + switching + cam gain
+        page.count("data:image/png;base64,") == 16
+    )  # 9 + control-rate PSDs (2) + metrics + front + switching + cam gain + at the ear
     assert main(["study", "--out", str(out), "--analytic-only"]) == 0  # a quartercar folder may be rewritten
 
 

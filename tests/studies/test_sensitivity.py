@@ -254,3 +254,15 @@ def test_sobol_leaves_zero_values_out_and_clips_negative_estimates(tmp_path, cap
     assert all(v >= 0 for row in data["values"].values() for v in row.values())
     assert all(c["estimate"] < 0 for c in data["settings"]["clipped"])
     assert "95 % bootstrap" in (out / "report.md").read_text()
+
+
+def test_with_an_ntf_the_pressure_at_the_ear_is_a_metric():
+    """Its elasticity is the A-weighted RMS pressure's; a heavier body transmits less into the cabin above its modes."""
+    from quartercar.acoustics import EXAMPLE_NTF
+    from quartercar.specs.noise import NoiseSpec
+    from quartercar.studies.sensitivity import local_sensitivity
+
+    case = Case("hfm-rb", noise=NoiseSpec(ntf=str(EXAMPLE_NTF)))
+    result = local_sensitivity(case, ["bushing_stiffness", "sprung_mass"])
+    assert {"pA_rms 0-500", "pA_rms 50-500", "pA_residual_rms 0-500"} <= set(result.metrics)
+    assert result.values["pA_rms 50-500"]["bushing_stiffness"] > 0  # a stiffer bushing passes more force on

@@ -242,3 +242,22 @@ def test_a_sweep_of_linear_cases_can_take_the_exact_method(tmp_path):
     assert table.loc["lqr", "method"] == "sampled (exact)" and table.loc["mpc", "method"].startswith("time")
     with pytest.raises(InputError, match="unknown sweep method 'exakt'"):
         load_sweep({"base": {}, "axes": {"loop.control_rate_hz": [500]}, "method": "exakt"})
+
+
+def test_a_sweep_records_the_sound_at_the_ear_when_the_base_names_an_ntf(tmp_path):
+    """Exact cases record the same numbers as quartercar.interior_noise; a simulated (skyhook) case takes them from
+    its own simulation (one run per case, the references recorded with it)."""
+    from quartercar.acoustics import EXAMPLE_NTF
+    from quartercar.specs.noise import NoiseSpec
+    from quartercar.studies.interior_noise import interior_noise
+
+    base = {"model": {"name": "hfm-rb"}, "noise": {"ntf": str(EXAMPLE_NTF)}, "run": {"duration_s": 6.0}}
+    sweep = load_sweep({"base": base, "axes": {"controller.kind": ["passive", "skyhook"]}, "method": "auto"})
+    table = run_sweep(sweep, tmp_path / "s").set_index("axis controller.kind")
+    expected = interior_noise(Case("hfm-rb", noise=NoiseSpec(ntf=str(EXAMPLE_NTF)))).metrics()
+    for metric in ("LA 0-500", "LA 50-500", "RNC 0-500", "pA_rms 50-500"):
+        assert table.loc["passive", metric] == pytest.approx(expected[metric], rel=1e-9)
+    assert (
+        table.loc["skyhook", "status"] == "ok"
+        and table.loc["skyhook", "RNC 50-500"] < table.loc["passive", "RNC 50-500"]
+    )

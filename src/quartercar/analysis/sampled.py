@@ -349,21 +349,31 @@ class SampledLoop:
             for g in self._folded(names, frequency_hz)
         )
 
+    def spectral_matrix(self, names: Sequence[str], frequency_hz) -> np.ndarray:
+        """The one-sided time-averaged cross-spectral matrix of the outputs ``names`` [unit_i unit_j/Hz], ``(F, K, K)``:
+        ``G_ij = E[conj(Y_i) Y_j]`` (Hermitian; its diagonal is :meth:`psd`). The lifted loop's every input (the road
+        noise of each plant step, the sensors' noise) is independent, so what is folded from other frequencies adds
+        power but not coherence."""
+        K = len(names)
+        pair = self._harmonic_spectra(names, frequency_hz)
+        scale = 2.0 * self.step_s
+        if pair is None:
+            pair, scale = self._held_spectra(names, frequency_hz), self._scale
+        if pair is not None:
+            f = np.asarray(frequency_hz, dtype=float)
+            out = np.empty((f.size, K, K), dtype=complex)
+            for i in range(K):
+                for j in range(i, K):
+                    out[:, i, j] = scale * pair(j, i)
+                    out[:, j, i] = np.conj(out[:, i, j])
+                out[:, i, i] = out[:, i, i].real
+            return out
+        return self._scale * sum(np.einsum("kfw,lfw->fkl", g, np.conj(g)) for g in self._folded(names, frequency_hz))
+
     def cross_psd(self, a: str, b: str, frequency_hz) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(G_aa, G_bb, G_ab)``: the one-sided auto- and cross-spectra of two outputs [unit^2/Hz]."""
-        harmonic = self._harmonic_spectra([a, b], frequency_hz)
-        if harmonic is not None:
-            scale = 2.0 * self.step_s
-            return scale * harmonic(0, 0).real, scale * harmonic(1, 1).real, scale * harmonic(1, 0)
-        held = self._held_spectra([a, b], frequency_hz)
-        if held is not None:
-            return self._scale * held(0, 0).real, self._scale * held(1, 1).real, self._scale * held(1, 0)
-        folds = self._folded([a, b], frequency_hz)
-        return (
-            self._scale * sum(np.sum(np.abs(ga) ** 2, axis=1) for ga, _ in folds),
-            self._scale * sum(np.sum(np.abs(gb) ** 2, axis=1) for _, gb in folds),
-            self._scale * sum(np.sum(ga * np.conj(gb), axis=1) for ga, gb in folds),
-        )
+        m = self.spectral_matrix([a, b], frequency_hz)
+        return m[:, 0, 0].real, m[:, 1, 1].real, m[:, 0, 1]
 
     def lines_hz(self, f_low: float, f_high: float, slow: float = 0.2) -> np.ndarray:
         """Plant-rate frequencies [Hz] in ``[f_low, f_high]`` of the images of the lifted poles: where the spectra

@@ -18,6 +18,7 @@ _LAZY = {
     "Spectrum": "spectra",
     "segment_samples": "spectra",
     "welch_psd": "spectra",
+    "welch_matrix": "spectra",
     "band_power": "spectra",
     "band_rms_filtered": "spectra",
     "find_peaks": "spectra",
@@ -34,6 +35,7 @@ _LAZY = {
     "UNITS": "measurements",
     "UNIT_SUFFIXES": "measurements",
     "column_units": "measurements",
+    "read_csv_columns": "measurements",
 }
 
 __all__ = list(_LAZY)

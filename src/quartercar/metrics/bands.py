@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-__all__ = ["BANDS", "BAND_INDICATORS", "BandStatistics", "METRIC_NAMES"]
+__all__ = ["BANDS", "BAND_INDICATORS", "BandStatistics", "METRIC_NAMES", "NOISE_METRICS"]
 
 #: The frequency bands of the evaluation framework [Hz].
 BANDS: dict[str, tuple[float, float]] = {"0-20": (0.0, 20.0), "20-50": (20.0, 50.0), "50-500": (50.0, 500.0)}
@@ -18,7 +18,18 @@ BAND_INDICATORS: dict[str, tuple[str, ...]] = {
     "50-500": ("body_acc",),
 }
 
-#: Every metric of a sweep record: the band indicators, then the effort and comfort figures.
+#: The sound at the ear (:meth:`quartercar.studies.interior_noise.InteriorNoise.metrics`): levels [dB(A), dB],
+#: attainable RNC reductions [dB] and A-weighted RMS pressures [Pa] (a sensitivity study's: their elasticity times
+#: 8.69 is dB per unit ln p).
+NOISE_METRICS: tuple[str, ...] = (
+    *(f"{kind} {band}" for kind in ("LA", "LZ", "RNC") for band in (*BANDS, "0-500")),
+    "pA_rms 0-500",
+    "pA_rms 50-500",
+    "pA_residual_rms 0-500",
+)
+
+#: Every metric of a sweep record: the band indicators, then the effort and comfort figures (and with an NTF, the
+#: sound at the ear).
 METRIC_NAMES: tuple[str, ...] = (
     *(f"{out} {band}" for band, outs in BAND_INDICATORS.items() for out in outs),
     "force_rms",
@@ -31,6 +42,7 @@ METRIC_NAMES: tuple[str, ...] = (
     "coherence 50-500",
     "record_s",
     "runtime_s",
+    *NOISE_METRICS,
 )
 
 

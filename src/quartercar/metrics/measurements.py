@@ -30,6 +30,7 @@ __all__ = [
     "UNITS",
     "UNIT_SUFFIXES",
     "column_units",
+    "read_csv_columns",
 ]
 
 #: Standard gravity [m/s^2].
@@ -164,7 +165,7 @@ def load_measurement(
         data = _read_mat(path, wanted)
         lines, unit = list(range(1, len(data[wanted[0]]) + 1)), "element"
     else:
-        (data, lines), unit = _read_csv(path, wanted), "line"
+        (data, lines), unit = read_csv_columns(path, wanted), "line"
         comments = _comments(path)
     rate = _check_time(data[time_column], str(path), lines, unit) if time_column else float(sample_rate_hz or 0.0)
     channel_units = column_units(columns, units, str(path))  # after the columns are found: a typo is named first
@@ -177,8 +178,9 @@ def _comments(path: Path) -> tuple:
     return tuple(line.strip().lstrip("#").strip() for line in text.splitlines() if line.lstrip().startswith("#"))
 
 
-def _read_csv(path: Path, wanted: list[str]) -> tuple[dict[str, np.ndarray], list[int]]:
-    """Columns by header name; lines starting with '#' are comments. Also returns each row's line number."""
+def read_csv_columns(path: Path, wanted: list[str]) -> tuple[dict[str, np.ndarray], list[int]]:
+    """Columns by header name (``,``, ``;`` or tab); lines starting with '#' are comments. Also returns each row's
+    line number. Every error names the file, line and column."""
     try:
         text = path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError:

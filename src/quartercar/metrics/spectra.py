@@ -32,6 +32,7 @@ __all__ = [
     "Spectrum",
     "segment_samples",
     "welch_psd",
+    "welch_matrix",
     "band_power",
     "band_rms_filtered",
     "find_peaks",
@@ -164,6 +165,27 @@ def band_coherence(
         "bias_floor": float((1 + 2 * 0.167**2) / segments),
     }
     return means, info
+
+
+def welch_matrix(signals: dict, sample_rate_hz: float, segment_s: float = COHERENCE_SEGMENT_S) -> tuple:
+    """``(frequency_hz, G, segments)``: the one-sided Welch cross-spectral matrix ``G_ij = E[conj(X_i) X_j]``
+    [unit_i unit_j/Hz] ``(F, K, K)`` of the signals (Hann, 50 % overlap, mean removed per segment: as
+    :func:`welch_psd` and :func:`band_coherence` estimate, so its diagonal equals :func:`welch_psd`), and the number
+    of segments averaged."""
+    import scipy.fft
+
+    names = list(signals)
+    data = np.vstack([np.asarray(signals[n], dtype=float) for n in names])
+    nperseg = segment_samples(segment_s, sample_rate_hz, data.shape[1])
+    step = nperseg // 2
+    window = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(nperseg) / nperseg)
+    windows = np.lib.stride_tricks.sliding_window_view(data, nperseg, axis=-1)[:, ::step]
+    spectra = scipy.fft.rfft((windows - windows.mean(axis=-1, keepdims=True)) * window, axis=-1)  # (K, S, F)
+    g = np.einsum("ksf,lsf->fkl", np.conj(spectra), spectra) / (spectra.shape[1] * sample_rate_hz * np.sum(window**2))
+    g[1:] *= 2.0
+    if nperseg % 2 == 0:
+        g[-1] /= 2.0
+    return np.fft.rfftfreq(nperseg, 1.0 / sample_rate_hz), g, spectra.shape[1]
 
 
 def band_power(frequency_hz: np.ndarray, psd: np.ndarray, f_low: float, f_high: float) -> float:

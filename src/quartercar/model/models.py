@@ -189,6 +189,10 @@ def _standard_outputs(net: Network, p: ParameterSet, damper_link: str) -> dict[s
     for link in (k.name for k in net.links if k.name in _TIRE_LINKS):
         spindle = spindle + net.force_on("hub", link)
     outputs["spindle_force"] = spindle
+    mount = net.actuator_force() * (1.0 if net.actuator and net.actuator.upper == "body" else 0.0)
+    for link in (k.name for k in net.links if "body" in (k.upper, k.lower)):
+        mount = mount + net.force_on("body", link)
+    outputs["mount_force"] = mount
     outputs["force"] = net.actuator_force()
     damper = next(k for k in net.links if k.name == damper_link)
     outputs["damper_vel"] = net.velocity(damper.upper) - net.velocity(damper.lower)
@@ -223,7 +227,8 @@ def build_model(
         [m] (sensed: ``z_0 - z_hub`` when there is a top mount), ``tire_defl`` [m]
         (dynamic tire load / k_t), ``tire_load`` [N] (compression positive),
         ``hub_acc`` = ``wheel_acc`` [m/s^2], ``ring_acc`` [m/s^2] (HFM), ``spindle_force`` [N] (the tire's
-        force on the hub, up positive), ``force`` [N] (actuator),
+        force on the hub, up positive), ``mount_force`` [N] (what the strut transmits into the body: every link
+        on the body, and the actuator where it acts on the body; up positive), ``force`` [N] (actuator),
         ``damper_vel`` [m/s] (extension rate of the damper) and ``damper_force`` [N] (its
         tension, ``c x damper_vel``: dissipative, ``damper_force x damper_vel >= 0``).
 

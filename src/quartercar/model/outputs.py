@@ -36,6 +36,7 @@ OUTPUTS: dict[str, tuple[str, str]] = {
     "wheel_acc": ("m/s^2", "wheel-centre acceleration (= hub_acc, the measured signal)"),
     "ring_acc": ("m/s^2", "rigid-ring (tire belt) acceleration (HFM only)"),
     "spindle_force": ("N", "the tire's vertical force on the hub (wheel centre), up positive"),
+    "mount_force": ("N", "the force into the body at the top mount (bushing and any parallel path), up positive"),
     "force": ("N", "actuator force"),
     "damper_vel": ("m/s", "extension rate of the (controllable) damper"),
     "damper_force": ("N", "damper tension c x damper_vel"),
@@ -57,6 +58,9 @@ METRIC_UNITS = {
     "coherence 20-50": "-",
     "coherence 50-500": "-",
 }
+for _band in ("0-20", "20-50", "50-500", "0-500"):  # the sound at the ear (quartercar.studies.interior_noise)
+    METRIC_UNITS.update({f"LA {_band}": "dB(A)", f"LZ {_band}": "dB", f"RNC {_band}": "dB"})
+    METRIC_UNITS.update({f"pA_rms {_band}": "Pa", f"pA_residual_rms {_band}": "Pa"})
 
 
 def metric_unit(name: str) -> str:

@@ -14,6 +14,7 @@ from pathlib import Path
 from ..control.registry import _REGISTRY
 from ..specs.base import MODEL_NAMES, Spec
 from ..specs.controllers import ControllerSpec
+from ..specs.noise import NoiseSpec
 from ..specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 from ..specs.tire import TireSpec
 
@@ -67,7 +68,7 @@ def scenario_reference() -> str:
         'table `{ base = "c-class", bushing_stiffness = 5e5 }` |',
         "",
     ]
-    for spec in (TireSpec, RoadSpec, ActuatorSpec, LoopSettings, RunSpec):
+    for spec in (TireSpec, RoadSpec, ActuatorSpec, LoopSettings, RunSpec, NoiseSpec):
         summary = (spec.__doc__ or "").strip().splitlines()[0].replace("``", "`")
         lines += [f"## [{spec.TABLE}]", "", summary, "", *_table(spec), ""]
     lines += [
@@ -119,7 +120,9 @@ def sweep_reference() -> str:
             "",
             "Outputs: `DIR/cases/<index>-<hash>.json` per finished case (so `--resume` runs only the missing",
             "ones), `results.parquet` and `results.csv` (one row per case: the varied values, the seed, every",
-            "band metric, effort, status, error, run time) and `sweep_<metric>.png/.svg`.",
+            "band metric, effort, status, error, run time; with `noise.ntf` in the base case also the sound at the",
+            "ear: `LA <band>` [dB(A)], `LZ <band>` [dB], `RNC <band>` [dB], `pA_rms <band>` [Pa] for the quartercar",
+            "bands and `0-500`) and `sweep_<metric>.png/.svg`.",
             "",
         ]
     )

@@ -11,6 +11,7 @@ from ..studies.published import ACTIVE, PASSIVE, StudyResult
 from .control_rate import add_control_rate
 from .document import Document
 from .findings import key_findings
+from .interior_noise import add_noise
 from .output import OutputDirectory
 from .pareto import add_pareto
 from .road_felt import add_road_felt
@@ -236,6 +237,8 @@ def write_study(
         add_road_felt(doc, result.road_felt)
     if result.tire_ring is not None:
         add_tire_ring(doc, result.tire_ring)
+    if result.at_the_ear:
+        add_noise(doc, result.at_the_ear, "at_the_ear")
 
     if result.control_rate is not None:
         add_control_rate(doc, result.control_rate)

@@ -13,14 +13,13 @@ derivatives have no sampling noise and a global study of thousands of points is 
   value or as a distribution file gives them; the statistics of each metric over the sample give the
   uncertainty (mean, standard deviation, 5/50/95 % quantiles).
 
-The values a user knows, the LFM-level totals (:data:`~quartercar.model.parameters.TOTALS`: suspension stiffness and
-damping, tire stiffness, sprung and unsprung mass), can be varied on every model: a total carries the HFM-level
-parts it stands for with it (:meth:`~quartercar.model.parameters.ParameterSet.with_total`: both parts scale with it,
-whatever values were given), so on HFM-RB the tire stiffness moves the sidewall and the contact. Every other
-parameter moves alone by default (as the source discusses them); ``keep_identities`` re-derives the other part
-of its identity so that the total stays (the strut with the bushing, ...), which near the series limit moves
-that part far more than the varied one (the result's ``how`` says by how much). The LQR is redesigned for
-every point (the controller follows the vehicle) unless ``fixed_gains`` keeps the nominal gains.
+The LFM-level totals a user knows (:data:`~quartercar.model.parameters.TOTALS`) can be varied on every model: a
+total carries its HFM-level parts with it (:meth:`~quartercar.model.parameters.ParameterSet.with_total`), so on
+HFM-RB the tire stiffness moves the sidewall and the contact. Every other parameter moves alone by default;
+``keep_identities`` re-derives the other part of its identity so that the total stays, which near the series limit
+moves that part far more than the varied one (the result's ``how`` says by how much). The LQR is redesigned for
+every point unless ``fixed_gains`` keeps the nominal gains. With an NTF (``[noise] ntf``) the A-weighted RMS
+pressures at the ear are metrics too.
 """
 
 from __future__ import annotations
@@ -38,6 +37,7 @@ from ..execution import map_cases
 from ..model.identities import IDENTITIES, PARTS, TOTALS
 from ..model.parameters import SYMBOLS, ParameterSet
 from ..specs.controllers import StateFeedbackSpec
+from .interior_noise import interior_noise
 
 __all__ = [
     "run_sensitivity",
@@ -65,6 +65,7 @@ METRICS = (
     "body_acc 50-500",
     "force_rms",
     "body_acc_wk_rms",
+    *("pA_rms 0-500", "pA_rms 50-500", "pA_residual_rms 0-500"),  # with an NTF: the sound at the ear [Pa]
 )
 _ABSOLUTE_STEP = {"kg": 0.01, "N s/m": 1.0, "N/m": 100.0}
 
@@ -101,6 +102,7 @@ def metrics(case: Case, parameters: ParameterSet | None = None) -> dict[str, flo
     if c.controller.kind != "passive":
         out["force_rms"] = stats.force_rms
     out["body_acc_wk_rms"] = stats.extra["body_acc_wk_rms"]
+    out.update({k: v for k, v in interior_noise(c).metrics().items() if k in METRICS} if c.noise.ntf else {})
     return out
 
 

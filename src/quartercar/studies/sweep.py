@@ -55,6 +55,7 @@ from ..case import Case
 from ..errors import InputError, ParameterWarning, unknown_name_error
 from ..execution import imap_cases
 from ..tomlfile import read_toml
+from .interior_noise import interior_noise
 
 __all__ = ["Sweep", "load_sweep", "run_sweep", "run_case", "merge_records", "SAMPLING_METHODS"]
 
@@ -254,9 +255,19 @@ def run_case(job: tuple) -> dict:
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            # what the case built before in this worker, it reuses
-            stats = case.simulate().metrics() if method == "time" else case.bands(method)
+            # what the case built before in this worker, it reuses; with an NTF the sound at the ear too, from the
+            # same simulation
+            result, noisy = None, case.noise.ntf is not None
+            if method == "time":
+                if noisy:
+                    case = case.with_value(
+                        "run.outputs", sorted({*case.outputs, *case.noise.references, "mount_force"})
+                    )
+                result = case.simulate()
+            stats = result.metrics() if result is not None else case.bands(method)
             record["method"] = stats.settings.get("method", method)
+            if noisy:
+                record.update(interior_noise(case, method, result=result).metrics())
         record["warnings"] = "; ".join(sorted({str(w.message) for w in caught}))
         record.update(stats.indicators())
         record.update(

@@ -1,0 +1,21 @@
+"""Acoustics for the sound at the ear (``docs/model.md``, "At the ear"): A-weighting and 1/3-octave bands
+(:mod:`.levels`), noise transfer functions as data (:mod:`.ntf`), what road-noise cancellation can cancel
+(:mod:`.coherence`). numpy only; the case-level composition is :mod:`quartercar.studies.interior_noise`."""
+
+from .coherence import attainable_attenuation_db, multiple_coherence
+from .levels import P_REF, ThirdOctave, a_weighting_db, a_weighting_gain2, level_db, third_octave_bands
+from .ntf import EXAMPLE_NTF, NoiseTransfer, load_ntf
+
+__all__ = [
+    "EXAMPLE_NTF",
+    "NoiseTransfer",
+    "P_REF",
+    "ThirdOctave",
+    "a_weighting_db",
+    "a_weighting_gain2",
+    "attainable_attenuation_db",
+    "level_db",
+    "load_ntf",
+    "multiple_coherence",
+    "third_octave_bands",
+]

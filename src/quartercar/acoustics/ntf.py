@@ -1,0 +1,149 @@
+"""Noise transfer functions as data: a measured NTF [Pa/N] from a body mount to the ear, read from CSV and
+interpolated (``docs/model.md``, "At the ear").
+
+A file has one header and one line per frequency, in either form (lines starting with ``#`` are comments; a
+comment containing "synthetic" marks data that was not measured)::
+
+    frequency_hz,magnitude_pa_per_n,phase_deg          frequency_hz,real_pa_per_n,imag_pa_per_n
+    20,0.012,-35                                       20,0.0098,-0.0069
+
+Between its lines the NTF is interpolated linearly in magnitude and in unwrapped phase; outside the file's range it
+is zero, and :meth:`NoiseTransfer.coverage` says which part of a band the file covered.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = ["NoiseTransfer", "load_ntf", "EXAMPLE_NTF", "NTF_FORMS"]
+
+#: The two headers an NTF file may have.
+NTF_FORMS = (
+    ("frequency_hz", "magnitude_pa_per_n", "phase_deg"),
+    ("frequency_hz", "real_pa_per_n", "imag_pa_per_n"),
+)
+#: The packaged example: synthetic (a modal sum, not a measurement; see its comments).
+EXAMPLE_NTF = Path(__file__).resolve().parent.parent / "data" / "ntf" / "synthetic-strut-to-ear.csv"
+
+
+@dataclass(frozen=True)
+class NoiseTransfer:
+    """A noise transfer function [Pa/N] on a frequency grid, interpolated in magnitude and phase.
+
+    Attributes
+    ----------
+    frequency_hz : ndarray
+        Increasing frequencies [Hz] (``>= 0``).
+    magnitude : ndarray
+        ``|NTF|`` [Pa/N].
+    phase_rad : ndarray
+        Unwrapped phase [rad].
+    source : str
+        The file, or a description.
+    comments : tuple of str
+        The file's comment lines.
+    """
+
+    frequency_hz: np.ndarray
+    magnitude: np.ndarray
+    phase_rad: np.ndarray
+    source: str = "given"
+    comments: tuple = field(default=())
+
+    @classmethod
+    def flat(cls, magnitude_pa_per_n: float, f_low: float = 0.0, f_high: float = 1e6) -> NoiseTransfer:
+        """A real, flat NTF of ``magnitude_pa_per_n`` over ``[f_low, f_high]`` [Hz] (e.g. to read a force as a
+        pressure)."""
+        if not (math.isfinite(magnitude_pa_per_n) and magnitude_pa_per_n >= 0):
+            raise InputError(f"a flat NTF needs a finite magnitude >= 0 Pa/N, got {magnitude_pa_per_n!r}")
+        f = np.array([f_low, f_high], dtype=float)
+        return cls(f, np.full(2, float(magnitude_pa_per_n)), np.zeros(2), f"flat {magnitude_pa_per_n:g} Pa/N")
+
+    @property
+    def synthetic(self) -> bool:
+        """True when the file says it is synthetic (a comment containing "synthetic")."""
+        return any("synthetic" in c.lower() for c in self.comments) or self.source.startswith("flat")
+
+    @property
+    def range_hz(self) -> tuple[float, float]:
+        return float(self.frequency_hz[0]), float(self.frequency_hz[-1])
+
+    def __call__(self, frequency_hz) -> np.ndarray:
+        """The complex NTF at ``frequency_hz`` [Pa/N]; zero outside the file's range."""
+        f = np.asarray(frequency_hz, dtype=float)
+        inside = (f >= self.frequency_hz[0]) & (f <= self.frequency_hz[-1])
+        magnitude = np.interp(f, self.frequency_hz, self.magnitude)
+        phase = np.interp(f, self.frequency_hz, self.phase_rad)
+        return np.where(inside, magnitude * np.exp(1j * phase), 0.0)
+
+    def gain2(self, frequency_hz) -> np.ndarray:
+        """``|NTF|^2`` [(Pa/N)^2] at ``frequency_hz`` (zero outside the file's range)."""
+        return np.abs(self(frequency_hz)) ** 2
+
+    def coverage(self, f_low: float, f_high: float) -> float:
+        """The fraction of ``[f_low, f_high]`` that the file's range covers (0 to 1)."""
+        lo, hi = self.range_hz
+        return max(0.0, min(hi, f_high) - max(lo, f_low)) / (f_high - f_low)
+
+    def knots(self, f_low: float, f_high: float) -> np.ndarray:
+        """The file's frequencies inside ``(f_low, f_high)``: where the interpolated NTF bends."""
+        f = self.frequency_hz
+        return f[(f > f_low) & (f < f_high)]
+
+    def to_dict(self) -> dict:
+        lo, hi = self.range_hz
+        return {
+            "source": self.source,
+            "synthetic": self.synthetic,
+            "range_hz": [lo, hi],
+            "points": len(self.frequency_hz),
+        }
+
+
+def load_ntf(path: str | Path) -> NoiseTransfer:
+    """Read an NTF file (see the module docstring).
+
+    Raises
+    ------
+    InputError
+        Naming the file and line: a missing header, a text cell, too few points, a negative or non-increasing
+        frequency, a negative magnitude.
+    """
+    from ..metrics.measurements import read_csv_columns
+
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"NTF file '{path}' does not exist")
+    text = path.read_text(encoding="utf-8-sig", errors="replace")
+    header = next((line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")), "")
+    names = {h.strip() for h in header.replace(";", ",").replace("\t", ",").split(",")}
+    form = next((f for f in NTF_FORMS if set(f) <= names), None)
+    if form is None:
+        allowed = " or ".join(",".join(f) for f in NTF_FORMS)
+        raise InputError(f"{path}: the header must be {allowed}; got {header.strip()!r}")
+    columns, lines = read_csv_columns(path, list(form))
+    f = columns["frequency_hz"]
+    for i, value in enumerate(f):
+        if value < 0:
+            raise InputError(f"{path}, line {lines[i]}: frequency {value:g} Hz is negative")
+        if i and value <= f[i - 1]:
+            raise InputError(
+                f"{path}, line {lines[i]}: frequency {value:g} Hz does not increase "
+                f"(the line before has {f[i - 1]:g} Hz)"
+            )
+    if form[1] == "magnitude_pa_per_n":
+        magnitude, phase = columns["magnitude_pa_per_n"], np.unwrap(np.radians(columns["phase_deg"]))
+        bad = np.flatnonzero(magnitude < 0)
+        if bad.size:
+            raise InputError(f"{path}, line {lines[bad[0]]}: magnitude {magnitude[bad[0]]:g} Pa/N is negative")
+    else:
+        value = columns["real_pa_per_n"] + 1j * columns["imag_pa_per_n"]
+        magnitude, phase = np.abs(value), np.unwrap(np.angle(value))
+    comments = tuple(line.strip().lstrip("#").strip() for line in text.splitlines() if line.lstrip().startswith("#"))
+    return NoiseTransfer(f, magnitude, phase, str(path), comments)

@@ -1,0 +1,373 @@
+"""From the strut top to the driver's ear: the interior noise of a case in dB(A), per band and 1/3-octave, and what
+road-noise cancellation (RNC) can take away (``docs/model.md``, "At the ear").
+
+The pressure at the ear is the mount force (``mount_force``: what the strut transmits into the body) through the
+vehicle's noise transfer function, ``G_pp(f) = |NTF(f)|^2 G_FF(f)``. The RNC's references (wheel or body
+accelerometers, each with its own white noise) and the mount force form one cross-spectral matrix; its multiple
+coherence ``gamma^2`` gives the residual after an ideal (Wiener) canceller, ``G_pp (1 - gamma^2)``. Three ways to the
+matrix, as :meth:`~quartercar.case.Case.bands` has them:
+
+* ``continuous``: the continuous loop's transfers (with the LQG's sensor noise as further inputs);
+* ``sampled``: the time-averaged cross-spectra of the lifted digital loop, so that the lines folded from other
+  frequencies (``|k f_c +- f|``) count as the incoherent power they are;
+* ``time``: Welch estimates of a simulation (nonlinear loops: semi-active switching, limits), the references' noise
+  added to the recorded signals.
+
+Levels over a band are integrals of the exact spectra (adaptive, with panels at the loop's lines and modes and the
+NTF file's points), or of the Welch estimate over its bins.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..acoustics.coherence import attainable_attenuation_db, multiple_coherence
+from ..acoustics.levels import P_REF, a_weighting_gain2, level_db, third_octave_bands
+from ..acoustics.ntf import NoiseTransfer, load_ntf
+from ..errors import InputError
+from ..metrics.bands import BANDS, NOISE_METRICS
+
+if TYPE_CHECKING:
+    from ..case import Case
+
+__all__ = [
+    "InteriorNoise",
+    "interior_noise",
+    "run_at_the_ear",
+    "default_reference_noise",
+    "OVERALL_HZ",
+    "NOISE_METRICS",
+    "TARGET",
+]
+
+#: The span of the overall levels [Hz]: the quartercar bands'.
+OVERALL_HZ = (0.0, 500.0)
+#: The signal the NTF carries to the ear.
+TARGET = "mount_force"
+#: The sample rate [Hz] at which the LQG sensors' default noise RMS per sample is read as a density.
+_DEFAULT_NOISE_RATE_HZ = 1000.0
+_RTOL = 1e-7
+_COLUMNS = ("pressure", "pressure_a", "residual", "residual_a", "force")
+
+
+def default_reference_noise(name: str) -> float:
+    """A reference accelerometer's default noise density [(m/s^2)/sqrt(Hz)]: the LQG sensor's default RMS per
+    sample (``body_acc`` 1.47 mg, ``wheel_acc`` 9.8 mg; ``ring_acc`` as the wheel's) read at 1 kHz,
+    ``sigma sqrt(2 / 1 kHz)`` (about 66 and 430 ug/sqrt(Hz))."""
+    from ..control.sensors import DEFAULT_NOISE_RMS
+
+    sigma = DEFAULT_NOISE_RMS["body_acc" if name == "body_acc" else "wheel_acc"]
+    return sigma * math.sqrt(2.0 / _DEFAULT_NOISE_RATE_HZ)
+
+
+@dataclass
+class InteriorNoise:
+    """The sound at the ear of one case, and what RNC can cancel.
+
+    Attributes
+    ----------
+    bands : dict
+        Per quartercar band and ``"0-500"`` (overall): ``LZ_dB`` and ``LA_dBA`` [dB re 20 uPa], ``residual_LA_dBA``
+        (after an ideal RNC), ``rnc_dBA`` (the attainable A-weighted reduction [dB]), ``mount_force_rms_N`` and
+        ``ntf_coverage`` (the fraction of the band the NTF file covers).
+    third_octaves : list of dict
+        Per 1/3-octave band (IEC 61260-1, nominal 10-500 Hz): ``nominal_hz``, ``lower_hz``, ``upper_hz``, the same
+        levels and ``rnc_dB`` (unweighted attainable reduction in the band).
+    frequency_hz, force_psd, pressure_psd, residual_psd, coherence : ndarray
+        The spectra on a grid (1-500 Hz, or the Welch bins): mount force [N^2/Hz], pressure and residual [Pa^2/Hz],
+        multiple coherence [-].
+    causality : dict
+        Per reference, the reference-to-ear group delay [ms] (weighted by the A-weighted pressure) against the RNC
+        latency, and whether the canceller can be causal.
+    settings : dict
+        Case, method, references and their noise densities, the NTF.
+    """
+
+    bands: dict
+    third_octaves: list
+    frequency_hz: np.ndarray
+    force_psd: np.ndarray
+    pressure_psd: np.ndarray
+    residual_psd: np.ndarray
+    coherence: np.ndarray
+    causality: dict
+    settings: dict = field(default_factory=dict)
+
+    def attenuation_db(self) -> np.ndarray:
+        """The attainable attenuation spectrum ``-10 log10(1 - gamma^2)`` [dB] on :attr:`frequency_hz`."""
+        return attainable_attenuation_db(self.coherence)
+
+    def metrics(self) -> dict[str, float]:
+        """``{"LA 0-500": dB(A), "LA 50-500": ..., "LZ 0-20": dB, "RNC 0-500": dB, ...}`` (:data:`NOISE_METRICS`)."""
+        out: dict[str, float] = {}
+        for band, row in self.bands.items():
+            out[f"LA {band}"], out[f"LZ {band}"], out[f"RNC {band}"] = row["LA_dBA"], row["LZ_dB"], row["rnc_dBA"]
+            out[f"pA_rms {band}"] = P_REF * 10.0 ** (row["LA_dBA"] / 20.0)
+            out[f"pA_residual_rms {band}"] = P_REF * 10.0 ** (row["residual_LA_dBA"] / 20.0)
+        return {k: out[k] for k in NOISE_METRICS}
+
+    def to_dict(self) -> dict:
+        units = {
+            "LZ_dB": "dB re 20 uPa",
+            "LA_dBA": "dB(A)",
+            "residual_LA_dBA": "dB(A)",
+            "rnc_dBA": "dB",
+            "rnc_dB": "dB",
+        }
+        return {
+            "units": {**units, "mount_force_rms_N": "N", "ntf_coverage": "-"},
+            "bands": self.bands,
+            "third_octaves": self.third_octaves,
+            "causality": self.causality,
+            "settings": self.settings,
+        }
+
+    def spectrum_frame(self):
+        """The spectra as a :class:`pandas.DataFrame` indexed by ``frequency_hz``."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            {
+                "mount_force_psd_n2_per_hz": self.force_psd,
+                "pressure_psd_pa2_per_hz": self.pressure_psd,
+                "residual_psd_pa2_per_hz": self.residual_psd,
+                "coherence": self.coherence,
+                "attainable_attenuation_db": self.attenuation_db(),
+            },
+            index=pd.Index(self.frequency_hz, name="frequency_hz"),
+        )
+
+    def third_octave_frame(self):
+        """The 1/3-octave levels as a :class:`pandas.DataFrame` indexed by the nominal frequency [Hz]."""
+        import pandas as pd
+
+        return pd.DataFrame(self.third_octaves).set_index("nominal_hz")
+
+
+def _ntf_of(case: Case, ntf) -> NoiseTransfer:
+    if isinstance(ntf, NoiseTransfer):
+        return ntf
+    path = ntf if ntf is not None else case.noise.ntf
+    if path is None:
+        raise InputError(
+            "the sound at the ear needs a noise transfer function: [noise] ntf = 'file.csv' (or --ntf FILE); "
+            "a synthetic example: quartercar.acoustics.EXAMPLE_NTF"
+        )
+    from pathlib import Path
+
+    path = Path(path)
+    if not path.is_absolute() and case.base_dir is not None:
+        path = Path(case.base_dir) / path
+    return load_ntf(path)
+
+
+def _references(case: Case) -> tuple[list[str], np.ndarray]:
+    spec = case.noise
+    names = list(spec.references)
+    outputs = case.build_model().output_names
+    for name in names:
+        if name not in outputs:
+            raise InputError(f"reference '{name}' is not an output of model '{case.model}' (it has no rigid ring)")
+    given = spec.reference_noise or tuple(default_reference_noise(n) for n in names)
+    return names, np.asarray(given, dtype=float) * spec.reference_noise_scale
+
+
+def _exact_spectra(case: Case, method: str, names: list[str]):
+    """``(spectra(f) -> (F, K, K), breakpoints(f1, f2))`` of the exact methods."""
+    if method == "sampled":
+        loop = case.sampled(outputs=names)
+        return (lambda f: loop.spectral_matrix(names, f)), loop.lines_hz
+    from ..analysis.spectral import continuous_spectra
+
+    system, noise = case.continuous()
+    road = case._random_road("the sound at the ear")
+    modes = np.abs(np.linalg.eigvals(system.A)) / (2 * math.pi)
+
+    def breakpoints(f1: float, f2: float) -> np.ndarray:
+        nulls = road.speed_mps * road.envelope.nulls(f1 / road.speed_mps, f2 / road.speed_mps) if road.envelope else []
+        return np.concatenate([modes, nulls])
+
+    return continuous_spectra(system, road, names, noise), breakpoints
+
+
+def _columns(matrix: np.ndarray, references: int, ntf: NoiseTransfer, f: np.ndarray) -> tuple:
+    """The integrands ``(F, 5)`` (pressure, A-weighted pressure, residual, A-weighted residual, force) and gamma^2."""
+    force = matrix[:, -1, -1].real
+    gamma2 = multiple_coherence(matrix, references)
+    pressure = ntf.gain2(f) * force
+    residual = pressure * (1.0 - gamma2)
+    weight = a_weighting_gain2(f)
+    return np.column_stack([pressure, pressure * weight, residual, residual * weight, force]), gamma2
+
+
+def _with_noise(matrix: np.ndarray, noise: np.ndarray) -> np.ndarray:
+    out = matrix.copy()
+    k = noise.size
+    out[:, np.arange(k), np.arange(k)] += noise**2
+    return out
+
+
+def _levels(power: np.ndarray, coverage: float) -> dict:
+    p, pa, r, ra, force = (float(v) for v in power)
+    return {
+        "LZ_dB": level_db(p),
+        "LA_dBA": level_db(pa),
+        "residual_LA_dBA": level_db(ra),
+        "rnc_dBA": level_db(pa) - level_db(ra) if pa > 0 else math.nan,  # nothing at the ear: nothing to cancel
+        "rnc_dB": level_db(p) - level_db(r) if p > 0 else math.nan,
+        "mount_force_rms_N": math.sqrt(max(force, 0.0)),
+        "ntf_coverage": coverage,
+    }
+
+
+def _causality(f: np.ndarray, matrix: np.ndarray, names: list[str], ntf: NoiseTransfer, weight, latency_s) -> dict:
+    """Per reference: the group delay of its path to the ear, ``-d arg(NTF G_rF / G_rr) / d omega``, averaged with
+    the A-weighted pressure PSD as weight over 20-500 Hz, against the RNC latency."""
+    out: dict[str, Any] = {"latency_ms": 1e3 * latency_s}
+    keep = (f >= 20.0) & (f <= 500.0) & (np.abs(ntf(f)) > 0)
+    for i, name in enumerate(names):
+        if keep.sum() < 3:
+            out[name] = {"delay_ms": None, "causal": None}
+            continue
+        path = ntf(f[keep]) * matrix[keep, i, -1] / matrix[keep, i, i].real
+        delay = -np.gradient(np.unwrap(np.angle(path)), 2 * math.pi * f[keep])
+        w = weight[keep] * np.gradient(f[keep])
+        mean = float(np.sum(delay * w) / np.sum(w)) if np.sum(w) > 0 else float("nan")
+        out[name] = {"delay_ms": 1e3 * mean, "causal": bool(mean > latency_s)}
+    causal = [v["causal"] for k, v in out.items() if isinstance(v, dict)]
+    out["note"] = (
+        "every reference leads the ear by more than the latency: an ideal canceller can be causal"
+        if all(causal)
+        else "a reference leads the ear by less than the latency: the attainable attenuation is an upper bound "
+        "(a causal canceller gets less)"
+    )
+    return out
+
+
+def interior_noise(
+    case: Case, method: str = "auto", ntf=None, segment_s: float = 1.0, frequency_hz=None, result=None
+) -> InteriorNoise:
+    """The sound at the ear of ``case`` and the RNC's attainable attenuation (see the module docstring).
+
+    Parameters
+    ----------
+    case : Case
+        Its ``[noise]`` table names the NTF file, the references and their noise.
+    method : {"auto", "sampled", "continuous", "time"}
+        As :meth:`Case.bands`; ``auto`` is the exact form of the loop that runs, the simulation for a nonlinear one.
+    ntf : NoiseTransfer or path, optional
+        Instead of ``[noise] ntf``.
+    segment_s : float
+        Welch segment of the time method [s] (1 s: 1 Hz bins).
+    frequency_hz : array_like, optional
+        Where the exact methods give the spectra (default 1-500 Hz, 400 points per decade); the time method's are
+        the Welch bins up to 500 Hz.
+    result : SimulationResult, optional
+        The time method's simulation of ``case``, when it recorded the references and ``mount_force`` (else it is run).
+
+    Raises
+    ------
+    InputError
+        Without an NTF, for a bad NTF file (naming the line), a reference the model lacks.
+    """
+    from ..analysis.integrate import integrate
+
+    names, noise = _references(case)
+    transfer = _ntf_of(case, ntf)
+    method = case.method(method)
+    signals = [*names, TARGET]
+    edges = {**BANDS, "0-500": OVERALL_HZ}
+    thirds = third_octave_bands(10.0, 500.0)
+    settings: dict[str, Any] = {
+        "case": case.label,
+        "model": case.model,
+        "method": method,
+        "references": names,
+        "reference_noise_density": dict(zip(names, noise.tolist())),
+        "reference_noise_unit": "(m/s^2)/sqrt(Hz)",
+        "ntf": transfer.to_dict(),
+        "overall_hz": list(OVERALL_HZ),
+    }
+    if method == "time":
+        from ..metrics.spectra import band_power, welch_matrix
+
+        if result is None or not set(signals) <= set(result.signals):
+            result = case.with_value("run.outputs", sorted({*case.outputs, *signals})).simulate()
+        rng = np.random.default_rng([case.run.seed, 25])
+        fs = result.sample_rate_hz
+        record = {n: result.steady(n) for n in signals}
+        for name, density in zip(names, noise):
+            record[name] = record[name] + rng.normal(0.0, density * math.sqrt(fs / 2.0), record[name].size)
+        f, matrix, segments = welch_matrix(record, fs, segment_s)
+        values, gamma2 = _columns(matrix, len(names), transfer, f)
+
+        def power(f1: float, f2: float) -> np.ndarray:
+            return np.array([band_power(f, values[:, j], f1, f2) for j in range(values.shape[1])])
+
+        grid = f <= 500.0
+        grid_f, grid_matrix, grid_values, grid_gamma2 = f[grid], matrix[grid], values[grid], gamma2[grid]
+        settings.update({"segment_s": segment_s, "segments": segments, "coherence_bias": len(names) / max(segments, 1)})
+    else:
+        spectra, lines = _exact_spectra(case, method, signals)
+
+        def integrand(f: np.ndarray) -> np.ndarray:
+            return _columns(_with_noise(spectra(f), noise), len(names), transfer, f)[0]
+
+        def power(f1: float, f2: float) -> np.ndarray:
+            return integrate(integrand, f1, f2, np.concatenate([lines(f1, f2), transfer.knots(f1, f2)]), _RTOL)
+
+        from ..analysis.frequency import log_frequency_grid
+
+        grid_f = log_frequency_grid(1.0, 500.0, 400) if frequency_hz is None else np.asarray(frequency_hz, float)
+        grid_matrix = _with_noise(spectra(grid_f), noise)
+        grid_values, grid_gamma2 = _columns(grid_matrix, len(names), transfer, grid_f)
+    bands = {name: power(f1, f2) for name, (f1, f2) in BANDS.items()}
+    bands["0-500"] = np.sum(list(bands.values()), axis=0)
+    rows = {name: _levels(value, transfer.coverage(*edges[name])) for name, value in bands.items()}
+    third_rows = []
+    for band in thirds:
+        levels = _levels(power(band.lower, band.upper), transfer.coverage(band.lower, band.upper))
+        third_rows.append({"nominal_hz": band.nominal, "lower_hz": band.lower, "upper_hz": band.upper, **levels})
+    causality = _causality(grid_f, grid_matrix, names, transfer, grid_values[:, 1], case.noise.latency_s)
+    return InteriorNoise(
+        rows,
+        third_rows,
+        grid_f,
+        grid_values[:, 4],
+        grid_values[:, 0],
+        grid_values[:, 2],
+        grid_gamma2,
+        causality,
+        settings,
+    )
+
+
+def run_at_the_ear(variants: dict, time_domain: bool = True, duration_s: float = 30.0) -> dict[str, InteriorNoise]:
+    """The study's section "At the ear": the passive car, the LQR and the LQG (production sensors) with the lagging
+    actuator at 1 kHz (exact), and skyhook as built (simulated, ``duration_s`` at most; only with ``time_domain``),
+    each on HFM-RB through the packaged synthetic NTF, with the wheel accelerometer as the RNC reference."""
+    import warnings
+    from dataclasses import replace
+
+    from ..acoustics.ntf import EXAMPLE_NTF
+    from ..errors import RoadModelWarning
+    from ..specs.controllers import LqgSpec, SemiActiveSpec
+
+    ad1 = variants["A-HFM-RB-AD1"]
+    cases = {
+        "P-HFM-RB": variants["P-HFM-RB"],
+        "A-HFM-RB-AD1": ad1,
+        "LQG-HFM-RB-AD1": ad1.replace(controller=LqgSpec(weights=ad1.controller.weights)),
+    }
+    if time_domain:
+        passive = variants["P-HFM-RB"]
+        run = replace(passive.run, duration_s=min(passive.run.duration_s, duration_s))
+        cases["SKYHOOK-HFM-RB"] = passive.replace(controller=SemiActiveSpec(), run=run)
+    ntf = load_ntf(EXAMPLE_NTF)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RoadModelWarning)  # said once, in the road's section
+        return {label: interior_noise(case, ntf=ntf) for label, case in cases.items()}
