@@ -21,7 +21,9 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   flexible-ring tire (HFM-FR) came: the section on the tire above 100 Hz and the parameter sets' ring and cavity
   values and ``[tire]`` table (new keys), and the continuous Lyapunov variance solved in balanced coordinates
   (its residual on A-HFM-RB's loop fell from 5e-8 to 4e-11 relative: the variances moved by at most ~1e-9
-  relative, the sensitivity's finite differences of them by up to 5e-5 relative on elasticities below 0.05).
+  relative, the sensitivity's finite differences of them by up to 5e-5 relative on elasticities below 0.05); and
+  when it gained the section "At the ear" (the sound at the ear through the synthetic NTF and the RNC's potential:
+  new keys, no earlier number moved).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the
@@ -54,7 +56,16 @@ import pytest
 from quartercar.cli import main
 
 DATA = Path(__file__).parent / "data"
-_DROP = {"runtime_s", "elapsed_s", "environment", "mpc_solves", "compiled_time_s", "loop_time_s", "solve_time_p50_s"}
+_DROP = {
+    "runtime_s",
+    "elapsed_s",
+    "environment",
+    "mpc_solves",
+    "compiled_time_s",
+    "loop_time_s",
+    "solve_time_p50_s",
+    "ntf_path",  # where the packaged NTF is installed
+}
 
 
 def _clean(value):

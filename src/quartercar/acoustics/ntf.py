@@ -97,9 +97,11 @@ class NoiseTransfer:
         return f[(f > f_low) & (f < f_high)]
 
     def to_dict(self) -> dict:
+        """``source`` (the file's name), ``ntf_path`` (where it was read), ``synthetic``, ``range_hz``, ``points``."""
         lo, hi = self.range_hz
         return {
-            "source": self.source,
+            "source": Path(self.source).name,
+            "ntf_path": self.source,
             "synthetic": self.synthetic,
             "range_hz": [lo, hi],
             "points": len(self.frequency_hz),

@@ -46,7 +46,7 @@ def _coverage_note(result: InteriorNoise) -> str:
     low, high = ntf["range_hz"]
     uncovered = [band for band, row in result.bands.items() if row["ntf_coverage"] < 1.0]
     return (
-        f"NTF: {Path(ntf['source']).name} ({'SYNTHETIC, not measured' if ntf['synthetic'] else 'measured'}), "
+        f"NTF: {ntf['source']} ({'SYNTHETIC, not measured' if ntf['synthetic'] else 'measured'}), "
         f"{low:g}-{high:g} Hz, zero outside"
         + (f"; it covers only part of {', '.join(uncovered)} (coverage in the tables)" if uncovered else "")
         + "."
@@ -114,5 +114,5 @@ def write_noise(
         noise_sentence(results),
         fill,
         {"noise.json": {label: r.to_dict() for label, r in results.items()}},
-        {"NTF": first.settings["ntf"]["source"], "references": ", ".join(first.settings["references"])},
+        {"NTF": first.settings["ntf"]["ntf_path"], "references": ", ".join(first.settings["references"])},
     )

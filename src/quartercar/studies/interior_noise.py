@@ -184,7 +184,12 @@ def _exact_spectra(case: Case, method: str, names: list[str]):
     from ..analysis.spectral import continuous_spectra
 
     system, noise = case.continuous()
-    road = case._random_road("the sound at the ear")
+    road = case.roughness
+    if road is None:
+        raise InputError(
+            f'the continuous sound at the ear needs a random road; [road] method = "{case.road.method}" is '
+            'deterministic: use the time domain (method="time", --method time)'
+        )
     modes = np.abs(np.linalg.eigvals(system.A)) / (2 * math.pi)
 
     def breakpoints(f1: float, f2: float) -> np.ndarray:
@@ -238,13 +243,16 @@ def _causality(f: np.ndarray, matrix: np.ndarray, names: list[str], ntf: NoiseTr
         w = weight[keep] * np.gradient(f[keep])
         mean = float(np.sum(delay * w) / np.sum(w)) if np.sum(w) > 0 else float("nan")
         out[name] = {"delay_ms": 1e3 * mean, "causal": bool(mean > latency_s)}
-    causal = [v["causal"] for k, v in out.items() if isinstance(v, dict)]
-    out["note"] = (
-        "every reference leads the ear by more than the latency: an ideal canceller can be causal"
-        if all(causal)
-        else "a reference leads the ear by less than the latency: the attainable attenuation is an upper bound "
-        "(a causal canceller gets less)"
-    )
+    causal = [v["causal"] for v in out.values() if isinstance(v, dict)]
+    if None in causal:
+        out["note"] = "the NTF file does not cover 20-500 Hz: no reference-to-ear delay"
+    elif all(causal):
+        out["note"] = "every reference leads the ear by more than the latency: an ideal canceller can be causal"
+    else:
+        out["note"] = (
+            "a reference leads the ear by less than the latency: the attainable attenuation is an upper bound "
+            "(a causal canceller gets less)"
+        )
     return out
 
 
