@@ -78,19 +78,16 @@ def add_noise(doc: Document, results: dict[str, InteriorNoise], prefix: str = "n
     thirds = pd.concat({label: r.third_octave_frame() for label, r in results.items()}, names=["variant"])
     doc.out.write_csv(f"{prefix}_third_octaves.csv", thirds)
     doc.paragraph(noise_sentence(results) + f" 1/3-octave levels: {prefix}_third_octaves.csv.")
-    causal = {label: r.causality["note"] for label, r in results.items()}
-    latency = first.causality["latency_ms"]
-    doc.paragraph(
-        f"Causality (RNC latency {latency:g} ms): "
-        + "; ".join(
-            f"{label}: "
-            + ", ".join(
-                f"{name} leads by {v['delay_ms']:.1f} ms" for name, v in r.causality.items() if isinstance(v, dict)
-            )
-            for label, r in results.items()
-        )
-        + f". {next(iter(causal.values()))}."
+    delays = "; ".join(
+        f"{label}: "
+        + ", ".join(f"{name} leads by {v['delay_ms']:.1f} ms" for name, v in r.causality.items() if isinstance(v, dict))
+        for label, r in results.items()
+        if all(isinstance(v, dict) and v["delay_ms"] is not None for v in r.causality.values() if isinstance(v, dict))
     )
+    notes = " ".join(
+        dict.fromkeys(f"{r.causality['note'][0].upper()}{r.causality['note'][1:]}." for r in results.values())
+    )
+    doc.paragraph(f"Causality (RNC latency {first.causality['latency_ms']:g} ms): {delays or 'no delay'}. {notes}")
     plt.close("all")
 
 
