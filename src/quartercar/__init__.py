@@ -27,7 +27,7 @@ _LAZY = {
     "SimulationResult": "engine.result",
     "simulate_loop": "engine.loop",
     "Case": "case",
-    "interior_noise": "studies.interior_noise",
+    "interior_noise": "studies.noise",
     "Scenario": "scenario",
     "load_scenario": "scenario",
     "simulate": "scenario",

@@ -230,7 +230,7 @@ class Case:
         kind shares with the old one are kept), ``"model.name"``, ``"model.parameters"`` (a set) or
         ``"model.parameters.bushing_stiffness"`` (one value; the provenance records it; with
         ``keep_identities`` the dependent values are re-derived, see
-        :meth:`~quartercar.model.parameters.ParameterSet.replace`).
+        :meth:`~quartercar.model.ParameterSet.replace`).
 
         Raises
         ------
@@ -275,6 +275,11 @@ class Case:
         except InputError as exc:
             raise InputError(f"{key} = {value!r}: {exc}") from None
 
+    def _repr_html_(self) -> str:
+        from ._html import case_html
+
+        return case_html(self)
+
     def keys(self) -> list[str]:
         """Every dotted key :meth:`with_value` accepts (parameter names included)."""
         out = ["model.name", "model.parameters"]
@@ -305,7 +310,7 @@ class Case:
         return self._cache[key]
 
     def cached(self, key: str, make, *, road: bool = False, tables: tuple = _ASSEMBLY):
-        """What a kind's hook builds for this case, built once per what it depends on (see :meth:`_cached`)."""
+        """What a kind's hook builds for this case, built once per what it depends on (see ``_cached``)."""
         return self._cached(f"kind:{key}", make, road=road, tables=tables)
 
     @property
@@ -328,7 +333,7 @@ class Case:
     @property
     def roughness(self):
         """The :class:`~quartercar.road.roughness.RoadRoughness` of a random road, with the tire's enveloping as
-        its spectral gain when asked (:func:`~quartercar.road.drive.random_road`), or None (events, profiles)."""
+        its spectral gain when asked (:func:`~quartercar.road.random_road`), or None (events, profiles)."""
         if "roughness" not in self._cache:
             roughness = self.road.roughness()  # imports no numpy: a Case is made at parser build
             if roughness is not None and self.road.enveloping not in ("auto", "none"):  # auto: point contact
@@ -409,9 +414,9 @@ class Case:
 
     @property
     def enveloping(self):
-        """How the tire meets this road (:class:`~quartercar.road.enveloping.Enveloping`, :func:`~quartercar.road.
-        drive.resolve_enveloping`: ``auto`` is the tandem cam on a surface or an event, the point contact on the
-        random road)."""
+        """How the tire meets this road (:class:`~quartercar.road.Enveloping`,
+        :func:`~quartercar.road.resolve_enveloping`: ``auto`` is the tandem cam on a surface or an event, the point
+        contact on the random road)."""
         if "enveloping" not in self._cache:
             from .road.drive import resolve_enveloping
 
@@ -419,7 +424,7 @@ class Case:
         return self._cache["enveloping"]
 
     def road_model_notes(self) -> list[str]:
-        """Where the bands need the road beyond its model's range (:func:`~quartercar.road.drive.road_model_notes`);
+        """Where the bands need the road beyond its model's range (:func:`~quartercar.road.road_model_notes`);
         each is also a :class:`~quartercar.errors.RoadModelWarning` when the road is used."""
         from .metrics.bands import BANDS
         from .road.drive import road_model_notes
@@ -439,7 +444,7 @@ class Case:
 
     def road_input(self):
         """The road velocity record (:class:`~quartercar.road.record.RoadInput`; seeded: the same every call): the
-        random road, the event or the surface as the tire feels it (:func:`~quartercar.road.drive.road_record`)."""
+        random road, the event or the surface as the tire feels it (:func:`~quartercar.road.road_record`)."""
         from .road.drive import road_record
 
         return road_record(
@@ -544,7 +549,7 @@ class Case:
         Exact, at ``frequencies_hz`` (default 0.1-500 Hz, log grid); ``method`` as in :meth:`bands`: ``"sampled"``,
         the digital loop's time-averaged PSD with its folded lines ``|k f_c +- f_m|``; ``"continuous"``, the
         continuous loop's (with the road's high-pass and enveloping, the LQG's sensor noise). A simulation's:
-        :meth:`~quartercar.engine.result.SimulationResult.psd`.
+        :meth:`~quartercar.engine.SimulationResult.psd`.
 
         Examples
         --------

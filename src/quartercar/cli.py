@@ -145,8 +145,8 @@ def _cmd_bands(args) -> None:
 
 def _cmd_noise(args) -> None:
     from .acoustics.ntf import EXAMPLE_NTF
-    from .report.interior_noise import noise_sentence, write_noise
-    from .studies.interior_noise import interior_noise
+    from .report.noise import noise_sentence, write_noise
+    from .studies.noise import interior_noise
 
     if args.noise_ntf is None:
         raise InputError(f"needs --ntf FILE, a noise transfer function [Pa/N] (a synthetic example: {EXAMPLE_NTF})")

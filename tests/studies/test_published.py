@@ -193,3 +193,8 @@ def test_the_key_findings_and_quartercar_reproduce_agree(study, tmp_path, capsys
     claim = next(c for c in study.reproduction.claims if c.claim.id == "modes-lowfreq-deviation")
     worst = max(abs(modes.numbers[k]) for k in ("frequency_deviation_percent", "damping_ratio_deviation_percent"))
     assert worst == pytest.approx(claim.value, rel=1e-12)  # the finding cites the number the claim is judged on
+
+
+def test_a_notebook_shows_the_study_as_its_exact_tables(study):
+    shown = study._repr_html_()
+    assert shown.count("<table") == 2 and "P-HFM-RB" in shown and "A-HFM-RB-AD1" in shown

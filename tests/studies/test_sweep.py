@@ -249,7 +249,7 @@ def test_a_sweep_records_the_sound_at_the_ear_when_the_base_names_an_ntf(tmp_pat
     its own simulation (one run per case, the references recorded with it)."""
     from quartercar.acoustics import EXAMPLE_NTF
     from quartercar.specs.noise import NoiseSpec
-    from quartercar.studies.interior_noise import interior_noise
+    from quartercar.studies.noise import interior_noise
 
     base = {"model": {"name": "hfm-rb"}, "noise": {"ntf": str(EXAMPLE_NTF)}, "run": {"duration_s": 6.0}}
     sweep = load_sweep({"base": base, "axes": {"controller.kind": ["passive", "skyhook"]}, "method": "auto"})

@@ -1,6 +1,6 @@
 """Acoustics for the sound at the ear (``docs/model.md``, "At the ear"): A-weighting and 1/3-octave bands
-(:mod:`.levels`), noise transfer functions as data (:mod:`.ntf`), what road-noise cancellation can cancel
-(:mod:`.coherence`). numpy only; the case-level composition is :mod:`quartercar.studies.interior_noise`."""
+(``levels``), noise transfer functions as data (``ntf``), what road-noise cancellation can cancel
+(``coherence``). numpy only; the case-level composition is :func:`quartercar.interior_noise`."""
 
 from .coherence import attainable_attenuation_db, multiple_coherence
 from .levels import P_REF, ThirdOctave, a_weighting_db, a_weighting_gain2, level_db, third_octave_bands

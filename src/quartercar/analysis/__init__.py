@@ -17,6 +17,10 @@ _LAZY = {
     "RealPole": "modal",
     "modal_analysis": "modal",
     "modal_deviation": "modal",
+    "analytic_psd": "bands",
+    "continuous_spectral_matrix": "spectral",
+    "SampledLoop": "sampled",
+    "sampled_loop": "sampled",
 }
 
 __all__ = [*_LAZY, "BANDS", "BAND_INDICATORS", "BandStatistics"]

@@ -151,7 +151,7 @@ def analytic_band_statistics(
         Open or closed loop with outputs including those in ``indicators`` and ``force``.
     road : RoadRoughness
         Level and speed; with ``n_min > 0`` the road velocity is high-passed at ``n_min v``
-        exactly as :func:`quartercar.road.synthesis.white_velocity_road` synthesises it.
+        exactly as :func:`quartercar.road.white_velocity_road` synthesises it.
     indicators : dict, optional
         Band name -> outputs; default :data:`BAND_INDICATORS`.
     bands : dict, optional

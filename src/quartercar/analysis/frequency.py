@@ -70,7 +70,7 @@ def frequency_response(
     Parameters
     ----------
     system : Model or LinearSystem
-        A :class:`Model` is taken passive; use :func:`quartercar.closed_loop` for a controlled one.
+        A :class:`~quartercar.model.Model` is taken passive; use :func:`quartercar.closed_loop` for a controlled one.
     frequency_hz : array_like, optional
         [Hz]; default :func:`log_frequency_grid` (0.1-500 Hz).
     outputs : str or sequence of str, optional

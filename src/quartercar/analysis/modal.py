@@ -107,6 +107,11 @@ class ModalResult:
             "real_poles": [p.to_dict() for p in self.real_poles],
         }
 
+    def _repr_html_(self) -> str:
+        from .._html import frame_html
+
+        return frame_html(self.to_frame().set_index(["kind", "label"]), f"modes of {self.model}")
+
     def to_frame(self):
         """One row per mode and real pole (``kind`` column), as a :class:`pandas.DataFrame`."""
         import pandas as pd
@@ -173,7 +178,7 @@ def modal_analysis(system: Model | LinearSystem) -> ModalResult:
     Parameters
     ----------
     system : Model or LinearSystem
-        A :class:`Model` is analysed passive (``u = 0``).
+        A :class:`~quartercar.model.Model` is analysed passive (``u = 0``).
 
     Returns
     -------

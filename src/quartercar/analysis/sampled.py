@@ -140,8 +140,8 @@ class SampledLoop:
 
     def decimate(self, rate_hz: float, anti_alias: bool = True) -> SampledLoop:
         """The loop seen through the record that :meth:`SimulationResult.decimate(rate_hz, anti_alias)
-        <quartercar.engine.result.SimulationResult.decimate>` makes: every ``q``-th plant step kept
-        (``q = f_s / rate_hz``), after the zero-phase FIR of :func:`~quartercar.engine.result.anti_alias_taps` with
+        <quartercar.engine.SimulationResult.decimate>` makes: every ``q``-th plant step kept
+        (``q = f_s / rate_hz``), after the zero-phase FIR of ``anti_alias_taps`` (``quartercar.engine.result``) with
         ``anti_alias``. ``q`` must divide the ``N`` steps of a control period (a rate that is a multiple of the
         control rate), so the same phases are kept in every period. The copy's PSDs, band values, variances and
         coherences are those of that record, exactly (what it folds included); the lifted loop is shared.
@@ -471,10 +471,11 @@ def _road_filter(roughness, step_s: float) -> tuple[float, float, float, float] 
 
 
 def sampled_loop(plant: Model, law, loop, roughness, outputs: Sequence[str]) -> SampledLoop:
-    """Lift the digital loop of ``plant`` under the discrete ``law`` (a :class:`~quartercar.control.discrete.
-    DiscreteController`) at ``loop``'s rates and delay on the random road ``roughness``, for ``outputs``.
+    """Lift the digital loop of ``plant`` under the discrete ``law``
+    (a ``DiscreteController`` (``quartercar.control.discrete``)) at ``loop``'s rates and delay on the random road
+    ``roughness``, for ``outputs``.
 
-    ``"body_acc_wk"`` among ``outputs`` appends the W_k filter (:func:`with_wk_output`).
+    ``"body_acc_wk"`` among ``outputs`` appends the W_k filter (``with_wk_output``).
     """
     from ..engine.lifted import discretize_cached
 

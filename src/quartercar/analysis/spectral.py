@@ -78,7 +78,7 @@ def continuous_spectral_matrix(
     frequency_hz : array_like
     outputs : sequence of str
     noise : sequence of (LinearSystem, float)
-        Further independent white inputs and their one-sided PSDs (as :meth:`~quartercar.case.Case.continuous`).
+        Further independent white inputs and their one-sided PSDs (as :meth:`~quartercar.Case.continuous`).
 
     Examples
     --------

@@ -1,15 +1,15 @@
 """A controller kind and the hooks through which it owns the assembly of its run.
 
-A :class:`~quartercar.case.Case` never asks which kind it holds: everything that differs between kinds is
+A :class:`~quartercar.Case` never asks which kind it holds: everything that differs between kinds is
 a hook of the kind's registry entry, resolved once, when the entry is made (like pvlib's ``ModelChain``
 resolves each of its steps into a bound method). A user's kind gets every method the built-in kinds get
 by supplying the same hooks (:func:`quartercar.control.register`); the ones it leaves out take the defaults
 below.
 
-Hooks (each a function; ``spec`` is the kind's spec, ``case`` the :class:`~quartercar.case.Case`):
+Hooks (each a function; ``spec`` is the kind's spec, ``case`` the :class:`~quartercar.Case`):
 
 ``factory(spec, case)``
-    A fresh controller for one run (:mod:`quartercar.control.base`); for a semi-active kind a damper law
+    A fresh controller for one run (:class:`~quartercar.control.Controller`); for a semi-active kind a damper law
     (:mod:`quartercar.control.semiactive`).
 ``feedback(spec, case) -> StateFeedback | None``
     The law as continuous state feedback ``u = -K x`` (None: no force): the continuous loop then has modes,
@@ -72,7 +72,7 @@ class ControllerKind:
     force_actuator : bool
         The kind drives a force actuator (``[actuator]`` applies); a semi-active damper does not.
     label : str
-        The prefix of :attr:`quartercar.case.Case.label` (``P``, ``A``); default the name in capitals.
+        The prefix of :attr:`quartercar.Case.label` (``P``, ``A``); default the name in capitals.
     description : str
     """
 

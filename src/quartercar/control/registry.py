@@ -23,7 +23,7 @@ registered with the plain :class:`~quartercar.specs.controllers.ControllerSpec`)
 Three roles a kind may play:
 
 * a force controller (``reset(plant, period)``, ``command(t, x) -> u``; see
-  :mod:`quartercar.control.base`);
+  :class:`~quartercar.control.Controller`);
 * with ``feedback``: a linear time-invariant law ``u = -K x`` whose continuous loop has modes,
   frequency responses and exact analytic band statistics;
 * with ``semi_active=True``: a damper law that requests a damper coefficient; the engine owns the

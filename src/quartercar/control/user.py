@@ -39,7 +39,7 @@ def load_user_controller(path: str, options: Mapping[str, Any] | None = None, so
     """Import ``module:factory`` (or ``file.py:factory``) and call ``factory(**options)``.
 
     A relative file is looked up next to the scenario file. The result must have ``reset`` and
-    ``command`` (see :mod:`quartercar.control.base`).
+    ``command`` (see :class:`~quartercar.control.Controller`).
     """
     import importlib
     import importlib.util

@@ -78,7 +78,7 @@ def simulate_damper_loop(
         damper as built).
     setup : DamperSetup
     road, loop, outputs, transient_s, settings
-        As in :func:`quartercar.engine.loop.simulate_loop`; the delay must be whole control periods. Besides
+        As in :func:`quartercar.engine.simulate_loop`; the delay must be whole control periods. Besides
         the plant's outputs, ``damper_force`` is the force the damper applied [N], ``valve_state`` the
         valve's (fractional) level and ``stop_force`` the end stops' extension force [N].
 

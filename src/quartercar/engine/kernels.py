@@ -96,7 +96,7 @@ def lqg_loop(
 
 @njit(cache=True)
 def discrete_loop(phi_p, go_p, gn_p, road_force, q_p, M_x, M_u, A, B, C, D, noise, force_limit, rate_step):
-    """The closed loop of a :class:`~quartercar.control.discrete.DiscreteController` (``M_x`` on the plant's
+    """The closed loop of a ``DiscreteController`` (``M_x`` on the plant's
     states; ``noise``: the sensors' noise per period, already scaled)."""
     n_periods, n = road_force.shape
     X = np.empty((n_periods, n))

@@ -262,7 +262,7 @@ def simulate_loop(
     plant : Model
         The continuous plant (with the actuator state when it has one).
     controller : Controller
-        See :mod:`quartercar.control.base`.
+        See :class:`~quartercar.control.Controller`.
     road : RoadInput
         Held road velocity; its step must equal ``loop.plant_step_s``.
     loop : LoopSettings

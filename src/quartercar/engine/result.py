@@ -124,13 +124,13 @@ class SimulationResult:
         names : sequence of str, optional
             Signals to estimate; default every recorded one.
         segment_s : float, optional
-            Welch segment [s]; default :data:`quartercar.metrics.spectra.DEFAULT_SEGMENT_S` (Hann, 50 % overlap).
+            Welch segment [s]; default :data:`quartercar.metrics.DEFAULT_SEGMENT_S` (Hann, 50 % overlap).
 
         Returns
         -------
         Spectrum
             ``frequency_hz`` [Hz] and ``psd[name]`` [unit^2/Hz] (e.g. ``(m/s^2)^2/Hz`` for ``body_acc``,
-            see :func:`quartercar.model.outputs.psd_unit`); integrating it over a band gives the band's mean square.
+            see :func:`quartercar.model.psd_unit`); integrating it over a band gives the band's mean square.
         """
         from ..metrics.spectra import DEFAULT_SEGMENT_S, welch_psd
 
@@ -147,7 +147,7 @@ class SimulationResult:
         return pd.DataFrame(self.signals, index=pd.Index(self.time, name="time_s"))
 
     def metrics(self, **options):
-        """Band RMS values and effort (:func:`quartercar.metrics.statistics.time_domain_statistics`)."""
+        """Band RMS values and effort (:func:`quartercar.metrics.time_domain_statistics`)."""
         from ..metrics.statistics import time_domain_statistics
 
         return time_domain_statistics(self, **options)

@@ -12,6 +12,7 @@ _LAZY = {
     "BAND_INDICATORS": "bands",
     "BandStatistics": "bands",
     "METRIC_NAMES": "bands",
+    "NOISE_METRICS": "bands",
     "COHERENCE_SEGMENT_S": "spectra",
     "band_coherence": "spectra",
     "DEFAULT_SEGMENT_S": "spectra",

@@ -18,7 +18,7 @@ BAND_INDICATORS: dict[str, tuple[str, ...]] = {
     "50-500": ("body_acc",),
 }
 
-#: The sound at the ear (:meth:`quartercar.studies.interior_noise.InteriorNoise.metrics`): levels [dB(A), dB],
+#: The sound at the ear (:meth:`quartercar.studies.noise.InteriorNoise.metrics`): levels [dB(A), dB],
 #: attainable RNC reductions [dB] and A-weighted RMS pressures [Pa] (a sensitivity study's: their elasticity times
 #: 8.69 is dB per unit ln p).
 NOISE_METRICS: tuple[str, ...] = (
@@ -78,6 +78,23 @@ class BandStatistics:
             for out in outs
             if band in self.bands and out in self.bands[band]
         }
+
+    def to_frame(self):
+        """One row per band indicator and effort figure: ``value`` and ``unit`` (a :class:`pandas.DataFrame`)."""
+        import pandas as pd
+
+        from ..model.outputs import metric_unit
+
+        values = {**self.indicators(), "force_rms": self.force_rms}
+        values.update({k: v for k, v in self.extra.items() if isinstance(v, (int, float)) and not isinstance(v, bool)})
+        frame = pd.DataFrame({"value": values, "unit": {k: metric_unit(k) for k in values}})
+        frame.index.name = "metric"
+        return frame
+
+    def _repr_html_(self) -> str:
+        from .._html import frame_html
+
+        return frame_html(self.to_frame(), f"band statistics ({self.settings.get('method', 'time domain')})")
 
     def to_dict(self) -> dict:
         return {

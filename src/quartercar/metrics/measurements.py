@@ -98,8 +98,8 @@ def _check_time(time: np.ndarray, where: str, lines: list[int], unit: str = "lin
 def column_units(columns: dict[str, str], units: str | None, where: str) -> dict[str, str]:
     """The unit of each channel: ``units`` when given, else the column's unit suffix (``_g``, ``_ms2``).
 
-    An explicit unit wins over a suffix that says otherwise, with a :class:`ParameterWarning`; a column
-    without a suffix and no ``units`` is an :class:`InputError` (a record in g read as m/s^2 fits a road
+    An explicit unit wins over a suffix that says otherwise, with a :class:`~quartercar.ParameterWarning`; a column
+    without a suffix and no ``units`` is an :class:`~quartercar.InputError` (a record in g read as m/s^2 fits a road
     96 times too smooth).
     """
     if units is not None and units not in UNITS:

@@ -109,7 +109,7 @@ def time_domain_statistics(
     ----------
     result : SimulationResult
     segment_s : float, optional
-        Welch segment [s]; default :data:`quartercar.metrics.spectra.DEFAULT_SEGMENT_S`.
+        Welch segment [s]; default :data:`quartercar.metrics.DEFAULT_SEGMENT_S`.
     method : {"welch", "filter"}
         Band RMS as the integral of the Welch PSD over the band, or as the RMS after an
         ideal zero-phase (FFT) band-pass: two independent estimates of the same quantity.

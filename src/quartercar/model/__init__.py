@@ -29,6 +29,8 @@ _LAZY = {
     "save_parameters": "parameter_files",
     "resolve_parameters": "parameter_files",
     "ROAD": "network",
+    "FIXED": "network",
+    "Point": "network",
     "Node": "network",
     "Link": "network",
     "Actuator": "network",

@@ -159,8 +159,8 @@ def network_for(
 ) -> Network:
     """The :class:`~quartercar.model.network.Network` of a reference model.
 
-    ``damper_damping`` [N s/m] replaces the coefficient of the model's damper (:data:`DAMPERS`); ``tire`` says
-    which of the tire's dynamics HFM-FR keeps (default :class:`~quartercar.specs.tire.TireSpec`).
+    ``damper_damping`` [N s/m] replaces the coefficient of the model's damper (:data:`~quartercar.model.DAMPERS`);
+    ``tire`` says which of the tire's dynamics HFM-FR keeps (default :class:`~quartercar.specs.tire.TireSpec`).
     """
     name = model_name(name)
     damping = getattr(parameters, DAMPERS[name][1]) if damper_damping is None else damper_damping
@@ -215,7 +215,7 @@ def build_model(
     parameters : ParameterSet or str
         A set, a built-in name or a TOML path.
     damper_damping : float, optional
-        Coefficient [N s/m] of the model's damper (:data:`DAMPERS`), e.g. one level of a
+        Coefficient [N s/m] of the model's damper (:data:`~quartercar.model.DAMPERS`), e.g. one level of a
         semi-active damper; default the parameter set's value.
     tire : TireSpec, optional
         HFM-FR's flexural modes, cavity and contact (default: 8 modes, the cavity, the patch).

@@ -5,7 +5,7 @@ A :class:`Network` is a list of :class:`Node` (with mass, or massless) and
 nodes or between a node and the road, plus one :class:`Actuator`. A node may also be a
 deformation coordinate (a modal amplitude of a flexible body: ``Node(translates=False)``) and a
 link may end at a :class:`Point`, a weighted sum of node displacements (a place on a flexible
-body, as the tire's contact point on a flexible ring), or at :data:`FIXED`, where a deformation
+body, as the tire's contact point on a flexible ring), or at :data:`~quartercar.model.FIXED`, where a deformation
 coordinate's own modal spring ends. It assembles
 the state-space equations in the convention of ``docs/model.md`` ("State convention") and
 provides output rows (displacement, velocity, acceleration, deflection, link
@@ -101,7 +101,7 @@ class Point:
 @dataclass(frozen=True)
 class Link:
     """A spring [N/m] and a damper [N s/m] in parallel between ``upper`` and ``lower`` (nodes, points, the road
-    or, below a deformation coordinate, :data:`FIXED`)."""
+    or, below a deformation coordinate, :data:`~quartercar.model.FIXED`)."""
 
     name: str
     upper: str
@@ -161,7 +161,7 @@ class Network:
     nodes : iterable of Node
     links : iterable of Link
         Each between two nodes or points, or a node or point (``upper``) and :data:`ROAD` (``lower``), or a
-        deformation coordinate and :data:`FIXED`.
+        deformation coordinate and :data:`~quartercar.model.FIXED`.
     actuator : Actuator, optional
         Without one, the model's ``B_u`` is zero.
     points : iterable of Point, optional

@@ -58,7 +58,7 @@ METRIC_UNITS = {
     "coherence 20-50": "-",
     "coherence 50-500": "-",
 }
-for _band in ("0-20", "20-50", "50-500", "0-500"):  # the sound at the ear (quartercar.studies.interior_noise)
+for _band in ("0-20", "20-50", "50-500", "0-500"):  # the sound at the ear (quartercar.studies.noise)
     METRIC_UNITS.update({f"LA {_band}": "dB(A)", f"LZ {_band}": "dB", f"RNC {_band}": "dB"})
     METRIC_UNITS.update({f"pA_rms {_band}": "Pa", f"pA_residual_rms {_band}": "Pa"})
 

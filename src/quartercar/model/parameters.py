@@ -104,8 +104,9 @@ _OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0, "tire_radius":
 
 
 #: Values of road vehicles, per corner (``docs/model.md``, "Plausibility"): name -> (low, high, the unit a value
-#: outside is usually written in and its factor to SI). A value outside gives a :class:`ParameterWarning`, never an
-#: error (a test rig or a truck may need it); the message shows the user's own value in that unit.
+#: outside is usually written in and its factor to SI). A value outside gives a
+#: :class:`~quartercar.ParameterWarning`, never an error (a test rig or a truck may need it); the message shows the
+#: user's own value in that unit.
 PLAUSIBLE_RANGES: dict[str, tuple[float, float, str, float]] = {
     "sprung_mass": (50.0, 2500.0, "kg for the whole vehicle", 0.25),
     "unsprung_mass": (8.0, 300.0, "g", 1e-3),
@@ -226,7 +227,7 @@ class ParameterSet:
         """Validate ``values`` (full names, SI units) and build a set.
 
         Unknown keys are rejected with the closest valid name; missing keys are
-        listed; identity violations are reported as :class:`ParameterWarning`.
+        listed; identity violations are reported as :class:`~quartercar.ParameterWarning`.
         """
         where = where or f"parameter set '{name}'"
         for key in values:
@@ -335,7 +336,7 @@ class ParameterSet:
         }
 
     def check_identities(self, tolerance: float = IDENTITY_TOLERANCE) -> list[str]:
-        """Warn (:class:`ParameterWarning`) for every identity violated by more than ``tolerance``.
+        """Warn (:class:`~quartercar.ParameterWarning`) for every identity violated by more than ``tolerance``.
 
         Each message names the value that would satisfy the identity. Returns the list of messages
         (empty when all hold).
@@ -362,7 +363,8 @@ class ParameterSet:
         return messages
 
     def check_plausibility(self) -> list[str]:
-        """Warn (:class:`ParameterWarning`) for every value outside :data:`PLAUSIBLE_RANGES`; returns the messages."""
+        """Warn (:class:`~quartercar.ParameterWarning`) for every value outside :data:`PLAUSIBLE_RANGES`; returns the
+        messages."""
         messages = []
         for key, (low, high, _, _) in PLAUSIBLE_RANGES.items():
             value, unit = getattr(self, key), SYMBOLS[key][1]

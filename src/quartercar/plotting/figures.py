@@ -300,7 +300,7 @@ def metrics_vs_rate_plot(frame, indicators=("body_acc 20-50", "body_acc 50-500")
 def pareto_plot(frame, axes=None, title: str | None = None):
     """The full-band front: 0-20 Hz comfort, road holding, travel and force against the 50-500 Hz body
     acceleration, one line per controller, each point labelled with its band weight (``frame``: the front's
-    table, columns as :data:`quartercar.studies.pareto.POINT_METRICS` and ``force_rms``)."""
+    table, columns as ``quartercar.studies.pareto.POINT_METRICS`` and ``force_rms``)."""
     import matplotlib.pyplot as plt
 
     panels = (

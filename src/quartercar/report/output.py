@@ -38,7 +38,7 @@ def to_jsonable(value):
 class OutputDirectory:
     """A folder for one run's files, written so that nothing the user put there is lost.
 
-    A folder that exists, is not empty and was not written by quartercar (no :data:`MANIFEST`) is
+    A folder that exists, is not empty and was not written by quartercar (no ``MANIFEST``) is
     refused unless ``overwrite`` is true. The files go to a temporary sibling folder while the run
     computes, so a command killed before :meth:`finish` leaves ``path`` as it was. :meth:`finish` then
     moves each new file into place (one atomic rename per file), removes the files that quartercar wrote

@@ -11,7 +11,7 @@ from ..studies.published import ACTIVE, PASSIVE, StudyResult
 from .control_rate import add_control_rate
 from .document import Document
 from .findings import key_findings
-from .interior_noise import add_noise
+from .noise import add_noise
 from .output import OutputDirectory
 from .pareto import add_pareto
 from .road_felt import add_road_felt

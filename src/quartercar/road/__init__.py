@@ -1,4 +1,5 @@
-"""What the tire feels: ISO 8608 roughness, seeded random roads, events and measured profiles.
+"""What the tire feels: ISO 8608 roughness, seeded random roads, events, measured profiles and OpenCRG surfaces, and
+the tire's enveloping of them.
 
 Imported lazily: each name loads its module on first use.
 """
@@ -24,6 +25,13 @@ _LAZY = {
     "event_road": "events",
     "profile_road": "profiles",
     "load_profile_csv": "profiles",
+    "Enveloping": "enveloping",
+    "RoadEnvelope": "enveloping",
+    "load_crg_track": "crg",
+    "road_record": "drive",
+    "random_road": "drive",
+    "resolve_enveloping": "drive",
+    "road_model_notes": "drive",
 }
 
 __all__ = list(_LAZY)

@@ -88,7 +88,7 @@ def resolve_enveloping(road, parameters) -> Enveloping:
 
 def random_road(road, enveloping: Enveloping):
     """The :class:`~quartercar.road.roughness.RoadRoughness` of a random ``[road]`` with ``enveloping`` as its
-    spectral gain (:func:`~quartercar.road.enveloping.road_envelope`); None for events and surfaces."""
+    spectral gain (``road_envelope``); None for events and surfaces."""
     roughness = road.roughness()
     if roughness is None or enveloping.kind == "none":
         return roughness

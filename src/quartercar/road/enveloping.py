@@ -203,7 +203,7 @@ class RoadEnvelope:
 
     * moving mean: ``sinc^2(n L)``, exact;
     * tandem cam: ``cos^2(pi n l_s) / (1 + (n / n_c)^p)``: the two cams' mean, exact, times one cam's effective gain,
-      fitted (:func:`fit_cam_gain`) to the gain the nonlinear cam has on this road (its level and cut-off).
+      fitted (``fit_cam_gain``) to the gain the nonlinear cam has on this road (its level and cut-off).
     """
 
     kind: str
@@ -272,7 +272,7 @@ def fit_cam_gain(enveloping: Enveloping, gd_n0: float, n_min: float) -> tuple[fl
 
 def cam_gain_estimate(enveloping: Enveloping, gd_n0: float, n_min: float) -> tuple[np.ndarray, np.ndarray]:
     """``(n [cycles/m], S_cam / S_road)``: one cam's gain on 400 m of a synthesised road (seed 0, 1 mm grid, Welch
-    segments of 16 m): the estimate :func:`fit_cam_gain` fits."""
+    segments of 16 m): the estimate ``fit_cam_gain`` fits."""
     from scipy.signal import welch
 
     from .roughness import REFERENCE_WAVENUMBER

@@ -70,7 +70,7 @@ def profile_road(
 
     The surface is sampled at the engine's spacing ``v h`` (linear interpolation) over the run and the enveloping's
     reach on both sides (where the surface has them; beyond its ends the end values hold), the effective height
-    taken there (:class:`~quartercar.road.enveloping.Enveloping`; default the point contact), and its change per
+    taken there (:class:`~quartercar.road.Enveloping`; default the point contact), and its change per
     step is the road velocity. A profile shorter than the run stops it at its end with a
     :class:`~quartercar.errors.ParameterWarning`, or with ``repeat`` is repeated, each copy starting where the
     last ended (no step at the joint).

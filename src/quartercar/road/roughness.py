@@ -83,7 +83,7 @@ class RoadRoughness:
         falls as a first-order high-pass below (``G_w f^2 / (f^2 + f_0^2)``); 0 for white velocity.
     envelope : RoadEnvelope, optional
         The tire's enveloping as a gain ``|H(n)|^2`` on the road's spatial spectrum
-        (:class:`~quartercar.road.enveloping.RoadEnvelope`); None: the point contact.
+        (:class:`~quartercar.road.RoadEnvelope`); None: the point contact.
     """
 
     gd_n0: float

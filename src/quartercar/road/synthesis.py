@@ -62,7 +62,7 @@ def white_velocity_road(roughness: RoadRoughness, n_steps: int, step_s: float, s
 
 def enveloped(velocity: np.ndarray, roughness: RoadRoughness, step_s: float) -> np.ndarray:
     """The road velocity record as the tire feels it: filtered by the enveloping's gain ``|H(f / v)|``
-    (:class:`~quartercar.road.enveloping.RoadEnvelope`), zero-phase, over the whole record at once (one real FFT;
+    (:class:`~quartercar.road.RoadEnvelope`), zero-phase, over the whole record at once (one real FFT;
     the record is taken as periodic, which touches its first and last milliseconds, inside the transient)."""
     if roughness.envelope is None:
         return velocity

@@ -1,7 +1,7 @@
-"""The typed settings of one run: road, actuator, controller, loop and run (``docs/scenario.md``).
+"""The typed settings of one run: tire, road, actuator, controller, loop, run and noise (``docs/scenario.md``).
 
-One frozen dataclass per table of a case file (:mod:`.run` for ``[road]`` ``[actuator]`` ``[loop]`` ``[run]``,
-:mod:`.controllers` for ``[controller]``); their defaults are the one source of every default. Imports no numpy.
+One frozen dataclass per table of a case file (``run`` for ``[road]`` ``[actuator]`` ``[loop]`` ``[run]``,
+``controllers`` for ``[controller]``); their defaults are the one source of every default. Imports no numpy.
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ from .controllers import (
     SemiActiveSpec,
     WeightedSpec,
 )
+from .noise import REFERENCES, NoiseSpec
 from .run import (
     ACTUATOR_KINDS,
     DEFAULT_BANDWIDTH_RAD_S,
@@ -62,6 +63,8 @@ __all__ = [
     "TireSpec",
     "MAX_RING_MODES",
     "TIRE_CONTACTS",
+    "NoiseSpec",
+    "REFERENCES",
     "DEFAULT_FORCE_LIMIT_N",
     "LqrWeights",
     "DEFAULT_WEIGHTS",

@@ -66,7 +66,7 @@ class ParetoSettings:
 
 @dataclass(frozen=True)
 class ParetoResult:
-    """One row per (controller, weight): the metrics in :data:`POINT_METRICS` and ``force_rms`` [SI units]."""
+    """One row per (controller, weight): the metrics in ``POINT_METRICS`` and ``force_rms`` [SI units]."""
 
     settings: ParetoSettings
     points: list

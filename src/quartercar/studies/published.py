@@ -72,6 +72,14 @@ class StudyResult:
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
 
+    def _repr_html_(self) -> str:
+        """The exact passive and active band tables (what the report opens with) as notebook tables."""
+        from .._html import frame_html
+
+        return frame_html(self.passive.to_frame(), "passive models, exact") + frame_html(
+            self.active.to_frame(), "LQR variants, exact (the digital loop that runs)"
+        )
+
     def to_dict(self) -> dict:
         data = {
             "settings": self.settings.to_dict(),
@@ -176,7 +184,7 @@ def run_published_study(
 
     note("the tire above 100 Hz: rigid ring against flexible ring with its cavity, exact")
     result.tire_ring = run_tire_ring(variants)
-    from .interior_noise import run_at_the_ear
+    from .noise import run_at_the_ear
 
     note("at the ear: passive, LQR, LQG and skyhook as built through the synthetic NTF, with the RNC's potential")
     result.at_the_ear = run_at_the_ear(variants, s.time_domain, s.duration_s)

@@ -37,7 +37,7 @@ from ..execution import map_cases
 from ..model.identities import IDENTITIES, PARTS, TOTALS
 from ..model.parameters import SYMBOLS, ParameterSet
 from ..specs.controllers import StateFeedbackSpec
-from .interior_noise import interior_noise
+from .noise import interior_noise
 
 __all__ = [
     "run_sensitivity",
@@ -584,7 +584,7 @@ def run_sensitivity(
     executor=None,
 ) -> SensitivityResult:
     """One entry for every sensitivity study: ``method`` "local" or "sobol" on the exact statistics (the sampled
-    loop's for a digital law, :meth:`Case.bands`), or ``time_domain`` (and every nonlinear loop) local from
+    loop's for a digital law, :meth:`~quartercar.Case.bands`), or ``time_domain`` (and every nonlinear loop) local from
     simulations, its runs in ``runs``."""
     if method not in ("local", "sobol"):
         raise unknown_name_error("sensitivity method", str(method), ("local", "sobol"))

@@ -82,7 +82,7 @@ class StudySettings(_HoldsACase):
         The run the variants are made from: its road (default ISO 8608 class C at 20 m/s, ``n_min`` = 0.011
         cycles/m), LQR weights, actuator bandwidth (of the AD1 variant), loop (1 kHz, 0.1 ms plant step) and record
         (100 s, 2 s start-up, one road seed for all variants). Variants: :meth:`case`; other settings:
-        :meth:`with_value` (``"run.duration_s"``, ``"loop.control_rate_hz"``, ...).
+        :meth:`~quartercar.Case.with_value` (``"run.duration_s"``, ``"loop.control_rate_hz"``, ...).
     mpc : MpcSpec
         The MPC of the controller comparison (horizon [periods], bound [N]); its weights are the base's.
     time_domain : bool

@@ -55,7 +55,7 @@ from ..case import Case
 from ..errors import InputError, ParameterWarning, unknown_name_error
 from ..execution import imap_cases
 from ..tomlfile import read_toml
-from .interior_noise import interior_noise
+from .noise import interior_noise
 
 __all__ = ["Sweep", "load_sweep", "run_sweep", "run_case", "merge_records", "SAMPLING_METHODS"]
 

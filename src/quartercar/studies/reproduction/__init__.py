@@ -1,14 +1,15 @@
 """Reproduce the published results claim by claim, with the sensitivity that explains each difference.
 
 Every claim of the source (Zhu, Zhang, Meng, Chen), listed as data in ``quartercar/data/claims/published.toml``
-(:mod:`.claims`), is evaluated under the published settings (:func:`.choices.published_case`: plant step 1e-4 s,
+(``claims``), is evaluated under the published settings
+(:func:`~quartercar.studies.reproduction.published_case`: plant step 1e-4 s,
 LQR at 1 kHz with ZOH, the 300/(s+300) actuator, weights 40, 100, 40, 16, the C-class set, analysis signals
-sampled at 1000 Hz), given a verdict by its rule (:mod:`.verdict`), and, when it is not reproduced, re-evaluated
+sampled at 1000 Hz), given a verdict by its rule (``verdict``), and, when it is not reproduced, re-evaluated
 under every modelling choice the source leaves open (:class:`.choices.Choices`), one at a time and then
-combined, to find the nearest (:mod:`.search`; ``docs/model.md``, "Reproduction"). The source states no speed and
+combined, to find the nearest (``search``; ``docs/model.md``, "Reproduction"). The source states no speed and
 no low-frequency road cut-off: the defaults (20 m/s, n_min = 0.011 cycles/m) are used and shown as choices.
 
-The flow: choices -> evidence (:mod:`.evidence`) -> a measure per claim (:mod:`.claims`) -> verdict.
+The flow: choices -> evidence (``evidence``) -> a measure per claim (``claims``) -> verdict.
 """
 
 from __future__ import annotations

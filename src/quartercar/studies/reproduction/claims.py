@@ -2,7 +2,7 @@
 
 The claims live in ``quartercar/data/claims/published.toml`` (shipped with the package): per claim its text,
 the published value and unit, its verdict rule (:mod:`.verdict`), the evidence it rests on (the exact
-continuous loop or the sampled loop), a measure function of :data:`MEASURES` with its options, and the
+continuous loop or the sampled loop), a measure function of ``MEASURES`` with its options, and the
 groups of open choices that can move it. One measure function per kind of claim.
 """
 
@@ -29,7 +29,8 @@ class Claim:
     must be below ``published``), "range" (every value inside ``published = (low, high)``) or "qualitative".
     ``source``: "continuous" or "sampled", the evidence the verdict rests on (the continuous loop, or the digital
     loop that runs). ``measure``: a key of
-    :data:`MEASURES`, with its ``options``; ``groups``: the choice groups (:data:`~.choices.AXES`) that can move it.
+    ``MEASURES``, with its ``options``; ``groups``: the choice groups
+    (:data:`~quartercar.studies.reproduction.AXES`) that can move it.
     """
 
     id: str

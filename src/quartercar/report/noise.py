@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from ..studies.interior_noise import InteriorNoise
+from ..studies.noise import InteriorNoise
 from .document import Document, write_report
 
 __all__ = ["noise_frame", "noise_sentence", "add_noise", "write_noise"]

@@ -98,11 +98,12 @@ class InteriorNoise:
     settings: dict = field(default_factory=dict)
 
     def attenuation_db(self) -> np.ndarray:
-        """The attainable attenuation spectrum ``-10 log10(1 - gamma^2)`` [dB] on :attr:`frequency_hz`."""
+        """The attainable attenuation spectrum ``-10 log10(1 - gamma^2)`` [dB] on ``frequency_hz``."""
         return attainable_attenuation_db(self.coherence)
 
     def metrics(self) -> dict[str, float]:
-        """``{"LA 0-500": dB(A), "LA 50-500": ..., "LZ 0-20": dB, "RNC 0-500": dB, ...}`` (:data:`NOISE_METRICS`)."""
+        """``{"LA 0-500": dB(A), "LA 50-500": ..., "LZ 0-20": dB, "RNC 0-500": dB, ...}``
+        (:data:`~quartercar.metrics.NOISE_METRICS`)."""
         out: dict[str, float] = {}
         for band, row in self.bands.items():
             out[f"LA {band}"], out[f"LZ {band}"], out[f"RNC {band}"] = row["LA_dBA"], row["LZ_dB"], row["rnc_dBA"]
@@ -125,6 +126,15 @@ class InteriorNoise:
             "causality": self.causality,
             "settings": self.settings,
         }
+
+    def _repr_html_(self) -> str:
+        import pandas as pd
+
+        from .._html import frame_html
+
+        frame = pd.DataFrame(self.bands).T.drop(columns="rnc_dB")
+        frame.index.name = "band [Hz]"
+        return frame_html(frame, f"at the ear: {self.settings['case']} ({self.settings['method']})")
 
     def spectrum_frame(self):
         """The spectra as a :class:`pandas.DataFrame` indexed by ``frequency_hz``."""
@@ -266,7 +276,8 @@ def interior_noise(
     case : Case
         Its ``[noise]`` table names the NTF file, the references and their noise.
     method : {"auto", "sampled", "continuous", "time"}
-        As :meth:`Case.bands`; ``auto`` is the exact form of the loop that runs, the simulation for a nonlinear one.
+        As :meth:`~quartercar.Case.bands`; ``auto`` is the exact form of the loop that runs, the simulation for a
+        nonlinear one.
     ntf : NoiseTransfer or path, optional
         Instead of ``[noise] ntf``.
     segment_s : float

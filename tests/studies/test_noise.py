@@ -20,7 +20,7 @@ from quartercar.model.models import MODEL_NAMES, build_model, network_for
 from quartercar.model.parameter_files import get_parameter_set
 from quartercar.specs import ActuatorSpec, LoopSettings, LqrSpec, RunSpec
 from quartercar.specs.noise import NoiseSpec
-from quartercar.studies.interior_noise import default_reference_noise, interior_noise
+from quartercar.studies.noise import default_reference_noise, interior_noise
 
 P = get_parameter_set("c-class")
 FLAT = NoiseTransfer.flat(0.02)
