@@ -69,5 +69,8 @@ sphinx_gallery_conf = {
     "within_subsection_order": "FileNameSortKey",
     "abort_on_example_error": False,  # every example runs; any failure fails the build at the end
     "image_scrapers": ("matplotlib",),
+    # each API page lists the examples that use its object (a runnable example beside every name they use)
+    "backreferences_dir": "api/backrefs",
+    "doc_module": ("quartercar",),
     "matplotlib_animations": False,
 }
