@@ -23,7 +23,8 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   (its residual on A-HFM-RB's loop fell from 5e-8 to 4e-11 relative: the variances moved by at most ~1e-9
   relative, the sensitivity's finite differences of them by up to 5e-5 relative on elasticities below 0.05); and
   when it gained the section "At the ear" (the sound at the ear through the synthetic NTF and the RNC's potential:
-  new keys, no earlier number moved).
+  new keys, no earlier number moved; regenerated once more when its Welch setting ``coherence_bias`` became
+  ``coherence_bias_floor``, the name and the estimate the other sections use).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the

@@ -112,27 +112,23 @@ def _cmd_lqr(args) -> None:
         _emit(frame, args.format)
 
 
+def _side_by_side(args, **specs) -> list:
+    """One Case per ``--controller`` kind with the flags' tables; the actuator goes to the kinds that have one (a
+    semi-active damper has none)."""
+    actuator = flags.spec_from(args, ActuatorSpec)
+    cases = []
+    for spec in flags.controllers_from(args):
+        own = actuator if not flags.get_kind(spec.kind).semi_active else ActuatorSpec()
+        cases.append(_case(args, args.model[0], controller=spec, actuator=own, **specs))
+    return cases
+
+
 def _cmd_bands(args) -> None:
     from .report.bands import band_frame, bands_document, describe_bands
 
-    specs = flags.controllers_from(args)
-    road, loop, run, actuator = (
-        flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec, ActuatorSpec)
+    cases = _side_by_side(
+        args, **{spec.TABLE: flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec)}
     )
-    cases = []
-    for spec in specs:  # the actuator goes to the kinds that have one (a semi-active damper has none)
-        has_actuator = not flags.get_kind(spec.kind).semi_active
-        cases.append(
-            _case(
-                args,
-                args.model[0],
-                road=road,
-                loop=loop,
-                run=run,
-                controller=spec,
-                actuator=actuator if has_actuator else ActuatorSpec(),
-            )
-        )
     methods = {case.controller.kind: _band_method(case, args.method) for case in cases}
     results = {case.controller.kind: case.bands(methods[case.controller.kind]) for case in cases}
     if args.format == "json":
@@ -150,23 +146,11 @@ def _cmd_noise(args) -> None:
 
     if args.noise_ntf is None:
         raise InputError(f"needs --ntf FILE, a noise transfer function [Pa/N] (a synthetic example: {EXAMPLE_NTF})")
-    road, loop, run, actuator, noise = (
-        flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec, ActuatorSpec, NoiseSpec)
-    )
-    results = {}
-    for spec in flags.controllers_from(args):
-        has_actuator = not flags.get_kind(spec.kind).semi_active
-        case = _case(
-            args,
-            args.model[0],
-            road=road,
-            loop=loop,
-            run=run,
-            noise=noise,
-            controller=spec,
-            actuator=actuator if has_actuator else ActuatorSpec(),
-        )
-        results[case.label] = flags.as_flags(lambda case=case: interior_noise(case, args.method), NoiseSpec)
+    tables = (RoadSpec, LoopSettings, RunSpec, NoiseSpec)
+    results = {
+        case.label: flags.as_flags(lambda case=case: interior_noise(case, args.method), NoiseSpec)
+        for case in _side_by_side(args, **{spec.TABLE: flags.spec_from(args, spec) for spec in tables})
+    }
     report = write_noise(results, args.out, args.overwrite, args.command_line, args.figures)
     print(f"quartercar noise: {noise_sentence(results)} Report: {report}")
 

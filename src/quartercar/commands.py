@@ -54,6 +54,13 @@ def _bands_flags(p) -> None:
     flags.parameters(p)
     flags.add_controller(p, many=True)
     flags.add_spec(p, RoadSpec)
+    _method_flag(p)
+    flags.add_spec(p, LoopSettings, ["control_rate_hz", "delay_s"])
+    flags.add_spec(p, RunSpec, ["duration_s", "transient_s", "seed"], duration_s=200.0)
+    flags.output_format(p)
+
+
+def _method_flag(p) -> None:
     p.add_argument(
         "--method",
         choices=("auto", "sampled", "continuous", "analytic", "time"),
@@ -63,9 +70,6 @@ def _bands_flags(p) -> None:
         "auto (default): per controller the exact one that describes the loop as it runs (sampled for a digital "
         "law, continuous for passive), the time domain for a nonlinear one",
     )
-    flags.add_spec(p, LoopSettings, ["control_rate_hz", "delay_s"])
-    flags.add_spec(p, RunSpec, ["duration_s", "transient_s", "seed"], duration_s=200.0)
-    flags.output_format(p)
 
 
 def _noise_flags(p) -> None:
@@ -73,13 +77,7 @@ def _noise_flags(p) -> None:
     flags.parameters(p)
     flags.add_controller(p, many=True)
     flags.add_spec(p, NoiseSpec)
-    p.add_argument(
-        "--method",
-        choices=("auto", "sampled", "continuous", "time"),
-        default="auto",
-        help="as for bands: auto (default) is per controller the exact form of the loop that runs (sampled for a "
-        "digital law, continuous for passive), the simulation (Welch estimates) for a nonlinear one",
-    )
+    _method_flag(p)
     flags.add_spec(p, RoadSpec)
     flags.add_spec(p, LoopSettings, ["control_rate_hz", "delay_s"])
     flags.add_spec(p, RunSpec, ["duration_s", "transient_s", "seed"], duration_s=200.0)

@@ -9,6 +9,7 @@ closed forms (a few lines each), tested against the standards' tabulated values.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -63,30 +64,17 @@ def a_weighting_db(frequency_hz) -> np.ndarray:
 _NOMINAL = (1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)
 
 
-class ThirdOctave(tuple):
-    """One 1/3-octave band: ``(nominal, lower, centre, upper)`` [Hz], exact base-ten edges (IEC 61260-1)."""
+class ThirdOctave(NamedTuple):
+    """One 1/3-octave band [Hz], exact base-ten edges (IEC 61260-1)."""
 
-    __slots__ = ()
-
-    @property
-    def nominal(self) -> float:
-        return self[0]
-
-    @property
-    def lower(self) -> float:
-        return self[1]
-
-    @property
-    def centre(self) -> float:
-        return self[2]
-
-    @property
-    def upper(self) -> float:
-        return self[3]
+    nominal: float
+    lower: float
+    centre: float
+    upper: float
 
     @property
     def label(self) -> str:
-        return f"{self[0]:g}"
+        return f"{self.nominal:g}"
 
 
 def third_octave_bands(first_hz: float = 10.0, last_hz: float = 500.0) -> list[ThirdOctave]:
@@ -108,7 +96,7 @@ def third_octave_bands(first_hz: float = 10.0, last_hz: float = 500.0) -> list[T
     for x in range(x_first, x_last + 1):
         centre = 1000.0 * g ** (x / 3.0)
         nominal = _NOMINAL[x % 10] * 10.0 ** (3 + x // 10)
-        out.append(ThirdOctave((nominal, centre * g ** (-1 / 6), centre, centre * g ** (1 / 6))))
+        out.append(ThirdOctave(nominal, centre * g ** (-1 / 6), centre, centre * g ** (1 / 6)))
     return out
 
 

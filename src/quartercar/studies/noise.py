@@ -329,7 +329,8 @@ def interior_noise(
 
         grid = f <= 500.0
         grid_f, grid_matrix, grid_values, grid_gamma2 = f[grid], matrix[grid], values[grid], gamma2[grid]
-        settings.update({"segment_s": segment_s, "segments": segments, "coherence_bias": len(names) / max(segments, 1)})
+        floor = len(names) * (1 + 2 * 0.167**2) / segments  # K references' estimated coherence with an unrelated target
+        settings.update({"segment_s": segment_s, "segments": segments, "coherence_bias_floor": floor})
     else:
         spectra, lines = _exact_spectra(case, method, signals)
 
