@@ -38,10 +38,8 @@ def test_every_public_name_is_on_its_package_page():
             assert name in re.findall(r"^   (\w+)$", api.page(api.home(package, name)), re.M)
 
 
-sphinx_gallery = pytest.importorskip("sphinx_gallery", reason='the site needs pip install ".[docs]"')
-
-
 def _build(source: Path, out: Path, *options: str) -> int:
+    pytest.importorskip("sphinx_gallery", reason='the site needs pip install ".[docs]"')
     from sphinx.cmd.build import build_main
 
     return build_main(["-b", "html", "-W", "-q", *options, str(source), str(out)])
@@ -97,3 +95,11 @@ def test_a_notebook_shows_cases_and_results_as_tables():
     assert "P-HFM-RB" in shown["case"] and "c-class" in shown["case"]
     assert "body_acc 50-500" in shown["bands"] and "m/s^2" in shown["bands"]
     assert "ring" in shown["modes"] and "LA_dBA" in shown["ear"]
+
+
+def test_the_gallery_has_eight_to_twelve_titled_examples():
+    examples = sorted((ROOT / "examples" / "gallery").glob("plot_*.py"))
+    assert 8 <= len(examples) <= 12
+    for path in examples:
+        title = path.read_text(encoding="utf-8").split('"""')[1].strip().splitlines()
+        assert len(title) > 2 and set(title[1]) == {"="} and len(title[1]) >= len(title[0]), path.name
