@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import platform
 import time
+import warnings
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -22,6 +23,7 @@ from ..analysis.frequency import FrequencyResponse
 from ..analysis.modal import ModalResult, modal_deviation
 from ..case import Case
 from ..control.lqr import LqrDesign
+from ..errors import RoadModelWarning
 from ..execution import map_cases
 from ..metrics.bands import BandStatistics
 from ..metrics.spectra import Spectrum, welch_psd
@@ -232,7 +234,9 @@ def _simulate_variant(variant: tuple) -> dict:
     """One time-domain run of the study (top level, picklable: runs in a worker process)."""
     name, case = variant
     plant, controller = case.prepare()
-    run = case.simulate(prepared=(plant, controller))
+    with warnings.catch_warnings():  # said once by the parent (a worker would print it once per run)
+        warnings.simplefilter("ignore", RoadModelWarning)
+        run = case.simulate(prepared=(plant, controller))
     out = {"statistics": run.metrics(), "spectrum": welch_psd({"body_acc": run.steady("body_acc")}, run.sample_rate_hz)}
     if case.controller.kind != "passive":
         t0 = case.run.transient_s

@@ -6,11 +6,13 @@ force record of A-HFM-RB-AD1 (a peak is a property of a record)."""
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ...case import Case
+from ...errors import RoadModelWarning
 from ...execution import map_cases
 from .choices import _MODEL, ACTIVE, PASSIVE, Choices
 
@@ -71,7 +73,9 @@ def _simulated(job: tuple) -> dict:
     """One simulated digital loop (top level, picklable): its statistics through the analysis record, and the force
     record's figures."""
     choices, variant, duration_s, seed, controller = job
-    run = choices.case(variant, duration_s, seed, controller).simulate()
+    with warnings.catch_warnings():  # said once by the parent (a worker would print it once per run)
+        warnings.simplefilter("ignore", RoadModelWarning)
+        run = choices.case(variant, duration_s, seed, controller).simulate()
     record = RECORDS[choices.analysis]
     statistics = (run.decimate(*record) if record else run).metrics()
     force = np.abs(run.steady("force"))
