@@ -24,7 +24,9 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   relative, the sensitivity's finite differences of them by up to 5e-5 relative on elasticities below 0.05); and
   when it gained the section "At the ear" (the sound at the ear through the synthetic NTF and the RNC's potential:
   new keys, no earlier number moved; regenerated once more when its Welch setting ``coherence_bias`` became
-  ``coherence_bias_floor``, the name and the estimate the other sections use).
+  ``coherence_bias_floor``, the name and the estimate the other sections use; and when its exact integrals were
+  taken once over the pieces between all band edges instead of per band (the section's levels moved by at most
+  2e-7 dB, inside the integrals' relative tolerance 1e-7 on the mean squares; no other number moved).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the

@@ -61,8 +61,9 @@ _MODEL_KEYS = ("name", "parameters")
 #: What a Case builds once and shares with every Case of the same assembly (model, parameters, actuator,
 #: controller, loop) in this process: sweeps and studies that differ only in road or seed build nothing twice.
 _SHARED: dict = {}
-#: The outputs the exact sampled analysis of a band table needs.
-_SAMPLED_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force", "wheel_acc", "body_acc_wk")
+#: The outputs the exact sampled analysis of a band table needs (and the sound at the ear with a wheel or body
+#: reference: one lifted loop serves both).
+_SAMPLED_OUTPUTS = ("body_acc", "susp_defl", "tire_load", "force", "wheel_acc", "body_acc_wk", "mount_force")
 _SHARED_SIZE = 1024
 #: The tables an assembled piece may depend on.
 _ASSEMBLY = ("model", "tire", "actuator", "controller", "loop")

@@ -132,8 +132,13 @@ def test_a_bad_ntf_file_is_one_line_naming_it(tmp_path, rows, message):
     assert str(path) in str(info.value) and "\n" not in str(info.value)
 
 
-def test_a_missing_ntf_file_and_a_bad_flat_one():
+def test_a_missing_ntf_file_and_a_bad_flat_one(tmp_path):
     with pytest.raises(InputError, match="does not exist"):
         load_ntf("no-such-ntf.csv")
+    with pytest.raises(InputError, match="it is a folder"):
+        load_ntf(tmp_path)
+    (tmp_path / "binary.csv").write_bytes(bytes(range(128, 256)) * 4)
+    with pytest.raises(InputError, match="binary.csv: not a text"):
+        load_ntf(tmp_path / "binary.csv")
     with pytest.raises(InputError, match="finite magnitude"):
         NoiseTransfer.flat(-1.0)

@@ -204,3 +204,27 @@ def test_a_case_file_names_its_ntf_beside_it(tmp_path):
     result = interior_noise(case)
     assert result.settings["references"] == ["wheel_acc", "body_acc"]
     assert multiple_coherence(np.eye(3)[None] + 0j, 2)[0] == 0.0  # independent signals: nothing to cancel
+
+
+def test_an_unstable_loop_has_no_sound_at_the_ear_and_no_spectrum():
+    from quartercar.specs.controllers import StateFeedbackSpec
+
+    unstable = Case("hfm-rb", controller=StateFeedbackSpec(gains={"body_vel": -2e5}))
+    for method in ("continuous", "sampled"):
+        with pytest.raises(InputError, match="not stable|unstable"):
+            interior_noise(unstable, method, ntf=FLAT)
+    with pytest.raises(InputError, match="not stable"):
+        unstable.psd("body_acc", [10.0], method="continuous")
+
+
+def test_an_ntf_file_is_read_again_when_it_changes(tmp_path):
+    path = tmp_path / "ntf.csv"
+    path.write_text("frequency_hz,magnitude_pa_per_n,phase_deg\n0,0.02,0\n1000,0.02,0\n", encoding="utf-8")
+    case = Case("hfm-rb", noise=NoiseSpec(ntf=str(path)))
+    first = interior_noise(case).bands["50-500"]["LZ_dB"]
+    assert interior_noise(case).bands["50-500"]["LZ_dB"] == first
+    import os
+
+    path.write_text("frequency_hz,magnitude_pa_per_n,phase_deg\n0,0.04,0\n1000,0.04,0\n", encoding="utf-8")
+    os.utime(path, ns=(path.stat().st_atime_ns, path.stat().st_mtime_ns + 10**9))
+    assert interior_noise(case).bands["50-500"]["LZ_dB"] == pytest.approx(first + 20 * math.log10(2), abs=1e-9)

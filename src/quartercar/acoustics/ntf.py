@@ -121,14 +121,17 @@ def load_ntf(path: str | Path) -> NoiseTransfer:
 
     path = Path(path)
     if not path.is_file():
-        raise InputError(f"NTF file '{path}' does not exist")
-    text = path.read_text(encoding="utf-8-sig", errors="replace")
+        raise InputError(f"NTF file '{path}' does not exist" + (" (it is a folder)" if path.is_dir() else ""))
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text (UTF-8) CSV file") from None
     header = next((line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")), "")
     names = {h.strip() for h in header.replace(";", ",").replace("\t", ",").split(",")}
     form = next((f for f in NTF_FORMS if set(f) <= names), None)
     if form is None:
         allowed = " or ".join(",".join(f) for f in NTF_FORMS)
-        raise InputError(f"{path}: the header must be {allowed}; got {header.strip()!r}")
+        raise InputError(f"{path}: the header must be {allowed}; got {header.strip()[:80]!r}")
     columns, lines = read_csv_columns(path, list(form))
     f = columns["frequency_hz"]
     for i, value in enumerate(f):

@@ -45,9 +45,16 @@ def _transfers(system: LinearSystem, names: list[str]):
 
 
 def continuous_spectra(system: LinearSystem | Model, road: RoadRoughness, outputs: Sequence[str], noise=()):
-    """``spectra(f) -> (F, K, K)``: :func:`continuous_spectral_matrix` with every input's modes found once."""
-    from .bands import with_road_shape
+    """``spectra(f) -> (F, K, K)``: :func:`continuous_spectral_matrix` with every input's modes found once.
 
+    Raises
+    ------
+    InputError
+        For an unstable loop (naming its unstable poles).
+    """
+    from .bands import check_stable, with_road_shape
+
+    check_stable(system)  # an unstable loop has no stationary spectrum: an error, never numbers
     names = list(outputs)
     sources = [(with_road_shape(system, road), None), *noise]
     transfers = [(_transfers(as_linear_system(s, "spectral matrix"), names), level) for s, level in sources]

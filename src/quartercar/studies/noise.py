@@ -19,6 +19,7 @@ NTF file's points), or of the Welch estimate over its bins.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -172,6 +173,14 @@ def _ntf_of(case: Case, ntf) -> NoiseTransfer:
     path = Path(path)
     if not path.is_absolute() and case.base_dir is not None:
         path = Path(case.base_dir) / path
+    if not path.is_file():
+        return load_ntf(path)  # its error names the file
+    return _read_ntf(str(path), path.stat().st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=16)
+def _read_ntf(path: str, modified_ns: int) -> NoiseTransfer:
+    """An NTF file read once per process while it is unchanged (a sweep or a Sobol study asks for it per case)."""
     return load_ntf(path)
 
 
@@ -324,8 +333,8 @@ def interior_noise(
         f, matrix, segments = welch_matrix(record, fs, segment_s)
         values, gamma2 = _columns(matrix, len(names), transfer, f)
 
-        def power(f1: float, f2: float) -> np.ndarray:
-            return np.array([band_power(f, values[:, j], f1, f2) for j in range(values.shape[1])])
+        def pieces(cuts: np.ndarray) -> np.ndarray:
+            return np.array([[band_power(f, v, a, b) for v in values.T] for a, b in zip(cuts[:-1], cuts[1:])])
 
         grid = f <= 500.0
         grid_f, grid_matrix, grid_values, grid_gamma2 = f[grid], matrix[grid], values[grid], gamma2[grid]
@@ -334,24 +343,45 @@ def interior_noise(
     else:
         spectra, lines = _exact_spectra(case, method, signals)
 
-        def integrand(f: np.ndarray) -> np.ndarray:
-            return _columns(_with_noise(spectra(f), noise), len(names), transfer, f)[0]
+        def pieces(cuts: np.ndarray) -> np.ndarray:
+            """Every column's integral over every piece ``[cuts_i, cuts_(i+1)]``, in one adaptive pass (the cuts are
+            breakpoints, so each panel lies in one piece and fills that piece's block of columns)."""
+            count = cuts.size - 1
 
-        def power(f1: float, f2: float) -> np.ndarray:
-            return integrate(integrand, f1, f2, np.concatenate([lines(f1, f2), transfer.knots(f1, f2)]), _RTOL)
+            def integrand(f: np.ndarray) -> np.ndarray:
+                values = _columns(_with_noise(spectra(f), noise), len(names), transfer, f)[0]
+                out = np.zeros((f.size, count, values.shape[1]))
+                out[np.arange(f.size), np.clip(np.searchsorted(cuts, f) - 1, 0, count - 1)] = values
+                return out.reshape(f.size, -1)
+
+            lo, hi = cuts[0], cuts[-1]
+            points = np.concatenate([cuts, lines(lo, hi), transfer.knots(lo, hi)])
+            return integrate(integrand, lo, hi, points, _RTOL).reshape(count, -1)
 
         from ..analysis.frequency import log_frequency_grid
 
         grid_f = log_frequency_grid(1.0, 500.0, 400) if frequency_hz is None else np.asarray(frequency_hz, float)
         grid_matrix = _with_noise(spectra(grid_f), noise)
         grid_values, grid_gamma2 = _columns(grid_matrix, len(names), transfer, grid_f)
-    bands = {name: power(f1, f2) for name, (f1, f2) in BANDS.items()}
-    bands["0-500"] = np.sum(list(bands.values()), axis=0)
-    rows = {name: _levels(value, transfer.coverage(*edges[name])) for name, value in bands.items()}
-    third_rows = []
-    for band in thirds:
-        levels = _levels(power(band.lower, band.upper), transfer.coverage(band.lower, band.upper))
-        third_rows.append({"nominal_hz": band.nominal, "lower_hz": band.lower, "upper_hz": band.upper, **levels})
+    # the spectra are integrated once over the pieces between every band edge; each band sums its pieces
+    cuts = np.unique(
+        np.round([e for band in (*edges.values(), *((t.lower, t.upper) for t in thirds)) for e in band], 6)
+    )
+    power = pieces(cuts)
+
+    def over(f1: float, f2: float) -> np.ndarray:
+        return power[np.searchsorted(cuts, round(f1, 6)) : np.searchsorted(cuts, round(f2, 6))].sum(axis=0)
+
+    rows = {name: _levels(over(f1, f2), transfer.coverage(f1, f2)) for name, (f1, f2) in edges.items()}
+    third_rows = [
+        {
+            "nominal_hz": band.nominal,
+            "lower_hz": band.lower,
+            "upper_hz": band.upper,
+            **_levels(over(band.lower, band.upper), transfer.coverage(band.lower, band.upper)),
+        }
+        for band in thirds
+    ]
     causality = _causality(grid_f, grid_matrix, names, transfer, grid_values[:, 1], case.noise.latency_s)
     return InteriorNoise(
         rows,
