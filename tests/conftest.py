@@ -1,4 +1,6 @@
-"""Shared fixtures: the reference parameter sets and models."""
+"""Shared fixtures: the reference parameter sets and models; the BLAS kernels the run uses, in its header."""
+
+import os
 
 import numpy as np
 import pytest
@@ -19,3 +21,31 @@ def any_model(request):
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+def _blas() -> list[dict]:
+    """numpy's and scipy's OpenBLAS (each wheel carries its own), as threadpoolctl reports them."""
+    import scipy.linalg  # noqa: F401  (loads scipy's BLAS)
+    from threadpoolctl import threadpool_info
+
+    return [i for i in threadpool_info() if i.get("user_api") == "blas"]
+
+
+def pytest_report_header(config):
+    return "BLAS: " + "; ".join(
+        f"{i['internal_api']} {i.get('version')} kernels {i.get('architecture')} on {i['num_threads']} threads"
+        for i in _blas()
+    )
+
+
+def pytest_sessionstart(session):
+    """The numerics pass of .ci/run says what it expects: kernels other than the default run's
+    (``QUARTERCAR_KERNELS_OTHER_THAN``) or a thread count (``QUARTERCAR_BLAS_THREADS``); a run that did not get
+    them stops, since it would prove nothing."""
+    other_than = os.environ.get("QUARTERCAR_KERNELS_OTHER_THAN")
+    threads = os.environ.get("QUARTERCAR_BLAS_THREADS")
+    for info in _blas():
+        if other_than and info.get("architecture") in other_than.split():
+            pytest.exit(f"the numerics pass was to run other kernels than {other_than}, got {info}", returncode=3)
+        if threads and info["num_threads"] != int(threads):
+            pytest.exit(f"the numerics pass was to run on {threads} BLAS threads, got {info}", returncode=3)

@@ -149,3 +149,21 @@ def test_the_readme_lists_every_built_in_controller_kind():
     sentence = re.search(r"^Controllers: (.*?),\s+or your own", readme, re.S | re.M).group(1)
     listed = set(re.findall(r"`([\w-]+)`", sentence))
     assert listed == {kind.name for kind in BUILT_IN}
+
+
+def test_no_large_file_is_tracked_outside_the_data_folders():
+    """A file over 1 MB belongs to the examples' or the tests' data or the package's own data; anything else
+    (a wheel, a results folder) would ride along in every checkout."""
+    import subprocess
+
+    root = Path(__file__).parents[1]
+    if not (root / ".git").exists():
+        pytest.skip("not a git checkout: nothing is tracked")
+    allowed = ("examples/", "tests/data/", "src/quartercar/data/")
+    tracked = subprocess.run(["git", "ls-files", "-z"], cwd=root, capture_output=True, check=True).stdout
+    large = [
+        name
+        for name in tracked.decode().split("\0")
+        if name and (root / name).is_file() and (root / name).stat().st_size > 1_000_000
+    ]
+    assert [name for name in large if not name.startswith(allowed)] == []

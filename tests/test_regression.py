@@ -45,18 +45,62 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   gained the road-model note (ISO 8608 extrapolated in 50-500 Hz at 20 m/s; no number moved), and for the
   parameter sets' ring and cavity values and the ``[tire]`` table (new columns only, if any).
 
-Every number must agree to 1e-12 relative (same seeds). A change that alters the numbers on purpose
-regenerates the fixture in its own commit and says why (``python tests/test_regression.py NAME``).
+Tolerances. A regression test checks repeatability: that the same code gives the same numbers on any IEEE-754
+machine, with any BLAS kernel set (``OPENBLAS_CORETYPE``) and thread count (which change the order of sums). Its
+bound is therefore what rounding and conditioning can move, never the digits of the processor that froze the
+fixture, and never the solver's accuracy (which is the same on every machine). Each number belongs to one class
+(``RULES`` below, first match):
+
+* **exact statistics** (band RMS from Lyapunov solutions and exact integrals, eigenvalues, Riccati gains, the
+  sampled loop's lifted statistics): ``1e-8`` relative. Rounding times conditioning, about 1e-12 here: the
+  Riccati solutions move by ~1e3 times a relative perturbation of A (measured on the pareto front's LQG designs),
+  and the stiffest loop's balanced Lyapunov solve leaves a relative residual of 4e-11 (HFM-FR's ring spans ten
+  decades of state). Beyond rounding, the adaptive quadrature (``analysis/integrate.py``, tolerance 1e-8) may
+  split a panel on one machine and not on another when an error estimate lies at its threshold; the value then
+  moves by that panel's own error, below the estimate |G7 - K15| and so below 1e-8 of the integral (a band
+  weighted LQG's 0-20 Hz travel moved by 5e-10 between kernel sets).
+* **seeded simulations** (the ``*_time`` statistics, switching, the controllers' records, the force on the
+  published road): ``1e-9`` relative. The exponential discretisation differs by kappa eps (~1e-13), and the
+  stable loop accumulates each step's rounding over its slowest decay (body mode, ~5e3 plant steps): ~1e-12.
+* **differences** (relative changes ``dX``, deviations, method gaps): ``2e-8 (1 + |x|)`` absolute, the error of a
+  ratio of two exact values less one; in percent (a claim whose unit is ``%``: its value, its alternatives'
+  models and distances), ``2e-6 (1 + |x| / 100)`` points. **Shares** (``contributions_percent``, each change as a
+  percentage of the sum of their magnitudes): ``100 * 2e-8 / sum |dX|``, the change's error over that sum.
+* **elasticities** by central differences (``values`` of a local sensitivity): ``1e-9 / h`` absolute with the
+  relative step ``h`` (1e-4). The up and down evaluations integrate over the same panels (their breakpoints,
+  the spectral peaks, move by 1e-4 of one parameter), so their difference carries rounding alone, 1e-9 of each
+  value, over the step ``2 h`` in the log. Absolute, not relative: an elasticity near 0 is a difference of
+  nearly equal values (they spread by ~5e-9 across kernel sets); one below 1e-5 in magnitude is zero within
+  what the method repeats.
+* **Sobol indices and their bootstrap intervals**: ``2e-8 (mean^2 + std^2) / std^2`` absolute per metric (from
+  its ``uncertainty``): Saltelli's estimators divide products of outputs (each good to 1e-8) by the variance.
+* **levels at the ear** [dB]: ``10 log10(e) * 1e-8`` absolute (~4e-8 dB). The ear's spectra are exact per
+  frequency to 1e-8 relative (the lifted loop's cross-spectral matrices, kappa eps with the stiff states).
+* **attainable attenuation** [dB] (``rnc_dB``, ``rnc_dBA``, ``residual_LA_dBA``): ``10 log10(e) * 1e-8 * 10^(A/10)``
+  with ``A`` the record's attenuation: the residual ``(1 - gamma^2) S`` is a difference of nearly equal
+  spectra, so its relative error is the spectra's times ``1 / (1 - gamma^2) = 10^(A/10)`` (2e-5 dB was seen
+  between kernel sets at A = 42 dB, inside the bound of 7e-4 dB).
+* **verdicts, counts, names and texts**: exact. The one exception is a claim's verdict whose value lies within
+  its number's tolerance of the rule's threshold: the test says so and accepts either side ("near the
+  threshold").
+
+Each bound is checked to fail when a number really moves: ``test_a_change_of_one_part_in_a_million_is_caught``
+moves the sprung mass by 1e-6 relative (body_acc 0-20's elasticity to it is about -0.9, so it moves by ~1e-6, 100
+times its tolerance). A change that alters the numbers on purpose regenerates the fixture in its own commit and
+says why (``python tests/test_regression.py NAME``).
 """
 
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
 import pytest
 
 from quartercar.cli import main
+
+pytestmark = pytest.mark.numerics  # rerun under other BLAS kernels and with one thread (.ci/run)
 
 DATA = Path(__file__).parent / "data"
 _DROP = {
@@ -70,6 +114,14 @@ _DROP = {
     "ntf_path",  # where the packaged NTF is installed
 }
 
+#: Relative repeatability of the exact statistics (the module's docstring): rounding and the quadrature's panels.
+EXACT = 1e-8
+#: Relative rounding of one evaluation: a seeded simulation, or each of an elasticity's two evaluations.
+ROUNDING = 1e-9
+#: Relative repeatability of the exact spectra per frequency, which the ear's levels and coherences integrate.
+SPECTRUM = 1e-8
+_DB = 10 / math.log(10)  # d(10 log10 x) / (dx / x)
+
 
 def _clean(value):
     if isinstance(value, dict):
@@ -79,32 +131,131 @@ def _clean(value):
     return value
 
 
-def _compare(expected, actual, path, problems):
+def _at(root, keys):
+    for key in keys:
+        root = root[key]
+    return root
+
+
+def _attenuation_tol(root, keys) -> float:
+    record = _at(root, keys[:-1])
+    attenuation = max(abs(record.get(k, 0.0)) for k in ("rnc_dB", "rnc_dBA"))
+    return _DB * SPECTRUM * 10 ** (attenuation / 10)
+
+
+def _share_tol(root, keys) -> float:
+    # keys: ..., "contributions_percent", variant, indicator: that indicator's changes in every variant
+    changes = _at(root, keys[:-3])["changes"]
+    return 100 * 2 * EXACT / max(sum(abs(c[keys[-1]]) for c in changes.values()), 1e-300)
+
+
+def _claim_tol(x, root, keys) -> float:
+    """A claim in percent is a relative change, every number of its record (value, alternatives' models,
+    distances) a percentage of one: the difference class in points; any other unit, an exact statistic."""
+    record = _at(root, keys[: keys.index("claims") + 2])
+    return 100 * 2 * EXACT * (1 + abs(x) / 100) if record.get("unit") == "%" else EXACT * abs(x)
+
+
+def _elasticity_tol(root, keys) -> float:
+    return ROUNDING / _at(root, keys[: keys.index("values")])["settings"]["step"]
+
+
+def _sobol_tol(root, keys) -> float:
+    uncertainty = _at(root, keys[:1])["uncertainty"]
+    metric = next((k for k in keys if k in uncertainty), None) or _at(root, keys[:-1])["metric"]  # or a clipped one's
+    u = uncertainty[metric]
+    return 2 * EXACT * (u["mean"] ** 2 + u["std"] ** 2) / u["std"] ** 2
+
+
+#: (pattern on the dotted path, absolute tolerance from the expected value, the fixture and the path); first match.
+RULES = [
+    (r"\.(rnc_dBA?|residual_LA_dBA)$", lambda x, root, keys: _attenuation_tol(root, keys)),
+    (r"\.(LA_dBA|LZ_dB)$", lambda x, root, keys: _DB * SPECTRUM),
+    (r"\.contributions_percent\.", lambda x, root, keys: _share_tol(root, keys)),
+    (r"(^|\.)claims\[\d+\]\.", _claim_tol),
+    (r"\.changes\.|\.deviation$|\.beside\.(dX |other )", lambda x, root, keys: 2 * EXACT * (1 + abs(x))),
+    (r"^(drivers\.[^.]+|[^.]+ local)\.values\.", lambda x, root, keys: _elasticity_tol(root, keys)),
+    (
+        r"sobol\.(values|total|confidence|total_confidence)\.|sobol\.settings\.clipped\[\d+\]\.estimate$",
+        lambda x, root, keys: _sobol_tol(root, keys),
+    ),
+    (
+        r"^(statistics_time|bands_(passive|active)_time|switching|controllers_hfm_rb_ad1|force_road)\.",
+        lambda x, root, keys: ROUNDING * abs(x),
+    ),
+    (r"", lambda x, root, keys: EXACT * abs(x)),  # exact statistics
+]
+_RULES = [(re.compile(pattern), tol) for pattern, tol in RULES]
+
+
+def _dotted(keys) -> str:
+    return "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in keys).lstrip(".")
+
+
+def tolerance(expected: float, root, keys: tuple) -> float:
+    """The absolute tolerance of the frozen number at ``keys`` in the fixture ``root`` (its class: ``RULES``)."""
+    path = _dotted(keys)
+    return next(tol for pattern, tol in _RULES if pattern.search(path))(expected, root, keys)
+
+
+def _verdicts_near(record: dict, tol: float) -> set[str] | None:
+    """The verdicts a claim's rule gives within its value's tolerance, when they are more than one."""
+    from quartercar.studies.reproduction.claims import CLAIMS
+    from quartercar.studies.reproduction.verdict import verdict
+
+    claim = next((c for c in CLAIMS if c.id == record.get("id")), None)
+    if claim is None or not isinstance(record.get("value"), float):
+        return None
+    verdicts = {verdict(claim, record["value"] + shift)[0] for shift in (-tol, 0.0, tol)}
+    return verdicts if len(verdicts) > 1 else None
+
+
+def _compare(expected, actual, keys, root, problems, notes):
+    path = _dotted(keys)
     if isinstance(expected, dict):
         missing = set(expected) - set(actual)
         if missing:
             problems.append(f"{path}: missing keys {sorted(missing)}")
+        near = None
+        if "verdict" in expected and isinstance(expected.get("value"), float):
+            near = _verdicts_near(expected, tolerance(expected["value"], root, (*keys, "value")))
         for key in expected:
-            if key in actual:
-                _compare(expected[key], actual[key], f"{path}.{key}", problems)
+            if key not in actual:
+                continue
+            if key == "verdict" and near is not None:
+                notes.append(f"{path}: near the threshold: verdict {actual[key]!r}, either of {sorted(near)} holds")
+                if actual[key] not in near:
+                    problems.append(f"{path}.verdict: {actual[key]!r} is none of {sorted(near)}")
+                continue
+            _compare(expected[key], actual[key], (*keys, key), root, problems, notes)
     elif isinstance(expected, list):
         if len(expected) != len(actual):
             problems.append(f"{path}: {len(actual)} items, expected {len(expected)}")
         for i, (e, a) in enumerate(zip(expected, actual)):
-            _compare(e, a, f"{path}[{i}]", problems)
-    elif isinstance(expected, float) and not isinstance(expected, bool):
+            _compare(e, a, (*keys, i), root, problems, notes)
+    elif isinstance(expected, float):
         if isinstance(actual, float) and math.isnan(expected) and math.isnan(actual):
             return
-        if not isinstance(actual, (int, float)) or not math.isclose(expected, actual, rel_tol=1e-12, abs_tol=1e-300):
-            problems.append(f"{path}: {actual!r} != {expected!r}")
+        tol = tolerance(expected, root, keys)
+        if not isinstance(actual, (int, float)) or not abs(actual - expected) <= tol:
+            problems.append(f"{path}: {actual!r} != {expected!r} (tolerance {tol:.2g})")
     elif expected != actual:
         problems.append(f"{path}: {actual!r} != {expected!r}")
 
 
-def assert_unchanged(name: str, actual) -> None:
+def problems_against(name: str, actual) -> list[str]:
+    """What differs between the fixture ``name`` and ``actual`` beyond each number's tolerance (printed: the
+    verdicts near their thresholds)."""
     expected = json.loads((DATA / f"{name}_reference.json").read_text())
     problems: list[str] = []
-    _compare(expected, json.loads(json.dumps(_clean(actual), default=float)), name, problems)
+    notes: list[str] = []
+    _compare(expected, json.loads(json.dumps(_clean(actual), default=float)), (), expected, problems, notes)
+    print("\n".join(notes))
+    return problems
+
+
+def assert_unchanged(name: str, actual) -> None:
+    problems = problems_against(name, actual)
     assert not problems, "\n".join(problems[:20])
 
 
@@ -168,6 +319,28 @@ def test_quick_study_numbers_are_unchanged(tmp_path, capsys):
 @pytest.mark.parametrize("name", ["sensitivity", "sweep"])
 def test_sensitivity_and_sweep_numbers_are_unchanged(name, tmp_path):
     assert_unchanged(name, NUMBERS[name](tmp_path))
+
+
+def test_a_change_of_one_part_in_a_million_is_caught():
+    """The tolerances can fail: the sprung mass moved by 1e-6 relative moves body_acc 0-20 (elasticity about
+    -0.9) by ~1e-6, which the exact class's 1e-8 sees; the unmoved mass passes."""
+    from dataclasses import replace
+
+    from quartercar import Case, get_parameter_set
+    from quartercar.studies.sensitivity import metrics
+
+    c_class = get_parameter_set("c-class")
+    case = Case("hfm-rb")
+    expected = json.loads((DATA / "sensitivity_reference.json").read_text())["P-HFM-RB local"]
+
+    def problems(parameters):
+        found: list[str] = []
+        _compare(expected["nominal"], metrics(case, parameters), ("nominal",), expected, found, [])
+        return found
+
+    assert problems(c_class) == []
+    moved = problems(replace(c_class, sprung_mass=c_class.sprung_mass * (1 + 1e-6)))
+    assert any(p.startswith("nominal.body_acc 0-20:") for p in moved), moved
 
 
 def regenerate(name: str) -> None:

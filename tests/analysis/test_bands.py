@@ -29,6 +29,7 @@ def _systems():
 SYSTEMS = dict(_systems())
 
 
+@pytest.mark.numerics  # an exact-analysis identity: rerun under other BLAS kernels (.ci/run)
 @pytest.mark.parametrize("name", SYSTEMS)
 @pytest.mark.parametrize("band", BANDS)
 def test_closed_form_equals_adaptive_quadrature(name, band):
@@ -40,6 +41,7 @@ def test_closed_form_equals_adaptive_quadrature(name, band):
     np.testing.assert_allclose(exact, quad, rtol=1e-9)
 
 
+@pytest.mark.numerics  # an exact-analysis identity: rerun under other BLAS kernels (.ci/run)
 @pytest.mark.parametrize("name", SYSTEMS)
 def test_bands_add_up_and_reach_the_lyapunov_variance(name):
     system = SYSTEMS[name].select(["susp_defl", "body_vel"])
@@ -52,6 +54,7 @@ def test_bands_add_up_and_reach_the_lyapunov_variance(name):
     np.testing.assert_allclose(gw * band_integral(system, 0, 1e5), total_variance(system, gw), rtol=1e-8)
 
 
+@pytest.mark.numerics  # an exact-analysis identity: rerun under other BLAS kernels (.ci/run)
 @settings(max_examples=40, deadline=None)
 @given(m=st.floats(10, 1e3), k=st.floats(1e3, 1e6), zeta=st.floats(0.02, 1.5))
 def test_one_dof_velocity_variance_closed_form(m, k, zeta):

@@ -27,6 +27,7 @@ def _identity_cases():
     }
 
 
+@pytest.mark.numerics  # an exact-analysis identity: rerun under other BLAS kernels (.ci/run)
 @pytest.mark.parametrize("name", list(_identity_cases()))
 def test_the_psd_integrates_to_the_periodic_lyapunov_variance(name):
     """The integral of the time-averaged PSD from 0 to the plant's Nyquist frequency is the phase-averaged variance
@@ -41,6 +42,7 @@ def test_the_psd_integrates_to_the_periodic_lyapunov_variance(name):
     np.testing.assert_allclose(integral, variance, rtol=1e-8)
 
 
+@pytest.mark.numerics  # an exact-analysis identity: rerun under other BLAS kernels (.ci/run)
 @pytest.mark.parametrize("name", list(_identity_cases()) + ["lqr at 49.75 Hz", "lqg with accelerometers"])
 def test_the_plant_rate_form_equals_the_lifted_form(name):
     """Two evaluations of the same spectra: the plant-rate transfers with the held command (cost independent of N,
@@ -148,6 +150,7 @@ def test_the_exact_values_are_what_a_long_simulation_estimates(name, body_damper
 RECORDS = [(1000.0, 1000.0), (1000.0, 2000.0), (1000.0, 500.0), (2000.0, 1000.0)]
 
 
+@pytest.mark.numerics  # an exact-analysis identity: rerun under other BLAS kernels (.ci/run)
 @pytest.mark.parametrize("rates", RECORDS)
 def test_a_decimated_record_without_filter_integrates_to_its_kept_phases_variance(rates):
     """A record that keeps every q-th plant step sees only some phases of the period: the integral of its PSD to

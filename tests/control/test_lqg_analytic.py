@@ -15,6 +15,8 @@ from quartercar.road.roughness import RoadRoughness
 from quartercar.specs.controllers import DEFAULT_WEIGHTS, LqgSpec, LqrSpec
 from quartercar.specs.run import RunSpec
 
+pytestmark = pytest.mark.numerics  # oracle cross-checks: rerun under other BLAS kernels (.ci/run)
+
 ROAD_PSD = RoadRoughness.from_class("C", 20.0).velocity_psd
 T = 1e-3
 PLANT = build_model("lfm")
@@ -58,9 +60,7 @@ def _h2_cost(controller, parts) -> float:
 
 
 def _our_controller():
-    C_y, V, W, *_, k = _pieces()
-    L = kalman_bucy_gain(PLANT.A, C_y, W, V)
-    return control.ss(PLANT.A - np.outer(PLANT.B_u, k) - L @ C_y, L, -k[None, :], np.zeros((1, len(SENSORS))))
+    return _controller(*_our_gains())
 
 
 def test_kalman_bucy_gain_is_the_best_stationary_gain(rng):
@@ -80,17 +80,90 @@ def test_kalman_bucy_gain_is_the_best_stationary_gain(rng):
         assert np.trace(error_covariance(other)) > np.trace(P)
 
 
-def test_the_continuous_lqg_is_h2syns_optimal_controller():
-    """Same generalized plant: the H2 costs agree to 1e-9 (relative); the controllers' frequency responses
-    to 1e-4 (slycot's SB10HD solves its Riccati equations to its own tolerance, and the cost is stationary
-    at the optimum, so it agrees more tightly than the controller)."""
+def _our_gains():
+    C_y, V, W, Q, R, N, k = _pieces()
+    return k, kalman_bucy_gain(PLANT.A, C_y, W, V)
+
+
+def _controller(k, L):
+    C_y = _pieces()[0]
+    return control.ss(PLANT.A - np.outer(PLANT.B_u, k) - L @ C_y, L, -k[None, :], np.zeros((1, len(SENSORS))))
+
+
+def _relative_residual(terms) -> float:
+    """``|sum of terms|`` relative to the largest term: what a backward-stable Riccati solver leaves is a few
+    unit roundoffs times the problem's conditioning, on any machine."""
+    return float(np.abs(sum(terms)).max() / max(np.abs(t).max() for t in terms))
+
+
+def test_the_continuous_lqg_has_h2syns_optimal_cost():
+    """Same generalized plant: our controller's H2 cost equals that of python-control's h2syn (slycot's
+    SB10HD) to 1e-9 relative. The cost is stationary at the optimum, so it is insensitive to SB10HD's own
+    Riccati errors (which move its controller's slow pole from -6.47 to -6.53 between BLAS kernel sets: its
+    frequency response is no oracle, issue 30); the controller itself is checked by its optimality below."""
     plant, parts = _generalized_plant()
     theirs = control.h2syn(plant, len(SENSORS), 1)
-    ours = _our_controller()
-    assert _h2_cost(ours, parts) == pytest.approx(_h2_cost(theirs, parts), rel=1e-9)
-    for f in (0.5, 1.5, 10.0, 100.0):
-        a, b = ours(2j * np.pi * f), theirs(2j * np.pi * f)
-        assert np.abs(a - b).max() < 1e-4 * np.abs(a).max()
+    assert _h2_cost(_our_controller(), parts) == pytest.approx(_h2_cost(theirs, parts), rel=1e-9)
+
+
+def _regulator_cost_matrix(K):
+    """X of the loop ``u = -K x``: ``(A - B K)' X + X (A - B K) + Q - N K - K' N' + K' R K = 0``."""
+    A, B = PLANT.A, PLANT.B_u[:, None]
+    _, _, _, Q, R, N, _ = _pieces()
+    return scipy.linalg.solve_continuous_lyapunov((A - B @ K).T, -(Q - N @ K - K.T @ N.T + K.T @ R @ K))
+
+
+def _gain_mismatch(K) -> float:
+    """``K`` against the gain its own cost matrix implies, ``R^-1 (B' X + N')``: zero only at the optimum."""
+    _, _, _, _, R, N, _ = _pieces()
+    X = _regulator_cost_matrix(K)
+    return float(np.abs(np.linalg.solve(R, PLANT.B_u[None, :] @ X + N.T) - K).max() / np.abs(K).max())
+
+
+def test_the_continuous_lqg_solves_both_riccati_equations():
+    """The regulator's X and the filter's P, each rebuilt from our gain by a Lyapunov solve (so the gain, not
+    the solver's matrix, is checked), satisfy their algebraic Riccati equations to 1e-9 of their largest term
+    and give back the gains (``K = R^-1 (B' X + N')``, ``L = P C' V^-1``) to 1e-9 relative. The Schur solvers'
+    residuals are ~1e-13 here (n = 4, conditions < 1e4 after the filter's whitening). The Riccati residual is
+    quadratic in a gain's error, the gain's mismatch linear: a gain 1e-6 off the optimum shows ~1e-6."""
+    A, B = PLANT.A, PLANT.B_u[:, None]
+    C_y, V, W, Q, R, N, k = _pieces()
+    K, L = k[None, :], _our_gains()[1]
+    X = _regulator_cost_matrix(K)
+    G = X @ B + N
+    assert _relative_residual([A.T @ X, X @ A, -G @ np.linalg.solve(R, G.T), Q]) < 1e-9
+    assert _gain_mismatch(K) < 1e-9
+    P = scipy.linalg.solve_continuous_lyapunov(A - L @ C_y, -(W + L @ V @ L.T))
+    H = P @ C_y.T
+    assert _relative_residual([A @ P, P @ A.T, -H @ np.linalg.solve(V, H.T), W]) < 1e-9
+    assert np.abs(np.linalg.solve(V, H.T).T - L).max() < 1e-9 * np.abs(L).max()
+    assert _gain_mismatch(K * (1 + 1e-6 * np.array([1.0, -1.0, 1.0, -1.0]))) > 1e-7  # the check can fail
+
+
+def test_the_continuous_lqgs_cost_is_stationary_at_its_gains(rng):
+    """The H2 cost of the loop is stationary in the regulator and filter gains together: along random
+    directions of relative size eps = 1e-4, the cost's first-order change |J(+) - J(-)| / 2 is below 1 % of its
+    second-order change (J(+) + J(-) - 2 J) / 2 (both rise). The cost's rounding (~1e-13 relative, a Lyapunov
+    solve on 8 states) is ~1e-5 of that second-order change (~eps^2 J), the third-order terms ~eps of it. A
+    regulator 1 % off the optimum fails it."""
+    parts = _generalized_plant()[1]
+    k, L = _our_gains()
+
+    def cost(scale_k, scale_L):
+        return _h2_cost(_controller(k * scale_k, L * scale_L), parts)
+
+    eps = 1e-4
+    for k0 in (1.0, 1.01):  # the optimum, then a regulator 1 % off it
+        J = cost(k0, 1.0)
+        ratios = []
+        for _ in range(4):
+            dk, dL = rng.standard_normal(k.shape), rng.standard_normal(L.shape)
+            plus, minus = cost(k0 * (1 + eps * dk), 1 + eps * dL), cost(k0 * (1 - eps * dk), 1 - eps * dL)
+            ratios.append(abs(plus - minus) / (plus + minus - 2 * J))
+        if k0 == 1.0:
+            assert max(ratios) < 0.01
+        else:
+            assert max(ratios) > 1.0
 
 
 def test_analytic_statistics_with_noise_inputs_give_the_h2_cost():

@@ -29,6 +29,7 @@ def test_table_first_and_a_section_per_claim_not_reproduced(report):
     assert "P-LFM" in markdown and "dX" in markdown  # the source's names
 
 
+@pytest.mark.numerics  # a regression fixture: rerun under other BLAS kernels and one thread (.ci/run)
 def test_the_numbers_are_unchanged(report):
     import sys
     from pathlib import Path
