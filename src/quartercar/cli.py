@@ -152,6 +152,13 @@ def _cmd_noise(args) -> None:
         for case in _side_by_side(args, **{spec.TABLE: flags.spec_from(args, spec) for spec in tables})
     }
     report = write_noise(results, args.out, args.overwrite, args.command_line, args.figures)
+    ntf = next(iter(results.values())).settings["ntf"]
+    if not ntf["phase"].startswith("given"):
+        print(
+            f"quartercar noise: note: {ntf['source']} has no phase column ({', '.join(ntf['columns'])}): levels and "
+            "the non-causal RNC bound only, nothing that needs the phase",
+            file=sys.stderr,
+        )
     print(f"quartercar noise: {noise_sentence(results)} Report: {report}")
 
 

@@ -181,7 +181,7 @@ def _validate_flags(p) -> None:
     flags.model(p, default=["hfm-rb"])
     p.add_argument(
         "--fit-band",
-        type=flags.numbers("--fit-band", 2, "frequencies in Hz, e.g. 5,50"),
+        type=flags.numbers("--fit-band", 2, "frequencies in Hz, e.g. 5,50", unit="Hz"),
         default=s.fit_band_hz,
         metavar="F1,F2",
         help=f"roughness fit band [Hz] (default: {s.fit_band_hz[0]:g},{s.fit_band_hz[1]:g})",

@@ -21,7 +21,7 @@ from .specs.base import MODEL_NAMES, Spec, model_name
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
 from .specs.tire import TireSpec
 from .studies.settings import ControlRateSettings
-from .units import has_units, parse_quantity
+from .units import UNITS, has_units, parse_quantity
 
 __all__ = [
     "typed",
@@ -74,10 +74,16 @@ def mode_frequencies(text: str) -> dict[int, float]:
     return out
 
 
-def numbers(flag: str, count: int | None = None, what: str = "numbers"):
+def numbers(flag: str, count: int | None = None, what: str = "numbers", unit: str = ""):
+    """Comma-separated numbers; with an SI ``unit`` of :data:`~quartercar.units.UNITS`, each may carry its own
+    (``--fit-band 5Hz,0.05kHz``)."""
+
     def numbers(text: str) -> tuple:
         try:
-            values = tuple(float(v) for v in text.split(","))
+            if unit in UNITS:
+                values = tuple(parse_quantity(v.strip(), unit, where=flag) for v in text.split(","))
+            else:
+                values = tuple(float(v) for v in text.split(","))
         except ValueError:
             raise InputError(
                 f"{flag} needs {count or ''} comma-separated {what}, got '{text}'".replace("  ", " ")
@@ -133,7 +139,7 @@ def _flag_type(spec: type[Spec], f: dataclasses.Field):
     if isinstance(default, tuple):
         if all(isinstance(v, str) for v in default):
             return _names_of(f.metadata["flag"])
-        return numbers(f.metadata["flag"], len(default))
+        return numbers(f.metadata["flag"], len(default), unit=f.metadata["unit"])
     if isinstance(default, bool):
         return None
     if isinstance(default, int):
@@ -383,7 +389,15 @@ def workers(p) -> None:
 def _rates(text: str):
     if text.strip().lower() == "dense":
         return "dense"
-    return numbers("--rates", what="rates in Hz, or dense")(text)
+    return numbers("--rates", what="rates in Hz, or dense", unit="Hz")(text)
+
+
+def _delays(text: str) -> tuple:
+    """``--delays 0,2ms,period``: each checked now, kept as typed (the study resolves ``period`` per rate)."""
+    values = tuple(d.strip() for d in text.split(","))
+    for value in values:
+        ControlRateSettings.delay_s(value, 1000.0)
+    return values
 
 
 def rate_study(p) -> None:
@@ -401,10 +415,11 @@ def rate_study(p) -> None:
     )
     p.add_argument(
         "--delays",
-        type=lambda t: tuple(d.strip() for d in t.split(",")),
+        type=typed(_delays),
         default=s.delays,
         metavar="D,D,...",
-        help=f"delays: 0, period (one control period) or seconds (default: {','.join(s.delays)})",
+        help=f"delays: 0, period (one control period) or a time, e.g. 2ms (bare: seconds; default: "
+        f"{','.join(s.delays)})",
     )
     workers(p)
     add_spec(p, RoadSpec)

@@ -25,7 +25,17 @@ __all__ = ["UNITS", "Quantity", "parse_quantity", "has_units", "format_quantity"
 
 #: SI unit of a field -> {accepted spelling (spaces, '*', '·' and '.' between symbols removed): factor to SI}.
 UNITS: dict[str, dict[str, float]] = {
-    "m/s": {"m/s": 1.0, "km/h": 1 / 3.6, "kmh": 1 / 3.6, "kph": 1 / 3.6, "mph": 0.44704, "mm/s": 1e-3},
+    "m/s": {
+        "m/s": 1.0,
+        "km/h": 1 / 3.6,
+        "kmh": 1 / 3.6,
+        "kph": 1 / 3.6,
+        "kmph": 1 / 3.6,
+        "km/hr": 1 / 3.6,
+        "mph": 0.44704,
+        "mi/h": 0.44704,
+        "mm/s": 1e-3,
+    },
     "N/m": {"N/m": 1.0, "N/mm": 1e3, "N/cm": 1e2, "kN/m": 1e3, "kN/mm": 1e6, "MN/m": 1e6},
     "N s/m": {"Ns/m": 1.0, "Ns/mm": 1e3, "kNs/m": 1e3, "kNs/mm": 1e6},
     "kg": {"kg": 1.0, "g": 1e-3, "t": 1e3, "lb": 0.45359237},

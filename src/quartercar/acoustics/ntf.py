@@ -14,6 +14,7 @@ is zero, and :meth:`NoiseTransfer.coverage` says which part of a band the file c
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -23,11 +24,22 @@ from ..errors import InputError
 
 __all__ = ["NoiseTransfer", "load_ntf", "EXAMPLE_NTF", "NTF_FORMS"]
 
-#: The two headers an NTF file may have.
+#: The headers an NTF file may have (matched without regard to case, spaces, brackets and ``/`` for ``per``:
+#: ``Frequency [Hz]``, ``magnitude_Pa/N``); the last, magnitude only, gives levels but no phase.
 NTF_FORMS = (
     ("frequency_hz", "magnitude_pa_per_n", "phase_deg"),
     ("frequency_hz", "real_pa_per_n", "imag_pa_per_n"),
+    ("frequency_hz", "magnitude_pa_per_n"),
 )
+
+
+def header_key(name: str) -> str:
+    """A header cell as the forms name it: ``"Frequency [Hz]"`` -> ``"frequency_hz"``, ``"magnitude_Pa/N"`` ->
+    ``"magnitude_pa_per_n"``."""
+    text = name.strip().lower().replace("/", "_per_")
+    return re.sub(r"_+", "_", re.sub(r"[\s\[\]()]+", "_", text)).strip("_")
+
+
 #: The packaged example: synthetic (a modal sum, not a measurement; see its comments).
 EXAMPLE_NTF = Path(__file__).resolve().parent.parent / "data" / "ntf" / "synthetic-strut-to-ear.csv"
 
@@ -48,6 +60,11 @@ class NoiseTransfer:
         The file, or a description.
     comments : tuple of str
         The file's comment lines.
+    has_phase : bool
+        False for a magnitude-only file (its phase is taken as zero: levels and the non-causal bound, which
+        need no phase, hold; nothing that needs the phase is computed from it).
+    columns : tuple of str
+        The file's header cells read, in the order of the form's roles (frequency, magnitude or real part, ...).
     """
 
     frequency_hz: np.ndarray
@@ -55,6 +72,8 @@ class NoiseTransfer:
     phase_rad: np.ndarray
     source: str = "given"
     comments: tuple = field(default=())
+    has_phase: bool = True
+    columns: tuple = field(default=())
 
     @classmethod
     def flat(cls, magnitude_pa_per_n: float, f_low: float = 0.0, f_high: float = 1e6) -> NoiseTransfer:
@@ -105,6 +124,8 @@ class NoiseTransfer:
             "synthetic": self.synthetic,
             "range_hz": [lo, hi],
             "points": len(self.frequency_hz),
+            "columns": list(self.columns),
+            "phase": "given" if self.has_phase else "missing (magnitude only: levels and the non-causal bound)",
         }
 
 
@@ -127,12 +148,15 @@ def load_ntf(path: str | Path) -> NoiseTransfer:
     except UnicodeDecodeError:
         raise InputError(f"{path}: not a text (UTF-8) CSV file") from None
     header = next((line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")), "")
-    names = {h.strip() for h in header.replace(";", ",").replace("\t", ",").split(",")}
-    form = next((f for f in NTF_FORMS if set(f) <= names), None)
+    cells = {header_key(h): h.strip() for h in header.replace(";", ",").replace("\t", ",").split(",")}
+    form = next((f for f in NTF_FORMS if set(f) <= set(cells)), None)
     if form is None:
         allowed = " or ".join(",".join(f) for f in NTF_FORMS)
-        raise InputError(f"{path}: the header must be {allowed}; got {header.strip()[:80]!r}")
-    columns, lines = read_csv_columns(path, list(form))
+        raise InputError(
+            f"{path}: the header must be {allowed} (any case, units as Hz, Pa/N, deg); got {header.strip()[:80]!r}"
+        )
+    read, lines = read_csv_columns(path, [cells[role] for role in form])
+    columns = {role: read[cells[role]] for role in form}
     f = columns["frequency_hz"]
     for i, value in enumerate(f):
         if value < 0:
@@ -143,7 +167,8 @@ def load_ntf(path: str | Path) -> NoiseTransfer:
                 f"(the line before has {f[i - 1]:g} Hz)"
             )
     if form[1] == "magnitude_pa_per_n":
-        magnitude, phase = columns["magnitude_pa_per_n"], np.unwrap(np.radians(columns["phase_deg"]))
+        magnitude = columns["magnitude_pa_per_n"]
+        phase = np.unwrap(np.radians(columns["phase_deg"])) if "phase_deg" in form else np.zeros_like(magnitude)
         bad = np.flatnonzero(magnitude < 0)
         if bad.size:
             raise InputError(f"{path}, line {lines[bad[0]]}: magnitude {magnitude[bad[0]]:g} Pa/N is negative")
@@ -151,4 +176,6 @@ def load_ntf(path: str | Path) -> NoiseTransfer:
         value = columns["real_pa_per_n"] + 1j * columns["imag_pa_per_n"]
         magnitude, phase = np.abs(value), np.unwrap(np.angle(value))
     comments = tuple(line.strip().lstrip("#").strip() for line in text.splitlines() if line.lstrip().startswith("#"))
-    return NoiseTransfer(f, magnitude, phase, str(path), comments)
+    return NoiseTransfer(
+        f, magnitude, phase, str(path), comments, has_phase=len(form) == 3, columns=tuple(cells[r] for r in form)
+    )

@@ -76,9 +76,13 @@ class Spec:
         return f"[{self.TABLE}] {self.key_of(name)}"
 
     def _number(self, name: str, *, positive: bool = True, optional: bool = False) -> None:
+        """Check a number; text with a unit (``RoadSpec(speed_mps="90 km/h")``) becomes the SI number, as in files."""
         value = getattr(self, name)
         if optional and value is None:
             return
+        if isinstance(value, str) and has_units(self.unit_of(name)):
+            value = parse_quantity(value, self.unit_of(name), self._where(name))
+            object.__setattr__(self, name, value)
         check_finite_number(value, self._where(name), strictly_positive=positive, minimum=None if positive else 0.0)
 
     def _whole(self, name: str, minimum: int = 1) -> None:

@@ -252,6 +252,12 @@ def _causality(f: np.ndarray, matrix: np.ndarray, names: list[str], ntf: NoiseTr
     """Per reference: the group delay of its path to the ear, ``-d arg(NTF G_rF / G_rr) / d omega``, averaged with
     the A-weighted pressure PSD as weight over 20-500 Hz, against the RNC latency."""
     out: dict[str, Any] = {"latency_ms": 1e3 * latency_s}
+    if not ntf.has_phase:  # a magnitude-only NTF: no group delay to judge by
+        return {
+            **out,
+            **{name: {"delay_ms": None, "causal": None} for name in names},
+            "note": "the NTF has no phase (magnitude only): whether a canceller can be causal is not judged",
+        }
     keep = (f >= 20.0) & (f <= 500.0) & (np.abs(ntf(f)) > 0)
     for i, name in enumerate(names):
         if keep.sum() < 3:

@@ -14,6 +14,7 @@ from ..model.parameters import ParameterSet
 from ..road.roughness import DEFAULT_N_MIN
 from ..specs.controllers import LqrSpec, LqrWeights, MpcSpec
 from ..specs.run import RoadSpec, RunSpec
+from ..units import parse_quantity
 
 __all__ = ["StudySettings", "ControlRateSettings", "ValidationSettings"]
 
@@ -212,17 +213,21 @@ class ControlRateSettings(_HoldsACase):
     def delay_label(delay) -> str:
         if delay == "period":
             return "1 period"
-        return "none" if delay in ("0", 0, 0.0) else f"{float(delay) * 1e3:g} ms"
+        seconds = ControlRateSettings.delay_s(delay, 1.0)
+        return "none" if seconds == 0 else f"{seconds * 1e3:g} ms"
 
-    def delay_s(self, delay, rate_hz: float) -> float:
-        if delay in ("0", 0, 0.0):
-            return 0.0
+    @staticmethod
+    def delay_s(delay, rate_hz: float) -> float:
+        """A delay as typed (``0``, ``period``, ``0.002``, ``"2ms"``) in seconds at the control rate ``rate_hz``."""
         if delay == "period":
             return 1.0 / rate_hz
         try:
-            return float(delay)
-        except (TypeError, ValueError):
-            raise InputError(f"a delay is '0', 'period' or seconds, got {delay!r}") from None
+            seconds = parse_quantity(delay, "s")
+        except InputError as exc:
+            raise InputError(f"a delay is 0, 'period' or a time (2ms, 0.002), got {delay!r}: {exc}") from None
+        if not seconds >= 0:
+            raise InputError(f"a delay is 0, 'period' or a time (2ms, 0.002), got {delay!r}: it must not be negative")
+        return seconds
 
 
 @dataclass(frozen=True)
