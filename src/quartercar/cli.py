@@ -432,6 +432,17 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def said_once(caught) -> list[str]:
+    """Each distinct quartercar warning once; those that cases gave (:func:`~quartercar.execution.imap_cases`)
+    with the number of runs that gave them."""
+    runs: dict[str, int] = {}
+    for w in caught:
+        if issubclass(w.category, ParameterWarning):
+            text = str(w.message)
+            runs[text] = runs.get(text, 0) + getattr(w.message, "runs", 0)
+    return [f"{text} (in {count} runs)" if count > 1 else text for text, count in runs.items()]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
     started = time.perf_counter()
@@ -462,8 +473,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         finally:
             if allow:
                 os.environ.pop("QUARTERCAR_ALLOW_CODE", None)
-    for message in dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, ParameterWarning)):
-        print(f"quartercar {args.command}: warning: {message}", file=sys.stderr)  # each once
+    for message in said_once(caught):
+        print(f"quartercar {args.command}: warning: {message}", file=sys.stderr)
     if code:
         print(error, file=sys.stderr)
     return code

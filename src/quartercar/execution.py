@@ -10,6 +10,8 @@ from __future__ import annotations
 import multiprocessing
 import os
 import sys
+import warnings
+from collections import Counter
 from collections.abc import Callable, Iterable
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from contextlib import contextmanager, nullcontext
@@ -24,6 +26,7 @@ __all__ = [
     "available_cores",
     "executor_for",
     "dask_executor",
+    "warnings_noted",
 ]
 
 
@@ -124,14 +127,66 @@ def map_cases(
     return results
 
 
+@contextmanager
+def warnings_noted(notes: dict):
+    """Collect the warnings of a block into ``notes`` (``{text: runs}``) for a result's record, and warn each
+    distinct one once after it (with ``runs``, as :func:`imap_cases` does)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        yield notes
+    categories: dict[str, type[Warning]] = {}
+    for w in caught:
+        text = str(w.message)
+        notes[text] = notes.get(text, 0) + getattr(w.message, "runs", 1)
+        categories.setdefault(text, w.category)
+    for text, category in categories.items():
+        _warn_once(category, text, notes[text])
+
+
+def _warn_once(category: type[Warning], text: str, runs: int) -> None:
+    try:
+        warning = category(text)
+    except Exception:  # pragma: no cover - a category that takes other arguments
+        warning = UserWarning(text)
+    warning.runs = runs  # type: ignore[attr-defined]
+    warnings.warn(warning, stacklevel=3)
+
+
+class _WarningsKept:
+    """``function(case)`` with the warnings it gives kept, not printed: ``(result, Counter((category, text)))``
+    (top level and picklable, so that a worker process or a Dask worker runs it)."""
+
+    def __init__(self, function: Callable):
+        self.function = function
+
+    def __call__(self, case):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            result = self.function(case)
+        return result, Counter((w.category, str(w.message)) for w in caught)
+
+
 def imap_cases(function: Callable, cases: Iterable, executor: Executor | None = None):
     """Yield ``(index, result)`` as each case finishes (in completion order), so callers can store
-    results incrementally. ``executor=None`` runs in this process, in order."""
+    results incrementally. ``executor=None`` runs in this process, in order.
+
+    The cases' warnings are not printed where they arise (a worker would print each once per run): when every
+    case has finished, each distinct one is warned once here, in its own category, with the number of runs that
+    gave it as its attribute ``runs`` (a run is a case, or one evaluation where a case evaluates many), which the
+    command line says once."""
     cases = list(cases)
+    kept: Counter = Counter()
+    wrapped = _WarningsKept(function)
     if executor is None:
         for i, case in enumerate(cases):
-            yield i, function(case)
-        return
-    futures = {executor.submit(function, case): i for i, case in enumerate(cases)}
-    for future in as_completed(futures):
-        yield futures[future], future.result()
+            result, notes = wrapped(case)
+            kept.update(notes)
+            yield i, result
+    else:
+        futures = {executor.submit(wrapped, case): i for i, case in enumerate(cases)}
+        for future in as_completed(futures):
+            result, notes = future.result()
+            kept.update(notes)
+            yield futures[future], result
+    for (category, text), runs in kept.items():
+        _warn_once(category, text, runs)

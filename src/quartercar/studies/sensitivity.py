@@ -33,7 +33,7 @@ import numpy as np
 
 from ..case import Case
 from ..errors import InputError, ParameterWarning, unknown_name_error
-from ..execution import map_cases
+from ..execution import map_cases, warnings_noted
 from ..model.identities import IDENTITIES, PARTS, TOTALS
 from ..model.parameters import SYMBOLS, ParameterSet
 from ..specs.controllers import StateFeedbackSpec
@@ -265,23 +265,26 @@ def local_sensitivity(
         )
     names = _check_varied(case, varied)
     evaluated = with_fixed_gains(case, fixed_gains)
-    nominal = metrics(case)
-    values: dict = {m: {} for m in nominal}
-    kind = {}
-    p = case.parameters
-    for name in names:
-        try:
-            kind[name], row = _local_row(evaluated, p, name, nominal, keep_identities, step)
-        except InputError as exc:  # e.g. a top-mount mass takes the force out of the LQR cost
-            kind[name], row = f"not evaluated: {exc}", {m: float("nan") for m in nominal}
-        for m in nominal:
-            values[m][name] = row[m]
+    notes: dict = {}
+    with warnings_noted(notes):
+        nominal = metrics(case)
+        values: dict = {m: {} for m in nominal}
+        kind = {}
+        p = case.parameters
+        for name in names:
+            try:
+                kind[name], row = _local_row(evaluated, p, name, nominal, keep_identities, step)
+            except InputError as exc:  # e.g. a top-mount mass takes the force out of the LQR cost
+                kind[name], row = f"not evaluated: {exc}", {m: float("nan") for m in nominal}
+            for m in nominal:
+                values[m][name] = row[m]
     settings = {
         **_case_settings(case),
         "step": step,
         "keep_identities": keep_identities,
         "gains": "fixed (nominal)" if fixed_gains else "redesigned per point",
         "how": how_varied(case, names, keep_identities),
+        "warnings": notes,  # {text: the number of runs that gave it}
     }
     return SensitivityResult("local", names, list(nominal), values, kind, nominal=nominal, settings=settings)
 
@@ -446,8 +449,10 @@ def sobol_sensitivity(
         jobs = [(evaluated, names, b, keep_identities) for b in blocks]
         return [r for block in map_cases(_evaluate, jobs, executor) for r in block]
 
-    nominal = metrics(case)
-    y, indices = sobol_indices(problem, evaluate, list(nominal), samples, seed, second_order)
+    notes: dict = {}
+    with warnings_noted(notes):
+        nominal = metrics(case)
+        y, indices = sobol_indices(problem, evaluate, list(nominal), samples, seed, second_order)
     values, conf, total, total_conf = (
         {k: dict(zip(names, indices[k][key])) for k in nominal} for key in ("S1", "S1_conf", "ST", "ST_conf")
     )
@@ -486,6 +491,7 @@ def sobol_sensitivity(
         "clipped": clipped,
         "confidence": "95 % bootstrap confidence half-widths (SALib, 100 resamples)",
         "how": how_varied(case, names, keep_identities),
+        "warnings": notes,  # {text: the number of runs that gave it}
     }
     return SensitivityResult(
         "sobol",

@@ -252,6 +252,7 @@ def run_case(job: tuple) -> dict:
     varied, seed, case, method = job
     start = time.perf_counter()
     record = {**{f"axis {k}": v for k, v in varied.items()}, "seed": seed}
+    notes: dict = {}
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
@@ -268,7 +269,8 @@ def run_case(job: tuple) -> dict:
             record["method"] = stats.settings.get("method", method)
             if noisy:
                 record.update(interior_noise(case, method, result=result).metrics())
-        record["warnings"] = "; ".join(sorted({str(w.message) for w in caught}))
+        notes = {str(w.message): w.message for w in caught}
+        record["warnings"] = "; ".join(sorted(notes))
         record.update(stats.indicators())
         record.update(
             {
@@ -283,6 +285,8 @@ def run_case(job: tuple) -> dict:
             "" if isinstance(exc, InputError) else "\n" + traceback.format_exc(limit=3)
         )
     record["runtime_s"] = time.perf_counter() - start
+    for message in notes.values():  # kept in the record, and said once by the parent (execution.imap_cases)
+        warnings.warn(message, stacklevel=1)
     return record
 
 
