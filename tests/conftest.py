@@ -4,8 +4,28 @@ import os
 
 import numpy as np
 import pytest
+from hypothesis import settings
 
 from quartercar import build_model, get_parameter_set
+
+# The same examples on every machine and run (no database in the current folder): a law checked for all inputs
+# must not pass on one machine and fail on another by the draw.
+settings.register_profile("quartercar", derandomize=True, database=None)
+settings.load_profile("quartercar")
+os.environ["MPLBACKEND"] = "Agg"  # figures to files, whatever the user's backend
+
+
+@pytest.fixture(autouse=True)
+def _two_cores(monkeypatch):
+    """Commands run without --workers use every core: two here, as on CI, whatever this machine has (the
+    results do not depend on it, but the time, memory and code path would)."""
+    monkeypatch.setattr("quartercar.execution.available_cores", lambda: 2)
+
+
+@pytest.fixture(autouse=True)
+def _no_code_allowed_from_the_environment(monkeypatch):
+    """A developer's QUARTERCAR_ALLOW_CODE must not change what the refusal tests see."""
+    monkeypatch.delenv("QUARTERCAR_ALLOW_CODE", raising=False)
 
 
 @pytest.fixture(scope="session")

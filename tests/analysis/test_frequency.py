@@ -28,7 +28,10 @@ def test_matches_python_control(any_model):
     fr = frequency_response(system, f)
     reference = system.to_control()(2j * np.pi * f)  # python-control's own evaluation, shape (p, 1, m)
     for i, name in enumerate(system.output_names):
-        np.testing.assert_allclose(fr.response[name], reference[i, 0], rtol=1e-9)
+        # two LU solves of (j w I - A), each good to eps cond: relative to the response's largest value (a small
+        # response is a difference of large terms: 1e-10 of the maximum, ~1e4 cond x eps on the stiff models)
+        scale = np.abs(reference[i, 0]).max()
+        np.testing.assert_allclose(fr.response[name], reference[i, 0], rtol=1e-9, atol=1e-10 * scale)
 
 
 def test_grid_and_errors():

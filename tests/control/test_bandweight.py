@@ -33,7 +33,9 @@ def test_weighting_filter_is_the_two_butterworth_sections():
     ours = np.array([C @ np.linalg.solve(z * np.eye(4) - A, B) for z in s])
     hp = scipy.signal.freqs(*scipy.signal.butter(2, 2 * np.pi * 50.0, "highpass", analog=True), worN=2 * np.pi * f)[1]
     lp = scipy.signal.freqs(*scipy.signal.butter(2, 2 * np.pi * 500.0, "lowpass", analog=True), worN=2 * np.pi * f)[1]
-    np.testing.assert_allclose(ours, hp * lp, rtol=1e-12)
+    # a 4x4 complex solve against a product of two rational evaluations: eps cond(zI - A) relative to the passband
+    # gain; in the stopband (|H| ~ 1e-3) that is ~1e-13 of |H|'s maximum, i.e. rtol ~1e-10 (kernel-dependent)
+    np.testing.assert_allclose(ours, hp * lp, rtol=1e-10, atol=1e-13 * np.abs(hp * lp).max())
     assert abs(ours[3]) == pytest.approx(1.0, abs=0.02)  # unit gain mid-band
     with pytest.raises(InputError, match="0 < f_low < f_high"):
         weighting_filter((500.0, 50.0))

@@ -46,7 +46,7 @@ def test_linear_tables_at_the_levels_are_the_switched_loop(kind):
     switched = Case("hfm-rb", controller=spec, run=RunSpec(6.0, 1.0, 5)).simulate()
     ours = run(spec, DamperSetup(DamperTables.linear(np.linspace(300.0, 4000.0, 16))))
     for name, signal in switched.signals.items():
-        assert relative(ours.signals[name], signal) < 1e-12, name
+        assert relative(ours.signals[name], signal) < 1e-10, name  # 60k steps of rounding, two paths
     np.testing.assert_array_equal(ours.commands, switched.commands)
 
 
@@ -67,7 +67,7 @@ def test_equal_range_is_the_passive_model():
     passive = Case("hfm-rb", run=RunSpec(6.0, 1.0, 5, outputs=("body_acc", "susp_defl", "tire_load"))).simulate()
     ours = run(spec)
     for name in ("body_acc", "susp_defl", "tire_load"):
-        assert relative(ours.signals[name], passive.signals[name]) < 1e-12, name
+        assert relative(ours.signals[name], passive.signals[name]) < 1e-10, name  # 60k steps, two paths
 
 
 def test_stops_beyond_every_stroke_change_nothing():
@@ -162,7 +162,7 @@ def test_a_passive_damper_as_built():
     plain = Case("hfm-rb", run=RunSpec(6.0, 1.0, 5, outputs=("body_acc", "susp_defl", "tire_load"))).simulate()
     linear = case(force_table={"velocity_m_s": [-1.0, 0.0, 1.0], "force_n": [[-2000.0, 0.0, 2000.0]]}).simulate()
     for name in ("body_acc", "susp_defl", "tire_load"):
-        assert relative(linear.signals[name], plain.signals[name]) < 1e-12, name
+        assert relative(linear.signals[name], plain.signals[name]) < 1e-10, name  # 60k steps, two paths
     stopped = case(bump_clearance_m=0.01, rebound_clearance_m=0.01)
     assert not stopped.is_lti and np.abs(stopped.simulate().signals["stop_force"]).max() > 0
     with pytest.raises(InputError, match="not a linear time-invariant loop"):

@@ -245,7 +245,7 @@ def test_the_command_low_pass_filters_the_designed_law():
         plain.rng = np.random.default_rng(k)
         filtered.rng = np.random.default_rng(k)
         u, v = filtered.command(k * 1e-3, x), plain.command(k * 1e-3, x)
-        assert u == pytest.approx(a * previous + (1 - a) * v, rel=1e-12, abs=1e-12)
+        assert u == pytest.approx(a * previous + (1 - a) * v, rel=1e-10, abs=1e-12)  # two estimators' gemv sums
         previous = u
     far = LqgController(SENSORS, ROAD_PSD, DEFAULT_WEIGHTS, command_lowpass_hz=1e12)
     far.reset(plant, 1e-3)

@@ -135,11 +135,12 @@ def test_sampled_cost_of_a_stiff_mode_stays_exact(a):
     phi, gamma, q_d, r_d, n_d = discretize_cost(
         A, np.array([[b]]), np.array([[q]]), np.zeros((1, 1)), np.zeros((1, 1)), T
     )
-    assert q_d[0, 0] == pytest.approx(q * np.expm1(2 * a * T) / (2 * a), rel=1e-12)
-    assert gamma[0, 0] == pytest.approx(b * np.expm1(a * T) / a, rel=1e-12)
+    # Van Loan's exponential by scaling and squaring: ~(number of squarings) eps relative, 1e-11 for |a| T up to 8e3
+    assert q_d[0, 0] == pytest.approx(q * np.expm1(2 * a * T) / (2 * a), rel=1e-11, abs=0)
+    assert gamma[0, 0] == pytest.approx(b * np.expm1(a * T) / a, rel=1e-11, abs=0)
     assert r_d[0, 0] == pytest.approx(
         q * (b / a) ** 2 * (T - 2 * np.expm1(a * T) / a + np.expm1(2 * a * T) / (2 * a)), rel=1e-9
     )
     w = _process_noise(A, np.array([b]), T, 2.0 * q)  # intensity q: int_0^T e^{2 a s} q b^2 ds
-    assert w[0, 0] == pytest.approx(q * b * b * np.expm1(2 * a * T) / (2 * a), rel=1e-12)
+    assert w[0, 0] == pytest.approx(q * b * b * np.expm1(2 * a * T) / (2 * a), rel=1e-11, abs=0)
     assert (van_loan_halvings(A, T) > 0) == (abs(a) * T > 4)

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from quartercar import InputError
@@ -17,6 +17,7 @@ def test_published_definitions():
     assert list(frame.columns) == ["LFM", "RT", "RB", "dX RT", "dX RB", "C RT [%]", "C RB [%]"]
 
 
+@settings(deadline=None)  # a first call compiles; times belong in benchmarks
 @given(st.lists(st.floats(0.1, 10), min_size=3, max_size=5))
 def test_contributions_sum_to_100_in_magnitude(values):
     c = compare_variants({f"v{i}": {"x": v} for i, v in enumerate(values)})

@@ -1,7 +1,6 @@
 """Nothing a user puts in a results folder is ever deleted: a rerun replaces only what quartercar wrote there."""
 
 import json
-import time
 from pathlib import Path
 
 import pytest
@@ -123,12 +122,16 @@ def test_a_users_file_with_a_name_quartercar_writes_is_not_replaced(tmp_path, ca
     assert staged and (staged[0] / "report.html").read_text() == "quartercar's"  # the run's files are not lost
 
 
-def test_study_into_a_foreign_folder_fails_before_computing(tmp_path, capsys):
+def test_study_into_a_foreign_folder_fails_before_computing(tmp_path, capsys, monkeypatch):
+    import quartercar.studies
+
+    def computed(*args, **kwargs):
+        raise AssertionError("the study was computed before its folder was checked")
+
+    monkeypatch.setattr(quartercar.studies, "run_published_study", computed)
     out = tmp_path / "theirs"
     out.mkdir()
     (out / "thesis.tex").write_text("mine")
-    start = time.perf_counter()
     assert main(["study", "--out", str(out)]) == 2
-    assert time.perf_counter() - start < 1.0
     assert "not empty and was not written by quartercar" in capsys.readouterr().err
     assert (out / "thesis.tex").read_text() == "mine" and len(list(out.iterdir())) == 1

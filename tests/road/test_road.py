@@ -138,11 +138,13 @@ def test_synthesis_errors():
         RoadRoughness.from_class("C", 20.0, n_min=-1.0)
 
 
-def test_the_compiled_ar1_velocity_is_lfilter_differenced_bit_for_bit():
+def test_the_compiled_ar1_velocity_is_lfilter_differenced():
     from scipy.signal import lfilter
 
     from quartercar.road.synthesis import _ar1_velocity
 
     x = np.random.default_rng(3).standard_normal(10_000)
     expected = np.diff(lfilter([0.0123], [1.0, -0.99986], x)) / 1e-4
-    np.testing.assert_array_equal(_ar1_velocity(x.copy(), 0.99986, 0.0123, 1e-4), expected)
+    # the same recursion: equal on x86-64; where a compiler fuses multiply-adds, rounding grows by 1 / (1 - a) ~ 7e3
+    ours = _ar1_velocity(x.copy(), 0.99986, 0.0123, 1e-4)
+    np.testing.assert_allclose(ours, expected, rtol=0, atol=1e-11 * np.abs(expected).max())
