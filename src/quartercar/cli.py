@@ -10,10 +10,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
+import threading
 import time
 import warnings
 from collections.abc import Sequence
+from contextlib import contextmanager
 from pathlib import Path
 
 from . import commands, flags
@@ -237,6 +240,7 @@ def _cmd_sweep(args) -> None:
     if args.scheduler and args.executor != "dask":
         raise InputError("--scheduler goes with --executor dask")
     sweep = load_sweep(args.sweep)
+    args.cases_total = len(sweep.cases)  # for the line a stop prints
     out = Path(args.out)
     if out.exists() and any(out.iterdir()) and not (out / "cases").is_dir() and not args.overwrite:
         raise InputError(
@@ -443,6 +447,40 @@ def said_once(caught) -> list[str]:
     return [f"{text} (in {count} runs)" if count > 1 else text for text, count in runs.items()]
 
 
+@contextmanager
+def stop_on_signals():
+    """SIGINT and SIGTERM end the command through :class:`~quartercar.execution.Stopped` (a pool or cluster then
+    ends its workers, the staged outputs are discarded); the handlers before are restored after."""
+    from .execution import Stopped
+
+    if threading.current_thread() is not threading.main_thread():  # signals reach the main thread only
+        yield
+        return
+
+    def stop(signum, frame):
+        raise Stopped(signum)
+
+    previous = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+
+def stopped_line(args) -> str:
+    """What a stopped command leaves: its ``--out`` as it was, or the cases a resumable sweep has kept."""
+    out = getattr(args, "out", None)
+    if out is None:
+        return "stopped"
+    cases = Path(out) / "cases"
+    total = getattr(args, "cases_total", None)
+    if getattr(args, "command", "") == "sweep" and cases.is_dir() and total:
+        kept = len(list(cases.glob("*.json")))
+        return f"stopped; {kept} of {total} cases kept in {out} for --resume"
+    return f"stopped; nothing written to {out}"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
     started = time.perf_counter()
@@ -461,13 +499,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         if allow:  # workers (spawned processes, a local Dask cluster) inherit it
             os.environ["QUARTERCAR_ALLOW_CODE"] = "1"
         try:
-            if getattr(args, "report_folder", False):  # refuse a foreign --out before any work
-                from .report.output import OutputDirectory
+            with stop_on_signals():
+                if getattr(args, "report_folder", False):  # refuse a foreign --out before any work
+                    from .report.output import OutputDirectory
 
-                OutputDirectory(args.out, overwrite=args.overwrite)
-            args.run(args)
+                    OutputDirectory(args.out, overwrite=args.overwrite)
+                args.run(args)
         except InputError as exc:
             error, code = f"quartercar {args.command}: error: {exc}", 2
+        except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM (execution.Stopped): one line, no traceback
+            from .report.output import discard_unfinished
+
+            discard_unfinished()  # a stop while the files were staged leaves --out as it was, and nothing beside
+            error, code = f"quartercar {args.command}: {stopped_line(args)}", 128 + getattr(exc, "signum", 2)
         except BrokenPipeError:  # e.g. piped into head
             return 0
         finally:

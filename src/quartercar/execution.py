@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import sys
+import threading
 import warnings
 from collections import Counter
 from collections.abc import Callable, Iterable
@@ -27,6 +29,8 @@ __all__ = [
     "executor_for",
     "dask_executor",
     "warnings_noted",
+    "Stopped",
+    "StoppablePool",
 ]
 
 
@@ -38,9 +42,22 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
+class Stopped(KeyboardInterrupt):
+    """The run was asked to stop (Ctrl-C or SIGTERM); ``signum`` says which (the exit code is 128 + it)."""
+
+    def __init__(self, signum: int = signal.SIGINT):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = int(signum)
+
+
 def single_threaded_worker() -> None:
     """Make this process use one thread for BLAS and FFTs (the pool already uses every core;
-    nested threads would only compete: measured 1.03x instead of ~1.9x from 1 to 2 workers)."""
+    nested threads would only compete: measured 1.03x instead of ~1.9x from 1 to 2 workers).
+
+    A worker process leaves Ctrl-C to its parent (a terminal sends it to the whole process group): the parent
+    stops the pool and says so once, where each worker would print its own traceback."""
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
     for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ[name] = "1"
     from threadpoolctl import threadpool_limits
@@ -51,13 +68,37 @@ def single_threaded_worker() -> None:
     spectra.FFT_WORKERS = 1
 
 
+class StoppablePool(ProcessPoolExecutor):
+    """A process pool that, left by an exception (a stop, an error), ends its workers at once instead of waiting
+    for their cases: nothing of ours is left running and the command returns within a second or two."""
+
+    def __exit__(self, exc_type, exc, tb):
+        if exc_type is None:
+            return super().__exit__(exc_type, exc, tb)
+        self.terminate()
+        return False
+
+    def terminate(self, grace_s: float = 2.0) -> None:
+        processes = list((getattr(self, "_processes", None) or {}).values())
+        self.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            if process.is_alive():
+                process.terminate()
+        for process in processes:
+            process.join(grace_s)
+            if process.is_alive():  # pragma: no cover - a worker that ignores SIGTERM
+                process.kill()
+                process.join(grace_s)
+
+
 def local_executor(workers: int | None = None) -> ProcessPoolExecutor:
     """A process pool of ``workers`` (default: every core), started with ``spawn``, one thread each.
 
     ``spawn`` (not ``fork``) because the parent may hold threads (BLAS, numba) that a fork would
-    copy mid-flight; each worker imports quartercar once and then runs many cases.
+    copy mid-flight; each worker imports quartercar once and then runs many cases. Left by an exception
+    (Ctrl-C, SIGTERM, an error), it ends its workers at once (:class:`StoppablePool`).
     """
-    return ProcessPoolExecutor(
+    return StoppablePool(
         max_workers=workers or available_cores(),
         mp_context=multiprocessing.get_context("spawn"),
         initializer=single_threaded_worker,
@@ -89,12 +130,18 @@ def dask_executor(scheduler: str | None = None, workers: int | None = None):
         cluster = LocalCluster(n_workers=workers or None, threads_per_worker=1, processes=True)
         client = Client(cluster)
         client.run(single_threaded_worker)
+    executor = client.get_executor()
     try:
-        yield client.get_executor()
+        yield executor
+    except BaseException:
+        # stopped or failed: the cases still queued or running are cancelled; a local cluster is then closed
+        # (its worker processes end), a remote one is left running for its other users
+        executor.shutdown(wait=False)
+        raise
     finally:
-        client.close()
+        client.close(timeout=5)
         if cluster is not None:
-            cluster.close()
+            cluster.close(timeout=5)
 
 
 def map_cases(
@@ -184,9 +231,14 @@ def imap_cases(function: Callable, cases: Iterable, executor: Executor | None = 
             yield i, result
     else:
         futures = {executor.submit(wrapped, case): i for i, case in enumerate(cases)}
-        for future in as_completed(futures):
-            result, notes = future.result()
-            kept.update(notes)
-            yield futures[future], result
+        try:
+            for future in as_completed(futures):
+                result, notes = future.result()
+                kept.update(notes)
+                yield futures[future], result
+        except BaseException:  # stopped, or a case failed: what has not started does not start
+            for future in futures:
+                future.cancel()
+            raise
     for (category, text), runs in kept.items():
         _warn_once(category, text, runs)

@@ -12,7 +12,17 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["OutputDirectory", "MANIFEST", "to_jsonable"]
+__all__ = ["OutputDirectory", "MANIFEST", "to_jsonable", "discard_unfinished"]
+
+#: The output folders of this process whose files are staged but not finished (a stop discards them).
+_UNFINISHED: set[OutputDirectory] = set()
+
+
+def discard_unfinished() -> None:
+    """Remove the staging folders of every unfinished output of this process (a stopped or failed command)."""
+    for folder in list(_UNFINISHED):
+        folder.discard()
+
 
 #: File that marks a folder as written by quartercar (so a rerun may replace it).
 MANIFEST = "quartercar-manifest.json"
@@ -71,6 +81,7 @@ class OutputDirectory:
             self._staging = Path(
                 tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".partial", dir=self.path.parent)
             )
+            _UNFINISHED.add(self)
         return self._staging
 
     def file(self, name: str) -> Path:
@@ -147,6 +158,7 @@ class OutputDirectory:
         self._write_manifest(new)
         shutil.rmtree(staging, ignore_errors=True)
         self._staging = self.path
+        _UNFINISHED.discard(self)
         return self.path / MANIFEST
 
     def discard(self) -> None:
@@ -154,3 +166,4 @@ class OutputDirectory:
         if self._staging is not None and self._staging != self.path:
             shutil.rmtree(self._staging, ignore_errors=True)
             self._staging = None
+        _UNFINISHED.discard(self)
