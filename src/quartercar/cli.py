@@ -494,6 +494,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         except SystemExit as exc:  # --help, --version, or a flag that failed its check (message printed)
             return int(exc.code or 0)
         args.command_line = " ".join(["quartercar", *argv])
+        if getattr(args, "overwrite_all", False):
+            args.overwrite = "all"
         args.started = started
         allow = getattr(args, "allow_code", False) and "QUARTERCAR_ALLOW_CODE" not in os.environ
         if allow:  # workers (spawned processes, a local Dask cluster) inherit it
@@ -503,7 +505,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 if getattr(args, "report_folder", False):  # refuse a foreign --out before any work
                     from .report.output import OutputDirectory
 
-                    OutputDirectory(args.out, overwrite=args.overwrite)
+                    OutputDirectory(args.out, overwrite=args.overwrite, command=args.command_line)
                 args.run(args)
         except InputError as exc:
             error, code = f"quartercar {args.command}: error: {exc}", 2

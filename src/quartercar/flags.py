@@ -355,7 +355,13 @@ def out(p, what: str = "DIR", report: bool = True) -> None:
     p.add_argument("--out", required=True, metavar=what, help="output folder" if what == "DIR" else "figure file")
     p.set_defaults(report_folder=what == "DIR" and report)
     p.add_argument(
-        "--overwrite", action="store_true", help="replace or write into an output that quartercar did not write"
+        "--overwrite",
+        action="store_true",
+        help="write into a folder that quartercar did not write, or that another command wrote (a file of yours "
+        "with the name of one of the run's is still refused)",
+    )
+    p.add_argument(
+        "--overwrite-all", action="store_true", help="as --overwrite, and replace files of yours with the run's names"
     )
 
 

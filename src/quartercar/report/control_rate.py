@@ -129,7 +129,7 @@ def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "co
 
 
 def write_control_rate(
-    result: ControlRateResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+    result: ControlRateResult, out: str | Path, overwrite: bool | str = False, command: str = "", figures=("png",)
 ) -> Path:
     """The control-rate study as its own report folder."""
     return write_report(

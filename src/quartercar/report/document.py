@@ -134,7 +134,7 @@ class Document:
 
 
 def write_report(
-    out, overwrite: bool, command: str, figures, title: str, summary: str, fill, data: dict, settings: dict
+    out, overwrite: bool | str, command: str, figures, title: str, summary: str, fill, data: dict, settings: dict
 ):
     """One study as its own report folder: ``fill(doc)`` adds its sections, then a Settings section, the
     JSON ``data`` (``{file name: object}``) and report.html/.md; the folder is swapped in at the end.

@@ -92,7 +92,11 @@ def add_noise(doc: Document, results: dict[str, InteriorNoise], prefix: str = "n
 
 
 def write_noise(
-    results: dict[str, InteriorNoise], out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+    results: dict[str, InteriorNoise],
+    out: str | Path,
+    overwrite: bool | str = False,
+    command: str = "",
+    figures=("png",),
 ) -> Path:
     """``quartercar noise``'s folder: report.html/.md, noise.json, noise.csv, the spectra and 1/3-octaves as CSV."""
     first = next(iter(results.values()))

@@ -18,6 +18,12 @@ __all__ = ["OutputDirectory", "MANIFEST", "to_jsonable", "discard_unfinished"]
 _UNFINISHED: set[OutputDirectory] = set()
 
 
+def _subcommand(command_line: str) -> str:
+    """``"quartercar study --quick"`` -> ``"quartercar study"``."""
+    words = command_line.split()
+    return " ".join(words[:2]) if words[:1] == ["quartercar"] else " ".join(words[:1])
+
+
 def discard_unfinished() -> None:
     """Remove the staging folders of every unfinished output of this process (a stopped or failed command)."""
     for folder in list(_UNFINISHED):
@@ -49,7 +55,9 @@ class OutputDirectory:
     """A folder for one run's files, written so that nothing the user put there is lost.
 
     A folder that exists, is not empty and was not written by quartercar (no ``MANIFEST``) is
-    refused unless ``overwrite`` is true. The files go to a temporary sibling folder while the run
+    refused unless ``overwrite`` is true, and so is a folder another command wrote (its manifest names it). A file
+    that no manifest lists is the user's: a file of the run with its name is refused even with ``overwrite``,
+    unless ``overwrite == "all"`` (``--overwrite-all``). The files go to a temporary sibling folder while the run
     computes, so a command killed before :meth:`finish` leaves ``path`` as it was. :meth:`finish` then
     moves each new file into place (one atomic rename per file), removes the files that quartercar wrote
     there before (its manifest lists them) and no longer writes, and writes the manifest last. Everything
@@ -58,7 +66,7 @@ class OutputDirectory:
     wrote listed and every file of the user's in place.
     """
 
-    def __init__(self, path: str | Path, overwrite: bool = False, command: str = ""):
+    def __init__(self, path: str | Path, overwrite: bool | str = False, command: str = ""):
         self.path = Path(path)
         if self.path.exists() and not self.path.is_dir():
             raise InputError(f"output path '{self.path}' exists and is not a folder")
@@ -68,10 +76,24 @@ class OutputDirectory:
                 f"output folder '{self.path}' is not empty and was not written by quartercar; "
                 "choose another --out or pass --overwrite"
             )
+        before = self.written_by()
+        if before and command and _subcommand(before) != _subcommand(command) and not overwrite:
+            raise InputError(
+                f"output folder '{self.path}' holds the results of '{before}'; '{_subcommand(command)}' would replace "
+                "them: choose another --out or pass --overwrite"
+            )
         self.overwrite = overwrite
         self.command = command
         self.files: list[str] = []
         self._staging: Path | None = None
+
+    def written_by(self) -> str:
+        """The command line that wrote the folder before (its manifest's; empty for a new or foreign folder)."""
+        try:
+            command = json.loads((self.path / MANIFEST).read_text(encoding="utf-8")).get("command", "")
+        except (ValueError, OSError, AttributeError):
+            return ""
+        return command if isinstance(command, str) else ""
 
     @property
     def staging(self) -> Path:
@@ -139,13 +161,12 @@ class OutputDirectory:
         new = sorted({*self.files, *(item.name for item in staging.iterdir())})
         self.path.mkdir(parents=True, exist_ok=True)
         old = self.owned()
-        if not self.overwrite:
-            clash = [name for name in new if name not in old and (self.path / name).exists()]
-            if clash:
-                raise InputError(
-                    f"output folder '{self.path}' holds {', '.join(clash)}, which quartercar did not write there; "
-                    f"this run's files are in '{staging}'. Move your file(s) or pass --overwrite"
-                )
+        clash = [name for name in new if name not in old and (self.path / name).exists()]
+        if clash and self.overwrite != "all":  # a file no manifest lists is the user's: only --overwrite-all
+            raise InputError(
+                f"output folder '{self.path}' holds {', '.join(clash)}, which quartercar did not write there; "
+                f"this run's files are in '{staging}'. Move your file(s) or pass --overwrite-all"
+            )
         self._write_manifest([*old, *new])  # while the files move, every file of quartercar's is listed
         for name in new:
             target = self.path / name

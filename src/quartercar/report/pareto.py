@@ -62,7 +62,7 @@ def add_pareto(doc: Document, result: ParetoResult, prefix: str = "pareto") -> N
 
 
 def write_pareto(
-    result: ParetoResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+    result: ParetoResult, out: str | Path, overwrite: bool | str = False, command: str = "", figures=("png",)
 ) -> Path:
     """The front as its own report folder: report.html/.md, pareto.csv, pareto.json and the figure."""
     s = result.settings

@@ -42,7 +42,7 @@ def _figure(doc: Document, claim_result, stem: str) -> None:
 
 
 def write_reproduction(
-    result: ReproductionResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+    result: ReproductionResult, out: str | Path, overwrite: bool | str = False, command: str = "", figures=("png",)
 ) -> Path:
     """Write ``report.html`` / ``report.md``, ``reproduction.json`` and ``reproduction.csv``."""
     import matplotlib

@@ -72,7 +72,7 @@ def largest_text(result: SensitivityResult, metric: str, count: int = 3) -> str:
 
 
 def write_sensitivity(
-    result: SensitivityResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+    result: SensitivityResult, out: str | Path, overwrite: bool | str = False, command: str = "", figures=("png",)
 ) -> Path:
     """Write ``report.html`` / ``.md``, ``sensitivity.json``, CSVs, the heat map and the tornado charts."""
     import matplotlib

@@ -9,7 +9,7 @@ from .output import OutputDirectory
 __all__ = ["write_simulation"]
 
 
-def write_simulation(case, result, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)):
+def write_simulation(case, result, out: str | Path, overwrite: bool | str = False, command: str = "", figures=("png",)):
     """Write ``signals.npz``, ``metrics.json``, ``psd.csv`` and the figure ``psd_body_acc`` in ``figures``
     (formats; empty: no figure, the fastest); returns the folder.
 

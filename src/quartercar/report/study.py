@@ -54,7 +54,7 @@ def _differs_from_published(result) -> str:
 def write_study(
     result: StudyResult,
     out: str | Path,
-    overwrite: bool = False,
+    overwrite: bool | str = False,
     command: str = "",
     validation_link: str | None = None,
     started: float | None = None,

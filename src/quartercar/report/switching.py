@@ -69,7 +69,7 @@ def add_switching(doc: Document, result: SwitchingResult, prefix: str = "switchi
 
 
 def write_switching(
-    result: SwitchingResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+    result: SwitchingResult, out: str | Path, overwrite: bool | str = False, command: str = "", figures=("png",)
 ) -> Path:
     """The switching study as its own report folder: report.html/.md, switching.csv, switching.json, figure."""
     return write_report(

@@ -14,7 +14,7 @@ _COLOURS = {"0-20": "#e8f1fa", "20-50": "#fdf1e1", "50-100": "#eef7ea", "100-500
 
 
 def write_validation(
-    result: ValidationResult, out: str | Path, overwrite: bool = False, command: str = "", figures=("png",)
+    result: ValidationResult, out: str | Path, overwrite: bool | str = False, command: str = "", figures=("png",)
 ) -> Path:
     """Write ``report.html`` / ``report.md``, ``validation.json``, ``validation_metrics.csv`` and the figures."""
     import matplotlib
