@@ -91,3 +91,47 @@ def test_the_cli_takes_units_in_lists(capsys):
     from quartercar.flags import numbers
 
     assert numbers("--fit-band", 2, unit="Hz")("5Hz,0.05kHz") == pytest.approx((5.0, 50.0), rel=1e-15)
+
+
+FIT = ["parameters", "fit-ring", "--frequencies", "1:81,2:109,3:131,4:155", "--pressure", "2.3bar", "--format", "toml"]
+
+
+def _car(folder):
+    (folder / "cars").mkdir(parents=True)
+    car = folder / "cars" / "my_car.toml"
+    car.write_text('name = "ev-suv-front"\nbase = "c-class"\n[parameters]\nsprung_mass = 520.0\n')
+    return car
+
+
+def test_fit_ring_writes_a_file_that_loads_whatever_its_base(tmp_path, capsys, monkeypatch):
+    from quartercar.model.parameter_files import load_parameters
+
+    car = _car(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    assert main([*FIT, "--base", "cars/my_car.toml"]) == 0  # printed: the file base as an absolute path
+    printed = capsys.readouterr().out
+    assert f'base = "{car.resolve()}"' in printed
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "elsewhere" / "printed.toml").write_text(printed)
+    assert load_parameters(tmp_path / "elsewhere" / "printed.toml").sprung_mass == 520.0
+    assert main([*FIT, "--base", "cars/my_car.toml", "--out", "out/ring.toml"]) == 2  # no folder out/
+    (tmp_path / "out").mkdir()
+    assert main([*FIT, "--base", "cars/my_car.toml", "--out", "out/ring.toml"]) == 0
+    text = (tmp_path / "out" / "ring.toml").read_text()
+    assert 'base = "../cars/my_car.toml"' in text  # relative to the file written
+    fitted = load_parameters(tmp_path / "out" / "ring.toml")
+    assert fitted.sprung_mass == 520.0 and fitted.provenance.base == "../cars/my_car.toml"
+    assert main([*FIT, "--base", "cars/my_car.toml", "--out", "out/ring.toml"]) == 2  # exists: --overwrite
+    assert main([*FIT, "--base", "C-Class"]) == 0 and 'base = "c-class"' in capsys.readouterr().out
+
+
+def test_a_base_that_is_a_file_cycle_is_an_error(tmp_path):
+    from quartercar.model.parameter_files import load_parameters
+
+    (tmp_path / "a.toml").write_text('base = "b.toml"\n[parameters]\nsprung_mass = 500.0\n')
+    (tmp_path / "b.toml").write_text('base = "a.toml"\n[parameters]\nhub_mass = 30.0\n')
+    with pytest.raises(InputError, match="a cycle"):
+        load_parameters(tmp_path / "a.toml")
+    (tmp_path / "c.toml").write_text('base = "c-clas"\n')
+    with pytest.raises(InputError, match="did you mean 'c-class'"):
+        load_parameters(tmp_path / "c.toml")

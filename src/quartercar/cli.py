@@ -370,12 +370,35 @@ def _cmd_parameters(args) -> None:
         _emit(p.to_frame(), "table")
 
 
+def _base_reference(base: str, out: str | None) -> str:
+    """How a written parameter file names its base so that it loads: a built-in name as it is, a file as an
+    absolute path (printed) or relative to the file written (``--out``)."""
+    from .model.parameter_files import BUILT_IN
+
+    if base.lower() in BUILT_IN:
+        return base.lower()
+    path = Path(base).resolve()
+    return str(path) if out is None else os.path.relpath(path, Path(out).resolve().parent)
+
+
+def _new_file(path: str, overwrite: bool) -> Path:
+    target = Path(path)
+    if target.exists() and not overwrite:
+        raise InputError(f"'{target}' exists; pass --overwrite to replace it")
+    if target.is_dir():
+        raise InputError(f"'{target}' is a folder: --out names the parameter file to write")
+    if not target.parent.is_dir():
+        raise InputError(f"the folder of '{target}' does not exist: make it first, or name another --out")
+    return target
+
+
 def _fit_ring(args) -> None:
     import pandas as pd
 
+    from .model.parameter_files import resolve_parameters
     from .model.tire import fit_ring, static_contact_length
 
-    base = args.base
+    base = resolve_parameters(args.base, "--base")
     fit = fit_ring(
         args.frequencies,
         ring_mass=base.ring_mass,
@@ -388,14 +411,18 @@ def _fit_ring(args) -> None:
     source = f"quartercar parameters fit-ring on '{base.name}': free-ring modes {args.frequencies} Hz"
     data = {
         "name": f"{base.name} (ring fitted)",
-        "base": base.name,
+        "base": _base_reference(args.base, args.out),
         "provenance": {"source": source, "notes": f"largest frequency misfit {fit.residual:.3g}"},
         "parameters": fit.values,
     }
     if args.format == "toml":
         import tomli_w
 
-        sys.stdout.write(tomli_w.dumps(data))
+        if args.out is None:
+            sys.stdout.write(tomli_w.dumps(data))
+        else:
+            _new_file(args.out, args.overwrite).write_text(tomli_w.dumps(data), encoding="utf-8")
+            print(f"parameter file written to {args.out} (base {data['base']})")
         return
     misfit = pd.DataFrame(
         {"measured_hz": fit.measured_hz, "fitted_hz": fit.fitted_hz}, index=pd.Index(sorted(fit.measured_hz), name="n")

@@ -339,7 +339,6 @@ def _parameters_flags(p) -> None:
     )
     fit.add_argument(
         "--base",
-        type=flags.parameter_set,
         default="c-class",
         metavar="NAME|FILE",
         help="the set whose ring mass, radius, belt width and tire stiffness the fit uses (default: c-class)",
@@ -353,6 +352,10 @@ def _parameters_flags(p) -> None:
         "pretension is fitted too (then give 4 modes or more)",
     )
     flags.output_format(fit, ("table", "toml", "json"))
+    fit.add_argument(
+        "--out", metavar="FILE.toml", default=None, help="with --format toml: write the parameter file there"
+    )
+    fit.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
 
 
 #: command -> (its flags, help, description); :mod:`quartercar.cli` says what each one does

@@ -64,6 +64,25 @@ _TOP_KEYS = {"name", "base", "provenance", "parameters"}
 _PROVENANCE_KEYS = {"source", "assumed", "notes", "base", "given", "derived"}
 
 
+_LOADING: set[Path] = set()  # the parameter files being read (a base that names one of them is a cycle)
+
+
+def _base_set(base: str, where: str) -> ParameterSet:
+    """A file's ``base``: a built-in set's name, or a parameter file (relative to the folder of ``where``)."""
+    if base.lower() in BUILT_IN:
+        return get_parameter_set(base)
+    folder = Path(where).parent if where.endswith(".toml") else None
+    path = Path(base) if folder is None or Path(base).is_absolute() else folder / base
+    if not (base.endswith(".toml") or path.is_file()):
+        raise InputError(f"{where}: base: {unknown_name_error('parameter set', base, BUILT_IN)}")
+    if path.resolve() in _LOADING:
+        raise InputError(f"{where}: base '{base}' is itself, or a file based on it: a cycle")
+    try:
+        return load_parameters(path)
+    except InputError as exc:
+        raise InputError(f"{where}: base: {exc}") from None
+
+
 def parameters_from_dict(data: Mapping[str, Any], where: str) -> ParameterSet:
     """Build a set from a parsed TOML document (see :func:`load_parameters` for the layout)."""
     for key in data:
@@ -93,11 +112,8 @@ def parameters_from_dict(data: Mapping[str, Any], where: str) -> ParameterSet:
     derived: tuple[str, ...] = ()
     if base is not None:
         if not isinstance(base, str):
-            raise InputError(f"base in {where} must be the name of a built-in set, got {base!r}")
-        try:
-            base_set = get_parameter_set(base)
-        except InputError as exc:
-            raise InputError(f"{where}: base: {exc}") from None
+            raise InputError(f"base in {where} must be a built-in set's name or a parameter file, got {base!r}")
+        base_set = _base_set(base, where)
         clean = {k: check_value(k, v, where) for k, v in values.items()}
         values, derived = derive_values(base_set.values(), clean, where)
         default_source = f"{base_set.provenance.source}; modified in {where}"
@@ -140,7 +156,11 @@ def load_parameters(path: str | Path) -> ParameterSet:
     InputError
         If the file is missing, not TOML, or holds an unknown key or invalid value.
     """
-    return parameters_from_dict(read_toml(path, "parameter file"), where=str(path))
+    _LOADING.add(Path(path).resolve())
+    try:
+        return parameters_from_dict(read_toml(path, "parameter file"), where=str(path))
+    finally:
+        _LOADING.discard(Path(path).resolve())
 
 
 def save_parameters(parameters: ParameterSet, path: str | Path, *, overwrite: bool = False) -> Path:
