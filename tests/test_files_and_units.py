@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from quartercar.acoustics import load_ntf
-from quartercar.acoustics.ntf import header_key
 from quartercar.cli import main
 from quartercar.errors import InputError
+from quartercar.metrics.measurements import header_key
 from quartercar.specs import RoadSpec
 from quartercar.specs.run import LoopSettings
 from quartercar.studies.settings import ControlRateSettings
@@ -135,3 +135,15 @@ def test_a_base_that_is_a_file_cycle_is_an_error(tmp_path):
     (tmp_path / "c.toml").write_text('base = "c-clas"\n')
     with pytest.raises(InputError, match="did you mean 'c-class'"):
         load_parameters(tmp_path / "c.toml")
+
+
+def test_a_measured_records_columns_are_matched_as_people_write_them(tmp_path):
+    """Every CSV read by column name: the exact name first, else the same name in another case or unit spelling."""
+    from quartercar.metrics.measurements import read_csv_columns
+
+    path = tmp_path / "record.csv"
+    path.write_text("Time [s],Wheel_Acc [m/s2]\n0,1\n0.001,2\n")
+    columns, lines = read_csv_columns(path, ["time_s", "wheel_acc_m_per_s2"])
+    assert list(columns["time_s"]) == [0.0, 0.001] and lines == [2, 3]
+    with pytest.raises(InputError, match="column"):
+        read_csv_columns(path, ["body_acc"])

@@ -14,7 +14,6 @@ is zero, and :meth:`NoiseTransfer.coverage` says which part of a band the file c
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -31,13 +30,6 @@ NTF_FORMS = (
     ("frequency_hz", "real_pa_per_n", "imag_pa_per_n"),
     ("frequency_hz", "magnitude_pa_per_n"),
 )
-
-
-def header_key(name: str) -> str:
-    """A header cell as the forms name it: ``"Frequency [Hz]"`` -> ``"frequency_hz"``, ``"magnitude_Pa/N"`` ->
-    ``"magnitude_pa_per_n"``."""
-    text = name.strip().lower().replace("/", "_per_")
-    return re.sub(r"_+", "_", re.sub(r"[\s\[\]()]+", "_", text)).strip("_")
 
 
 #: The packaged example: synthetic (a modal sum, not a measurement; see its comments).
@@ -138,7 +130,7 @@ def load_ntf(path: str | Path) -> NoiseTransfer:
         Naming the file and line: a missing header, a text cell, too few points, a negative or non-increasing
         frequency, a negative magnitude.
     """
-    from ..metrics.measurements import read_csv_columns
+    from ..metrics.measurements import header_key, read_csv_columns
 
     path = Path(path)
     if not path.is_file():

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 import warnings
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -178,6 +179,13 @@ def _comments(path: Path) -> tuple:
     return tuple(line.strip().lstrip("#").strip() for line in text.splitlines() if line.lstrip().startswith("#"))
 
 
+def header_key(name: str) -> str:
+    """A header cell without case, spaces, brackets and with ``/`` read as ``per``: ``"Frequency [Hz]"`` ->
+    ``"frequency_hz"``, ``"magnitude_Pa/N"`` -> ``"magnitude_pa_per_n"`` (how columns are matched)."""
+    text = name.strip().lower().replace("/", "_per_")
+    return re.sub(r"_+", "_", re.sub(r"[\s\[\]()]+", "_", text)).strip("_")
+
+
 def read_csv_columns(path: Path, wanted: list[str]) -> tuple[dict[str, np.ndarray], list[int]]:
     """Columns by header name (``,``, ``;`` or tab); lines starting with '#' are comments. Also returns each row's
     line number. Every error names the file, line and column."""
@@ -198,10 +206,15 @@ def read_csv_columns(path: Path, wanted: list[str]) -> tuple[dict[str, np.ndarra
         dialect = csv.excel
     header_line, header_text = lines[0]
     header = [h.strip() for h in next(csv.reader([header_text], dialect))]
-    missing = [w for w in wanted if w not in header]
-    if missing:
-        raise unknown_name_error("column", missing[0], header, f"{path} (header line {header_line})")
-    index = {w: header.index(w) for w in wanted}
+    keys = [header_key(h) for h in header]
+    index = {}
+    for w in wanted:  # the exact name, else the same name in another case, spacing or unit spelling
+        if w in header:
+            index[w] = header.index(w)
+        elif header_key(w) in keys:
+            index[w] = keys.index(header_key(w))
+        else:
+            raise unknown_name_error("column", w, header, f"{path} (header line {header_line})")
     values = {w: np.empty(len(lines) - 1) for w in wanted}
     numbers = []
     for row_index, (line, row_text) in enumerate(lines[1:]):

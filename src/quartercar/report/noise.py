@@ -48,6 +48,8 @@ def _coverage_note(result: InteriorNoise) -> str:
     return (
         f"NTF: {ntf['source']} ({'SYNTHETIC, not measured' if ntf['synthetic'] else 'measured'}), "
         f"{low:g}-{high:g} Hz, zero outside"
+        + (f"; columns read: {', '.join(ntf['columns'])}" if ntf.get("columns") else "")
+        + ("" if ntf.get("phase", "given") == "given" else f"; phase {ntf['phase']}")
         + (f"; it covers only part of {', '.join(uncovered)} (coverage in the tables)" if uncovered else "")
         + "."
     )
