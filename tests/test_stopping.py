@@ -47,8 +47,8 @@ def _session(sid: int) -> list[int]:
     return found
 
 
-def start(name, tmp_path):
-    """Start a command in its own session; return it once its workers (if any) run."""
+def start(name, tmp_path, workers=None):
+    """Start a command in its own session; return it once its ``workers`` (default: 2, none when serial) run."""
     sweep = tmp_path / "sweep.toml"
     sweep.write_text(SWEEP)
     argv = [a.format(sweep=sweep) for a in COMMANDS[name]]
@@ -60,10 +60,9 @@ def start(name, tmp_path):
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
-        env={**os.environ, "PYTHONWARNINGS": "ignore"},
     )
     deadline = time.monotonic() + 120
-    workers = 0 if name == "serial" else 2
+    workers = (0 if name == "serial" else 2) if workers is None else workers
     while len(_session(process.pid)) < 1 + workers + (1 if workers else 0):  # + the resource tracker
         assert process.poll() is None, process.communicate()
         assert time.monotonic() < deadline, "the command's workers did not start"
@@ -103,3 +102,27 @@ def test_a_signal_stops_the_command_and_everything_it_started(name, signum, tmp_
         assert lines[0].endswith(f"stopped; {kept} of 16 cases kept in {out} for --resume")
     else:
         assert lines[0].endswith(f"stopped; nothing written to {out}") and not out.exists()
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads the process table from /proc")
+def test_a_stop_on_a_remote_cluster_cancels_its_cases_and_leaves_the_cluster_running(tmp_path):
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1") as cluster:
+        with Client(cluster) as client:
+            COMMANDS["remote"] = ["sweep", "{sweep}", "--executor", "dask", "--scheduler", cluster.scheduler_address]
+            try:
+                process, out = start("remote", tmp_path, workers=0)
+            finally:
+                del COMMANDS["remote"]
+            os.kill(process.pid, signal.SIGINT)
+            _, err = process.communicate(timeout=60)
+            assert process.returncode == 130 and "Traceback" not in err, err
+            assert "stopped; " in err and "for --resume" in err
+            deadline = time.monotonic() + 30
+            while client.run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.tasks)) and (
+                time.monotonic() < deadline
+            ):
+                time.sleep(0.2)
+            assert client.run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.tasks)) == 0  # cancelled
+            assert len(client.scheduler_info()["workers"]) == 1  # the cluster goes on
