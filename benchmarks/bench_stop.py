@@ -17,30 +17,14 @@ import time
 from pathlib import Path
 
 PROMISE_S = 2.0
-SWEEP = """
-[base.model]
-name = "hfm-rb"
-[base.controller]
-kind = "lqr"
-[base.run]
-duration_s = 30
-[axes]
-"loop.control_rate_hz" = [200, 250, 500, 1000]
-"model.parameters.sprung_mass" = [280.0, 290.0, 300.0, 310.0]
-"""
+sys.path.insert(0, str(Path(__file__).parents[1] / "tests"))
+from test_stopping import SWEEP  # noqa: E402  (the scenario the tests stop)
+from test_stopping import _session as _processes  # noqa: E402
 
 
 def session(sid: int) -> int:
     """How many live processes the session ``sid`` has."""
-    count = 0
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            count += int(fields[3]) == sid and fields[0] != "Z"
-    return count
+    return len(_processes(sid))
 
 
 def measure(argv: list[str], signum: int, processes: int) -> tuple[float, float, float]:
