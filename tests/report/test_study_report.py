@@ -104,7 +104,8 @@ def test_the_at_the_ear_section_states_its_table(report):
     for variant, values in data.items():
         for band in ("20-50", "50-500", "0-500"):
             assert table.loc[variant, f"LA {band} [dB(A)]"] == pytest.approx(values["bands"][band]["LA_dBA"], rel=1e-9)
-            assert table.loc[variant, f"RNC {band} [dB]"] == pytest.approx(values["bands"][band]["rnc_dBA"], rel=1e-9)
+            rnc = values["bands"][band]["rnc_dBA"]
+            assert table.loc[variant, f"RNC {band} [dB(A)]"] == pytest.approx(rnc, rel=1e-9)
     assert data["SKYHOOK-HFM-RB"]["settings"]["method"] == "time"
     assert data["LQG-HFM-RB-AD1"]["settings"]["method"] == "sampled"
     section = (report / "report.md").read_text().split("## At the ear", 1)[1].split("\n## ", 1)[0]

@@ -59,7 +59,9 @@ METRIC_UNITS = {
     "coherence 50-500": "-",
 }
 for _band in ("0-20", "20-50", "50-500", "0-500"):  # the sound at the ear (quartercar.studies.noise)
-    METRIC_UNITS.update({f"LA {_band}": "dB(A)", f"LZ {_band}": "dB", f"RNC {_band}": "dB"})
+    METRIC_UNITS.update(
+        {f"LA {_band}": "dB(A)", f"LZ {_band}": "dB", f"RNC {_band}": "dB(A)"}
+    )  # the A-weighted reduction
     METRIC_UNITS.update({f"pA_rms {_band}": "Pa", f"pA_residual_rms {_band}": "Pa"})
 
 

@@ -79,6 +79,8 @@ class Document:
         )
 
     def key_values(self, rows: dict) -> None:
+        """A table of settings; a value that is a table itself reads as ``key: value; ...`` (not Python's repr)."""
+        rows = {k: "; ".join(f"{a}: {b}" for a, b in v.items()) if isinstance(v, dict) else v for k, v in rows.items()}
         body = "".join(
             f"<tr><th>{html.escape(str(k))}</th><td class='text'>{html.escape(str(v))}</td></tr>"
             for k, v in rows.items()

@@ -20,7 +20,7 @@ def noise_frame(results: dict[str, InteriorNoise]):
         row: dict = {"method": result.settings["method"]}
         for band, values in result.bands.items():
             row[f"LA {band} [dB(A)]"] = values["LA_dBA"]
-            row[f"RNC {band} [dB]"] = values["rnc_dBA"]
+            row[f"RNC {band} [dB(A)]"] = values["rnc_dBA"]  # an A-weighted reduction
         overall = result.bands["0-500"]
         row["LZ 0-500 [dB]"] = overall["LZ_dB"]
         row["mount_force_rms 0-500 [N]"] = overall["mount_force_rms_N"]

@@ -71,6 +71,11 @@ def largest_text(result: SensitivityResult, metric: str, count: int = 3) -> str:
     return ", ".join(f"{p} (elasticity {v:+.3g})" for p, v in result.largest(metric, count))
 
 
+def _designed(gains: str) -> bool:
+    """Whether the law had gains to keep or redesign (``settings["gains"]``, studies.sensitivity.gains_setting)."""
+    return gains.startswith(("fixed", "redesigned"))
+
+
 def write_sensitivity(
     result: SensitivityResult, out: str | Path, overwrite: bool | str = False, command: str = "", figures=("png",)
 ) -> Path:
@@ -87,7 +92,8 @@ def write_sensitivity(
     road = s["road"]
     doc.paragraph(
         f"{_WHAT[result.method].capitalize()} of each metric (columns) with respect to each parameter (rows); "
-        f"LQR gains {s['gains']}. Road {road['label']} at {road['speed_mps']:g} m/s; "
+        + (f"{s['controller'].upper()} gains {s['gains']}. " if _designed(s["gains"]) else "")
+        + f"Road {road['label']} at {road['speed_mps']:g} m/s; "
         + (
             f"{s['method']}, {s['runs']} runs of {s['duration_s']:g} s on the road of seed {s['seed']} "
             f"(common random numbers), step {s['step']:g}."

@@ -253,7 +253,8 @@ def write_study(
         doc.section("What drives each band")
         doc.paragraph(
             "The three largest elasticities d ln X / d ln p of each band's body acceleration (HFM-RB, exact, each "
-            "parameter alone, the LQR redesigned for each vehicle): +1 means X rises 1 % per 1 % of p. "
+            "parameter alone, the active variant's LQR redesigned for each vehicle): +1 means X rises 1 % per 1 % "
+            "of p. "
             "'quartercar sensitivity' gives every metric and parameter, and Sobol indices."
         )
         import pandas as pd

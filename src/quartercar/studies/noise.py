@@ -103,7 +103,7 @@ class InteriorNoise:
         return attainable_attenuation_db(self.coherence)
 
     def metrics(self) -> dict[str, float]:
-        """``{"LA 0-500": dB(A), "LA 50-500": ..., "LZ 0-20": dB, "RNC 0-500": dB, ...}``
+        """``{"LA 0-500": dB(A), "LA 50-500": ..., "LZ 0-20": dB, "RNC 0-500": dB(A) (the A-weighted reduction), ...}``
         (:data:`~quartercar.metrics.NOISE_METRICS`)."""
         out: dict[str, float] = {}
         for band, row in self.bands.items():

@@ -36,7 +36,7 @@ from ..errors import InputError, ParameterWarning, unknown_name_error
 from ..execution import map_cases, warnings_noted
 from ..model.identities import IDENTITIES, PARTS, TOTALS
 from ..model.parameters import SYMBOLS, ParameterSet
-from ..specs.controllers import StateFeedbackSpec
+from ..specs.controllers import StateFeedbackSpec, WeightedSpec
 from .noise import interior_noise
 
 __all__ = [
@@ -228,6 +228,14 @@ def with_fixed_gains(case: Case, fixed_gains: bool) -> Case:
     return case.replace(controller=StateFeedbackSpec(gains=feedback.to_dict()))
 
 
+def gains_setting(case: Case, fixed_gains: bool) -> str:
+    """What happens to the control law at the other parameters, in words: nothing for a law without a design
+    (passive, semi-active, fixed gains), else its nominal gains kept or redesigned per point."""
+    if not isinstance(case.controller, WeightedSpec):  # passive, semi-active, fixed or user gains: no design
+        return "none (no designed feedback)" if case.controller.kind == "passive" else "as given (no design)"
+    return "fixed (nominal)" if fixed_gains else "redesigned per point"
+
+
 def _local_row(case, p, name, nominal, keep, step) -> tuple[str, dict]:
     def evaluate(value):
         return metrics(case, _perturbed(p, name, value, keep))
@@ -282,7 +290,7 @@ def local_sensitivity(
         **_case_settings(case),
         "step": step,
         "keep_identities": keep_identities,
-        "gains": "fixed (nominal)" if fixed_gains else "redesigned per point",
+        "gains": gains_setting(case, fixed_gains),
         "how": how_varied(case, names, keep_identities),
         "warnings": notes,  # {text: the number of runs that gave it}
     }
@@ -484,7 +492,7 @@ def sobol_sensitivity(
         "evaluations": rows,
         "seed": seed,
         "keep_identities": keep_identities,
-        "gains": "fixed (nominal)" if fixed_gains else "redesigned per point",
+        "gains": gains_setting(case, fixed_gains),
         "distributions": problem["dists"],
         "bounds": problem["bounds"],
         "left_out": {n: "its value is 0: a spread around 0 is nothing (give it a distribution)" for n in left_out},
@@ -564,7 +572,7 @@ def time_sensitivity(
         **_case_settings(case),
         "step": step,
         "keep_identities": keep_identities,
-        "gains": "redesigned per point",
+        "gains": gains_setting(case, False),
         "method": "time (sampled loop)",
         "seed": case.run.seed,
         "duration_s": case.run.duration_s,
