@@ -40,3 +40,17 @@ def test_the_noise_table_says_the_rnc_reduction_is_a_weighted():
 
     frame = noise_frame({"P-LFM": interior_noise(Case("lfm"), ntf=EXAMPLE_NTF)})
     assert "RNC 0-500 [dB(A)]" in frame.columns and not any(c.startswith("RNC") and "[dB]" in c for c in frame)
+
+
+def test_a_crg_runs_header_names_its_track(tmp_path):
+    import numpy as np
+    from pyopencrg import generate
+
+    from quartercar.report.bands import _road_text
+    from quartercar.specs import RoadSpec
+
+    path = tmp_path / "block.crg"
+    generate.from_function(lambda u, v: 0.002 * np.sin(u) + 0 * v, 40.0, 3.0, 0.01, 0.05).save(str(path), fmt="KDBI")
+    road = RoadSpec(method="profile", profile=str(path), track_v_m=0.9, track_start_m=2.0, speed_mps="30 km/h")
+    text = _road_text(Case("lfm", road=road))
+    assert "profile block.crg on the track v = 0.9 m from u = 2 m" in text and "tire contact" in text

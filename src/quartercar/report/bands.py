@@ -27,10 +27,19 @@ def band_frame(columns: dict):
     return frame
 
 
+def _track_span(road) -> str:
+    """Where along the surface's reference line a CRG run starts and how far it goes."""
+    start = f" from u = {road.track_start_m:g} m" if road.track_start_m else ""
+    length = f" for {road.track_length_m:g} m" if road.track_length_m else ""
+    return start + length
+
+
 def _road_text(case) -> str:
     road, contact = case.roughness, f"tire contact: {case.enveloping.describe()}"
     if road is None:
         what = case.road.event + " event" if case.road.method == "event" else f"profile {Path(case.road.profile).name}"
+        if case.road.method == "profile" and Path(case.road.profile).suffix.lower() == ".crg":
+            what += f" on the track v = {case.road.track_v_m:g} m" + _track_span(case.road)
         return f"road: {what} at {case.road.speed_mps:g} m/s, {contact}"
     return (
         f"road {road.label} at {road.speed_mps:g} m/s (G_d(n0) = {road.gd_n0:.4g} m^3, n_min = {road.n_min:g} "
