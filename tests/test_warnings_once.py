@@ -49,9 +49,8 @@ def test_each_warning_is_said_once_however_many_runs(name, tmp_path, capfd):
     assert not any("Warning:" in line or line.startswith("  ") for line in lines), lines[:5]  # no raw warnings
     said = [line for line in lines if ": warning: " in line]
     assert len(said) == len(set(said)), said
-    if name != "noise":  # the noise command does not say the road's range yet (issue 32)
-        (road,) = [line for line in said if ROAD in line]
-        assert road.startswith(f"quartercar {name.split()[0]}: warning: ")
+    (road,) = [line for line in said if ROAD in line]
+    assert road.startswith(f"quartercar {name.split()[0]}: warning: ")
     if name.startswith("sensitivity") or name == "sweep":
         assert "runs)" in road  # the number of runs that gave it
 

@@ -433,8 +433,10 @@ class Case:
         step = self.road_input().description.get("surface_step_m") if self.road.method == "profile" else None
         return road_model_notes(self.road, BANDS, self.enveloping, step)
 
-    def _warn_road_model(self) -> None:
-        """The random road's notes as warnings (a surface's come with its record, :func:`road_record`)."""
+    def warn_road_model(self) -> None:
+        """Say the random road's notes (:meth:`road_model_notes`) as :class:`~quartercar.errors.RoadModelWarning`;
+        a surface's come with its record (:func:`~quartercar.road.road_record`). Every method that uses the road
+        calls it."""
         if self.road.is_random:
             import warnings
 
@@ -533,7 +535,7 @@ class Case:
         method = self.method(method)
         if method == "time":
             return self.simulate().metrics()
-        self._warn_road_model()
+        self.warn_road_model()
         if method == "sampled":
             loop = self.loop
             settings = {"method": "sampled (exact)", "control_rate_hz": loop.control_rate_hz, "delay_s": loop.delay_s}
@@ -595,5 +597,5 @@ class Case:
         controller's own records afterwards (e.g. the MPC's solve statistics).
         """
         plant, controller = prepared or self.prepare()
-        self._warn_road_model()
+        self.warn_road_model()
         return self.kind.runner(self, plant, controller, progress)

@@ -326,6 +326,8 @@ def interior_noise(
         "ntf": transfer.to_dict(),
         "overall_hz": list(OVERALL_HZ),
     }
+    if method != "time":  # a simulation says it itself
+        case.warn_road_model()
     if method == "time":
         from ..metrics.spectra import band_power, welch_matrix
 
