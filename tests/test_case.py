@@ -159,9 +159,17 @@ def test_a_case_pickles_without_its_cache_and_simulates_the_same():
     np.testing.assert_array_equal(clone.simulate().signals["force"], first.signals["force"])
 
 
-def test_the_semi_active_case_needs_an_ideal_actuator():
-    with pytest.raises(InputError, match="no force actuator"):
-        Case.from_dict({"controller": {"kind": "skyhook"}, "actuator": {"kind": "first-order"}})
+@pytest.mark.parametrize("kind", ["skyhook", "passive"])
+def test_an_actuator_on_a_kind_without_one_is_not_applied_and_said(kind):
+    """As the command line's columns do (issue 32): the case runs without it, its results' notes say so."""
+    case = Case.from_dict({"controller": {"kind": kind}, "actuator": {"kind": "first-order"}, "run": {"duration_s": 3}})
+    assert case.actuator.kind == "ideal" and not case.label.endswith("-AD1")
+    (note,) = case.notes
+    assert note == f'[actuator] kind = "first-order" not applied: {kind} drives no force actuator'
+    assert case.with_value("loop.control_rate_hz", 500).notes == case.notes  # kept by a copy
+    assert case.bands().settings["notes"] == [note]
+    lqr = Case.from_dict({"controller": {"kind": "lqr"}, "actuator": {"kind": "first-order"}})
+    assert lqr.notes == () and lqr.label.endswith("-AD1")
 
 
 def test_public_functions_taking_a_system_accept_a_model_or_name_what_they_expect():

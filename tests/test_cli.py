@@ -280,7 +280,7 @@ def test_bands_side_by_side_are_exact_when_every_controller_is_linear(capsys):
     ]
     assert [c["method"] for c in data["settings"]["controllers"].values()] == ["continuous", "sampled"]
     code, out, _ = run(capsys, "bands", "--model", "lfm", "--controller", "passive,lqr", "--format", "csv")
-    assert out.splitlines()[0] == "metric,unit,passive,lqr"
+    assert [line for line in out.splitlines() if not line.startswith("#")][0] == "metric,unit,passive,lqr"
 
 
 def test_bands_side_by_side_each_kind_uses_its_own_method(capsys):
@@ -303,12 +303,18 @@ def test_one_table_for_every_controller_the_actuator_where_there_is_one(capsys):
     assert code == 0, err
     header, columns = out.splitlines()[:2]
     assert columns.split() == ["unit", "passive", "lqr", "lqg", "skyhook"]
-    for kind in ("passive", "lqr", "lqg"):
+    for kind in ("lqr", "lqg"):
         assert f"{kind}: actuator first-order" in header
+    assert "passive: no actuator (no force)" in header  # each column as it ran (issue 32)
     assert "skyhook: no force actuator" in header and "time domain" in header.split("skyhook: ")[1]
     code, out, err = run(capsys, *argv, "--duration", "6", "--format", "json")
     settings = json.loads(out)["settings"]["controllers"]
     assert settings["skyhook"]["actuator"] is None and settings["lqr"]["actuator"] == "first-order"
+    assert settings["passive"]["actuator"] is None
+    code, out, err = run(capsys, *argv, "--duration", "6", "--format", "csv")
+    comments = [line for line in out.splitlines() if line.startswith("#")]  # pandas: read_csv(..., comment="#")
+    assert comments[1:] == [f"# {kind}: {settings[kind]['description']}" for kind in settings]
+    assert out.splitlines()[len(comments)] == "metric,unit,passive,lqr,lqg,skyhook"
 
 
 def test_lqg_sensors_from_the_command_line(capsys):
@@ -347,8 +353,8 @@ def test_every_flag_has_a_placeholder_and_a_warning_prints_once(capsys):
 
 
 def test_cli_errors_speak_of_flags(capsys):
-    code, _, err = run(capsys, "modal", "--model", "lfm", "--controller", "skyhook", "--actuator", "first-order")
-    assert code == 2 and "--actuator must be" in err and "[actuator]" not in err
+    code, _, err = run(capsys, "modal", "--model", "lfm", "--actuator", "first-order", "--actuator-bandwidth", "-5")
+    assert code == 2 and "--actuator-bandwidth must be > 0" in err and "[actuator]" not in err
     code, _, err = run(capsys, "bands", "--model", "lfm", "--speed", "-3")
     assert code == 2 and "--speed must be > 0" in err and "[road]" not in err
 

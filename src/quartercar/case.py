@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .case_keys import TABLES
 from .control.registry import ControllerKind, controller_spec, get_kind
 from .errors import InputError, ParameterWarning, unknown_name_error
 from .model.outputs import DAMPER_OUTPUTS, DEFAULT_OUTPUTS
@@ -48,15 +49,6 @@ from .specs.tire import TireSpec
 
 __all__ = ["Case", "MODEL_NAMES", "TABLES", "DEFAULT_OUTPUTS", "DAMPER_OUTPUTS", "controller_spec"]
 
-#: The tables of a case file and their specs ([model] and [controller] are handled by Case).
-TABLES: dict[str, type[Spec]] = {
-    "tire": TireSpec,
-    "road": RoadSpec,
-    "actuator": ActuatorSpec,
-    "loop": LoopSettings,
-    "run": RunSpec,
-    "noise": NoiseSpec,
-}
 _MODEL_KEYS = ("name", "parameters")
 #: What a Case builds once and shares with every Case of the same assembly (model, parameters, actuator,
 #: controller, loop) in this process: sweeps and studies that differ only in road or seed build nothing twice.
@@ -113,6 +105,9 @@ class Case:
     source: str = field(default="dict", compare=False)
     base_dir: Any = field(default=None, compare=False, repr=False)
     _cache: dict = field(default_factory=dict, init=False, compare=False, repr=False)
+    #: What the case did not apply as given (an actuator on a kind that drives none), said in its results.
+    notes: tuple = field(default=(), init=False, compare=False, repr=False)
+    _given_actuator: Any = field(default=None, init=False, compare=False, repr=False)  # back on a kind that drives it
 
     def __post_init__(self) -> None:
         where = self.source if self.source != "dict" else "case"
@@ -130,6 +125,11 @@ class Case:
                 raise TypeError(f"Case.{name} must be a {spec.__name__}, got {type(getattr(self, name)).__name__}")
         if type(self.controller) is not self.kind.spec:  # e.g. ControllerSpec() for passive: the kind's own spec
             set_(self, "controller", controller_spec(self.controller.to_table(), where))
+        if not self.kind.force_actuator and self.actuator.kind != "ideal":  # as the command line's columns do
+            note = f'[actuator] kind = "{self.actuator.kind}" not applied: {self.kind.name} drives no force actuator'
+            set_(self, "notes", (*self.notes, note))
+            set_(self, "_given_actuator", self.actuator)
+            set_(self, "actuator", ActuatorSpec())
         self.kind.check(self.controller, self)  # an unknown kind fails here; then the kind's own checks
         if self.model != "hfm-fr" and self.tire != TireSpec():
             import warnings
@@ -222,6 +222,8 @@ class Case:
         for name in changes:
             if name not in names:
                 raise unknown_name_error("Case field", name, names)
+        if "actuator" not in changes and self._given_actuator is not None:  # the actuator as given, for the new kind
+            changes = {**changes, "actuator": self._given_actuator}
         return dataclasses.replace(self, **changes)
 
     def with_value(self, key: str, value: Any, *, keep_identities: bool = False) -> Case:
@@ -238,43 +240,9 @@ class Case:
         InputError
             For an unknown key, naming the nearest one.
         """
-        parts = str(key).split(".")
-        tables = ("model", "controller", *TABLES)
-        if parts[0] not in tables:
-            raise unknown_name_error("table", parts[0], tables, f"key '{key}'")
-        table = parts[0]
-        if table == "model":
-            if parts[1:] == ["name"]:
-                return self.replace(model=value)
-            if parts[1:] == ["parameters"]:
-                return self.replace(parameters=value)
-            if len(parts) == 3 and parts[1] == "parameters":
-                changed = self.parameters.replace(keep_identities=keep_identities, **{parts[2]: value})
-                return self.replace(parameters=changed)
-            raise unknown_name_error("key", str(key), self.keys(), "with_value")
-        if len(parts) != 2:
-            raise unknown_name_error("key", str(key), self.keys(), "with_value")
-        if table == "controller":
-            current = self.controller.to_table()
-            if parts[1] == "kind":
-                return self.replace(controller=controller_spec({**current, "kind": value}, lenient=True))
-            if parts[1] not in type(self.controller).keys():
-                raise unknown_name_error(
-                    f"key of controller kind '{self.controller.kind}'",
-                    str(key),
-                    [f"controller.{k}" for k in type(self.controller).keys()],
-                    "with_value",
-                )
-            return self.replace(controller=controller_spec({**current, parts[1]: value}))
-        spec = getattr(self, table)
-        keys = type(spec).keys()
-        if parts[1] not in keys:
-            raise unknown_name_error(f"key in [{table}]", parts[1], keys, f"key '{key}'")
-        value = tuple(value) if isinstance(value, list) else value
-        try:
-            return self.replace(**{table: spec.replace(**{keys[parts[1]]: value})})
-        except InputError as exc:
-            raise InputError(f"{key} = {value!r}: {exc}") from None
+        from .case_keys import with_value
+
+        return with_value(self, key, value, keep_identities)
 
     def _repr_html_(self) -> str:
         from ._html import case_html
@@ -283,12 +251,9 @@ class Case:
 
     def keys(self) -> list[str]:
         """Every dotted key :meth:`with_value` accepts (parameter names included)."""
-        out = ["model.name", "model.parameters"]
-        out += [f"model.parameters.{name}" for name in self.parameters.values()]
-        out += [f"controller.{k}" for k in type(self.controller).keys()]
-        for table, spec in TABLES.items():
-            out += [f"{table}.{k}" for k in spec.keys()]
-        return out
+        from .case_keys import keys
+
+        return keys(self)
 
     # -- the pieces ---------------------------------------------------------------------------------
     def _cached(self, key: str, make, *, road: bool = False, tables: tuple = _ASSEMBLY):
@@ -534,17 +499,23 @@ class Case:
         """
         method = self.method(method)
         if method == "time":
-            return self.simulate().metrics()
+            return self._noted(self.simulate().metrics())
         self.warn_road_model()
         if method == "sampled":
             loop = self.loop
             settings = {"method": "sampled (exact)", "control_rate_hz": loop.control_rate_hz, "delay_s": loop.delay_s}
-            return self.sampled().statistics(settings={**settings, "road": self.roughness.to_dict()})
+            return self._noted(self.sampled().statistics(settings={**settings, "road": self.roughness.to_dict()}))
         from .analysis.bands import analytic_band_statistics
 
         self._random_road("analytic band statistics")
         system, noise = self.continuous()
-        return analytic_band_statistics(system, self.roughness, noise=noise)
+        return self._noted(analytic_band_statistics(system, self.roughness, noise=noise))
+
+    def _noted(self, stats):
+        """``stats`` with what the case did not apply as given in its settings' ``notes``."""
+        if self.notes:
+            stats.settings["notes"] = [*stats.settings.get("notes", []), *self.notes]
+        return stats
 
     def psd(self, output: str = "body_acc", frequencies_hz=None, method: str = "auto"):
         """The one-sided PSD of ``output`` on the random road [unit^2/Hz] (e.g. ``(m/s^2)^2/Hz`` for ``body_acc``).

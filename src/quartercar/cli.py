@@ -116,18 +116,18 @@ def _cmd_lqr(args) -> None:
 
 
 def _side_by_side(args, **specs) -> list:
-    """One Case per ``--controller`` kind with the flags' tables; the actuator goes to the kinds that have one (a
-    semi-active damper has none)."""
+    """One Case per ``--controller`` kind with the flags' tables; the actuator goes to the kinds that drive one (a
+    passive car and a semi-active damper do not)."""
     actuator = flags.spec_from(args, ActuatorSpec)
     cases = []
     for spec in flags.controllers_from(args):
-        own = actuator if not flags.get_kind(spec.kind).semi_active else ActuatorSpec()
+        own = actuator if flags.get_kind(spec.kind).force_actuator else ActuatorSpec()
         cases.append(_case(args, args.model[0], controller=spec, actuator=own, **specs))
     return cases
 
 
 def _cmd_bands(args) -> None:
-    from .report.bands import band_frame, bands_document, describe_bands
+    from .report.bands import band_frame, bands_document, csv_comments, describe_bands
 
     cases = _side_by_side(
         args, **{spec.TABLE: flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec)}
@@ -139,6 +139,8 @@ def _cmd_bands(args) -> None:
         return
     if args.format == "table":
         print(f"quartercar bands: {describe_bands(cases, methods, results)}")
+    else:  # csv: the same, as comment lines (the method per column)
+        sys.stdout.write(csv_comments(cases, methods, results))
     _emit(band_frame(results if len(results) > 1 else {"value": next(iter(results.values()))}), args.format)
 
 

@@ -168,15 +168,11 @@ def no_check(spec, case) -> None:
 
 
 def check_damper(spec, case) -> None:
-    """A controllable damper has no force actuator, and should reach the passive damper it replaces."""
+    """A controllable damper should reach the passive damper it replaces (its lack of a force actuator is the
+    kind's ``force_actuator``, which :class:`~quartercar.Case` applies)."""
     from ..model.models import DAMPERS
 
     where = case.source if case.source != "dict" else "case"
-    if case.actuator.kind != "ideal":
-        raise InputError(
-            f"{where}: a semi-active damper ({spec.kind}) has no force actuator: [actuator] kind must be "
-            f'"ideal", got "{case.actuator.kind}"'
-        )
     key = DAMPERS[case.model][1]
     passive = getattr(case.parameters, key)
     if spec.c_max < passive:

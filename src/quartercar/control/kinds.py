@@ -149,6 +149,7 @@ BUILT_IN: tuple[ControllerKind, ...] = (
         linear=hooks.not_as_built,
         outputs=hooks.passive_outputs,
         recordable=hooks.passive_signals,
+        force_actuator=False,
         label="P",
     ),
     ControllerKind(

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..model.outputs import metric_unit
 
-__all__ = ["band_values", "band_frame", "describe_bands", "bands_document"]
+__all__ = ["band_values", "band_frame", "describe_bands", "csv_comments", "bands_document"]
 
 #: Figures reported beside the band indicators.
 EXTRA = ("J_u", "force_peak", "body_acc_wk_rms", "damper_force_rms", "coherence 20-50", "coherence 50-500")
@@ -73,20 +73,39 @@ def method_text(case, method: str, stats) -> str:
 def _actuator_text(case) -> str:
     if case.kind.semi_active:
         return "no force actuator (a controllable damper)"
+    if not case.kind.force_actuator:
+        return "no actuator (no force)"
     return f"actuator {case.actuator.kind}"
+
+
+def setting_text(case) -> str:
+    """What a band table is of, in words: its model, parameters and road."""
+    return f"model {case.model}, parameters {case.parameters.name}, {_road_text(case)}"
+
+
+def column_text(case, method: str, stats) -> str:
+    """How one column of a band table ran: its actuator (or why none) and its method."""
+    return f"{_actuator_text(case)}, {method_text(case, method, stats)}"
 
 
 def describe_bands(cases: list, methods: dict, results: dict) -> str:
     """One line that echoes the model, parameters and road of a band table, and per column its method and actuator."""
-    first = cases[0]
-    text = f"model {first.model}, parameters {first.parameters.name}, {_road_text(first)}; "
-    columns = []
-    for case in cases:
-        kind = case.controller.kind
-        columns.append((kind, f"{_actuator_text(case)}, {method_text(case, methods[kind], results[kind])}"))
+    text = f"{setting_text(cases[0])}; "
+    columns = [
+        (c.controller.kind, column_text(c, methods[c.controller.kind], results[c.controller.kind])) for c in cases
+    ]
     if len(columns) == 1:
         return text + columns[0][1]
     return text + "; ".join(f"{kind}: {what}" for kind, what in columns)
+
+
+def csv_comments(cases: list, methods: dict, results: dict) -> str:
+    """The lines ahead of a band table's CSV (``#``: ``pandas.read_csv(..., comment="#")``): what it is of, and how
+    each column ran."""
+    lines = [f"# quartercar bands: {setting_text(cases[0])}"]
+    for c in cases:
+        lines.append(f"# {c.controller.kind}: {column_text(c, methods[c.controller.kind], results[c.controller.kind])}")
+    return "\n".join(lines) + "\n"
 
 
 def bands_document(cases: list, results: dict, methods: dict) -> dict:
@@ -106,7 +125,8 @@ def bands_document(cases: list, results: dict, methods: dict) -> dict:
         column = {
             "controller": kind,
             "method": method,
-            "actuator": case.actuator.kind if not case.kind.semi_active else None,
+            "actuator": case.actuator.kind if case.kind.force_actuator else None,
+            "description": column_text(case, method, results[kind]),
         }
         if method == "time":
             loop, run = case.loop, case.run

@@ -37,6 +37,7 @@ from ..execution import map_cases, warnings_noted
 from ..model.identities import IDENTITIES, PARTS, TOTALS
 from ..model.parameters import SYMBOLS, ParameterSet
 from ..specs.controllers import StateFeedbackSpec, WeightedSpec
+from .distributions import load_distributions, salib_problem
 from .noise import interior_noise
 
 __all__ = [
@@ -298,85 +299,6 @@ def local_sensitivity(
 
 
 # -- global ------------------------------------------------------------------------------------------------------
-_DISTRIBUTION_KEYS = {"uniform": ("low", "high"), "normal": ("mean", "sd"), "lognormal": ("median", "sigma")}
-
-
-def load_distributions(path: str | Path) -> dict:
-    """Per-parameter distributions from TOML::
-
-    [bushing_stiffness]
-    kind = "uniform"       # low, high
-    low = 5e5
-    high = 1e6
-    [sprung_mass]
-    kind = "normal"        # mean, sd; optional low, high (a truncated normal)
-    mean = 300.0
-    sd = 15.0
-    [strut_damping]
-    kind = "lognormal"     # median, sigma (of the logarithm)
-    median = 2000.0
-    sigma = 0.1
-    """
-    from ..tomlfile import read_toml
-
-    where = str(path)
-    data = read_toml(path, "distribution file")
-    out = {}
-    for name, spec in data.items():
-        if name not in SYMBOLS:
-            raise unknown_name_error("parameter", name, SYMBOLS, where)
-        if not isinstance(spec, dict) or spec.get("kind") not in _DISTRIBUTION_KEYS:
-            raise InputError(f"{where}: [{name}] needs kind = uniform, normal or lognormal, got {spec!r}")
-        allowed = {"kind", *_DISTRIBUTION_KEYS[spec["kind"]], "low", "high"}
-        for key, value in spec.items():
-            if key not in allowed:
-                raise unknown_name_error(f"key in [{name}]", key, allowed, where)
-            if key != "kind" and (
-                isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)
-            ):
-                raise InputError(f"{where}: [{name}] {key} must be a finite number, got {value!r}")
-        for key in _DISTRIBUTION_KEYS[spec["kind"]]:
-            if key not in spec:
-                raise InputError(f"{where}: [{name}] kind = {spec['kind']} needs {key}")
-        if "low" in spec and "high" in spec and spec["low"] >= spec["high"]:
-            raise InputError(f"{where}: [{name}] low = {spec['low']:g} must be below high = {spec['high']:g}")
-        if spec["kind"] == "uniform" and "low" not in spec:
-            raise InputError(f"{where}: [{name}] kind = uniform needs low and high")
-        for key in ("sd", "sigma"):
-            if key in spec and spec[key] <= 0:
-                raise InputError(f"{where}: [{name}] {key} must be > 0, got {spec[key]:g}")
-        out[name] = dict(spec)
-    return out
-
-
-def _problem(case: Case, names: list[str], spread: float, distributions: dict | None) -> dict:
-    bounds, dists = [], []
-    for name in names:
-        d = (distributions or {}).get(name)
-        value = getattr(case.parameters, name)
-        if d is None:
-            if value == 0:
-                raise InputError(
-                    f"{name} is 0 in '{case.parameters.name}': a spread around 0 is nothing; give it a "
-                    "distribution (--distributions) or leave it out (--parameters-varied)"
-                )
-            bounds.append([value * (1 - spread), value * (1 + spread)])
-            dists.append("unif")
-        elif d["kind"] == "uniform":
-            bounds.append([d["low"], d["high"]])
-            dists.append("unif")
-        elif d["kind"] == "normal" and ("low" in d or "high" in d):
-            bounds.append([d.get("low", -np.inf), d.get("high", np.inf), d["mean"], d["sd"]])
-            dists.append("truncnorm")
-        elif d["kind"] == "normal":
-            bounds.append([d["mean"], d["sd"]])
-            dists.append("norm")
-        else:
-            bounds.append([math.log(d["median"]), d["sigma"]])
-            dists.append("lognorm")
-    return {"num_vars": len(names), "names": names, "bounds": bounds, "dists": dists}
-
-
 def _evaluate(job: tuple) -> list:
     """Metrics of a block of samples (top level, picklable: runs in workers)."""
     case, names, rows, keep = job
@@ -449,7 +371,7 @@ def sobol_sensitivity(
             if name not in used_parameters(case):
                 raise InputError(f"the distribution of {name}: model '{case.model}' does not use it")
             names.append(name)
-    problem = _problem(case, names, spread, distributions)
+    problem = salib_problem(case, names, spread, distributions)
     evaluated = with_fixed_gains(case, fixed_gains)
 
     def evaluate(x):

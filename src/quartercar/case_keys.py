@@ -1,0 +1,76 @@
+"""The dotted keys of a :class:`~quartercar.case.Case`, as sweeps and ``Case.with_value`` name them
+(``"loop.control_rate_hz"``, ``"model.parameters.bushing_stiffness"``, ``"controller.kind"``)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .control.registry import controller_spec
+from .errors import InputError, unknown_name_error
+from .specs.base import Spec
+from .specs.noise import NoiseSpec
+from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
+from .specs.tire import TireSpec
+
+__all__ = ["TABLES", "with_value", "keys"]
+
+#: The tables of a case file and their specs ([model] and [controller] are handled by Case).
+TABLES: dict[str, type[Spec]] = {
+    "tire": TireSpec,
+    "road": RoadSpec,
+    "actuator": ActuatorSpec,
+    "loop": LoopSettings,
+    "run": RunSpec,
+    "noise": NoiseSpec,
+}
+
+
+def with_value(case: Any, key: str, value: Any, keep_identities: bool = False) -> Any:
+    """A copy of ``case`` with one dotted key set (:meth:`Case.with_value <quartercar.case.Case.with_value>`)."""
+    parts = str(key).split(".")
+    tables = ("model", "controller", *TABLES)
+    if parts[0] not in tables:
+        raise unknown_name_error("table", parts[0], tables, f"key '{key}'")
+    table = parts[0]
+    if table == "model":
+        if parts[1:] == ["name"]:
+            return case.replace(model=value)
+        if parts[1:] == ["parameters"]:
+            return case.replace(parameters=value)
+        if len(parts) == 3 and parts[1] == "parameters":
+            changed = case.parameters.replace(keep_identities=keep_identities, **{parts[2]: value})
+            return case.replace(parameters=changed)
+        raise unknown_name_error("key", str(key), case.keys(), "with_value")
+    if len(parts) != 2:
+        raise unknown_name_error("key", str(key), case.keys(), "with_value")
+    if table == "controller":
+        current = case.controller.to_table()
+        if parts[1] == "kind":
+            return case.replace(controller=controller_spec({**current, "kind": value}, lenient=True))
+        if parts[1] not in type(case.controller).keys():
+            raise unknown_name_error(
+                f"key of controller kind '{case.controller.kind}'",
+                str(key),
+                [f"controller.{k}" for k in type(case.controller).keys()],
+                "with_value",
+            )
+        return case.replace(controller=controller_spec({**current, parts[1]: value}))
+    spec = getattr(case, table)
+    keys = type(spec).keys()
+    if parts[1] not in keys:
+        raise unknown_name_error(f"key in [{table}]", parts[1], keys, f"key '{key}'")
+    value = tuple(value) if isinstance(value, list) else value
+    try:
+        return case.replace(**{table: spec.replace(**{keys[parts[1]]: value})})
+    except InputError as exc:
+        raise InputError(f"{key} = {value!r}: {exc}") from None
+
+
+def keys(case: Any) -> list[str]:
+    """Every dotted key :func:`with_value` accepts for ``case`` (parameter names included)."""
+    out = ["model.name", "model.parameters"]
+    out += [f"model.parameters.{name}" for name in case.parameters.values()]
+    out += [f"controller.{k}" for k in type(case.controller).keys()]
+    for table, spec in TABLES.items():
+        out += [f"{table}.{k}" for k in spec.keys()]
+    return out
