@@ -70,3 +70,36 @@ def test_mode_shape_normalised():
     assert max(abs(v) for v in mode.shape.values()) == pytest.approx(1.0)
     assert abs(mode.shape["ring"]) == pytest.approx(1.0)
     assert sum(mode.energy_share.values()) == pytest.approx(1.0)
+
+
+SUV = {"sprung_mass": 520.0, "unsprung_mass": 62.0, "suspension_stiffness": 34e3, "suspension_damping": 3100.0}
+
+
+@pytest.mark.parametrize(
+    "parameters",
+    ["c-class", "test-vehicle-front", {"base": "c-class", **SUV, "tire_stiffness": 290e3}, "examples/suv_corner.toml"],
+)
+def test_the_same_labels_on_every_vehicle(parameters):
+    """Labels from the participation factors (issue 32): HFM-RB's real pole is the massless top mount's on every
+    vehicle (the kinetic-energy rule gave it to the wheel on the SUV and the test vehicle), the modes keep their
+    names."""
+    from pathlib import Path
+
+    from quartercar.model.parameter_files import resolve_parameters
+
+    if isinstance(parameters, str) and parameters.endswith(".toml"):
+        parameters = str(Path(__file__).parents[2] / parameters)
+    p = resolve_parameters(parameters)
+    result = modal_analysis(build_model("hfm-rb", p))
+    assert [m.label for m in result.modes] == ["body", "wheel", "ring"]
+    assert [r.label for r in result.real_poles] == ["top-mount"]
+    assert [m.label for m in modal_analysis(build_model("lfm", p)).modes] == ["body", "wheel"]
+
+
+def test_a_pole_of_the_actuator_is_named_by_its_state():
+    from quartercar import Case
+    from quartercar.specs import ActuatorSpec
+    from quartercar.specs.controllers import LqrSpec
+
+    modes = Case("hfm-rb", controller=LqrSpec(), actuator=ActuatorSpec("first-order")).modal()
+    assert "actuator_force" in [r.label for r in modes.real_poles]

@@ -2,10 +2,11 @@
 
 For each complex pole pair ``l`` of the system matrix: damped natural frequency
 ``|Im l| / 2 pi`` [Hz], undamped ``|l| / 2 pi`` [Hz], damping ratio ``-Re l / |l|``,
-the mode shape over the displacement degrees of freedom and a label: the
-degree of freedom with the largest share of the mode's kinetic energy
-``m_i |phi_i|^2`` (body, wheel, ring, ...). Real poles (the massless top-mount
-node gives one, the actuator another) are listed separately.
+the mode shape over the displacement degrees of freedom, its kinetic-energy shares
+``m_i |phi_i|^2``, and a label: the node (body, wheel, ring, top-mount, ...) with the largest
+share of the mode's participation factors ``|v_i w_i|`` (right and left eigenvectors), which
+needs no mass, so a massless node (the top mount) gets its own real pole on every vehicle.
+Real poles (the massless top-mount node gives one, the actuator another) are listed separately.
 """
 
 from __future__ import annotations
@@ -141,35 +142,43 @@ class ModalResult:
         return pd.DataFrame(rows)
 
 
-def _dominant(vector: np.ndarray, system: LinearSystem, by_energy: bool) -> tuple[str, dict, dict]:
-    """Label, normalised shape and kinetic-energy share of an eigenvector.
+def _node_states(system: LinearSystem) -> dict[str, list[int]]:
+    """Each node's states: its displacement and, for a node with mass, its velocity (``<node>_vel``)."""
+    names = list(system.state_names)
+    return {
+        dof.node: [names.index(dof.state)] + ([names.index(f"{dof.node}_vel")] if f"{dof.node}_vel" in names else [])
+        for dof in system.dofs
+    }
 
-    Modes are labelled by kinetic energy ``m |phi|^2``. A massless node has no
-    kinetic energy, so a real pole is given to a massless node when that node's
-    displacement is more than twice every massive node's (its own first-order mode).
-    """
+
+def _label(participation: np.ndarray, system: LinearSystem, states: dict[str, list[int]]) -> str:
+    """The node that takes the largest share of a mode's participation factors ``|v_i w_i|`` (right and left
+    eigenvector, summed over the node's states), massless nodes included; a mode in which the non-mechanical states
+    (actuator, filter) take more than any node is named by its largest state."""
+    labels = {dof.node: dof.label for dof in system.dofs}
+    if not states:
+        return system.state_names[int(np.argmax(participation))] if participation.size else "state"
+    share = {node: float(participation[index].sum()) for node, index in states.items()}
+    node = max(share, key=lambda k: share[k])
+    mechanical = {i for index in states.values() for i in index}
+    others = [(p, i) for i, p in enumerate(participation) if i not in mechanical]
+    if others and max(others)[0] > share[node]:
+        return system.state_names[max(others)[1]]
+    return labels[node]
+
+
+def _shape(vector: np.ndarray, system: LinearSystem) -> tuple[dict, dict]:
+    """Normalised displacement shape and kinetic-energy share ``m_i |phi_i|^2`` of an eigenvector."""
     index = {name: i for i, name in enumerate(system.state_names)}
     amplitudes = {dof.node: vector[index[dof.state]] for dof in system.dofs}
     energy = {dof.node: dof.mass * abs(amplitudes[dof.node]) ** 2 for dof in system.dofs if dof.mass > 0}
     total = sum(energy.values())
-    labels = {dof.node: dof.label for dof in system.dofs}
     if not amplitudes:
-        return "state", {}, {}
-    node = max(energy, key=lambda k: energy[k]) if total > 0 else max(amplitudes, key=lambda k: abs(amplitudes[k]))
-    if not by_energy:
-        largest = max(amplitudes, key=lambda k: abs(amplitudes[k]))
-        runner_up = max((abs(v) for k, v in amplitudes.items() if k in energy), default=0.0)
-        if largest not in energy and abs(amplitudes[largest]) > 2.0 * runner_up:
-            node = largest
+        return {}, {}
     ref = max(amplitudes.values(), key=abs)
     shape = {k: complex(v / ref) if ref != 0 else 0j for k, v in amplitudes.items()}
     share = {k: float(e / total) if total > 0 else 0.0 for k, e in energy.items()}
-    label = labels[node]
-    # A pole dominated by a non-mechanical state (actuator) has tiny displacements.
-    disp = np.array([abs(a) for a in amplitudes.values()])
-    if np.linalg.norm(disp) < 1e-9 * np.linalg.norm(vector):
-        label = system.state_names[int(np.argmax(np.abs(vector)))]
-    return label, shape, share
+    return shape, share
 
 
 def modal_analysis(system: Model | LinearSystem) -> ModalResult:
@@ -195,11 +204,14 @@ def modal_analysis(system: Model | LinearSystem) -> ModalResult:
     """
     system = as_linear_system(system, "modal_analysis: system")
     values, vectors = np.linalg.eig(system.A)
+    participation = np.abs(vectors * np.linalg.inv(vectors).T)  # [state i, mode k] = |v_ik w_ki|
+    states = _node_states(system)
     modes, real = [], []
     scale = np.max(np.abs(values)) if values.size else 1.0
-    for value, vector in zip(values, vectors.T):
+    for k, (value, vector) in enumerate(zip(values, vectors.T)):
         is_real = abs(value.imag) <= 1e-9 * scale
-        label, shape, share = _dominant(vector, system, by_energy=not is_real)
+        label = _label(participation[:, k], system, states)
+        shape, share = _shape(vector, system)
         if is_real:
             lam = float(value.real)
             real.append(RealPole(lam, abs(lam) / (2 * np.pi), -1.0 / lam if lam != 0 else np.inf, label))
