@@ -26,7 +26,10 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   new keys, no earlier number moved; regenerated once more when its Welch setting ``coherence_bias`` became
   ``coherence_bias_floor``, the name and the estimate the other sections use; and when its exact integrals were
   taken once over the pieces between all band edges instead of per band (the section's levels moved by at most
-  2e-7 dB, inside the integrals' relative tolerance 1e-7 on the mean squares; no other number moved).
+  2e-7 dB, inside the integrals' relative tolerance 1e-7 on the mean squares; no other number moved); and when
+  the sensitivity's settings said "none (no designed feedback)" instead of "redesigned per point" for the passive
+  car (issue 32; the NTF's columns read and the warnings' counts are new keys; no number moved beyond its class's
+  tolerance).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the
@@ -39,7 +42,7 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   flexible ring) joined them, with the balanced Lyapunov variance (new rows; moves of ~1e-9 relative).
 * ``sensitivity_reference.json``: ``local_sensitivity`` of A-HFM-RB and P-HFM-RB and a 32-sample Sobol study of
   P-HFM-RB, same commit; A-HFM-RB regenerated with the study's fixture (exact sampled statistics), both times,
-  and with it for the balanced Lyapunov variance.
+  and with it for the balanced Lyapunov variance, and for the passive car's gains wording (issue 32).
 * ``sweep_reference.json``: the results table of a 2 x 2 sweep (control rate x bushing stiffness with the
   identities kept, LQR with the lag), without run times, same commit. Regenerated when every record's warnings
   gained the road-model note (ISO 8608 extrapolated in 50-500 Hz at 20 m/s; no number moved), and for the
