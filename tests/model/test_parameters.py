@@ -248,3 +248,18 @@ def test_zero_damping_is_a_choice_not_a_slip():
         warnings.simplefilter("error", ParameterWarning)
         get_parameter_set("c-class").check_plausibility()
         assert not get_parameter_set("c-class").replace(sidewall_damping=0.0).check_plausibility()
+
+
+def test_what_the_base_assumed_stays_assumed_in_a_file_on_it():
+    """Issue 32: a value inherited from the base keeps the base's assumed flag; given and derived ones do not."""
+    from pathlib import Path
+
+    from quartercar.model.parameter_files import load_parameters
+
+    suv = load_parameters(Path(__file__).parents[2] / "examples" / "suv_corner.toml")
+    base = get_parameter_set("c-class")
+    frame = suv.to_frame()
+    for name in base.provenance.assumed:
+        assert frame.loc[name, "assumed"], name  # e.g. belt_bending_stiffness, tire_radius: inherited
+    for name in suv.provenance.given + suv.provenance.derived:
+        assert not frame.loc[name, "assumed"], name

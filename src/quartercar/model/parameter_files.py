@@ -126,9 +126,13 @@ def parameters_from_dict(data: Mapping[str, Any], where: str) -> ParameterSet:
             + "derived by the identities from the base set's ratios: "
             + ", ".join(derived)
         )
+    assumed = lists["assumed"]
+    if base is not None and "assumed" not in prov_data:  # what the base assumed and this file keeps stays assumed
+        kept = [n for n in base_set.provenance.assumed if n not in given and n not in derived]
+        assumed = tuple(dict.fromkeys((*assumed, *kept)))
     provenance = Provenance(
         source=str(prov_data.get("source", default_source)),
-        assumed=lists["assumed"],
+        assumed=assumed,
         notes=notes,
         base=str(prov_data.get("base", base or "")),
         given=lists["given"] if "given" in prov_data else given,
