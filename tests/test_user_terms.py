@@ -54,3 +54,39 @@ def test_a_crg_runs_header_names_its_track(tmp_path):
     road = RoadSpec(method="profile", profile=str(path), track_v_m=0.9, track_start_m=2.0, speed_mps="30 km/h")
     text = _road_text(Case("lfm", road=road))
     assert "profile block.crg on the track v = 0.9 m from u = 2 m" in text and "tire contact" in text
+
+
+def _tire_warnings(run):
+    import warnings
+
+    from quartercar.metrics.validity import LinearTireWarning
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        value = run()
+    return value, [str(w.message) for w in caught if issubclass(w.category, LinearTireWarning)]
+
+
+def test_the_linear_tire_is_said_to_fail_where_the_wheel_would_lift_off():
+    """Issue 32: the dynamic tire load's RMS above a third of the static load warns (exact: over 0-500 Hz, the same
+    number the band integral gives; time: over the record, with the share of samples in lift-off)."""
+    from quartercar.metrics.validity import static_tire_load
+    from quartercar.specs import RoadSpec
+    from quartercar.specs.run import RunSpec
+
+    rough = Case("hfm-rb", road=RoadSpec(road_class="F", speed_mps=30.0))
+    stats, said = _tire_warnings(rough.bands)
+    found = stats.settings["linear_tire"]
+    static = static_tire_load(rough.parameters)
+    assert static == pytest.approx((300.0 + 36.9) * 9.80665, rel=1e-12)
+    assert found["ratio"] > 1 / 3 and found["tire_load_rms_N"] > stats.value("0-20", "tire_load")
+    (text,) = said
+    assert "exceeds a third of the static load 3.3 kN" in text and "exact, 0-500 Hz" in text
+    smooth = Case("hfm-rb", road=RoadSpec(road_class="A", speed_mps=10.0))
+    stats, said = _tire_warnings(smooth.bands)
+    assert said == [] and "linear_tire" not in stats.settings
+    simulated = rough.replace(run=RunSpec(6.0))
+    result, said = _tire_warnings(simulated.simulate)
+    load = result.steady("tire_load")
+    share = float((load < -static).mean())
+    assert share > 0 and f"{100 * share:.2g} % of the record's samples lift off" in said[0]

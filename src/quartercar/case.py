@@ -504,17 +504,26 @@ class Case:
         if method == "sampled":
             loop = self.loop
             settings = {"method": "sampled (exact)", "control_rate_hz": loop.control_rate_hz, "delay_s": loop.delay_s}
-            return self._noted(self.sampled().statistics(settings={**settings, "road": self.roughness.to_dict()}))
+            return self._noted(
+                self.sampled().statistics(settings={**settings, "road": self.roughness.to_dict()}), method
+            )
         from .analysis.bands import analytic_band_statistics
 
         self._random_road("analytic band statistics")
         system, noise = self.continuous()
-        return self._noted(analytic_band_statistics(system, self.roughness, noise=noise))
+        return self._noted(analytic_band_statistics(system, self.roughness, noise=noise), method)
 
-    def _noted(self, stats):
-        """``stats`` with what the case did not apply as given in its settings' ``notes``."""
+    def _noted(self, stats, method: str = "time"):
+        """``stats`` with what the case did not apply as given in its settings' ``notes``, and (exact methods) the
+        linear tire's validity (:mod:`~quartercar.metrics.validity`: a warning, and ``linear_tire`` when it fires)."""
         if self.notes:
             stats.settings["notes"] = [*stats.settings.get("notes", []), *self.notes]
+        if method != "time":
+            from .metrics.validity import LIMIT, check_exact
+
+            found = check_exact(self, method)
+            if found and found["ratio"] > LIMIT:
+                stats.settings["linear_tire"] = found
         return stats
 
     def psd(self, output: str = "body_acc", frequencies_hz=None, method: str = "auto"):
@@ -567,6 +576,10 @@ class Case:
         ``prepared``: a ``(plant, controller)`` pair from :meth:`prepare` to reuse, or to read the
         controller's own records afterwards (e.g. the MPC's solve statistics).
         """
+        from .metrics.validity import check_record
+
         plant, controller = prepared or self.prepare()
         self.warn_road_model()
-        return self.kind.runner(self, plant, controller, progress)
+        result = self.kind.runner(self, plant, controller, progress)
+        check_record(self, result)  # warns where the wheel would lift off
+        return result
