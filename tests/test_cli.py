@@ -292,7 +292,8 @@ def test_bands_side_by_side_each_kind_uses_its_own_method(capsys):
     assert "exact, sampled-data loop" in lqr and "time domain: the sampled loop at 1000 Hz" in skyhook
     assert "6 s record" in skyhook
     assert out.splitlines()[1].split() == ["unit", "lqr", "skyhook"]
-    assert "damper_force_rms" in out and err == ""  # --c-max goes to skyhook only, no warning
+    said = [line for line in err.splitlines() if "dynamic tire load" not in line]  # the LFM's tire is near lift-off
+    assert "damper_force_rms" in out and said == []  # --c-max goes to skyhook only, no warning
     code, _, err = run(capsys, "bands", "--model", "lfm", "--controller", "lqr,skyhook", "--method", "analytic")
     assert code == 2 and "controller 'skyhook' is not a linear time-invariant loop" in err
 
@@ -426,7 +427,8 @@ def test_speeds_as_people_type_them(capsys):
     for speed, value in values.items():
         assert value == pytest.approx(values["50km/h"], rel=1e-4), speed
     code, _, err = run(capsys, "bands", "--model", "lfm", "--speed", "50")
-    assert code == 0 and "50 m/s = 180 km/h" in err and "'50km/h'" in err and err.count("warning") == 1
+    speed = [line for line in err.splitlines() if "warning" in line and "dynamic tire load" not in line]
+    assert code == 0 and "50 m/s = 180 km/h" in err and "'50km/h'" in err and len(speed) == 1
     code, _, err = run(capsys, "bands", "--model", "lfm", "--speed", "50 knots")
     assert code == 2 and "unknown unit of a speed in '50 knots'" in err and "km/h" in err
 

@@ -58,8 +58,8 @@ def test_each_warning_is_said_once_however_many_runs(name, tmp_path, capfd):
 def test_the_records_keep_the_notes(tmp_path, capfd):
     _stderr_of(COMMANDS["sensitivity sobol"], tmp_path, capfd)
     notes = json.loads((tmp_path / "out" / "sensitivity.json").read_text())["settings"]["warnings"]
-    ((text, runs),) = notes.items()
-    assert ROAD in text and runs >= 8 * 2 * 2  # at least every Saltelli row of the 8 base samples
+    ((text, runs),) = [(text, runs) for text, runs in notes.items() if ROAD in text]
+    assert runs >= 8 * 2 * 2  # at least every Saltelli row of the 8 base samples
     _stderr_of(COMMANDS["sweep"], tmp_path / "sweep", capfd)
     records = [json.loads(p.read_text()) for p in (tmp_path / "sweep" / "out" / "cases").glob("*.json")]
     assert len(records) == 4 and all(ROAD in r["warnings"] for r in records)

@@ -102,7 +102,9 @@ def test_identical_results_in_process_on_a_pool_and_on_dask(tmp_path):
     serial = run_sweep(sweep, tmp_path / "serial")
     with local_executor(2) as pool:
         pooled = run_sweep(sweep, tmp_path / "pool", pool)
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False) as cluster, Client(cluster) as client:
+    # worker processes, as quartercar's own local cluster has: Python's warnings filters are process-wide, so
+    # threaded workers would mix the cases' warnings (each record's notes)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True) as cluster, Client(cluster) as client:
         dasked = run_sweep(sweep, tmp_path / "dask", client.get_executor())
     assert len(serial) == 8 and (serial["status"] == "ok").all()
     pd.testing.assert_frame_equal(_comparable(serial), _comparable(pooled))

@@ -27,10 +27,25 @@ def recommendation_sentence(result: ControlRateResult) -> str:
     )
     if len(delays) > 1:
         text += "; per delay: " + "; ".join(f"delay {d}: {_ranges(result.ranges(d))}" for d in delays)
-    return text + (
-        ". Rates whose images k f_c +- f_m land on a structural mode (integer relations between f_c and the "
-        "modal frequencies) are avoided, and so are rates whose exact vibration the delay raises."
+    text += (
+        f". A rate is recommended when its images k f_c +- f_m stay clear of the structural modes, its 20-50 and "
+        f"50-500 Hz body acceleration is within x{result.settings.max_excess:g} of the continuous loop's, and it "
+        "keeps the active car's benefit over passive: below passive in 0-20 Hz, no worse in 20-50 and 50-500 Hz"
     )
+    if not result.passive:
+        return text + "."
+    for d in delays:
+        worse = result.worse_than_passive(d)
+        if worse:
+            text += f". Delay {d}: {_ranges(worse)} meet the continuous-loop ratio but are worse than passive"
+        if not result.ranges(d):
+            best = result.best_against_passive(d)
+            excess = ", ".join(f"{band} Hz x{r:.3g}" for band, r in best["against_passive"].items())
+            text += (
+                f". Delay {d}: no rate qualifies; the best against passive is {best['rate_hz']:.4g} Hz "
+                f"(body acceleration over passive: {excess})"
+            )
+    return text + "."
 
 
 def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "control_rate") -> None:

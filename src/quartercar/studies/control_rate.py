@@ -27,6 +27,7 @@ from ..metrics.bands import BandStatistics
 from ..metrics.spectra import Spectrum, find_peaks
 from ..model.parameter_files import resolve_parameters
 from ..model.parameters import ParameterSet
+from ..specs.controllers import PassiveSpec
 from .settings import ControlRateSettings
 
 __all__ = [
@@ -101,14 +102,18 @@ def match_peaks(
     return out
 
 
-def check_measured(recommendation: list[dict], cases: list, continuous: dict, max_excess: float) -> list[dict]:
-    """Add the exact check to the line-clearance ``recommendation`` (:func:`recommend_rates`), per delay.
+def check_measured(
+    recommendation: list[dict], cases: list, continuous: dict, max_excess: float, passive: dict | None = None
+) -> list[dict]:
+    """Add the exact checks to the line-clearance ``recommendation`` (:func:`recommend_rates`), per delay.
 
-    At each delay a rate passes when, with every actuator, its 20-50 and 50-500 Hz body acceleration is at
-    most ``max_excess`` times the continuous loop's (``continuous[actuator][band]``). A rate is recommended
-    at a delay when its lines are clear and it passes there; ``recommended`` holds for every delay studied.
-    Each row gains ``lines_clear``, ``per_delay`` (delay label -> ``{"recommended", "worst_ratio", "worst"}``)
-    and a reason in those terms.
+    At each delay a rate passes when, with every actuator, its 20-50 and 50-500 Hz body acceleration is at most
+    ``max_excess`` times the continuous loop's (``continuous[actuator][band]``) and, given the ``passive`` car's
+    body acceleration per band, the digital loop keeps its 0-20 Hz benefit (below passive) and is no worse than
+    passive in 20-50 and 50-500 Hz. A rate is recommended at a delay when its lines are clear and it passes both
+    there; ``recommended`` holds for every delay studied. Each row gains ``lines_clear``, ``per_delay`` (delay
+    label -> ``{"recommended", "worst_ratio", "worst", "within_continuous", "against_passive", "beats_passive"}``,
+    ``against_passive`` the worst actuator's ratio to passive per band) and a reason in those terms.
     """
     out = []
     by_rate: dict = {}
@@ -117,23 +122,38 @@ def check_measured(recommendation: list[dict], cases: list, continuous: dict, ma
     for row in recommendation:
         per_delay = {}
         for delay in dict.fromkeys(c.delay for c in cases):
+            runs = by_rate[(row["rate_hz"], delay)]
             ratios = {
                 f"{c.actuator} actuator, {band} Hz": c.statistics.value(band, "body_acc") / continuous[c.actuator][band]
-                for c in by_rate[(row["rate_hz"], delay)]
+                for c in runs
                 for band in ("20-50", "50-500")
             }
             worst = max(ratios, key=lambda k: ratios[k])
-            per_delay[delay] = {
-                "recommended": row["recommended"] and ratios[worst] <= max_excess,
-                "worst_ratio": ratios[worst],
-                "worst": worst,
-            }
+            within = ratios[worst] <= max_excess
+            check = {"worst_ratio": ratios[worst], "worst": worst, "within_continuous": within}
+            if passive is not None:
+                against = {
+                    band: max(c.statistics.value(band, "body_acc") for c in runs) / passive[band]
+                    for band in ("0-20", "20-50", "50-500")
+                }
+                beats = against["0-20"] < 1.0 and against["20-50"] <= 1.0 and against["50-500"] <= 1.0
+                check.update({"against_passive": against, "beats_passive": beats})
+                within = within and beats
+            per_delay[delay] = {"recommended": row["recommended"] and within, **check}
         measured = "; ".join(
             f"delay {d}: at most x{v['worst_ratio']:.2f} the continuous loop ({v['worst']})"
+            + (
+                ", against passive " + ", ".join(f"{band} Hz x{r:.2f}" for band, r in v["against_passive"].items())
+                if "against_passive" in v
+                else ""
+            )
             for d, v in per_delay.items()
         )
+        criterion = f"within x{max_excess:g} of the continuous loop" + (
+            ", below passive in 0-20 Hz and no worse than passive in 20-50 and 50-500 Hz" if passive else ""
+        )
         verdict = (
-            f"lines clear and within x{max_excess:g} of the continuous loop at every delay"
+            f"lines clear, {criterion} at every delay"
             if all(v["recommended"] for v in per_delay.values())
             else "not recommended at every delay"
         )
@@ -243,12 +263,34 @@ class ControlRateResult:
     cases: list
     recommendation: list
     continuous: dict = field(default_factory=dict)
+    passive: dict = field(default_factory=dict)  # the passive car's body acceleration per band [m/s^2]
 
     def recommended(self, delay: str | None = None) -> list[float]:
         """The recommended rates [Hz]: at every delay studied, or at the delay with this label."""
         if delay is None:
             return [r["rate_hz"] for r in self.recommendation if r["recommended"]]
         return [r["rate_hz"] for r in self.recommendation if r["per_delay"][delay]["recommended"]]
+
+    def worse_than_passive(self, delay: str) -> list[tuple[float, float]]:
+        """The ranges of rates whose lines are clear and that are within the continuous loop's ratio at ``delay``,
+        but lose the 0-20 Hz benefit or do worse than passive in 20-50 or 50-500 Hz."""
+        rates = [r["rate_hz"] for r in self.recommendation]
+        flags = [
+            r["lines_clear"]
+            and r["per_delay"][delay]["within_continuous"]
+            and not r["per_delay"][delay]["beats_passive"]
+            for r in self.recommendation
+        ]
+        return rate_ranges(rates, flags)
+
+    def best_against_passive(self, delay: str) -> dict:
+        """At ``delay``, the rate with the least excess over passive (the larger of its 20-50 and 50-500 Hz ratios,
+        the worst actuator's): ``{"rate_hz", "against_passive": {band: ratio}}``."""
+        row = min(
+            self.recommendation,
+            key=lambda r: max(r["per_delay"][delay]["against_passive"][b] for b in ("20-50", "50-500")),
+        )
+        return {"rate_hz": row["rate_hz"], "against_passive": row["per_delay"][delay]["against_passive"]}
 
     def ranges(self, delay: str | None = None) -> list[tuple[float, float]]:
         """The recommended rates as ranges ``(lowest, highest)`` [Hz] (of the rates studied)."""
@@ -369,10 +411,13 @@ def run_control_rate_study(
             row.matches = match_peaks(row.peaks, row.lines, tolerance_hz=max(2.0, 2 * s.resolution_hz))
         results.append(row)
     continuous = {}
-    for actuator in s.actuators:  # the reference of the exact check: the continuous loop
+    for actuator in s.actuators:  # the references of the exact check: the continuous loop, and the passive car
         bands = s.case(p, actuator).bands("continuous").bands
         continuous[actuator] = {band: bands[band]["body_acc"] for band in ("20-50", "50-500")}
-    recommendation = check_measured(recommend_rates(rates, modes, s.f_max_hz), results, continuous, s.max_excess)
+    passive_bands = s.base.replace(parameters=p, controller=PassiveSpec()).bands().bands
+    passive = {band: passive_bands[band]["body_acc"] for band in ("0-20", "20-50", "50-500")}
+    lines = recommend_rates(rates, modes, s.f_max_hz)
+    recommendation = check_measured(lines, results, continuous, s.max_excess, passive)
     return ControlRateResult(
         p,
         s,
@@ -380,4 +425,5 @@ def run_control_rate_study(
         results,
         recommendation,
         continuous,
+        passive,
     )
