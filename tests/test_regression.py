@@ -29,7 +29,9 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   2e-7 dB, inside the integrals' relative tolerance 1e-7 on the mean squares; no other number moved); and when
   the sensitivity's settings said "none (no designed feedback)" instead of "redesigned per point" for the passive
   car (issue 32; the NTF's columns read and the warnings' counts are new keys; no number moved beyond its class's
-  tolerance).
+  tolerance); and when the control-rate advice also asked the digital loop to beat the passive car (issue 32: the
+  1 kHz loop of the quick study, within x1.35 of the continuous loop but above passive in 50-500 Hz, is no longer
+  recommended; the recommendation rows gain their ratios to passive; no number moved).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the
