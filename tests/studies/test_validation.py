@@ -162,3 +162,32 @@ def test_the_measured_speed_is_required_and_takes_units(tmp_path, capsys):
         assert main([*argv, *speed, "--out", str(tmp_path / name)]) == 0
         fits[name] = json.loads((tmp_path / name / "validation.json").read_text())["fitted_gd_n0"]
     assert fits["kmh"] == pytest.approx(fits["alias"], rel=1e-12) and fits["kmh"] == pytest.approx(fits["ms"], rel=1e-6)
+
+
+def test_band_rms_measured_against_model_with_the_records_interval():
+    """Issue 32: validation.json's band_rms per band and channel; the model value is the exact band RMS at the
+    fitted roughness; the 95 % interval narrows as 1 / sqrt(T) (chi-square with 2 B_e T degrees of freedom: four
+    times the record, half the half-width to first order); the synthetic record's wheel lies inside in 0-20 Hz."""
+    from quartercar import Case
+    from quartercar.analysis.bands import analytic_band_statistics
+    from quartercar.specs import RoadSpec
+    from quartercar.studies.validation import band_rms
+
+    m = load_measurement(DATA, {"wheel": "wheel_g", "body": "body_g"}, time_column="time_s", units="g")
+    result = validate(m, "test-vehicle-front", ValidationSettings(speed_mps=30 / 3.6))
+    rms = result.to_dict()["band_rms"]
+    assert set(rms) == {"0-20", "20-50", "50-500"} and set(rms["0-20"]) == {"wheel", "body"}
+    for band, channels in rms.items():
+        for values in channels.values():
+            assert values["model_low"] < values["model"] < values["model_high"]
+    wheel = rms["0-20"]["wheel"]
+    assert wheel["model_low"] <= wheel["measured"] <= wheel["model_high"]
+    case = Case(
+        "hfm-rb", "test-vehicle-front", road=RoadSpec(road_class=None, gd_n0=result.fitted_gd_n0, speed_mps=30 / 3.6)
+    )
+    exact = analytic_band_statistics(case.system(), case.roughness, {"0-20": ("wheel_acc",)}, {"0-20": (0.0, 20.0)})
+    assert wheel["model"] == pytest.approx(exact.value("0-20", "wheel_acc"), rel=1e-9)
+    f, spectrum = result.measured.frequency_hz, result.measured
+    short, long = (band_rms(case, case.roughness, f, spectrum, T)["20-50"]["body"] for T in (60.0, 240.0))
+    half = [(r["model_high"] - r["model_low"]) / 2 for r in (short, long)]
+    assert half[1] / half[0] == pytest.approx(0.5, rel=0.02)  # the second-order term of chi^2's quantiles: < 2 %

@@ -102,6 +102,25 @@ def write_validation(
     peaks = pd.DataFrame(result.peaks).T
     peaks.index.name = "peak"
     doc.table(peaks, "validation_peaks.csv")
+    doc.section("Band RMS, measured against model")
+    doc.paragraph(
+        "The acceleration RMS per quartercar band [m/s^2]: measured (its Welch PSD integrated), the model's exact "
+        "value on the fitted road, and the 95 % interval that a record of this length of the model would show "
+        "(chi-square with 2 B_e T degrees of freedom, B_e the band's effective bandwidth): a measured value outside "
+        "it is more than the record's own scatter."
+    )
+    rows = [
+        {
+            "band": band,
+            "channel": channel,
+            **values,
+            "inside": values["model_low"] <= values["measured"] <= values["model_high"],
+        }
+        for band, channels in result.extra.get("band_rms", {}).items()
+        for channel, values in channels.items()
+    ]
+    if rows:
+        doc.table(pd.DataFrame(rows).set_index(["band", "channel"]), "validation_band_rms.csv")
     doc.section("Settings")
     doc.key_values(
         {

@@ -139,6 +139,48 @@ def _nearest_class(gd_n0: float) -> str:
     return nearest_class(gd_n0)
 
 
+def band_rms(case: Case, road: RoadRoughness, f: np.ndarray, spectrum: Spectrum, duration_s: float) -> dict:
+    """Measured against model band RMS for the bands 0-20, 20-50 and 50-500 Hz, per channel.
+
+    ``measured``: the measured Welch PSD integrated over the band (bands above the record's Nyquist frequency
+    are left out); ``model``: the model's exact band RMS on the fitted road (closed form, the loop the fit uses);
+    ``model_low``, ``model_high``: the 95 % interval of the RMS a record of ``duration_s`` of the model would
+    show. A band's mean square from a record of length T of a Gaussian process is ``sigma^2 chi^2_nu / nu``
+    with ``nu = 2 B_e T`` and the band's effective bandwidth ``B_e = (int S)^2 / int S^2`` (Bendat and Piersol,
+    *Random Data*, 4th ed., sec. 8.2), so the interval is ``model * sqrt(chi^2_nu(0.025, 0.975) / nu)``
+    (``B_e`` from the analytic PSD on a 2001-point grid: it needs a few digits only).
+    """
+    from scipy.stats import chi2
+
+    from ..analysis.bands import analytic_band_statistics
+    from ..metrics.bands import BANDS
+    from ..metrics.spectra import band_power
+
+    outputs = tuple(CHANNELS.values())
+    stats = analytic_band_statistics(case.system(), road, {b: outputs for b in BANDS}, dict(BANDS))
+    out: dict = {}
+    for band, (f1, f2) in BANDS.items():
+        if f2 > f[-1] * (1 + 1e-9):
+            continue
+        grid = np.linspace(max(f1, 1e-3), f2, 2001)
+        psd = analytic_psd(case.system(), road, grid, list(outputs))
+        out[band] = {}
+        for channel, name in CHANNELS.items():
+            model = stats.value(band, name)
+            power = float(np.trapezoid(psd[name], grid))
+            squared = float(np.trapezoid(psd[name] ** 2, grid))
+            nu = 2.0 * (power**2 / squared) * duration_s if squared > 0 else np.inf
+            low, high = (np.sqrt(chi2.ppf(q, nu) / nu) if np.isfinite(nu) else 1.0 for q in (0.025, 0.975))
+            measured = float(np.sqrt(band_power(f, spectrum.psd[channel], f1, f2)))
+            out[band][channel] = {
+                "measured": measured,
+                "model": model,
+                "model_low": model * low,
+                "model_high": model * high,
+            }
+    return out
+
+
 def validate(
     measurement: Measurement,
     parameters: ParameterSet | str = "test-vehicle-front",
@@ -194,6 +236,7 @@ def validate(
         }
         for ch in CHANNELS
     }
+    rms = band_rms(case, road_level, f, spectrum, measurement.duration_s)
     noise = {"wheel": s.wheel_noise_rms_g, "body": s.body_noise_rms_g}
     floor = {ch: (rms * G) ** 2 / (measurement.sample_rate_hz / 2) for ch, rms in noise.items()}
     return ValidationResult(
@@ -208,7 +251,7 @@ def validate(
         errors,
         peaks,
         measurement.source,
-        {"duration_s": measurement.duration_s},
+        {"duration_s": measurement.duration_s, "band_rms": rms},
         dict(measurement.units),
         measurement.is_synthetic,
         floor,
