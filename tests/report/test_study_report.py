@@ -123,21 +123,23 @@ def test_the_report_opens_with_key_findings_that_state_the_tables_numbers(report
     assert markdown.index("## Key findings") < markdown.index("## Complex modal analysis")
     findings = _findings(report)
     assert 5 <= len(findings) <= 8
+    assert not any(f.startswith(("P-", "A-")) for f in findings)  # plain words first, the variant codes after
     passive = pd.read_csv(report / "bands_passive_exact.csv", index_col=0)
     ring = next(f for f in findings if f.startswith("The rigid-ring tire"))
     bushing = next(f for f in findings if f.startswith("The top-mount bushing"))
     for finding, variant in ((ring, "P-HFM-RT"), (bushing, "P-HFM-RB")):
         for band in ("20-50", "50-500"):
-            assert f"{100 * passive.loc[f'body_acc {band}', f'dX {variant}']:+.1f} %" in finding
+            change = 100 * passive.loc[f"body_acc {band}", f"dX {variant}"]
+            assert f"{'adds' if change >= 0 else 'removes'} {abs(change):.1f} %" in finding
     active = pd.read_csv(report / "bands_active_exact.csv", index_col=0)
-    lag = next(f for f in findings if f.startswith("The 300 rad/s actuator lag"))
+    lag = next(f for f in findings if f.startswith("A real actuator, which lags (300 rad/s)"))
     for variant in ("A-HFM-RB", "A-HFM-RB-AD1"):
         assert f"{active.loc['body_acc 50-500', variant]:.3g}" in lag.split("20-50 Hz and")[1]
     deviation = pd.read_csv(report / "modal_deviation.csv", index_col=[0, 1])["deviation"]
     modes = findings[0]
     assert f"{100 * deviation.loc[('hfm-rb', 'wheel')]:+.1f} %" in modes and "does not hold" in modes
     timed = pd.read_csv(report / "controllers_hfm_rb_ad1.csv", index_col=0)
-    mpc = next(f for f in findings if f.startswith("MPC on HFM-RB-AD1"))
+    mpc = next(f for f in findings if f.startswith("Model predictive control"))
     assert f"{timed.loc['MPC', 'body_acc 0-20']:.3g} m/s^2" in mpc and f"{timed.loc['LQR', 'force_rms_N']:.0f} N" in mpc
     import json
 

@@ -189,7 +189,7 @@ def test_the_key_findings_and_quartercar_reproduce_agree(study, tmp_path, capsys
     assert ours == {c["id"]: c["verdict"] for c in reproduced["claims"]}
     finding = next(f for f in key_findings(study) if "published claims" in f.text)
     assert finding.numbers == {"claims": len(ours), "reproduced": sum(v == "reproduced" for v in ours.values())}
-    modes = next(f for f in key_findings(study) if f.text.startswith("In the LFM"))
+    modes = next(f for f in key_findings(study) if f.text.startswith("The body bounces"))
     claim = next(c for c in study.reproduction.claims if c.claim.id == "modes-lowfreq-deviation")
     worst = max(abs(modes.numbers[k]) for k in ("frequency_deviation_percent", "damping_ratio_deviation_percent"))
     assert worst == pytest.approx(claim.value, rel=1e-12)  # the finding cites the number the claim is judged on

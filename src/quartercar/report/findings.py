@@ -2,7 +2,8 @@
 
 Each finding is a :class:`Finding`: the sentence and the numbers it states, taken from the study's
 tables (a test checks that they are the tables' numbers), so that a reader who stops after the first
-screen has the answer with the evidence.
+screen has the answer with the evidence. Each says what it found in plain words first ("the rigid-ring tire
+adds 193 % of body acceleration in 50-500 Hz"), the variant codes and methods after, in parentheses.
 """
 
 from __future__ import annotations
@@ -61,10 +62,10 @@ def _modes(result: StudyResult) -> Finding:
         else "the published 'below 3 %' does not hold for " + " and ".join(broken)
     )
     text = (
-        f"In the LFM the body mode is at {lfm['body']:.3g} Hz and the wheel mode at {lfm['wheel']:.3g} Hz; the "
-        f"rigid ring and the bushing move their frequencies by at most {f_dev:+.1f} % ({f_key[1]} mode of "
-        f"{f_key[0].upper()}) and their damping ratios by at most {z_dev:+.1f} % ({z_key[1]} mode of "
-        f"{z_key[0].upper()}): {verdict}."
+        f"The body bounces at {lfm['body']:.3g} Hz and the wheel hops at {lfm['wheel']:.3g} Hz; the rigid-ring tire "
+        f"and the top-mount bushing move these by at most {f_dev:+.1f} % in frequency (the {f_key[1]} mode) and "
+        f"{z_dev:+.1f} % in damping (the {z_key[1]} mode): {verdict} (the LFM's modes; the deviations of "
+        f"{' and '.join(dict.fromkeys(k[0].upper() for k in (f_key, z_key)))})."
     )
     return Finding(
         text,
@@ -77,15 +78,20 @@ def _modes(result: StudyResult) -> Finding:
     )
 
 
+def _more_or_less(change: float) -> str:
+    """``+193.0`` [%] as "adds 193.0 %", ``-12.0`` as "removes 12.0 %"."""
+    return f"{'adds' if change >= 0 else 'removes'} {abs(change):.1f} %"
+
+
 def _structure(result: StudyResult, variant: str, what: str, against: str) -> Finding:
     c = result.passive
     mid, high = _change(c, variant, "body_acc 20-50"), _change(c, variant, "body_acc 50-500")
     worst = max((i for i in c.indicators if i.endswith("0-20")), key=lambda i: abs(_change(c, variant, i)))
     low = abs(_change(c, variant, worst))
     text = (
-        f"{what} ({variant} against {against}, passive, exact) changes the body acceleration by {mid:+.1f} % in "
-        f"20-50 Hz and {high:+.1f} % in 50-500 Hz (dX, relative to P-LFM), and the 0-20 Hz indicators by at most "
-        f"{low:.1f} % ({worst.split()[0]})."
+        f"{what} {_more_or_less(high)} of body acceleration in 50-500 Hz and {_more_or_less(mid)} in 20-50 Hz, "
+        f"and changes ride and road holding (0-20 Hz) by at most {low:.1f} % ({worst.split()[0]}) "
+        f"(passive car, exact; {variant} against {against}, dX relative to P-LFM)."
     )
     return Finding(text, {"dX 20-50 [%]": mid, "dX 50-500 [%]": high, "max |dX| 0-20 [%]": low})
 
@@ -99,9 +105,9 @@ def _control(result: StudyResult) -> Finding:
     low = (p.value("0-20", "body_acc"), a.value("0-20", "body_acc"))
     high = (p.value("50-500", "body_acc"), a.value("50-500", "body_acc"))
     text = (
-        f"LQR with an ideal actuator (A-HFM-RB against P-HFM-RB, exact) takes the 0-20 Hz body acceleration from "
-        f"{low[0]:.3g} to {low[1]:.3g} m/s^2 ({_percent(low[1], low[0]):+.0f} %) and the 50-500 Hz from "
-        f"{high[0]:.3g} to {high[1]:.3g} m/s^2 ({_percent(high[1], high[0]):+.0f} %)."
+        f"Active control with an ideal actuator takes the 0-20 Hz body acceleration from {low[0]:.3g} to "
+        f"{low[1]:.3g} m/s^2 ({_percent(low[1], low[0]):+.0f} %) and the 50-500 Hz from {high[0]:.3g} to "
+        f"{high[1]:.3g} m/s^2 ({_percent(high[1], high[0]):+.0f} %) (LQR, exact; A-HFM-RB against P-HFM-RB)."
     )
     return Finding(text, {"passive 0-20": low[0], "lqr 0-20": low[1], "passive 50-500": high[0], "lqr 50-500": high[1]})
 
@@ -112,9 +118,10 @@ def _lag(result: StudyResult) -> Finding:
     high = (a.value("50-500", "body_acc"), d.value("50-500", "body_acc"))
     bandwidth = result.settings.actuator_bandwidth_rad_s
     text = (
-        f"The {bandwidth:g} rad/s actuator lag (A-HFM-RB-AD1 against A-HFM-RB, exact) takes the body acceleration "
-        f"from {mid[0]:.3g} to {mid[1]:.3g} m/s^2 in 20-50 Hz and from {high[0]:.3g} to {high[1]:.3g} m/s^2 in "
-        f"50-500 Hz ({_percent(high[1], high[0]):+.0f} %), at an RMS force of {d.force_rms:.0f} N."
+        f"A real actuator, which lags ({bandwidth:g} rad/s), takes the body acceleration from {mid[0]:.3g} to "
+        f"{mid[1]:.3g} m/s^2 in 20-50 Hz and from {high[0]:.3g} to {high[1]:.3g} m/s^2 in 50-500 Hz "
+        f"({_percent(high[1], high[0]):+.0f} %), at an RMS force of {d.force_rms:.0f} N (exact; A-HFM-RB-AD1 "
+        "against A-HFM-RB)."
     )
     return Finding(
         text,
@@ -134,9 +141,9 @@ def _sampled(result: StudyResult) -> Finding:
     values = (continuous.value("50-500", "body_acc"), exact.value("50-500", "body_acc"))
     s = result.settings
     text = (
-        f"Sampled at {s.control_rate_hz:g} Hz with held commands, A-HFM-RB-AD1 has {values[1]:.3g} m/s^2 of "
-        f"50-500 Hz body acceleration (exact) against {values[0]:.3g} m/s^2 for its continuous counterpart "
-        f"({_percent(values[1], values[0]):+.0f} %)"
+        f"The digital controller at {s.control_rate_hz:g} Hz with held commands gives {values[1]:.3g} m/s^2 of "
+        f"50-500 Hz body acceleration against {values[0]:.3g} m/s^2 for the same law run continuously "
+        f"({_percent(values[1], values[0]):+.0f} %; exact, A-HFM-RB-AD1)"
         + (
             f"; the {s.duration_s:g} s simulation (seed {s.seed}) gives "
             f"{result.time_domain['A-HFM-RB-AD1'].value('50-500', 'body_acc'):.3g} m/s^2."
@@ -150,10 +157,10 @@ def _sampled(result: StudyResult) -> Finding:
 def _mpc(result: StudyResult) -> Finding:
     lqr, mpc = result.controllers["LQR"], result.controllers["MPC"]
     text = (
-        f"MPC on HFM-RB-AD1 gives {mpc.value('0-20', 'body_acc'):.3g} m/s^2 in 0-20 Hz and "
+        f"Model predictive control gives {mpc.value('0-20', 'body_acc'):.3g} m/s^2 in 0-20 Hz and "
         f"{mpc.value('50-500', 'body_acc'):.3g} m/s^2 in 50-500 Hz against {lqr.value('0-20', 'body_acc'):.3g} and "
-        f"{lqr.value('50-500', 'body_acc'):.3g} m/s^2 for the emulated LQR, at an RMS force of {mpc.force_rms:.0f} N "
-        f"against {lqr.force_rms:.0f} N (time domain)."
+        f"{lqr.value('50-500', 'body_acc'):.3g} m/s^2 for LQR, at an RMS force of {mpc.force_rms:.0f} N against "
+        f"{lqr.force_rms:.0f} N (time domain; MPC and the emulated LQR on HFM-RB-AD1)."
     )
     return Finding(
         text,
@@ -173,8 +180,8 @@ def _rates(result: StudyResult) -> Finding:
 
     rate = result.control_rate
     text = recommendation_sentence(rate).split(". ")[0] + (
-        f" (modulation lines clear of the modes and at most x{rate.settings.max_excess:g} the continuous loop's "
-        "20-50 and 50-500 Hz body acceleration)."
+        f" (modulation lines clear of the modes, at most x{rate.settings.max_excess:g} the continuous loop's "
+        "20-50 and 50-500 Hz body acceleration, and better than the passive car)."
     )
     return Finding(text, {"recommended_ranges_hz": rate.ranges()})
 
@@ -196,7 +203,7 @@ def key_findings(result: StudyResult) -> list[Finding]:
     if result.reproduction is not None:
         findings.append(_reproduction(result))
     if len(findings) > 8:  # at most 8: the sampled-loop figure is in the tables, and in the lag finding's terms
-        findings.remove(next(f for f in findings if f.text.startswith("Sampled at")))
+        findings.remove(next(f for f in findings if f.text.startswith("The digital controller at")))
     return findings
 
 
