@@ -63,3 +63,40 @@ def test_the_records_keep_the_notes(tmp_path, capfd):
     _stderr_of(COMMANDS["sweep"], tmp_path / "sweep", capfd)
     records = [json.loads(p.read_text()) for p in (tmp_path / "sweep" / "out" / "cases").glob("*.json")]
     assert len(records) == 4 and all(ROAD in r["warnings"] for r in records)
+
+
+def test_warnings_that_differ_only_in_their_numbers_are_said_as_one():
+    import warnings
+
+    from quartercar.cli import said_once
+    from quartercar.metrics.validity import LinearTireWarning
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        for rms in (1.84, 2.06, 1.84):
+            warnings.warn(
+                f"SKYHOOK-HFM-RB: the dynamic tire load's RMS {rms} kN exceeds 1.63 kN", LinearTireWarning, stacklevel=2
+            )
+        warnings.warn("another note", LinearTireWarning, stacklevel=2)
+    assert said_once(caught) == [
+        "SKYHOOK-HFM-RB: the dynamic tire load's RMS 1.84 kN exceeds 1.63 kN (in 3 runs; 1 more alike with other "
+        "numbers)",
+        "another note",
+    ]
+
+
+def test_a_study_of_the_users_car_is_about_it(tmp_path, capfd):
+    """Issue 32: --parameters makes every section the user's car's (titled with its name), the reproduction of the
+    published claims stays on the source's car and says so; each warning is said once however many runs."""
+    from pathlib import Path
+
+    car = Path(__file__).parents[1] / "examples" / "suv_corner.toml"
+    argv = ["study", "--quick", "--workers", "2", "--figures", "none", "--parameters", str(car)]
+    assert main([*argv, "--out", str(tmp_path / "s")]) == 0
+    page = (tmp_path / "s" / "report.md").read_text()
+    assert page.startswith("# Full-band quarter-vehicle study: suv-corner")
+    assert "(parameters 'suv-corner'): the claims are about the published vehicle and settings" in page
+    data = json.loads((tmp_path / "s" / "study.json").read_text())
+    assert data["parameters"]["name"] == "suv-corner" and data["control_rate"]["parameters"] == "suv-corner"
+    said = [line for line in capfd.readouterr().err.splitlines() if ": warning: " in line]
+    assert len(said) == len({line.split(" kN")[0] for line in said})  # no repeat of a note with other numbers

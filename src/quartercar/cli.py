@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import signal
 import sys
 import threading
@@ -467,13 +468,23 @@ def build_parser() -> argparse.ArgumentParser:
 
 def said_once(caught) -> list[str]:
     """Each distinct quartercar warning once; those that cases gave (:func:`~quartercar.execution.imap_cases`)
-    with the number of runs that gave them."""
+    with the number of runs that gave them. Warnings that differ only in their numbers (the same note on runs of
+    other seeds or values) are one: the first is said, with how many more."""
     runs: dict[str, int] = {}
+    alike: dict[str, list[str]] = {}
     for w in caught:
         if issubclass(w.category, ParameterWarning):
             text = str(w.message)
-            runs[text] = runs.get(text, 0) + getattr(w.message, "runs", 0)
-    return [f"{text} (in {count} runs)" if count > 1 else text for text, count in runs.items()]
+            runs[text] = runs.get(text, 0) + max(getattr(w.message, "runs", 1), 1)
+            texts = alike.setdefault(re.sub(r"\d+(\.\d+)?", "#", text), [])
+            if text not in texts:
+                texts.append(text)
+    out = []
+    for texts in alike.values():
+        count = sum(runs[t] for t in texts)
+        more = f"; {len(texts) - 1} more alike with other numbers" if len(texts) > 1 else ""
+        out.append(f"{texts[0]} (in {count} runs{more})" if count > 1 else texts[0])
+    return out
 
 
 @contextmanager
