@@ -399,18 +399,20 @@ def _fit_ring(args) -> None:
     import pandas as pd
 
     from .model.parameter_files import resolve_parameters
-    from .model.tire import fit_ring, static_contact_length
+    from .model.tire import fit_ring, ring_fit_intervals, static_contact_length
 
     base = resolve_parameters(args.base, "--base")
-    fit = fit_ring(
-        args.frequencies,
-        ring_mass=base.ring_mass,
-        radius=base.tire_radius,
-        belt_width=base.belt_width,
-        inflation_pressure=args.pressure,
-        static_stiffness=base.tire_stiffness,
-        half_angle=static_contact_length(base)[0] / (2 * base.tire_radius),
-    )
+    tire = {
+        "ring_mass": base.ring_mass,
+        "radius": base.tire_radius,
+        "belt_width": base.belt_width,
+        "inflation_pressure": args.pressure,
+        "static_stiffness": base.tire_stiffness,
+        "half_angle": static_contact_length(base)[0] / (2 * base.tire_radius),
+    }
+    fit = fit_ring(args.frequencies, **tire)
+    intervals = ring_fit_intervals(args.frequencies, args.frequency_uncertainty, **tire)
+    failed = intervals.pop("_failed")
     source = f"quartercar parameters fit-ring on '{base.name}': free-ring modes {args.frequencies} Hz"
     data = {
         "name": f"{base.name} (ring fitted)",
@@ -431,12 +433,19 @@ def _fit_ring(args) -> None:
         {"measured_hz": fit.measured_hz, "fitted_hz": fit.fitted_hz}, index=pd.Index(sorted(fit.measured_hz), name="n")
     )
     if args.format == "json":
-        _emit({**data, "frequencies": misfit.reset_index().to_dict("records"), "residual": fit.residual}, "json")
+        records = misfit.reset_index().to_dict("records")
+        uncertainty = {"frequency_uncertainty_hz": args.frequency_uncertainty, "intervals": intervals}
+        _emit({**data, "frequencies": records, "residual": fit.residual, **uncertainty}, "json")
         return
     print(f"ring fitted on '{base.name}' (belt mass {base.ring_mass:g} kg, radius {base.tire_radius:g} m):")
     _emit(misfit, "table")
+    print(f"each value with its 5-95 % interval for a frequency uncertainty of {args.frequency_uncertainty:g} Hz:")
     for key, value in fit.values.items():
-        print(f"  {key} = {value:.6g}")
+        low, high = intervals[key]["interval"]
+        poorly = "" if intervals[key]["identified"] else "  (poorly identified by these modes)"
+        print(f"  {key} = {value:.6g}  [{low:.4g}, {high:.4g}]{poorly}")
+    if failed:
+        print(f"  ({100 * failed:.0f} % of the redrawn frequencies fit no ring with non-negative stiffnesses)")
     print(f"largest frequency misfit {fit.residual:.3g}; HFM-FR's contact stiffness {fit.contact_stiffness:.6g} N/m")
 
 

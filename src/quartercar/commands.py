@@ -351,6 +351,14 @@ def _parameters_flags(p) -> None:
         help="inflation pressure [Pa; or with a unit, e.g. 2.3bar]; without it the "
         "pretension is fitted too (then give 4 modes or more)",
     )
+    fit.add_argument(
+        "--frequency-uncertainty",
+        type=flags.typed(lambda t: parse_quantity(t, "Hz", "--frequency-uncertainty")),
+        default=0.5,
+        metavar="HZ",
+        help="standard deviation of each measured frequency [Hz] for the fitted values' 5-95 %% intervals "
+        "(resampled; default: 0.5)",
+    )
     flags.output_format(fit, ("table", "toml", "json"))
     fit.add_argument(
         "--out", metavar="FILE.toml", default=None, help="with --format toml: write the parameter file there"

@@ -248,3 +248,46 @@ def test_every_method_runs_on_hfm_fr():
     for band in BANDS:
         assert simulated.value(band, "body_acc") == pytest.approx(exact.value(band, "body_acc"), rel=0.1), band
     assert case.with_value("tire.modes", 2).tire.modes == 2
+
+
+def test_the_ring_fits_intervals_are_the_linearised_propagation_for_small_noise():
+    """Issue 33: the resampled 5-95 % interval of a well identified value (the sidewall, with the pressure given)
+    matches the linearised propagation 1.645 sqrt(sum_i (d value / d f_i)^2) sigma for a small sigma. The
+    percentiles of 4000 redraws scatter by ~3 % of the half-width; 8 % is the bound. Without noise the interval is
+    the value; the bending stiffness from modes 1-4 at 0.5 Hz is poorly identified, and said so."""
+    from quartercar.model.tire import fit_ring, ring_fit_intervals
+
+    measured = {1: 81.0, 2: 109.0, 3: 131.0, 4: 155.0}
+    tire = {"ring_mass": 6.9, "radius": 0.316, "belt_width": 0.16, "inflation_pressure": 2.3e5}
+    sigma, h = 0.05, 1e-4
+    slopes = [
+        (
+            fit_ring({**measured, n: f + h}, **tire).values["sidewall_stiffness"]
+            - fit_ring({**measured, n: f - h}, **tire).values["sidewall_stiffness"]
+        )
+        / (2 * h)
+        for n, f in measured.items()
+    ]
+    linear = 1.6449 * sigma * np.sqrt(np.sum(np.square(slopes)))
+    found = ring_fit_intervals(measured, sigma, samples=4000, **tire)
+    low, high = found["sidewall_stiffness"]["interval"]
+    assert (high - low) / 2 == pytest.approx(linear, rel=0.08)
+    exact = ring_fit_intervals(measured, 0.0, samples=20, **tire)
+    assert exact["belt_bending_stiffness"]["interval"] == pytest.approx([exact["belt_bending_stiffness"]["value"]] * 2)
+    noisy = ring_fit_intervals(measured, 0.5, samples=400, **tire)
+    assert noisy["sidewall_stiffness"]["identified"] and not noisy["belt_bending_stiffness"]["identified"]
+
+
+def test_fit_ring_prints_and_writes_the_intervals(capsys):
+    import json
+
+    from quartercar.cli import main
+
+    argv = ["parameters", "fit-ring", "--frequencies", "1:81,2:109,3:131,4:155", "--pressure", "2.3bar"]
+    assert main([*argv, "--frequency-uncertainty", "0.2Hz", "--format", "json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["frequency_uncertainty_hz"] == 0.2
+    interval = data["intervals"]["belt_bending_stiffness"]["interval"]
+    assert interval[0] < data["parameters"]["belt_bending_stiffness"] < interval[1]
+    assert main(argv) == 0 and "poorly identified" in capsys.readouterr().out
+    assert main([*argv, "--frequency-uncertainty", "-1"]) == 2

@@ -40,6 +40,7 @@ __all__ = [
     "Ring",
     "Cavity",
     "static_contact_length",
+    "ring_fit_intervals",
     "free_ring_frequency_hz",
     "RingFit",
     "fit_ring",
@@ -330,6 +331,54 @@ def fit_ring(
         values["contact_stiffness"] = 1.0 / compliance
         contact = residual_contact_stiffness(static_stiffness, k_b, ring.flexural_modes(modes, half_angle))
     return RingFit(ring, values, dict(frequencies_hz), fitted, residual, contact)
+
+
+def ring_fit_intervals(
+    frequencies_hz: Mapping[int, float], uncertainty_hz: float, samples: int = 1000, seed: int = 0, **fit
+) -> dict:
+    """How well the measured frequencies fix each fitted value: its 5-95 % interval under the frequencies'
+    uncertainty, by resampling (each frequency redrawn from a normal of standard deviation ``uncertainty_hz``
+    around its measured value and the ring fitted again: the non-negative bound and the nonlinearity of the
+    square roots are kept, which a linearised propagation loses).
+
+    Parameters
+    ----------
+    uncertainty_hz : float
+        The standard deviation of each measured frequency [Hz] (a hammer test: the modal fit's scatter).
+    fit : keyword arguments
+        Those of :func:`fit_ring` (ring mass, radius, belt width, pressure, ...).
+
+    Returns
+    -------
+    dict
+        ``{name: {"value", "interval": [low, high], "identified"}}`` per fitted value (``identified``: the
+        interval spans less than half the value), and ``"_failed"``: the share of redraws no ring meets.
+    """
+    if not (isinstance(uncertainty_hz, (int, float)) and math.isfinite(uncertainty_hz) and uncertainty_hz >= 0):
+        raise InputError(f"ring identification: the frequency uncertainty must be >= 0 Hz, got {uncertainty_hz!r}")
+    nominal = fit_ring(frequencies_hz, **fit)
+    rng = np.random.default_rng(seed)
+    orders = sorted(frequencies_hz)
+    draws: dict[str, list[float]] = {name: [] for name in nominal.values}
+    failed = 0
+    for _ in range(samples):
+        redrawn = {n: float(frequencies_hz[n] + uncertainty_hz * rng.standard_normal()) for n in orders}
+        try:
+            values = fit_ring(redrawn, **{**fit, "tolerance": math.inf}).values  # a redraw's misfit is the noise's
+        except InputError:
+            failed += 1
+            continue
+        for name, value in values.items():
+            draws[name].append(value)
+    out: dict = {"_failed": failed / samples}
+    for name, value in nominal.values.items():
+        low, high = np.percentile(draws[name], [5, 95]) if draws[name] else (math.nan, math.nan)
+        out[name] = {
+            "value": value,
+            "interval": [float(low), float(high)],
+            "identified": bool(value > 0 and high - low < 0.5 * abs(value)),
+        }
+    return out
 
 
 def residual_contact_stiffness(static_stiffness: float, sidewall_stiffness: float, modes: list[RingMode]) -> float:
