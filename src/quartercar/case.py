@@ -131,10 +131,14 @@ class Case:
             set_(self, "_given_actuator", self.actuator)
             set_(self, "actuator", ActuatorSpec())
         self.kind.check(self.controller, self)  # an unknown kind fails here; then the kind's own checks
-        if self.model != "hfm-fr" and self.tire != TireSpec():
+        if self.model != "hfm-fr" and self.tire.ring_keys_given:
             import warnings
 
-            warnings.warn(f"{where}: [tire] applies to hfm-fr only (ignored for {self.model})", ParameterWarning, 2)
+            warnings.warn(
+                f"{where}: [tire] modes, cavity and contact apply to hfm-fr only (ignored for {self.model})",
+                ParameterWarning,
+                2,
+            )
         if self.road.is_random and self.roughness is None:  # building the roughness checks the level
             raise InputError(f"{where}: [road] needs a level")
         if round(self.run.duration_s / self.loop.plant_step_s) < 2:
@@ -386,7 +390,7 @@ class Case:
         if "enveloping" not in self._cache:
             from .road.drive import resolve_enveloping
 
-            self._cache["enveloping"] = resolve_enveloping(self.road, self.parameters)
+            self._cache["enveloping"] = resolve_enveloping(self.road, self.parameters, self.tire)
         return self._cache["enveloping"]
 
     def road_model_notes(self) -> list[str]:

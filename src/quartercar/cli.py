@@ -399,7 +399,7 @@ def _fit_ring(args) -> None:
     import pandas as pd
 
     from .model.parameter_files import resolve_parameters
-    from .model.tire import fit_ring, ring_fit_intervals, static_contact_length
+    from .model.tire import contact_length, fit_ring, ring_fit_intervals
 
     base = resolve_parameters(args.base, "--base")
     tire = {
@@ -408,7 +408,7 @@ def _fit_ring(args) -> None:
         "belt_width": base.belt_width,
         "inflation_pressure": args.pressure,
         "static_stiffness": base.tire_stiffness,
-        "half_angle": static_contact_length(base)[0] / (2 * base.tire_radius),
+        "half_angle": contact_length(base, TireSpec().contact_length)[0] / (2 * base.tire_radius),
     }
     fit = fit_ring(args.frequencies, **tire)
     intervals = ring_fit_intervals(args.frequencies, args.frequency_uncertainty, **tire)

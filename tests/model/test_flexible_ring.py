@@ -209,7 +209,7 @@ def test_bad_input_names_the_value():
         C_CLASS.replace(sidewall_tangential_share=1.5)
     with pytest.warns(ParameterWarning, match=r"cavity's mode at 2\.15\d+e\+04 Hz.*cavity_mean_radius = 0\.002536"):
         build_model("hfm-fr", C_CLASS.replace(cavity_mean_radius=0.002536))
-    with pytest.warns(ParameterWarning, match=r"\[tire\] applies to hfm-fr only"):
+    with pytest.warns(ParameterWarning, match=r"\[tire\] modes, cavity and contact apply to hfm-fr only"):
         Case("hfm-rb", tire=TireSpec(modes=4))
     with pytest.warns(ParameterWarning, match="inflation_pressure = 0 Pa is outside"):
         slack = C_CLASS.replace(belt_bending_stiffness=0.0, inflation_pressure=0.0, sidewall_tangential_share=1.0)

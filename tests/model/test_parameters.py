@@ -162,9 +162,9 @@ def test_derivation_rebuilds_the_test_vehicle_from_its_published_values(tmp_path
     derived, shipped = load_parameters(path), get_parameter_set("test-vehicle-front")
     for name, value in shipped.values().items():
         assert derived.values()[name] == pytest.approx(value, rel=1e-12), name
-    from quartercar.model.parameters import RING_DEFAULTS
+    from quartercar.model.parameters import CONTACT_DEFAULTS, RING_DEFAULTS
 
-    independent = {"tire_damping", "top_mount_mass", "tire_radius", *RING_DEFAULTS} - {
+    independent = {"tire_damping", "top_mount_mass", "tire_radius", *RING_DEFAULTS, *CONTACT_DEFAULTS} - {
         "cavity_mean_radius",
         "cavity_height",
     }

@@ -73,7 +73,12 @@ def test_the_road_the_tire_feels_section_states_its_tables(report):
     point = data["bands"]["none"]["A-HFM-RB-AD1"]["bands"]["50-500"]["body_acc"]
     cam = data["bands"]["tandem-cam"]["A-HFM-RB-AD1"]["bands"]["50-500"]["body_acc"]
     assert bands.loc[("A-HFM-RB-AD1", "tandem cam"), "body_acc 50-500 [m/s^2]"] == pytest.approx(cam, rel=1e-9)
-    assert cam < 0.7 * point
+    assert cam < 0.85 * point  # MF-Tyre 6.1's 10.8 cm patch: 0.82 of the point contact's (the 18.5 cm chord: 0.53)
+    lengths = pd.read_csv(report / "road_felt_lengths.csv", index_col=[0, 1])
+    chord = lengths.loc[("A-HFM-RB-AD1", "tandem cam, chord"), "body_acc 50-500 [m/s^2]"]
+    mf61 = lengths.loc[("A-HFM-RB-AD1", "tandem cam, mf61"), "body_acc 50-500 [m/s^2]"]
+    assert mf61 == pytest.approx(cam, rel=1e-9) and chord < 0.7 * mf61  # the chord's longer patch filters more
+    assert "mf61: 10.8 cm (MF-Tyre 6.1)" in (report / "report.md").read_text()
     claims = pd.read_csv(report / "road_felt_claims.csv", index_col=0)
     assert len(claims) == len(data["claims"]) and "(reproduced)" in claims.loc["modes-ring", "tandem cam"]
     section = (report / "report.md").read_text().split("## The road the tire feels", 1)[1].split("\n## ", 1)[0]

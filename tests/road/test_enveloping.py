@@ -22,11 +22,72 @@ CAM = Enveloping("tandem-cam", LENGTH)
 MEAN = Enveloping("moving-mean", LENGTH)
 
 
-def test_the_contact_length_follows_from_the_static_deflection():
-    """L = 2 sqrt(2 r_0 delta), delta = (m_s + m_ta + m_tb + m_0) g / k_t: 18.5 cm for the C-class corner."""
+def test_the_chord_follows_from_the_static_deflection():
+    """The "chord": L = 2 sqrt(2 r_0 delta), delta = (m_s + m_ta + m_tb + m_0) g / k_t: 18.5 cm for the C-class
+    corner (about 1.7 times what tires have)."""
     length, delta = static_contact_length(CLASS_C)
     assert delta == pytest.approx(336.9 * 9.81 / 244000.0)
     assert length == pytest.approx(2 * np.sqrt(2 * 0.316 * delta)) and 0.17 < length < 0.2
+
+
+def test_the_contact_length_is_mf_tyre_61s_by_default():
+    """Issue 33: MF-Tyre 6.1's half-length a = r_0 (q_ra2 delta / r_0 + q_ra1 sqrt(delta / r_0)) with the typical
+    published q_ra1 = 0.671, q_ra2 = 0.733 (Besselink, Schmeitz and Pacejka, VSD 2010): 107.7 mm on the C-class
+    tire at its 13.5 mm deflection, in the 100-125 mm the issue asks; the chord and a measured length on demand."""
+    from quartercar.model.tire import contact_length
+
+    delta = static_contact_length(CLASS_C)[1]
+    r = 0.316
+    expected = 2 * r * (0.733 * delta / r + 0.671 * np.sqrt(delta / r))
+    length, how = contact_length(CLASS_C)
+    assert length == pytest.approx(expected, rel=1e-14) and how == "MF-Tyre 6.1"
+    assert 0.100 < length < 0.125 and length == pytest.approx(0.1077, abs=5e-5)
+    assert contact_length(CLASS_C, "chord") == (static_contact_length(CLASS_C)[0], "geometric chord")
+    assert contact_length(CLASS_C, 0.11) == (0.11, "measured")
+
+
+#: The study's road-felt values before MF-Tyre 6.1 became the default (study fixture at commit e1cb1ad, P-HFM-RB,
+#: body acceleration 0-20, 20-50, 50-500 Hz): the chord gives them again, to the band integrals' rounding.
+CHORD_BEFORE = {
+    "moving-mean": (1.6606257179194432, 0.3643242438595645, 0.06327434494396009),
+    "tandem-cam": (1.6736465459110956, 0.3831347793920445, 0.10725971679357098),
+}
+
+
+@pytest.mark.parametrize("kind", list(CHORD_BEFORE))
+def test_the_chord_reproduces_the_earlier_contact_and_mf61_shortens_it(kind):
+    from quartercar.specs import RoadSpec
+    from quartercar.specs.tire import TireSpec
+
+    def body(length):
+        stats = Case("hfm-rb", road=RoadSpec(enveloping=kind), tire=TireSpec(contact_length=length)).bands()
+        return [stats.value(b, "body_acc") for b in ("0-20", "20-50", "50-500")]
+
+    assert body("chord") == pytest.approx(CHORD_BEFORE[kind], rel=1e-9)  # exact integrals, the same as before
+    shorter = body("mf61")
+    assert shorter[2] > 1.4 * CHORD_BEFORE[kind][2]  # a shorter patch filters less of 50-500 Hz (issue 33: +47 %)
+    assert body("110 mm") == pytest.approx(body(0.11), rel=1e-12)
+
+
+def test_the_contact_length_is_checked_and_the_road_alias_is_deprecated():
+    from quartercar import InputError, ParameterWarning
+    from quartercar.specs import RoadSpec
+    from quartercar.specs.tire import TireSpec
+
+    with pytest.raises(InputError, match="contact_length is mf61, chord or a length"):
+        TireSpec(contact_length="oval")
+    with pytest.raises(InputError, match="a tire's contact is 0-1 m long"):
+        TireSpec(contact_length="2 m")
+    with pytest.warns(ParameterWarning, match=r"\[road\] contact_length_m is deprecated"):
+        road = RoadSpec(enveloping="moving-mean", contact_length_m=0.2)
+    assert Case("hfm-rb", road=road).enveloping.contact_length_m == 0.2
+
+
+def test_hfm_frs_patch_takes_the_same_contact_length():
+    from quartercar.specs.tire import TireSpec
+
+    chord, mf61 = (Case("hfm-fr", tire=TireSpec(contact_length=c)).build_model() for c in ("chord", "mf61"))
+    assert not np.allclose(chord.B_w, mf61.B_w) or not np.allclose(chord.A, mf61.A)  # the patch mean moved
 
 
 def test_the_tandem_cam_takes_a_step_smoothly_over_about_the_contact_length():
@@ -211,7 +272,9 @@ def test_enveloping_takes_the_cobbles_edges_out_of_50_500_hz_and_leaves_0_20_hz(
 
     assert main(["simulate", str(cobbles / "case.toml"), "--out", str(cobbles / "run"), "--figures", "none"]) == 0
     header = capsys.readouterr().out.splitlines()[0]
-    assert "profile cobbles.crg" in header and "tire contact: tandem cam (contact length 18.5 cm" in header
+    assert (
+        "profile cobbles.crg" in header and "tire contact: tandem cam (contact length 10.8 cm (MF-Tyre 6.1)" in header
+    )
     case = Case.from_toml(cobbles / "case.toml")
     felt = case.simulate().metrics().bands
     point = case.with_value("road.enveloping", "none").simulate().metrics().bands
@@ -240,7 +303,8 @@ def test_events_are_enveloped_by_default_and_the_random_road_is_not():
     case = Case("hfm-rb", road=bump, run=RunSpec(1.0, 0.0, 1))
     assert case.enveloping.kind == "tandem-cam" and Case("hfm-rb").enveloping.kind == "none"
     felt, point = case.road_input(), case.with_value("road.enveloping", "none").road_input()
-    assert felt.displacement().max() < 0.8 * point.displacement().max()
+    # a 5 cm bump under MF-Tyre 6.1's 10.8 cm patch: its effective height 0.86 of the bump's (0.8 took the chord)
+    assert felt.displacement().max() < 0.9 * point.displacement().max()
     assert felt.description["method"] == "bump" and felt.description["enveloping"].startswith("tandem cam")
 
 
@@ -358,7 +422,8 @@ def test_the_exact_loop_on_an_enveloped_random_road_is_what_a_simulation_gives(e
         error = np.std(_block_estimates(x, run.sample_rate_hz, f1, f2), ddof=1) / 4
         assert abs(estimate - value) <= 3 * error and np.sqrt(estimate / value) == pytest.approx(1.0, abs=0.03)
     point = base.bands()
-    assert exact.value("50-500", "body_acc") < 0.7 * point.value("50-500", "body_acc")
+    # MF-Tyre 6.1's 10.8 cm patch filters 50-500 Hz to 0.82 of the point contact's (the 18.5 cm chord: 0.55)
+    assert exact.value("50-500", "body_acc") < 0.85 * point.value("50-500", "body_acc")
     assert exact.value("0-20", "body_acc") == pytest.approx(point.value("0-20", "body_acc"), rel=0.02)
 
 

@@ -30,7 +30,7 @@ from .network import FIXED, ROAD, Actuator, Network, Node, OutputRow, Point, dam
 from .parameter_files import DEFAULT_PARAMETERS, resolve_parameters
 from .parameters import ParameterSet
 from .statespace import Model
-from .tire import Cavity, Ring, check_cavity, residual_contact_stiffness, static_contact_length
+from .tire import Cavity, Ring, check_cavity, contact_length, residual_contact_stiffness
 
 __all__ = ["MODEL_NAMES", "DAMPERS", "build_model", "network_for", "top_mount_dynamic_stiffness"]
 
@@ -94,7 +94,7 @@ def _hfm_rb_dual_path_network(p: ParameterSet, damping: float, tire: TireSpec) -
 def flexible_ring(p: ParameterSet, tire: TireSpec, rim: str = "hub") -> tuple[list[Node], list, list[Point]]:
     """HFM-FR's tire on the node ``rim``: nodes, links and the contact point (``rim = ROAD`` with no road contact
     link is the free ring on a fixed rim). The contact's link is the last one."""
-    half_angle = static_contact_length(p)[0] / (2 * p.tire_radius) if tire.contact == "patch" else 0.0
+    half_angle = contact_length(p, tire.contact_length)[0] / (2 * p.tire_radius) if tire.contact == "patch" else 0.0
     modes = Ring.from_parameters(p).flexural_modes(tire.modes, half_angle)
     nodes = [Node("ring", p.ring_mass, "ring")]
     links = [kelvin_voigt("sidewall", "ring", rim, p.sidewall_stiffness, p.sidewall_damping)]

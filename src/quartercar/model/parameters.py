@@ -59,6 +59,12 @@ SYMBOLS: dict[str, tuple[str, str, str]] = {
     "sound_speed": ("c_0", "m/s", "speed of sound in the cavity's air (343.2 m/s at 20 degC)"),
     "cavity_split": ("df_c", "Hz", "split of the cavity mode under load: the vertical one lies df_c / 2 higher"),
     "cavity_damping_ratio": ("zeta_c", "-", "damping ratio of the cavity mode (HFM-FR)"),
+    "contact_q_ra1": (
+        "q_ra1",
+        "-",
+        "contact half-length's sqrt term (MF-Tyre 6.1: a = r_0 (q_ra2 d/r_0 + q_ra1 sqrt(d/r_0)))",
+    ),
+    "contact_q_ra2": ("q_ra2", "-", "contact half-length's linear term (MF-Tyre 6.1; Adams and MotionView: PA2)"),
 }
 
 
@@ -100,7 +106,16 @@ RING_DEFAULTS = {
     "cavity_split": 0.0,
     "cavity_damping_ratio": 0.015,
 }
-_OPTIONAL_DEFAULTS = {"tire_damping": 0.0, "top_mount_mass": 0.0, "tire_radius": DEFAULT_TIRE_RADIUS_M, **RING_DEFAULTS}
+#: MF-Tyre 6.1's contact-length coefficients when a set gives none: the typical published values (Besselink,
+#: Schmeitz and Pacejka, Vehicle System Dynamics 48 (S1), 2010; Adams and MotionView call them PA1, PA2).
+CONTACT_DEFAULTS = {"contact_q_ra1": 0.671, "contact_q_ra2": 0.733}
+_OPTIONAL_DEFAULTS = {
+    "tire_damping": 0.0,
+    "top_mount_mass": 0.0,
+    "tire_radius": DEFAULT_TIRE_RADIUS_M,
+    **RING_DEFAULTS,
+    **CONTACT_DEFAULTS,
+}
 
 
 #: Values of road vehicles, per corner (``docs/model.md``, "Plausibility"): name -> (low, high, the unit a value
@@ -212,6 +227,8 @@ class ParameterSet:
     sound_speed: float = RING_DEFAULTS["sound_speed"]
     cavity_split: float = RING_DEFAULTS["cavity_split"]
     cavity_damping_ratio: float = RING_DEFAULTS["cavity_damping_ratio"]
+    contact_q_ra1: float = CONTACT_DEFAULTS["contact_q_ra1"]
+    contact_q_ra2: float = CONTACT_DEFAULTS["contact_q_ra2"]
     name: str = "user"
     provenance: Provenance = field(default_factory=Provenance)
 

@@ -40,6 +40,9 @@ __all__ = [
     "Ring",
     "Cavity",
     "static_contact_length",
+    "static_deflection",
+    "contact_length",
+    "CONTACT_MODELS",
     "ring_fit_intervals",
     "free_ring_frequency_hz",
     "RingFit",
@@ -54,13 +57,40 @@ CAVITY_RANGE_HZ = (100.0, 400.0)
 GAMMA_AIR, ATMOSPHERE_PA = 1.4, 101325.0
 
 
-def static_contact_length(parameters) -> tuple[float, float]:
-    """``(L, delta)``: the contact length ``2 sqrt(2 r_0 delta)`` [m] of the static deflection ``delta`` [m] under
-    the corner's static wheel load (every mass of the quarter car times g) on the static tire stiffness."""
+#: The contact-length models of ``[tire] contact_length`` (or a measured length).
+CONTACT_MODELS = {"mf61": "MF-Tyre 6.1", "chord": "geometric chord"}
+
+
+def static_deflection(parameters) -> float:
+    """The static tire deflection ``delta`` [m]: the corner's static wheel load (every mass of the quarter car
+    times g) on the static tire stiffness."""
     p = parameters
-    load = (p.sprung_mass + p.hub_mass + p.ring_mass + p.top_mount_mass) * GRAVITY
-    delta = load / p.tire_stiffness
-    return 2.0 * math.sqrt(2.0 * p.tire_radius * delta), delta
+    return (p.sprung_mass + p.hub_mass + p.ring_mass + p.top_mount_mass) * GRAVITY / p.tire_stiffness
+
+
+def static_contact_length(parameters) -> tuple[float, float]:
+    """``(L, delta)``: the geometric chord ``2 sqrt(2 r_0 delta)`` [m] of the static deflection ``delta`` [m] (the
+    ``"chord"`` contact length: a rigid circle through the road, about 1.7 times what tires have)."""
+    delta = static_deflection(parameters)
+    return 2.0 * math.sqrt(2.0 * parameters.tire_radius * delta), delta
+
+
+def contact_length(parameters, model: str | float = "mf61") -> tuple[float, str]:
+    """``(L [m], how)``: the tire's contact length at its static deflection, the one definition every user of it
+    takes (the enveloping, HFM-FR's patch, fit-ring's half-angle).
+
+    ``model``: ``"mf61"``, MF-Tyre 6.1's relation ``a = r_0 (q_ra2 delta / r_0 + q_ra1 sqrt(delta / r_0))`` for
+    the half-length ``a`` (Besselink, Schmeitz and Pacejka, VSD 48 (S1), 2010; the set's ``contact_q_ra1``,
+    ``contact_q_ra2``); ``"chord"``, the geometric chord ``2 sqrt(2 r_0 delta)``; or a length a footprint test
+    measured [m].
+    """
+    if not isinstance(model, str):
+        return float(model), "measured"
+    if model == "chord":
+        return static_contact_length(parameters)[0], CONTACT_MODELS["chord"]
+    r, ratio = parameters.tire_radius, static_deflection(parameters) / parameters.tire_radius
+    half = r * (parameters.contact_q_ra2 * ratio + parameters.contact_q_ra1 * math.sqrt(ratio))
+    return 2.0 * half, CONTACT_MODELS["mf61"]
 
 
 def _sinc(x: float) -> float:

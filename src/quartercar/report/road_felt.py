@@ -91,6 +91,23 @@ def add_road_felt(doc: Document, result: RoadFeltResult) -> None:
         ax.grid(True, which="both", alpha=0.3)
         doc.figure(fig, "road_felt_cam_gain", "One cam's gain on 400 m of the road, its fit, and the tandem's gain")
         plt.close(fig)
+    if result.lengths:
+        doc.heading("The contact length: MF-Tyre 6.1's, a footprint's and the geometric chord")
+        doc.paragraph(
+            "The enveloping's scale is the contact length ([tire] contact_length). MF-Tyre 6.1's relation is the "
+            "default; 110 mm stands for a length a footprint test could give (an example, not this tire's "
+            "measurement); the geometric chord 2 sqrt(2 r_0 delta) of a rigid circle, the earlier default, is about "
+            "1.7 times what tires have and so filters 50-500 Hz far more: "
+            + "; ".join(f"{label}: {model}" for label, model in result.length_models.items())
+            + "."
+        )
+        frames = {
+            (label, _LABEL[c]): per for label, by_contact in result.lengths.items() for c, per in by_contact.items()
+        }
+        doc.table(
+            bands_table(frames, {k: f"{k[1]}, {k[0]}" for k in frames}, "contact, length"),
+            "road_felt_lengths.csv",
+        )
     doc.heading("The published conclusions with the enveloping (claims judged on the continuous loop)")
     doc.table(claims_table(result.claims, {c: _LABEL[c] for c in CONTACTS}), "road_felt_claims.csv")
     doc.paragraph(road_felt_sentence(result))

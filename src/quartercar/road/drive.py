@@ -13,7 +13,7 @@ import warnings
 import numpy as np
 
 from ..errors import InputError, RoadModelWarning
-from .enveloping import Enveloping, road_envelope, static_contact_length
+from .enveloping import Enveloping, road_envelope
 from .record import RoadInput
 from .roughness import ISO_8608_RANGE
 
@@ -70,12 +70,19 @@ def road_model_notes(
     return notes
 
 
-def resolve_enveloping(road, parameters) -> Enveloping:
+def resolve_enveloping(road, parameters, tire=None) -> Enveloping:
     """``[road] enveloping`` with its dimensions: ``auto`` is the tandem cam on a measured surface or an event and
-    the point contact on the ISO 8608 random road; the contact length follows from the static deflection unless
-    given; the cams' semi-axes default to the tire radius (MF-Swift's estimate)."""
+    the point contact on the ISO 8608 random road; the contact length is the tire's (``[tire] contact_length``:
+    MF-Tyre 6.1's by default, :func:`~quartercar.model.tire.contact_length`), or ``[road] contact_length_m``, its
+    deprecated alias, when given; the cams' semi-axes default to the tire radius (MF-Swift's estimate)."""
+    from ..model.tire import contact_length
+    from ..specs.tire import TireSpec
+
     kind = road.enveloping if road.enveloping != "auto" else ("none" if road.is_random else "tandem-cam")
-    length = road.contact_length_m if road.contact_length_m is not None else static_contact_length(parameters)[0]
+    if road.contact_length_m is not None:
+        length, how = road.contact_length_m, "[road] contact_length_m"
+    else:
+        length, how = contact_length(parameters, (tire or TireSpec()).contact_length)
     return Enveloping(
         kind,
         float(length),
@@ -83,6 +90,7 @@ def resolve_enveloping(road, parameters) -> Enveloping:
         float(road.cam_height_m if road.cam_height_m is not None else parameters.tire_radius),
         float(road.cam_order),
         float(road.cam_shift),
+        how,
     )
 
 

@@ -55,7 +55,13 @@ class Enveloping:
     cam_order : float
         ``c_e`` (MF-Swift's ``ELLIPS_ORDER`` default 1.8; 2 is an ellipse).
     cam_shift : float
-        ``p_ls``: the cams are ``p_ls a`` apart (MF-Swift's ``ELLIPS_SHIFT`` default 0.8).
+        ``p_ls``: the cams are ``p_ls a`` apart, ``a = L / 2`` the contact half-length (MF-Swift's ``ELLIPS_SHIFT``,
+        default 0.8: Schmeitz, *A semi-empirical three-dimensional model of the pneumatic tyre rolling over
+        arbitrarily uneven road surfaces*, PhD thesis, TU Delft 2004, ch. 4; the MF-Swift 6.2 manual's
+        enveloping parameters; the cams' semi-axes and exponent are ``ELLIPS_LENGTH`` ``a_e``, ``ELLIPS_HEIGHT``
+        ``b_e`` (multiples of ``r_0``, 1 by default) and ``ELLIPS_ORDER`` ``c_e``).
+    contact_model : str
+        Where the contact length comes from (``"MF-Tyre 6.1"``, ``"geometric chord"``, ``"measured"``), for headers.
     """
 
     kind: str = "none"
@@ -64,6 +70,7 @@ class Enveloping:
     cam_height_m: float = 0.316
     cam_order: float = 1.8
     cam_shift: float = 0.8
+    contact_model: str = ""
 
     def __post_init__(self) -> None:
         if self.kind not in ENVELOPING:
@@ -89,7 +96,8 @@ class Enveloping:
         """The tire contact in words, with its dimensions (for headers)."""
         if self.kind == "none":
             return "point contact"
-        length = f"contact length {self.contact_length_m * 100:.3g} cm"
+        model = f" ({self.contact_model})" if self.contact_model else ""
+        length = f"contact length {self.contact_length_m * 100:.3g} cm{model}"
         if self.kind == "moving-mean":
             return f"moving mean over the {length}"
         return (
@@ -101,6 +109,7 @@ class Enveloping:
         out: dict = {"kind": self.kind, "description": self.describe()}
         if self.kind != "none":
             out["contact_length_m"] = self.contact_length_m
+            out["contact_model"] = self.contact_model
         if self.kind == "tandem-cam":
             out.update(
                 cam_length_m=self.cam_length_m,

@@ -113,8 +113,7 @@ class RoadSpec(Spec):
     contact_length_m: float | None = option(
         None,
         "m",
-        "contact length (default 2 sqrt(2 r_0 delta), delta the static tire deflection)",
-        flag="--contact-length",
+        "deprecated: the contact length is the tire's, [tire] contact_length (this alias still overrides it)",
     )
     cam_length_m: float | None = option(None, "m", "tandem-cam semi-axis a_e (default: the tire radius r_0)")
     cam_height_m: float | None = option(None, "m", "tandem-cam semi-axis b_e (default: the tire radius r_0)")
@@ -156,6 +155,13 @@ class RoadSpec(Spec):
         self._number("track_length_m", optional=True)
         for name in ("contact_length_m", "cam_length_m", "cam_height_m"):
             self._number(name, optional=True)
+        if self.contact_length_m is not None:
+            warnings.warn(
+                "[road] contact_length_m is deprecated: the contact length is the tire's, [tire] contact_length "
+                f'= "{self.contact_length_m * 1e3:g} mm" (this run takes it from [road])',
+                ParameterWarning,
+                stacklevel=3,
+            )
         self._number("cam_order")
         self._number("cam_shift")
         if not isinstance(self.repeat, bool):

@@ -1,7 +1,10 @@
-"""``[tire]``: how HFM-FR models the tire above 100 Hz (``docs/model.md``, "The tire above 100 Hz").
+"""``[tire]``: the tire's contact length (every model) and how HFM-FR models the tire above 100 Hz
+(``docs/model.md``, "The tire above 100 Hz", "The road the tire feels").
 
-The values of the tire (bending stiffness, pressure, cavity dimensions) are parameters of the vehicle; this table
-says which of its dynamics the model keeps. It applies to ``hfm-fr`` only (other models warn that it is ignored).
+The values of the tire (bending stiffness, pressure, cavity dimensions, MF-Tyre's contact coefficients) are
+parameters of the vehicle; this table says which model of them the run takes. ``contact_length`` applies to every
+model (the enveloping of the road uses it); the ring's and cavity's keys apply to ``hfm-fr`` only (other models
+warn that they are ignored).
 """
 
 from __future__ import annotations
@@ -10,9 +13,13 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..errors import InputError
+from ..units import parse_quantity
 from .base import Spec, option
 
-__all__ = ["TireSpec", "MAX_RING_MODES", "TIRE_CONTACTS"]
+__all__ = ["TireSpec", "MAX_RING_MODES", "TIRE_CONTACTS", "CONTACT_MODELS"]
+
+#: The contact-length models (``quartercar.model.tire.contact_length``), or a measured length.
+CONTACT_MODELS = ("mf61", "chord")
 
 #: The most flexural modes (n = 2 .. 25) HFM-FR keeps: a thin ring needs its bending wavelength 2 pi r / n well
 #: above the belt's thickness (1-2 cm); n = 25 keeps it at 8 cm for r = 0.316 m.
@@ -22,7 +29,8 @@ TIRE_CONTACTS = ("patch", "point")
 
 @dataclass(frozen=True)
 class TireSpec(Spec):
-    """The flexible ring's modes, its air cavity and where it meets the road."""
+    """The tire's contact length (every model), and the flexible ring's modes, its air cavity and where it meets the
+    road (HFM-FR)."""
 
     TABLE: ClassVar[str] = "tire"
 
@@ -39,6 +47,13 @@ class TireSpec(Spec):
         "where the ring meets the road: the mean of its mode shapes over the static contact patch, or at a point",
         flag="--tire-contact",
     )
+    contact_length: str | float = option(
+        "mf61",
+        "",
+        "the contact length at the static deflection: mf61 (MF-Tyre 6.1's relation), chord (the geometric chord "
+        "2 sqrt(2 r_0 delta), the earlier default), or a length a footprint test measured (110mm)",
+        flag="--contact-length",
+    )
 
     def __post_init__(self) -> None:
         self._whole("modes", 0)
@@ -51,3 +66,24 @@ class TireSpec(Spec):
         if not isinstance(self.cavity, bool):
             raise InputError(f"[tire] cavity must be true or false, got {self.cavity!r}")
         self._choice("contact", TIRE_CONTACTS)
+        length = self.contact_length
+        if isinstance(length, str) and length.strip().lower() in CONTACT_MODELS:
+            object.__setattr__(self, "contact_length", length.strip().lower())
+            return
+        if isinstance(length, bool) or not isinstance(length, (int, float, str)):
+            raise InputError(f"[tire] contact_length is mf61, chord or a length, got {length!r}")
+        try:
+            value = parse_quantity(length, "m", "[tire] contact_length")
+        except InputError as exc:
+            raise InputError(
+                f"[tire] contact_length is mf61, chord or a length (110mm), got {length!r}: {exc}"
+            ) from None
+        if not 0 < value < 1.0:
+            raise InputError(f"[tire] contact_length = {value:g} m: a tire's contact is 0-1 m long (give it in mm?)")
+        object.__setattr__(self, "contact_length", float(value))
+
+    @property
+    def ring_keys_given(self) -> bool:
+        """Whether a key of HFM-FR's ring or cavity differs from its default (only HFM-FR uses them)."""
+        default = TireSpec()
+        return (self.modes, self.cavity, self.contact) != (default.modes, default.cavity, default.contact)

@@ -14,10 +14,13 @@ from dataclasses import dataclass, field
 
 from ..case import Case
 
-__all__ = ["CONTACTS", "RoadFeltResult", "run_road_felt"]
+__all__ = ["CONTACTS", "LENGTHS", "RoadFeltResult", "run_road_felt"]
 
 #: The tire contacts compared.
 CONTACTS = ("none", "moving-mean", "tandem-cam")
+#: The contact lengths compared (``[tire] contact_length``): MF-Tyre 6.1's (the default), a length a footprint
+#: test could give (110 mm: an example, not a measurement of the set's tire), and the geometric chord.
+LENGTHS = ("mf61", 0.110, "chord")
 
 
 @dataclass
@@ -29,6 +32,8 @@ class RoadFeltResult:
     claims: list = field(default_factory=list)  # {"id", "claim", contact: {"value", "verdict"}, ...}
     notes: list = field(default_factory=list)  # where the road model stops
     cam_gain: dict = field(default_factory=dict)  # n, the nonlinear cam's gain estimate, its fit, the tandem's gain
+    lengths: dict = field(default_factory=dict)  # length label -> contact -> variant -> BandStatistics
+    length_models: dict = field(default_factory=dict)  # length label -> "10.8 cm (MF-Tyre 6.1)"
 
     def held(self, contact: str) -> list[str]:
         """The claims whose verdict with ``contact`` is the point contact's."""
@@ -40,6 +45,11 @@ class RoadFeltResult:
             "bands": {c: {v: s.to_dict() for v, s in per.items()} for c, per in self.bands.items()},
             "claims": self.claims,
             "notes": self.notes,
+            "lengths": {
+                label: {c: {v: s.to_dict() for v, s in per.items()} for c, per in by_contact.items()}
+                for label, by_contact in self.lengths.items()
+            },
+            "length_models": self.length_models,
         }  # the cam gain's arrays (thousands of points) stay with the figure
 
 
@@ -55,6 +65,15 @@ def run_road_felt(variants: dict[str, Case], names=("P-HFM-RB", "A-HFM-RB-AD1"))
         warnings.simplefilter("ignore", RoadModelWarning)  # said once, in the section (notes)
         bands = {c: {n: variants[n].with_value("road.enveloping", c).bands() for n in names} for c in CONTACTS}
         evidence = {c: continuous_evidence(Choices(enveloping=c)) for c in CONTACTS}
+        lengths, models = {}, {}
+        for length in LENGTHS:
+            label = length if isinstance(length, str) else f"{length * 1e3:g} mm"
+            at = {n: variants[n].with_value("tire.contact_length", length) for n in names}
+            lengths[label] = {
+                c: {n: at[n].with_value("road.enveloping", c).bands() for n in names} for c in CONTACTS[1:]
+            }
+            cam = at[names[0]].with_value("road.enveloping", "tandem-cam").enveloping
+            models[label] = f"{cam.contact_length_m * 100:.3g} cm ({cam.contact_model})"
     contacts = {c: variants[names[0]].with_value("road.enveloping", c).enveloping.describe() for c in CONTACTS}
     claims = judge_continuous(evidence)
     from ..road.enveloping import cam_gain_estimate
@@ -65,4 +84,4 @@ def run_road_felt(variants: dict[str, Case], names=("P-HFM-RB", "A-HFM-RB-AD1"))
     envelope = roughness.envelope
     fitted = 1.0 / (1.0 + (n / envelope.cam_corner) ** envelope.cam_slope)
     gain = {"n": n, "estimate": estimate, "fitted": fitted, "tandem": envelope.gain2(n)}
-    return RoadFeltResult(bands, contacts, claims, variants[names[0]].road_model_notes(), gain)
+    return RoadFeltResult(bands, contacts, claims, variants[names[0]].road_model_notes(), gain, lengths, models)

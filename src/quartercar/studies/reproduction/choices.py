@@ -60,8 +60,9 @@ class Choices:
     speed_mps, n_min : float
         Road speed [m/s] and low-frequency cut-off [cycles/m] (default: the published case's).
     road_method : {"white-velocity", "harmonic"}
-    enveloping : {"none", "moving-mean", "tandem-cam"}
-        How the tire meets the road (the source: a point).
+    enveloping : {"none", "moving-mean", "tandem-cam", "moving-mean, chord", "tandem-cam, chord"}
+        How the tire meets the road (the source: a point), with the contact length MF-Tyre 6.1's (``[tire]
+        contact_length``, the default) or, after a comma, the geometric chord.
     tire : {"rigid-ring", "flexible-ring"}
         HFM-RB's tire as the source has it, or HFM-FR's flexible ring with its cavity (``docs/model.md``, "The
         tire above 100 Hz").
@@ -124,12 +125,14 @@ class Choices:
         if model == "hfm-rb" and self.tire == "flexible-ring":
             model = "hfm-fr"
         lag = variant.endswith("-AD1")
+        enveloping, _, length = self.enveloping.partition(", ")
         case = base.replace(
             model=model,
             parameters=self.parameters(),
             road=base.road.replace(
-                speed_mps=self.speed_mps, n_min=self.n_min, method=self.road_method, enveloping=self.enveloping
+                speed_mps=self.speed_mps, n_min=self.n_min, method=self.road_method, enveloping=enveloping
             ),
+            tire=base.tire.replace(contact_length=length or "mf61"),
             actuator=base.actuator if lag else ActuatorSpec("ideal", base.actuator.bandwidth_rad_s),
             controller=self._controller(model, lag, active),
             loop=base.loop.replace(
@@ -197,7 +200,12 @@ AXES: dict[str, tuple[tuple, str, bool, str]] = {
     "gains on ring and top-mount states": ((True, False), "hidden_gains", False, "controller"),
     "analysis signals": (("10 kHz", "1 kHz anti-aliased", "1 kHz sampled"), "analysis", True, "analysis"),
     "road synthesis": (("white-velocity", "harmonic"), "road_method", True, "road"),
-    "tire contact": (("none", "moving-mean", "tandem-cam"), "enveloping", False, "road"),
+    "tire contact": (
+        ("none", "moving-mean", "tandem-cam", "moving-mean, chord", "tandem-cam, chord"),
+        "enveloping",
+        False,
+        "road",
+    ),
     "tire above 100 Hz": (("rigid-ring", "flexible-ring"), "tire", False, "structure"),
     "control rate [Hz]": ((500.0, 1000.0, 2000.0), "control_rate_hz", True, "controller"),
     "delay [control periods]": ((0.0, 1.0), "delay_periods", True, "controller"),
