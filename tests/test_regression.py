@@ -31,7 +31,10 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   car (issue 32; the NTF's columns read and the warnings' counts are new keys; no number moved beyond its class's
   tolerance); and when the control-rate advice also asked the digital loop to beat the passive car (issue 32: the
   1 kHz loop of the quick study, within x1.35 of the continuous loop but above passive in 50-500 Hz, is no longer
-  recommended; the recommendation rows gain their ratios to passive; no number moved).
+  recommended; the recommendation rows gain their ratios to passive; no number moved); and when the contact length
+  became MF-Tyre 6.1's (issue 33: 107.7 mm instead of the 185 mm chord; the road-felt section's enveloped values
+  and HFM-FR's patch-mean values moved, the section gained the lengths side by side, the parameter sets'
+  provenance the two coefficients; the point-contact numbers, every other section's, did not move).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the
@@ -41,7 +44,9 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   the published record; the 100 Hz loop's peaks from the exact PSD; the continuous-loop claims unchanged), and
   with the study's for the plant-rate form, and when the choice of the tire contact joined the open choices (the
   point contact pinned; new sensitivity rows only), and when the choice of the tire above 100 Hz (rigid or
-  flexible ring) joined them, with the balanced Lyapunov variance (new rows; moves of ~1e-9 relative).
+  flexible ring) joined them, with the balanced Lyapunov variance (new rows; moves of ~1e-9 relative), and when
+  the contact length became MF-Tyre 6.1's (the tire-contact and flexible-ring rows moved; the chord joined the
+  tire-contact choice).
 * ``sensitivity_reference.json``: ``local_sensitivity`` of A-HFM-RB and P-HFM-RB and a 32-sample Sobol study of
   P-HFM-RB, same commit; A-HFM-RB regenerated with the study's fixture (exact sampled statistics), both times,
   and with it for the balanced Lyapunov variance, and for the passive car's gains wording (issue 32).
