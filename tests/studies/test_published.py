@@ -198,3 +198,23 @@ def test_the_key_findings_and_quartercar_reproduce_agree(study, tmp_path, capsys
 def test_a_notebook_shows_the_study_as_its_exact_tables(study):
     shown = study._repr_html_()
     assert shown.count("<table") == 2 and "P-HFM-RB" in shown and "A-HFM-RB-AD1" in shown
+
+
+def test_the_flexible_rings_effect_is_told_per_frequency_range(study):
+    """Issue 33: HFM-FR against HFM-RB per range, exact band integrals, against a second method (the exact PSD on
+    a 0.05 Hz grid, trapezoids: the cavity's 7 Hz half-power width is resolved to ~1e-4): softer below 200 Hz,
+    more transmitted above, most at the cavity (200-250 Hz)."""
+    from quartercar import Case
+    from quartercar.report.tire_ring import tire_ring_sentence
+    from quartercar.studies.tire_ring import RANGES_HZ
+
+    told = study.tire_ring.ranges_db
+    assert list(told) == list(RANGES_HZ)
+    for band in ("200-250", "100-150"):
+        f = np.arange(*RANGES_HZ[band], 0.05)
+        rigid, flexible = (np.trapezoid(Case(m).psd("body_acc", f), f) for m in ("hfm-rb", "hfm-fr"))
+        assert told[band] == pytest.approx(10 * np.log10(flexible / rigid), abs=0.05)
+    assert told["100-150"] < 0 < told["200-250"] and max(told, key=told.get) == "200-250"
+    assert "softens the tire below 200 Hz and transmits more above, most at 200-250 Hz" in tire_ring_sentence(
+        study.tire_ring
+    )

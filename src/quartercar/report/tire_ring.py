@@ -21,6 +21,16 @@ def tire_ring_sentence(result: TireRingResult) -> str:
             for band in ("0-20", "20-50", "50-500")
         )
         parts.append(f"{variant} body acceleration with the flexible ring: {changes}")
+    if result.ranges_db:
+        told = ", ".join(f"{r} Hz {db:+.1f} dB" for r, db in result.ranges_db.items())
+        above = next((r for r, db in result.ranges_db.items() if db > 0), None)
+        where = (
+            f"it softens the tire below {above.split('-')[0]} Hz and transmits more above, most at "
+            f"{max(result.ranges_db, key=lambda r: result.ranges_db[r])} Hz"
+            if above
+            else "it softens the tire in every range"
+        )
+        parts.append(f"per frequency range the passive car's body-acceleration power changes by {told}: {where}")
     held = result.held()
     changed = [c["id"] for c in result.claims if c["id"] not in held]
     text = "; ".join(parts) + (

@@ -13,10 +13,19 @@ from dataclasses import dataclass, field
 
 from ..case import Case
 
-__all__ = ["TIRES", "TireRingResult", "run_tire_ring"]
+__all__ = ["TIRES", "RANGES_HZ", "TireRingResult", "run_tire_ring"]
 
 #: The tires compared: the choice's name -> the model of the published HFM-RB variants.
 TIRES = {"rigid-ring": "hfm-rb", "flexible-ring": "hfm-fr"}
+#: The frequency ranges the flexible ring's effect is told in [Hz]: below and around its first flexural modes, the
+#: cavity's range, and above.
+RANGES_HZ = {
+    "20-100": (20.0, 100.0),
+    "100-150": (100.0, 150.0),
+    "150-200": (150.0, 200.0),
+    "200-250": (200.0, 250.0),
+    "250-500": (250.0, 500.0),
+}
 
 
 @dataclass
@@ -26,6 +35,7 @@ class TireRingResult:
     bands: dict  # tire -> variant -> BandStatistics
     modes: list = field(default_factory=list)  # {"label", "frequency_hz", "damping_ratio"} of the ring and cavity
     claims: list = field(default_factory=list)  # {"id", "claim", tire: {"value", "verdict"}, ...}
+    ranges_db: dict = field(default_factory=dict)  # range -> 10 log10(flexible / rigid) of body_acc, passive car
 
     def held(self) -> list[str]:
         """The claims whose verdict with the flexible ring is the rigid ring's."""
@@ -36,6 +46,7 @@ class TireRingResult:
             "bands": {t: {v: s.to_dict() for v, s in per.items()} for t, per in self.bands.items()},
             "modes": self.modes,
             "claims": self.claims,
+            "ranges_db": self.ranges_db,
         }
 
 
@@ -57,4 +68,22 @@ def run_tire_ring(variants: dict[str, Case], names=("P-HFM-RB", "A-HFM-RB-AD1"))
         for m in modal.modes
         if m.label.startswith("ring") or m.label == "cavity"
     ]
-    return TireRingResult(bands, modes, judge_continuous(evidence))
+    return TireRingResult(bands, modes, judge_continuous(evidence), _ranges_db(variants[names[0]]))
+
+
+def _ranges_db(passive: Case) -> dict:
+    """The flexible ring's change of the passive car's body-acceleration power (the force into the body's, over
+    the sprung mass) in each of :data:`RANGES_HZ` [dB], exact (the continuous loop's band integrals)."""
+    import math
+
+    from ..analysis.bands import analytic_band_statistics
+
+    power = {}
+    for tire, model in TIRES.items():
+        case = passive.replace(model=model)
+        system, noise = case.continuous()
+        stats = analytic_band_statistics(
+            system, case.roughness, {r: ("body_acc",) for r in RANGES_HZ}, RANGES_HZ, noise
+        )
+        power[tire] = {r: stats.value(r, "body_acc") ** 2 for r in RANGES_HZ}
+    return {r: 10 * math.log10(power["flexible-ring"][r] / power["rigid-ring"][r]) for r in RANGES_HZ}
