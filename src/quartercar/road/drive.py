@@ -73,7 +73,7 @@ def road_model_notes(
 def resolve_enveloping(road, parameters, tire=None) -> Enveloping:
     """``[road] enveloping`` with its dimensions: ``auto`` is the tandem cam on a measured surface or an event and
     the point contact on the ISO 8608 random road; the contact length is the tire's (``[tire] contact_length``:
-    MF-Tyre 6.1's by default, :func:`~quartercar.model.tire.contact_length`), or ``[road] contact_length_m``, its
+    MF-Tyre 6.1's by default, ``quartercar.model.tire.contact_length``), or ``[road] contact_length_m``, its
     deprecated alias, when given; the cams' semi-axes default to the tire radius (MF-Swift's estimate)."""
     from ..model.tire import contact_length
     from ..specs.tire import TireSpec
