@@ -1,8 +1,8 @@
 """Where the linear tire stops holding: a tire that lifts off the road pulls, which a linear spring cannot say.
 
 The models' tire is a linear spring (and ring) that pushes and pulls alike; a real tire only pushes. Its dynamic
-load ``tire_load`` is a deviation from the static load ``F_0 = (m_s + m_u) g``, so the wheel lifts off where
-``tire_load < -F_0``. On a Gaussian random road, a dynamic load whose RMS exceeds ``F_0 / 3`` puts lift-off within
+load ``tire_load`` is a deviation from the static load ``F_0`` (every mass of the corner times g), so the wheel
+lifts off where ``tire_load < -F_0``. On a Gaussian random road, a dynamic load whose RMS exceeds ``F_0 / 3`` puts lift-off within
 three standard deviations (0.13 % of the time and more): the linear answers are then in doubt.
 
 * exact methods: the RMS over 0-500 Hz (the bands' range) of the loop's exact PSD; the full-band variance (a
@@ -18,12 +18,13 @@ import warnings
 import numpy as np
 
 from ..errors import ParameterWarning
+from ..model.tire import corner_mass
+from .measurements import G
 
 __all__ = ["LinearTireWarning", "LIMIT", "static_tire_load", "check_exact", "check_record"]
 
 #: The dynamic load's RMS, as a share of the static load, beyond which lift-off lies within 3 sigma.
 LIMIT = 1.0 / 3.0
-G = 9.80665  # m/s^2
 
 
 class LinearTireWarning(ParameterWarning):
@@ -31,8 +32,9 @@ class LinearTireWarning(ParameterWarning):
 
 
 def static_tire_load(parameters) -> float:
-    """``(m_s + m_u) g`` [N]: the corner's static wheel load."""
-    return (parameters.sprung_mass + parameters.unsprung_mass) * G
+    """The corner's static wheel load [N]: every mass of the quarter car (:func:`~quartercar.model.tire.corner_mass`)
+    times standard gravity."""
+    return corner_mass(parameters) * G
 
 
 def _say(case, rms: float, where: str, share: float | None = None) -> dict:

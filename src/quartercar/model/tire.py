@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError, ParameterWarning
-from ..specs.tire import MAX_RING_MODES
+from ..specs.tire import CONTACT_MODELS, MAX_RING_MODES
 
 __all__ = [
     "GRAVITY",
@@ -41,6 +41,7 @@ __all__ = [
     "Cavity",
     "static_contact_length",
     "static_deflection",
+    "corner_mass",
     "contact_length",
     "CONTACT_MODELS",
     "ring_fit_intervals",
@@ -57,15 +58,16 @@ CAVITY_RANGE_HZ = (100.0, 400.0)
 GAMMA_AIR, ATMOSPHERE_PA = 1.4, 101325.0
 
 
-#: The contact-length models of ``[tire] contact_length`` (or a measured length).
-CONTACT_MODELS = {"mf61": "MF-Tyre 6.1", "chord": "geometric chord"}
+def corner_mass(parameters) -> float:
+    """Every mass of the quarter car [kg]: what the tire carries statically."""
+    p = parameters
+    return p.sprung_mass + p.hub_mass + p.ring_mass + p.top_mount_mass
 
 
 def static_deflection(parameters) -> float:
-    """The static tire deflection ``delta`` [m]: the corner's static wheel load (every mass of the quarter car
-    times g) on the static tire stiffness."""
-    p = parameters
-    return (p.sprung_mass + p.hub_mass + p.ring_mass + p.top_mount_mass) * GRAVITY / p.tire_stiffness
+    """The static tire deflection ``delta`` [m]: the corner's static wheel load (:func:`corner_mass` times g) on
+    the static tire stiffness."""
+    return corner_mass(parameters) * GRAVITY / parameters.tire_stiffness
 
 
 def static_contact_length(parameters) -> tuple[float, float]:

@@ -18,8 +18,9 @@ from .base import Spec, option
 
 __all__ = ["TireSpec", "MAX_RING_MODES", "TIRE_CONTACTS", "CONTACT_MODELS"]
 
-#: The contact-length models (``quartercar.model.tire.contact_length``), or a measured length.
-CONTACT_MODELS = ("mf61", "chord")
+#: The contact-length models (``quartercar.model.tire.contact_length``) and how headers name them; or a measured
+#: length.
+CONTACT_MODELS = {"mf61": "MF-Tyre 6.1", "chord": "geometric chord"}
 
 #: The most flexural modes (n = 2 .. 25) HFM-FR keeps: a thin ring needs its bending wavelength 2 pi r / n well
 #: above the belt's thickness (1-2 cm); n = 25 keeps it at 8 cm for r = 0.316 m.
