@@ -2,8 +2,9 @@
 
 The models' tire is a linear spring (and ring) that pushes and pulls alike; a real tire only pushes. Its dynamic
 load ``tire_load`` is a deviation from the static load ``F_0`` (every mass of the corner times g), so the wheel
-lifts off where ``tire_load < -F_0``. On a Gaussian random road, a dynamic load whose RMS exceeds ``F_0 / 3`` puts lift-off within
-three standard deviations (0.13 % of the time and more): the linear answers are then in doubt.
+lifts off where ``tire_load < -F_0``. On a Gaussian random road, a dynamic load whose RMS exceeds ``F_0 / 3``
+puts lift-off within three standard deviations (0.13 % of the time and more): the linear answers are then in
+doubt.
 
 * exact methods: the RMS over 0-500 Hz (the bands' range) of the loop's exact PSD; the full-band variance (a
   Lyapunov solve, an upper bound) is tried first, so only a case near the limit pays for the integral;
