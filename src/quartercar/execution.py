@@ -230,15 +230,12 @@ def imap_cases(function: Callable, cases: Iterable, executor: Executor | None = 
             kept.update(notes)
             yield i, result
     else:
+        # a stop or a failure leaves this loop: the executor's owner cancels what has not run (StoppablePool,
+        # dask_executor); cancelling Dask's mirrored futures here would race its own result callbacks
         futures = {executor.submit(wrapped, case): i for i, case in enumerate(cases)}
-        try:
-            for future in as_completed(futures):
-                result, notes = future.result()
-                kept.update(notes)
-                yield futures[future], result
-        except BaseException:  # stopped, or a case failed: what has not started does not start
-            for future in futures:
-                future.cancel()
-            raise
+        for future in as_completed(futures):
+            result, notes = future.result()
+            kept.update(notes)
+            yield futures[future], result
     for (category, text), runs in kept.items():
         _warn_once(category, text, runs)
