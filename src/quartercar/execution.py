@@ -135,7 +135,12 @@ def dask_executor(scheduler: str | None = None, workers: int | None = None):
         yield executor
     except BaseException:
         # stopped or failed: the cases still queued or running are cancelled; a local cluster is then closed
-        # (its worker processes end), a remote one is left running for its other users
+        # (its worker processes end), a remote one is left running for its other users. Distributed logs each
+        # cancelled future it was gathering as an error with its traceback: expected here, and not the user's
+        import logging
+
+        for name in ("distributed", "tornado.application"):
+            logging.getLogger(name).setLevel(logging.CRITICAL)
         executor.shutdown(wait=False)
         raise
     finally:
@@ -205,6 +210,10 @@ class _WarningsKept:
 
     def __init__(self, function: Callable):
         self.function = function
+        self.__name__ = getattr(function, "__name__", "case")  # how Dask names the tasks
+
+    def __repr__(self) -> str:
+        return self.__name__
 
     def __call__(self, case):
         with warnings.catch_warnings(record=True) as caught:
