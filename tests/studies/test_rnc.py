@@ -141,8 +141,23 @@ def test_a_reference_that_is_an_lqg_sensor_carries_its_noise():
     assert shared.settings["reference_noise_density"] == {"wheel_acc": 0.0}  # its noise is the LQG's
     assert alone.settings["references_sharing_lqg_noise"] == []
     assert shared.bands["0-500"]["rnc_dBA"] > alone.bands["0-500"]["rnc_dBA"] + 10.0
-    sampled = interior_noise(case, "sampled", ntf=NTF)  # per control period: not shareable by an 8 kHz reference
-    assert sampled.settings["references_sharing_lqg_noise"] == []
+
+
+def test_the_digital_lqg_s_sensor_shares_its_noise_below_the_control_nyquist_frequency():
+    """In the lifted loop the LQG's samples hold the accelerometer's noise below 500 Hz (1 kHz control): the
+    8 kHz reference sees it there, and the canceller attains 8 dB(A) more in 50-500 Hz than with independent noise.
+    The simulation, with the samples its LQG drew continued as one noise, agrees within 0.5 dB: 8 s Welch segments
+    leave 0.1 dB of resolution bias on the loop's lines (1.6 dB at 2 s, 4 dB at 1 s) and 59 segments' scatter is
+    hundredths of a dB over 3600 bins."""
+    case = Case("hfm-rb", controller=LqgSpec(), noise=_noise(latency_s=0.002), run=RunSpec(duration_s=240.0))
+    shared = interior_noise(case, "sampled", ntf=NTF)
+    alone = interior_noise(case.replace(noise=_noise(latency_s=0.002, shared_sensors=False)), "sampled", ntf=NTF)
+    assert shared.settings["references_sharing_lqg_noise"] == ["wheel_acc"]
+    assert shared.bands["50-500"]["rnc_dBA"] > alone.bands["50-500"]["rnc_dBA"] + 5.0
+    time = interior_noise(case, "time", ntf=NTF, segment_s=8.0)
+    assert time.settings["references_sharing_lqg_noise"] == ["wheel_acc"]
+    for key in ("rnc_dBA", "rnc_causal_dBA"):
+        assert time.bands["50-500"][key] == pytest.approx(shared.bands["50-500"][key], abs=0.5)
 
 
 def test_the_bound_is_levinson_s_fir_wiener_filter_of_the_same_memory():

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
@@ -95,6 +95,8 @@ class SampledLoop:
     steps, step_s : int, float
         ``N`` and the plant step ``h`` [s].
     state_names : tuple of str
+    sensor_noise_rms : ndarray, shape (n_m,)
+        The noise of each sensor's sample [sensor unit] (``W_k``'s last ``n_m`` entries, unit white, times these).
     """
 
     A: np.ndarray
@@ -108,6 +110,7 @@ class SampledLoop:
     held: HeldPlant | None = None
     command: tuple[np.ndarray, np.ndarray] | None = None  # (U_S, U_W): c_k = U_S S_k + U_W W_k
     harmonic: HarmonicLoop | None = None  # a road of another spectral shape (the tire's enveloping)
+    sensor_noise_rms: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def __post_init__(self) -> None:
         # The lifted state mixes metres, newtons and filter states: balance it (a diagonal similarity, which leaves
@@ -562,4 +565,6 @@ def sampled_loop(plant: Model, law, loop, roughness, outputs: Sequence[str]) -> 
         rows = {name: (plant.C[k], plant.D_u[k], plant.D_w[k]) for name, k in index.items()}
         gain2 = road_gain2(roughness, h)
         harmonic = HarmonicLoop(phi, g_u, g_w, rows, law, law.on(plant.state_names), N, q * N + r, q, gain2)
-    return SampledLoop(A, B, C, road_maps, noise_maps, N, h, names, plant_rate, (U_S, U_W), harmonic)
+    return SampledLoop(
+        A, B, C, road_maps, noise_maps, N, h, names, plant_rate, (U_S, U_W), harmonic, np.asarray(law.noise_rms, float)
+    )

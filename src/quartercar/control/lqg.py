@@ -281,6 +281,16 @@ class LqgController:
         self.estimate = np.zeros(n_e)
         self.history = np.zeros(self.q + 2)  # history[i] = u_(k-1-i), the commands computed before sample k
         self.innovations: list[np.ndarray] = []
+        self._noise: list[np.ndarray] = []
+
+    @property
+    def sensor_noise(self) -> dict[str, np.ndarray]:
+        """Sensor name -> the noise its samples carried in the last run, one per control period [sensor unit]
+        (a road-noise canceller reading the same accelerometer shares it: :mod:`quartercar.studies.noise`)."""
+        if self.full_state or not self._noise:
+            return {}
+        noise = np.asarray(self._noise, dtype=float).reshape(-1, self.sigma.size)
+        return {name: noise[:, j] for j, name in enumerate(self.sensors)}
 
     def _step(self, x: np.ndarray, j: int) -> np.ndarray:
         """``x`` one period on, through period ``k + j`` (``j < q`` periods after the current sample ``k``),
@@ -290,7 +300,9 @@ class LqgController:
     def command(self, time_s: float, state: np.ndarray) -> float:
         """One sample: measure ``state`` with noise, update the estimate, return ``-K x^(k+q|k)`` [N]."""
         held = self.history[self.q]  # u_(k-q-1), in effect when the sample is taken
-        y = self.C_x @ state + self.D * held + self.sigma * self.rng.standard_normal(self.sigma.size)
+        noise = self.sigma * self.rng.standard_normal(self.sigma.size)
+        self._noise.append(noise)
+        y = self.C_x @ state + self.D * held + noise
         prior = self.phi @ self.estimate + self.g_old * self.history[self.q + 1] + self.g_new * held
         innovation = y - self.C @ prior - self.D * held
         self.estimate = prior + self.M @ innovation
@@ -329,5 +341,5 @@ class LqgController:
             limits.force_limit_n or 0.0,
             (limits.rate_limit_n_per_s or 0.0) * self.period,
         )
-        self.innovations = list(innovations)
+        self.innovations, self._noise = list(innovations), [noise]
         return X, U

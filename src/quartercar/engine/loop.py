@@ -338,6 +338,7 @@ def simulate_loop(
         del road_force  # control-rate data no longer needed: keep the peak memory near the outputs
         fill, divergence = _stored_rows(X, U, lifted.delay_periods, segments), "the closed loop diverged"
     signals = _reconstruct([lifted], None, fill, K, n_samples, divergence)
+    noise = dict(getattr(controller, "sensor_noise", None) or {})
     return SimulationResult(
-        signals, 1.0 / loop.plant_step_s, U, loop.control_rate_hz, transient_s, dict(settings or {})
+        signals, 1.0 / loop.plant_step_s, U, loop.control_rate_hz, transient_s, dict(settings or {}), noise
     )

@@ -52,6 +52,9 @@ class SimulationResult:
         Start-up time to discard before metrics [s].
     settings : dict
         Everything needed to repeat the run.
+    sensor_noise : dict
+        Sensor name -> the noise its samples carried, one per control period [sensor unit] (an LQG's; empty for a
+        controller that reads no noisy sensor).
     """
 
     signals: dict
@@ -60,6 +63,7 @@ class SimulationResult:
     control_rate_hz: float
     transient_s: float = 2.0
     settings: dict = field(default_factory=dict)
+    sensor_noise: dict = field(default_factory=dict)
 
     @property
     def n_samples(self) -> int:
@@ -114,6 +118,7 @@ class SimulationResult:
             self.control_rate_hz,
             self.transient_s,
             {**self.settings, "decimated_to_hz": self.sample_rate_hz / q, "anti_alias": anti_alias},
+            self.sensor_noise,
         )
 
     def psd(self, names=None, segment_s: float | None = None):

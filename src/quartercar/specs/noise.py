@@ -56,7 +56,8 @@ class NoiseSpec(Spec):
         True,
         "",
         "a reference that is one of the LQG's sensors is that accelerometer: it carries the LQG's sensor noise "
-        "(exact in the continuous loop), not a second, independent one; false: independent",
+        "(in the digital loop below the control Nyquist frequency, which its samples hold), not a second, "
+        "independent one; false: independent",
     )
     rnc_rate_hz: float = option(8000.0, "Hz", "the canceller's sample rate (the causal bound's)", flag="--rnc-rate")
     ntf_phase: str = option(

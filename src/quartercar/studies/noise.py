@@ -212,15 +212,30 @@ def _references(case: Case, shared: dict[str, int] | None = None) -> tuple[list[
     return names, np.where([name in (shared or {}) for name in names], 0.0, own)
 
 
-def _shared(case: Case, names: list[str], method: str) -> dict[str, int]:
+def _shared(case: Case, names: list[str]) -> dict[str, int]:
     """The references that are one of the LQG's sensors, and that sensor's place in its list: they carry its
-    noise (``[noise] shared_sensors``), exactly in the continuous loop, where the noise is a white input of the
-    Kalman-Bucy filter; the lifted and the simulated loops sample it per control period, which an 8 kHz reference
-    cannot share, so there the reference keeps its own."""
+    noise (``[noise] shared_sensors``; docs/model.md, "Shared sensors"). In the continuous loop that noise is a
+    white input of the Kalman-Bucy filter; in the lifted and the simulated loops a white noise of the same density
+    whose part below the control Nyquist frequency the LQG's samples hold
+    (:mod:`quartercar.analysis.shared_sensors`)."""
     sensors = list(getattr(case.controller, "sensors", ()))
-    if not case.noise.shared_sensors or method != "continuous" or sensors == ["state"]:
+    if not case.noise.shared_sensors or sensors == ["state"]:
         return {}
     return {name: sensors.index(name) for name in names if name in sensors}
+
+
+def _shared_record(case: Case, result, name: str, rng: np.random.Generator) -> np.ndarray:
+    """A shared sensor's noise in a simulation's steady record: the samples the run's LQG drew, band-limited, plus
+    the rest of the accelerometer's white noise above the control Nyquist frequency."""
+    from ..analysis.shared_sensors import continued_sensor_noise
+    from ..control.sensors import DEFAULT_NOISE_RMS
+
+    fs, period = result.sample_rate_hz, 1.0 / case.loop.control_rate_hz
+    density = (
+        getattr(case.controller, "noise_scale", 1.0) * DEFAULT_NOISE_RMS[name] * math.sqrt(2.0 * period)
+    )  # as the LQG reads it
+    whole = continued_sensor_noise(result.sensor_noise[name], round(fs * period), fs, density, rng, result.n_samples)
+    return whole[result.n_samples - result.steady(name).size :]
 
 
 def _with_shared_noise(noise: list, shared: dict[str, int]) -> list:
@@ -241,8 +256,15 @@ def _exact_spectra(case: Case, method: str, names: list[str], shared: dict[str, 
 
         return car_spectral_function(case, method, names)
     if method == "sampled":
+        from ..analysis.shared_sensors import shared_sensor_spectra
+
         loop = case.sampled(outputs=names)
-        return (lambda f: loop.spectral_matrix(names, f)), loop.lines_hz
+        nyquist = 0.5 / (loop.steps * loop.step_s)  # where a shared sensor's noise stops being the LQG's
+
+        def lines(f1: float, f2: float) -> np.ndarray:
+            return np.concatenate([loop.lines_hz(f1, f2), [nyquist] if shared and f1 < nyquist < f2 else []])
+
+        return (lambda f: shared_sensor_spectra(loop, names, shared or {}, f)), lines
     from ..analysis.spectral import continuous_spectra
 
     system, noise = case.continuous()
@@ -330,7 +352,7 @@ def interior_noise(
     from ..analysis.integrate import integrate
 
     method = case.method(method)
-    shared = _shared(case, list(case.noise.references), method)
+    shared = _shared(case, list(case.noise.references))
     names, noise = _references(case, shared)
     transfer = _ntf_of(case, ntf)
     if case.noise.ntf_phase == "minimum" and transfer.has_phase:
@@ -357,13 +379,15 @@ def interior_noise(
     if method == "time":
         from ..metrics.spectra import band_power, welch_matrix
 
-        if result is None or not set(signals) <= set(result.signals):
+        if result is None or not set(signals) <= set(result.signals) or not set(shared) <= set(result.sensor_noise):
             result = case.with_value("run.outputs", sorted({*case.outputs, *signals})).simulate()
         rng = np.random.default_rng([case.run.seed, 25])
         fs = result.sample_rate_hz
         record = {n: result.steady(n) for n in signals}
         for name, density in zip(names, noise):
             record[name] = record[name] + rng.normal(0.0, density * math.sqrt(fs / 2.0), record[name].size)
+        for name in shared:  # the LQG's own noise samples, continued as the one accelerometer's
+            record[name] = record[name] + _shared_record(case, result, name, rng)
         f, matrix, segments = welch_matrix(record, fs, segment_s)
         values, gamma2 = _columns(matrix, len(names), transfer, f)
 
