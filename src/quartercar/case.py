@@ -220,6 +220,19 @@ class Case:
 
         return with_value(self, key, value, keep_identities)
 
+    def explore(self, ntf=None):
+        """This case in the explorer, inline in a notebook (a Panel object; needs ``quartercar[app]``; ``ntf``: a
+        :class:`~quartercar.acoustics.NoiseTransfer` or a file, for the ear). ``quartercar explore`` serves it.
+
+        The explorer sits above Case (it uses the studies), so Case reaches it as a plug-in, through the entry
+        point group ``quartercar.viewers`` (as controllers come through ``quartercar.controllers``)."""
+        from importlib.metadata import entry_points
+
+        viewers = {point.name: point for point in entry_points(group="quartercar.viewers")}
+        if "explore" not in viewers:
+            raise InputError("the explorer is not installed: pip install 'quartercar[app]'")
+        return viewers["explore"].load()(self, ntf)
+
     def _repr_html_(self) -> str:
         from ._html import case_html
 

@@ -8,7 +8,6 @@ success, 2 bad usage or bad input (a message, never a traceback).
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import re
 import signal
@@ -22,6 +21,7 @@ from pathlib import Path
 
 from . import commands, flags
 from .errors import InputError, ParameterWarning
+from .printing import emit as _emit
 from .specs.controllers import LqrSpec
 from .specs.noise import NoiseSpec
 from .specs.run import ActuatorSpec, LoopSettings, RoadSpec, RunSpec
@@ -41,18 +41,6 @@ def _case(args, model: str, **specs):
     specs.setdefault("tire", flags.spec_from(args, TireSpec))
     vehicle = getattr(args, "vehicle", "corner")
     return flags.as_flags(lambda: Case(model, args.parameters, vehicle=vehicle, **specs))
-
-
-def _emit(data, fmt: str) -> None:
-    """Print a frame as a table or CSV, or data as JSON."""
-    if fmt == "json":
-        from .report.output import to_jsonable
-
-        print(json.dumps(to_jsonable(data), indent=2))
-    elif fmt == "csv":
-        sys.stdout.write(data.to_csv(float_format="%.10g"))
-    else:
-        print(data.to_string(float_format=lambda x: f"{x:.6g}", na_rep="-"))
 
 
 def _figure_path(out: str, overwrite: bool) -> Path:
@@ -367,100 +355,16 @@ def _cmd_semiactive_study(args) -> None:
     print(f"{switching_sentence(result)} Report: {report}")
 
 
-def _cmd_parameters(args) -> None:
-    if args.action == "fit-ring":
-        return _fit_ring(args)
-    p = args.name
-    if args.format == "toml":
-        import tomli_w
-
-        sys.stdout.write(tomli_w.dumps(p.to_dict()))
-    elif args.format == "json":
-        _emit(p.to_dict(), "json")
-    else:
-        source = p.provenance["source"] if isinstance(p.provenance, dict) else p.provenance.source  # a car's: a table
-        print(f"{p.name}: {source}")
-        _emit(p.to_frame(), "table")
-
-
-def _base_reference(base: str, out: str | None) -> str:
-    """How a written parameter file names its base so that it loads: a built-in name as it is, a file as an
-    absolute path (printed) or relative to the file written (``--out``)."""
-    from .model.parameter_files import BUILT_IN
-
-    if base.lower() in BUILT_IN:
-        return base.lower()
-    path = Path(base).resolve()
-    return str(path) if out is None else os.path.relpath(path, Path(out).resolve().parent)
-
-
-def _new_file(path: str, overwrite: bool) -> Path:
-    target = Path(path)
-    if target.exists() and not overwrite:
-        raise InputError(f"'{target}' exists; pass --overwrite to replace it")
-    if target.is_dir():
-        raise InputError(f"'{target}' is a folder: --out names the parameter file to write")
-    if not target.parent.is_dir():
-        raise InputError(f"the folder of '{target}' does not exist: make it first, or name another --out")
-    return target
-
-
-def _fit_ring(args) -> None:
-    import pandas as pd
-
-    from .model.parameter_files import resolve_parameters
-    from .model.tire import contact_length, fit_ring, ring_fit_intervals
-
-    base = resolve_parameters(args.base, "--base")
-    tire = {
-        "ring_mass": base.ring_mass,
-        "radius": base.tire_radius,
-        "belt_width": base.belt_width,
-        "inflation_pressure": args.pressure,
-        "static_stiffness": base.tire_stiffness,
-        "half_angle": contact_length(base, TireSpec().contact_length)[0] / (2 * base.tire_radius),
-    }
-    fit = fit_ring(args.frequencies, **tire)
-    intervals = ring_fit_intervals(args.frequencies, args.frequency_uncertainty, **tire)
-    failed = intervals.pop("_failed")
-    source = f"quartercar parameters fit-ring on '{base.name}': free-ring modes {args.frequencies} Hz"
-    data = {
-        "name": f"{base.name} (ring fitted)",
-        "base": _base_reference(args.base, args.out),
-        "provenance": {"source": source, "notes": f"largest frequency misfit {fit.residual:.3g}"},
-        "parameters": fit.values,
-    }
-    if args.format == "toml":
-        import tomli_w
-
-        if args.out is None:
-            sys.stdout.write(tomli_w.dumps(data))
-        else:
-            _new_file(args.out, args.overwrite).write_text(tomli_w.dumps(data), encoding="utf-8")
-            print(f"parameter file written to {args.out} (base {data['base']})")
-        return
-    misfit = pd.DataFrame(
-        {"measured_hz": fit.measured_hz, "fitted_hz": fit.fitted_hz}, index=pd.Index(sorted(fit.measured_hz), name="n")
-    )
-    if args.format == "json":
-        records = misfit.reset_index().to_dict("records")
-        uncertainty = {"frequency_uncertainty_hz": args.frequency_uncertainty, "intervals": intervals}
-        _emit({**data, "frequencies": records, "residual": fit.residual, **uncertainty}, "json")
-        return
-    print(f"ring fitted on '{base.name}' (belt mass {base.ring_mass:g} kg, radius {base.tire_radius:g} m):")
-    _emit(misfit, "table")
-    print(f"each value with its 5-95 % interval for a frequency uncertainty of {args.frequency_uncertainty:g} Hz:")
-    for key, value in fit.values.items():
-        low, high = intervals[key]["interval"]
-        poorly = "" if intervals[key]["identified"] else "  (poorly identified by these modes)"
-        print(f"  {key} = {value:.6g}  [{low:.4g}, {high:.4g}]{poorly}")
-    if failed:
-        print(f"  ({100 * failed:.0f} % of the redrawn frequencies fit no ring with non-negative stiffnesses)")
-    print(f"largest frequency misfit {fit.residual:.3g}; HFM-FR's contact stiffness {fit.contact_stiffness:.6g} N/m")
+#: The commands that live in a module of their own: its ``run(args)``.
+_OWN_MODULES = {"parameters": ".parameter_commands", "explore": ".app.command"}
 
 
 def _run(name: str):
-    """The function of a command: ``_cmd_<name>``."""
+    """The function of a command: ``_cmd_<name>``, or its own module's ``run``."""
+    if name in _OWN_MODULES:
+        import importlib
+
+        return lambda args: importlib.import_module(_OWN_MODULES[name], __package__).run(args)
     return globals()[f"_cmd_{name.replace('-', '_')}"]
 
 

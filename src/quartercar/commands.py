@@ -384,6 +384,27 @@ def _parameters_flags(p) -> None:
     fit.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
 
 
+def _explore_flags(p) -> None:
+    p.add_argument(
+        "--parameters",
+        type=flags.parameter_set_or_car,
+        default=None,
+        metavar="NAME|FILE",
+        help="the vehicle to start from: a built-in set (c-class), a car (c-class-car) or a parameter or car file "
+        "(default: c-class on HFM-RB, or the case file's)",
+    )
+    p.add_argument("--case", metavar="FILE.toml", help="start from a case file (its model, controller, road, loop)")
+    p.add_argument("--ntf", metavar="FILE", help="a noise transfer function (CSV): the sound at the ear and RNC")
+    p.add_argument("--port", type=int, default=5006, help="the local port (default: 5006)")
+    p.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="the address to serve on (default: 127.0.0.1, this machine only; 0.0.0.0: the network, with a warning)",
+    )
+    p.add_argument("--no-browser", action="store_true", help="serve without opening a browser")
+    flags.allow_code(p)
+
+
 #: command -> (its flags, help, description); :mod:`quartercar.cli` says what each one does
 COMMANDS: dict[str, tuple] = {
     "modal": (
@@ -475,6 +496,13 @@ COMMANDS: dict[str, tuple] = {
         "show a parameter set (the start of your own vehicle's file), or fit the tire ring to measured modes",
         "Print a built-in or file parameter set with its provenance (show), or fit HFM-FR's ring to measured "
         "modal frequencies (fit-ring). Their --format toml output, saved to a file, is a valid --parameters FILE.",
+    ),
+    "explore": (
+        _explore_flags,
+        "explore a car in the browser: move a value, see the 0-500 Hz answer at once (needs quartercar[app])",
+        "Serve a local web page with the vehicle's values, the controller, the loop and the road as controls, and "
+        "the band table, the PSD with its folded lines, the modes and (with --ntf) the sound at the ear as views, "
+        "answered exactly for a linear loop; pin a reference, save the case, copy its command line.",
     ),
 }
 
