@@ -45,7 +45,8 @@ def browser():
         pytest.skip("no Chromium on this machine (.ci/run installs Debian's chromium)")
     with sync_api.sync_playwright() as playwright:
         chromium = playwright.chromium.launch(executable_path=chromium_path(), headless=True, args=CHROMIUM_ARGS)
-        page = chromium.new_page()
+        context = chromium.new_context(permissions=["clipboard-read", "clipboard-write"])  # for "Copy command"
+        page = context.new_page()
         errors: list[str] = []
         page.on("pageerror", lambda error: errors.append(str(error)))
         page.errors = errors

@@ -1,6 +1,6 @@
 """The explorer in a real browser: its first view, a moved damper's 50-500 Hz value against the library's, a bad
-value's message beside its control, a saved case reloaded; under both local names. Waits are generous bounds (the
-speed is benchmarks/bench_explore.py's)."""
+value's message beside its control, a saved case reloaded and its command line copied; under both local names.
+Waits are generous bounds (the speed is benchmarks/bench_explore.py's)."""
 
 import contextlib
 import io
@@ -67,6 +67,13 @@ def test_the_explorer_answers_in_the_browser_as_the_library_does(browser, served
         time.sleep(0.1)
     reloaded = Case.from_toml(saved)
     assert reloaded.bands().value("50-500", "body_acc") == moved.bands().value("50-500", "body_acc")
+    command = page.locator(".qc-command textarea")
+    deadline = time.monotonic() + 30.0
+    while "found-vehicle.toml" not in command.input_value() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert f"--parameters {tmp_path / 'found-vehicle.toml'}" in command.input_value()
+    page.locator(".qc-copy button").click()
+    assert page.evaluate("navigator.clipboard.readText()") == command.input_value()
 
     page.goto(f"http://127.0.0.1:{port}/")  # the other local name: a fresh page of the starting case
     page.locator(CELL).wait_for(timeout=10_000)
@@ -75,3 +82,4 @@ def test_the_explorer_answers_in_the_browser_as_the_library_does(browser, served
     server.send_signal(2)
     printed = server.communicate(timeout=30)[0]
     assert "Traceback" not in printed and "http://127.0.0.1" in printed, printed
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["found-vehicle.toml", "found.toml"]  # nothing unasked

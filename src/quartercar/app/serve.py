@@ -58,12 +58,12 @@ def serve(case, ntf=None, *, port: int = 5006, host: str = "127.0.0.1", browser:
 
     if not 0 < port < 65536:
         raise InputError(f"--port must be 1-65535, got {port}")
-    if host == "0.0.0.0":
-        warnings.warn(
-            "--host 0.0.0.0: anyone on the network who reaches this machine can use the explorer (and its 'Save "
-            "case' writes files here)",
-            UserWarning,
-            stacklevel=2,
+    if host == "0.0.0.0":  # said now, not when the server ends (as the command line's warnings are)
+        print(
+            "quartercar explore: warning: --host 0.0.0.0: anyone on the network who reaches this machine can use the "
+            "explorer (and its 'Save case' writes files here)",
+            file=sys.stderr,
+            flush=True,
         )
     folder = Path(folder) if folder is not None else Path.cwd()
     if case.method() != "time":  # the first page then answers at once: the libraries loaded, the loop compiled
