@@ -17,6 +17,7 @@ from .pareto import add_pareto
 from .road_felt import add_road_felt
 from .switching import add_switching
 from .tire_ring import add_tire_ring
+from .whole_car import add_whole_car
 
 __all__ = ["write_study"]
 
@@ -237,6 +238,8 @@ def write_study(
         add_road_felt(doc, result.road_felt)
     if result.tire_ring is not None:
         add_tire_ring(doc, result.tire_ring)
+    if result.whole_car is not None:
+        add_whole_car(doc, result.whole_car)
     if result.at_the_ear:
         add_noise(doc, result.at_the_ear, "at_the_ear")
 

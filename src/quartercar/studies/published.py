@@ -70,6 +70,7 @@ class StudyResult:
     switching: Any = None  # the compact semi-active switching study (SwitchingResult)
     road_felt: Any = None  # the random road with and without the tire's enveloping (RoadFeltResult)
     tire_ring: Any = None  # the rigid ring against the flexible ring with its cavity (TireRingResult)
+    whole_car: Any = None  # the variants on the whole car (WholeCarResult)
     at_the_ear: dict = field(default_factory=dict)  # variant -> InteriorNoise (the sound at the ear, RNC)
     runtime_s: float = 0.0
     environment: dict = field(default_factory=dict)
@@ -116,6 +117,8 @@ class StudyResult:
             data["road_felt"] = self.road_felt.to_dict()
         if self.tire_ring is not None:
             data["tire_ring"] = self.tire_ring.to_dict()
+        if self.whole_car is not None:
+            data["whole_car"] = self.whole_car.to_dict()
         if self.at_the_ear:
             data["at_the_ear"] = {k: v.to_dict() for k, v in self.at_the_ear.items()}
         return data
@@ -186,6 +189,10 @@ def run_published_study(
 
     note("the tire above 100 Hz: rigid ring against flexible ring with its cavity, exact")
     result.tire_ring = run_tire_ring(variants)
+    from .whole_car import run_whole_car
+
+    note("the whole car: the seat against the quarter car, the tracks' coherence, the ECS on the car, exact")
+    result.whole_car = run_whole_car(variants)
     from .noise import run_at_the_ear
 
     note("at the ear: passive, LQR, LQG and skyhook as built through the synthetic NTF, with the RNC's potential")
