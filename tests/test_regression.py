@@ -43,7 +43,10 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   (the levels of the bands it does not cover, 0-20 Hz, became finite; the covered bands' moved by the roll-off's
   share), each band and third-octave gained ``rnc_causal_dBA``, ``rnc_causal_dB`` and ``residual_causal_LA_dBA``,
   ``causality`` (the group delay) became ``causal`` with the latency table, and the LQG's continuous counterpart
-  shares its wheel sensor's noise with the reference; the settings gained ``[noise]``'s new keys.
+  shares its wheel sensor's noise with the reference; the settings gained ``[noise]``'s new keys; and when the
+  sampled LQG shares it too (issue 34, item 4: ``at_the_ear.LQG-HFM-RB-AD1`` moved, its 0-500 Hz bound from
+  16.9 to 25.1 dB(A); no other number moved); and when it gained the section "The whole car" (issue 36: new
+  keys ``whole_car``; every earlier number checked unchanged to 1e-12).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the
