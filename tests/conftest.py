@@ -1,6 +1,7 @@
 """Shared fixtures: the reference parameter sets and models; the BLAS kernels the run uses, in its header."""
 
 import os
+import shutil
 
 import numpy as np
 import pytest
@@ -69,3 +70,25 @@ def pytest_sessionstart(session):
             pytest.exit(f"the numerics pass was to run other kernels than {other_than}, got {info}", returncode=3)
         if threads and info["num_threads"] != int(threads):
             pytest.exit(f"the numerics pass was to run on {threads} BLAS threads, got {info}", returncode=3)
+
+
+#: Chromium as this machine's probe starts it: headless, no sandbox as root, no calls home (the closed network
+#: refuses them, many at a time).
+CHROMIUM_ARGS = (
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+)
+
+
+@pytest.fixture(scope="session")
+def chromium() -> tuple[str, tuple[str, ...]]:
+    """``(path, arguments)`` of Debian's Chromium (skips, saying why, where there is none)."""
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        if shutil.which(name):
+            return shutil.which(name), CHROMIUM_ARGS
+    pytest.skip("no Chromium on this machine (.ci/run installs Debian's chromium)")

@@ -1,7 +1,6 @@
 """The explorer served for real (``quartercar explore --no-browser``) and Debian's Chromium driven by Playwright."""
 
 import os
-import shutil
 import signal
 import socket
 import subprocess
@@ -11,24 +10,6 @@ import urllib.request
 
 import pytest
 
-#: Chromium as the probe of this machine starts it: headless, no sandbox as root, no calls home.
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
-
-
-def chromium_path():
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        if shutil.which(name):
-            return shutil.which(name)
-    return None
-
 
 def free_port() -> int:
     with socket.socket() as s:
@@ -37,21 +18,20 @@ def free_port() -> int:
 
 
 @pytest.fixture
-def browser():
+def browser(chromium):
     """A headless Chromium page (skips, saying why, where no browser or Playwright can be had)."""
     pytest.importorskip("panel", reason="the explorer's extra is not installed: pip install 'quartercar[app]'")
     sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed (pip install playwright)")
-    if chromium_path() is None:
-        pytest.skip("no Chromium on this machine (.ci/run installs Debian's chromium)")
+    path, arguments = chromium
     with sync_api.sync_playwright() as playwright:
-        chromium = playwright.chromium.launch(executable_path=chromium_path(), headless=True, args=CHROMIUM_ARGS)
-        context = chromium.new_context(permissions=["clipboard-read", "clipboard-write"])  # for "Copy command"
+        launched = playwright.chromium.launch(executable_path=path, headless=True, args=list(arguments))
+        context = launched.new_context(permissions=["clipboard-read", "clipboard-write"])  # for "Copy command"
         page = context.new_page()
         errors: list[str] = []
         page.on("pageerror", lambda error: errors.append(str(error)))
         page.errors = errors
         yield page
-        chromium.close()
+        launched.close()
 
 
 @pytest.fixture

@@ -2,7 +2,6 @@
 
 import json
 import re
-import shutil
 import subprocess
 
 import pytest
@@ -20,36 +19,19 @@ window.addEventListener('load', () => {
 </script>"""
 
 
-def _chromium():
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        if shutil.which(name):
-            return shutil.which(name)
-    return None
-
-
 @pytest.fixture
-def rendered(tmp_path):
+def rendered(tmp_path, chromium):
     """``rendered(page) -> {"images", "broken", "errors"}`` as the browser saw the page (skips without Chromium)."""
-    if _chromium() is None:
-        pytest.skip("no Chromium on this machine (.ci/run installs Debian's chromium)")
+    path, arguments = chromium
 
     def render(page):
         checked = tmp_path / "checked.html"
         checked.write_text(page.read_text().replace("<head>", "<head>" + PROBE, 1))
-        flags = [
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-        ]
         result = subprocess.run(
             [
-                _chromium(),
-                *flags,
+                path,
+                "--headless",
+                *arguments,
                 f"--user-data-dir={tmp_path / 'profile'}",
                 "--virtual-time-budget=15000",
                 "--dump-dom",

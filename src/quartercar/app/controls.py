@@ -15,7 +15,7 @@ import warnings
 from dataclasses import dataclass
 from typing import Any
 
-from ..errors import InputError
+from ..errors import InputError, ParameterWarning
 
 __all__ = ["Control", "controls_for", "value_of", "apply", "shown"]
 
@@ -169,14 +169,7 @@ def apply(case, control: Control, text: str) -> tuple[Any, list[str]]:
             new = _with_vehicle(case, str(value))
         else:
             new = case.with_value(control.key, value, keep_identities=control.is_parameter and not case.is_car)
-    return new, list(dict.fromkeys(str(w.message) for w in caught if _said(w)))
-
-
-def _said(w: warnings.WarningMessage) -> bool:
-    """A quartercar warning the user should read (not a library's deprecation)."""
-    from ..errors import ParameterWarning
-
-    return issubclass(w.category, (ParameterWarning, UserWarning)) and not issubclass(w.category, DeprecationWarning)
+    return new, list(dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, ParameterWarning)))
 
 
 def _with_vehicle(case, vehicle: str):

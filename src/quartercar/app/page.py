@@ -189,10 +189,7 @@ class Explorer:
         """The parameter set's own value beside a vehicle control (what the user moved away from)."""
         if not control.is_parameter or self.base.vehicle != self.case.vehicle:
             return ""
-        try:
-            return f" ({self.base.parameters.name}: {shown(value_of(self.base, control.key))})"
-        except (KeyError, AttributeError):
-            return ""
+        return f" ({self.base.parameters.name}: {shown(value_of(self.base, control.key))})"
 
     def _message_pane(self, control: Control) -> pn.pane.HTML:
         pane = pn.pane.HTML("", visible=False, css_classes=["qc-message", f"{_slug(control.key)}-message"])
@@ -258,7 +255,7 @@ class Explorer:
             callback()
 
     def _show_ear(self) -> None:
-        if self.current is None or self.current.noise is not None or self.current.label != self.case.label:
+        if self.current is None or self.current.noise is not None:  # a newer change's ear already shown
             return
         try:
             self.current.noise = ear(self.case, self.ntf)
