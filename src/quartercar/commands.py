@@ -211,7 +211,7 @@ def _validate_flags(p) -> None:
 
 def _control_rate_flags(p) -> None:
     flags.figures(p)
-    flags.parameters(p)
+    flags.vehicle(p)
     flags.out(p)
     flags.model(p, default=["hfm-rb"])
     flags.rate_study(p)
@@ -531,6 +531,7 @@ def _base_case(args, model: str = "hfm-rb"):
         lambda: Case(
             model,
             args.parameters,
+            vehicle=getattr(args, "vehicle", "corner"),
             road=flags.spec_from(args, RoadSpec),
             actuator=ActuatorSpec(bandwidth_rad_s=args.actuator_bandwidth_rad_s),
             controller=LqrSpec(weights=tuple(args.controller_weights)),

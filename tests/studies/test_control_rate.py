@@ -157,3 +157,31 @@ def test_the_dense_default_recommends_ranges_of_rates_per_delay():
     for low, high in ranges:
         assert all(flags[r] for r in rates if low <= r <= high)
     assert study.to_dict()["recommended_ranges_hz"]["none"] == [list(r) for r in ranges]
+
+
+def test_the_car_s_control_rate_study_weighs_the_seat_with_its_own_exact_tables(tmp_path, capsys):
+    """``control-rate --vehicle car``: every rate's table is the car's own exact digital loop (the harmonic form),
+    the references its continuous loop and the passive car, all at the seat; the report says so."""
+    import json
+    import warnings
+
+    from quartercar import Case
+    from quartercar.errors import RoadModelWarning
+    from quartercar.specs import LqrSpec
+
+    out = tmp_path / "car-rates"
+    argv = ["control-rate", "--vehicle", "car", "--actuator", "ideal", "--rates", "250,1000", "--delays", "0"]
+    assert main([*argv, "--workers", "1", "--out", str(out)]) == 0
+    assert "Recommended (of 2 rates from 250 to 1000 Hz, exact)" in capsys.readouterr().out
+    data = json.loads((out / "control_rate.json").read_text())
+    assert data["output"] == "seat_acc" and "continuous_loop_seat_acc" in data
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RoadModelWarning)
+        car = Case("hfm-rb", vehicle="car", controller=LqrSpec())
+        for row in data["cases"]:
+            exact = car.with_value("loop.control_rate_hz", row["rate_hz"]).bands("sampled")
+            assert row["statistics"]["bands"]["50-500"]["seat_acc"] == exact.value("50-500", "seat_acc")
+        continuous = car.bands("continuous").value("50-500", "seat_acc")
+    assert data["continuous_loop_seat_acc"]["ideal"]["50-500"] == continuous
+    assert "corners on the whole car" in (out / "report.md").read_text()
+    assert "seat acceleration" in (out / "report.md").read_text()

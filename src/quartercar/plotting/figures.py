@@ -239,7 +239,7 @@ def control_rate_psd_plot(cases: list, f_max_hz: float = 500.0, axes=None, title
         fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), constrained_layout=True, squeeze=False)
         axes = list(axes.ravel())
     for ax, case in zip(axes, cases):
-        f, p = case.spectrum.frequency_hz, case.spectrum.psd["body_acc"]
+        (output, p), f = next(iter(case.spectrum.psd.items())), case.spectrum.frequency_hz  # its one output
         sel = (f > 0) & (f <= f_max_hz)
         ax.semilogy(*thin_spectrum(f[sel], p[sel], 1000, log=False), color="#333333", lw=0.9)
         ax.set_xlim(0, f_max_hz)
@@ -259,7 +259,7 @@ def control_rate_psd_plot(cases: list, f_max_hz: float = 500.0, axes=None, title
             )
         ax.set_title(f"f_c = {case.rate_hz:g} Hz, delay {case.delay_s * 1e3:g} ms", fontsize=9)
         ax.set_xlabel("frequency [Hz]")
-        ax.set_ylabel("PSD body_acc [(m/s^2)^2/Hz]", fontsize=8)
+        ax.set_ylabel(f"PSD {output} [(m/s^2)^2/Hz]", fontsize=8)
         _light_grid(ax)
     for ax in axes[n:]:
         ax.set_visible(False)

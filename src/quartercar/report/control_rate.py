@@ -29,7 +29,7 @@ def recommendation_sentence(result: ControlRateResult) -> str:
         text += "; per delay: " + "; ".join(f"delay {d}: {_ranges(result.ranges(d))}" for d in delays)
     text += (
         f". A rate is recommended when its images k f_c +- f_m stay clear of the structural modes, its 20-50 and "
-        f"50-500 Hz body acceleration is within x{result.settings.max_excess:g} of the continuous loop's, and it "
+        f"50-500 Hz {result.output_words} is within x{result.settings.max_excess:g} of the continuous loop's, and it "
         "keeps the active car's benefit over passive: below passive in 0-20 Hz, no worse in 20-50 and 50-500 Hz"
     )
     if not result.passive:
@@ -43,7 +43,7 @@ def recommendation_sentence(result: ControlRateResult) -> str:
             excess = ", ".join(f"{band} Hz x{r:.3g}" for band, r in best["against_passive"].items())
             text += (
                 f". Delay {d}: no rate qualifies; the best against passive is {best['rate_hz']:.4g} Hz "
-                f"(body acceleration over passive: {excess})"
+                f"({result.output_words} over passive: {excess})"
             )
     return text + "."
 
@@ -57,20 +57,28 @@ def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "co
 
     s = result.settings
     rates = s.rate_list()
+    words, output = result.output_words, result.output
     doc.section("Control-rate study")
     modes = ", ".join(
         f"{k} {v['frequency_hz']:.2f} Hz (zeta {v['damping_ratio']:.3f})" for k, v in result.modes.items()
     )
     doc.paragraph(
-        f"{s.model.upper()} with LQR (continuous design, emulated) at {len(rates)} control rates from "
+        f"{s.model.upper()}{' corners on the whole car' if s.base.is_car else ''} with LQR (continuous design, "
+        f"emulated) at {len(rates)} control rates from "
         f"{min(rates):.4g} to {max(rates):.4g} Hz on {s.roughness.label} at {s.roughness.speed_mps:g} m/s, each "
         "evaluated exactly (the sampled-data loop lifted to its control rate: time-averaged spectra, no "
         f"simulation, no seed). Structural modes (passive): {modes}. A sampled, held command returns what the "
         "structure does at f_m at the images |k f_c +- f_m|."
     )
     metrics = result.metrics_frame()
-    axes = metrics_vs_rate_plot(metrics, title="Body acceleration in the structure-borne bands against control rate")
-    doc.figure(axes[0].figure, f"{prefix}_metrics", "Body acceleration RMS in 20-50 and 50-500 Hz against control rate")
+    axes = metrics_vs_rate_plot(
+        metrics,
+        (f"{output} 20-50", f"{output} 50-500"),
+        title=f"{words.capitalize()} in the structure-borne bands against control rate",
+    )
+    doc.figure(
+        axes[0].figure, f"{prefix}_metrics", f"{words.capitalize()} RMS in 20-50 and 50-500 Hz against control rate"
+    )
     table = metrics.drop(columns="delay_s").rename(
         columns={c: f"{c} [{metric_unit(c)}]" for c in metrics.columns if " " in c or c == "force_rms"}
     )
@@ -84,13 +92,13 @@ def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "co
             axes = control_rate_psd_plot(
                 cases,
                 s.f_max_hz,
-                title=f"Exact body acceleration PSD per control rate: {actuator} actuator, delay {delay}",
+                title=f"Exact {words} PSD per control rate: {actuator} actuator, delay {delay}",
             )
             tag = f"{prefix}_psd_{actuator}_{delay.replace(' ', '')}".replace("-", "_")
             doc.figure(
                 axes[0].figure,
                 tag,
-                f"Exact body acceleration PSD per control rate, {actuator} actuator, delay "
+                f"Exact {words} PSD per control rate, {actuator} actuator, delay "
                 f"{delay}; predicted lines dotted, detected peaks circled",
             )
     peaks = result.peaks_frame()
@@ -116,7 +124,7 @@ def add_control_rate(doc: Document, result: ControlRateResult, prefix: str = "co
     )
     doc.paragraph(
         "A rate is recommended at a delay when its modulation lines k f_c +- f_m (k >= 1) stay clear of the "
-        f"structural modes (three half-power half-widths) and its exact 20-50 and 50-500 Hz body acceleration "
+        f"structural modes (three half-power half-widths) and its exact 20-50 and 50-500 Hz {words} "
         f"is at most x{s.max_excess:g} the continuous loop's ({reference} in 20-50 and 50-500 Hz) with every "
         "actuator studied."
     )

@@ -30,7 +30,11 @@ from ..model.parameters import ParameterSet
 from ..specs.controllers import PassiveSpec
 from .settings import ControlRateSettings
 
+#: The band output in words: a corner's body acceleration, the car's seat's.
+OUTPUT_WORDS = {"body_acc": "body acceleration", "seat_acc": "seat acceleration"}
+
 __all__ = [
+    "OUTPUT_WORDS",
     "rate_ranges",
     "exact_spectrum",
     "check_measured",
@@ -103,11 +107,17 @@ def match_peaks(
 
 
 def check_measured(
-    recommendation: list[dict], cases: list, continuous: dict, max_excess: float, passive: dict | None = None
+    recommendation: list[dict],
+    cases: list,
+    continuous: dict,
+    max_excess: float,
+    passive: dict | None = None,
+    output: str = "body_acc",
 ) -> list[dict]:
     """Add the exact checks to the line-clearance ``recommendation`` (:func:`recommend_rates`), per delay.
 
-    At each delay a rate passes when, with every actuator, its 20-50 and 50-500 Hz body acceleration is at most
+    At each delay a rate passes when, with every actuator, its 20-50 and 50-500 Hz ``output`` (the body's
+    acceleration; the car's: the seat's) is at most
     ``max_excess`` times the continuous loop's (``continuous[actuator][band]``) and, given the ``passive`` car's
     body acceleration per band, the digital loop keeps its 0-20 Hz benefit (below passive) and is no worse than
     passive in 20-50 and 50-500 Hz. A rate is recommended at a delay when its lines are clear and it passes both
@@ -124,7 +134,7 @@ def check_measured(
         for delay in dict.fromkeys(c.delay for c in cases):
             runs = by_rate[(row["rate_hz"], delay)]
             ratios = {
-                f"{c.actuator} actuator, {band} Hz": c.statistics.value(band, "body_acc") / continuous[c.actuator][band]
+                f"{c.actuator} actuator, {band} Hz": c.statistics.value(band, output) / continuous[c.actuator][band]
                 for c in runs
                 for band in ("20-50", "50-500")
             }
@@ -133,7 +143,7 @@ def check_measured(
             check = {"worst_ratio": ratios[worst], "worst": worst, "within_continuous": within}
             if passive is not None:
                 against = {
-                    band: max(c.statistics.value(band, "body_acc") for c in runs) / passive[band]
+                    band: max(c.statistics.value(band, output) for c in runs) / passive[band]
                     for band in ("0-20", "20-50", "50-500")
                 }
                 beats = against["0-20"] < 1.0 and against["20-50"] <= 1.0 and against["50-500"] <= 1.0
@@ -163,7 +173,7 @@ def check_measured(
                 "lines_clear": row["recommended"],
                 "recommended": all(v["recommended"] for v in per_delay.values()),
                 "per_delay": per_delay,
-                "reason": f"{verdict}. Lines: {row['reason']}. Exact body acceleration: {measured}",
+                "reason": f"{verdict}. Lines: {row['reason']}. Exact {OUTPUT_WORDS[output]}: {measured}",
             }
         )
     return out
@@ -263,7 +273,13 @@ class ControlRateResult:
     cases: list
     recommendation: list
     continuous: dict = field(default_factory=dict)
-    passive: dict = field(default_factory=dict)  # the passive car's body acceleration per band [m/s^2]
+    passive: dict = field(default_factory=dict)  # the passive car's body (the car: seat) acceleration per band [m/s^2]
+    output: str = "body_acc"  # what the bands weigh: the body's acceleration, the car's seat's
+
+    @property
+    def output_words(self) -> str:
+        """The output in words: "body acceleration", or the car's "seat acceleration"."""
+        return OUTPUT_WORDS[self.output]
 
     def recommended(self, delay: str | None = None) -> list[float]:
         """The recommended rates [Hz]: at every delay studied, or at the delay with this label."""
@@ -364,21 +380,24 @@ class ControlRateResult:
             ],
             "recommendation": self.recommendation,
             "recommended_ranges_hz": {d: [list(r) for r in self.ranges(d)] for d in self.delays()},
-            "continuous_loop_body_acc": self.continuous,
+            "output": self.output,
+            f"continuous_loop_{self.output}": self.continuous,
         }
 
 
 def _exact_statistics(cases: list) -> list:
-    """The exact band statistics of a block of cases (top level, picklable, for process pools)."""
-    return [case.sampled().statistics(coherence=False) for case in cases]
+    """The exact band statistics of a block of cases (top level, picklable, for process pools): a corner's lifted
+    loop, the car's harmonic form (:meth:`Case.bands <quartercar.Case.bands>`, ``"sampled"``)."""
+    return [case.bands("sampled") if case.is_car else case.sampled().statistics(coherence=False) for case in cases]
 
 
 def exact_spectrum(case: Case, f_max_hz: float, resolution_hz: float) -> Spectrum:
-    """The exact body-acceleration PSD on a uniform grid (for the figures and the peaks)."""
+    """The exact PSD of the body's acceleration (the car's: the seat's) on a uniform grid (the figures, the peaks)."""
     import numpy as np
 
     f = np.arange(0.0, f_max_hz + resolution_hz / 2, resolution_hz)
-    return Spectrum(f, {"body_acc": case.psd("body_acc", f, method="sampled")}, 1.0 / resolution_hz)
+    output = case.default_output
+    return Spectrum(f, {output: case.psd(output, f, method="sampled")}, 1.0 / resolution_hz)
 
 
 def run_control_rate_study(
@@ -389,11 +408,16 @@ def run_control_rate_study(
 ) -> ControlRateResult:
     """Run the study; blocks of cases go to ``executor`` (e.g. :func:`quartercar.execution.local_executor`)."""
     s = settings or ControlRateSettings()
-    p = resolve_parameters(parameters) if parameters is not None else s.base.parameters
+    if parameters is None or s.base.is_car:  # the car's parameters are its base case's (a car, not a corner set)
+        p = s.base.parameters
+    else:
+        p = resolve_parameters(parameters)
+    output = s.base.default_output
     rates = s.rate_list()
     combos = [(actuator, rate, delay) for actuator in s.actuators for rate in rates for delay in s.delays]
     cases = [s.case(p, actuator, rate, s.delay_s(delay, rate)) for actuator, rate, delay in combos]  # all checked first
-    modal = Case(s.model, p).modal()
+    passive_case = s.base.replace(parameters=p, controller=PassiveSpec())
+    modal = passive_case.modal() if s.base.is_car else Case(s.model, p).modal()
     modes = {m.label: (m.damped_frequency_hz, m.damping_ratio) for m in modal.modes}
     blocks = [cases[i : i + 25] for i in range(0, len(cases), 25)]
     statistics = [st for block in map_cases(_exact_statistics, blocks, executor, progress, "rates") for st in block]
@@ -404,20 +428,18 @@ def run_control_rate_study(
         row = RateCase(actuator, rate, case.loop.delay_s, s.delay_label(delay), stats)
         if any(abs(rate - r) <= 1e-9 * r for r in figure):
             row.spectrum = exact_spectrum(case, s.f_max_hz, s.resolution_hz)
-            row.peaks = find_peaks(
-                row.spectrum, "body_acc", f_min=20.0, f_max=s.f_max_hz, prominence_db=s.prominence_db
-            )
+            row.peaks = find_peaks(row.spectrum, output, f_min=20.0, f_max=s.f_max_hz, prominence_db=s.prominence_db)
             row.lines = predicted_lines(rate, freqs, s.f_max_hz)
             row.matches = match_peaks(row.peaks, row.lines, tolerance_hz=max(2.0, 2 * s.resolution_hz))
         results.append(row)
     continuous = {}
     for actuator in s.actuators:  # the references of the exact check: the continuous loop, and the passive car
         bands = s.case(p, actuator).bands("continuous").bands
-        continuous[actuator] = {band: bands[band]["body_acc"] for band in ("20-50", "50-500")}
-    passive_bands = s.base.replace(parameters=p, controller=PassiveSpec()).bands().bands
-    passive = {band: passive_bands[band]["body_acc"] for band in ("0-20", "20-50", "50-500")}
+        continuous[actuator] = {band: bands[band][output] for band in ("20-50", "50-500")}
+    passive_bands = passive_case.bands().bands
+    passive = {band: passive_bands[band][output] for band in ("0-20", "20-50", "50-500")}
     lines = recommend_rates(rates, modes, s.f_max_hz)
-    recommendation = check_measured(lines, results, continuous, s.max_excess, passive)
+    recommendation = check_measured(lines, results, continuous, s.max_excess, passive, output)
     return ControlRateResult(
         p,
         s,
@@ -426,4 +448,5 @@ def run_control_rate_study(
         recommendation,
         continuous,
         passive,
+        output,
     )
