@@ -65,3 +65,10 @@ def test_a_case_file_s_code_runs_only_with_allow_code(tmp_path, served):
     (tmp_path / "mine.py").write_text("raise SystemExit('this code must not run')\n")
     code, said = _run(["explore", "--no-browser", "--case", str(case)])
     assert code == 2 and "--allow-code" in said and served == []
+
+
+def test_without_its_extra_the_command_says_how_to_install_it(monkeypatch):
+    """No Panel (``quartercar`` installed without ``[app]``): one line naming the extra, no traceback."""
+    monkeypatch.setitem(sys.modules, "panel", None)  # import panel then raises ImportError
+    code, said = _run(["explore", "--no-browser"])
+    assert code == 2 and "pip install 'quartercar[app]'" in said and "Traceback" not in said
