@@ -306,10 +306,19 @@ def car_spectral_function(case, method: str, names):
     )
 
 
+def car_continuous_spectra(case):
+    """``(psd, points)`` of the car's continuous loop on its tracks (:func:`~quartercar.analysis.car.car_spectra`):
+    ``psd(names, f)`` ``(K, F)`` [unit^2/Hz], ``points(f_low, f_high)`` its modes and wheelbase nulls [Hz]."""
+    from .analysis.car import car_spectra
+
+    system = case.cached("car_loop", lambda: car_loop(case))
+    return car_spectra(system, wheel_roads(case), positions(case), coherence(case), case.parameters.wheelbase)
+
+
 def car_bands(case, method: str) -> BandStatistics:
     """The car's band table (:data:`CAR_INDICATORS`) by ``method``, and its figures over :data:`FULL_BAND`: the
     bands' powers summed (they tile 0-500 Hz), the seat's W_k-weighted with the others in one pass."""
-    from .analysis.car import band_table, car_spectra
+    from .analysis.car import band_table
     from .metrics.spectra import wk_weighting
 
     method = car_method(case, method)
@@ -321,10 +330,7 @@ def car_bands(case, method: str) -> BandStatistics:
         psd, points = loop.psd, loop.lines_hz
         text = f"sampled (exact), {case.loop.control_rate_hz:g} Hz, delay {case.loop.delay_s * 1e3:g} ms"
     else:
-        system = case.cached("car_loop", lambda: car_loop(case))
-        psd, points = car_spectra(
-            system, wheel_roads(case), positions(case), coherence(case), case.parameters.wheelbase
-        )
+        psd, points = car_continuous_spectra(case)
         text = "continuous (exact)"
 
     def with_figures(names, f):  # "seat_acc_wk": the seat's PSD W_k-weighted

@@ -254,6 +254,18 @@ def _cmd_sweep(args) -> None:
     print(f"{len(table)} cases ({failed} failed) in {out}/results.parquet and results.csv")
 
 
+def _validated_vehicle(args):
+    """The measured vehicle: ``--parameters``, else test-vehicle-front (a corner) or c-class-car (the car)."""
+    from .car_case import car_parameters
+    from .model.car import CarParameters
+
+    if args.vehicle == "car":
+        return car_parameters(args.parameters, "--parameters")
+    if isinstance(args.parameters, CarParameters):
+        raise InputError(f"--parameters {args.parameters.name} is a car: pass --vehicle car (and --corner)")
+    return args.parameters or "test-vehicle-front"
+
+
 def _cmd_validate(args) -> None:
     from .metrics.measurements import load_measurement
     from .report.validation import write_validation
@@ -278,9 +290,15 @@ def _cmd_validate(args) -> None:
         )
     speed = args.speed_mps if args.speed_kmh is None else args.speed_kmh / 3.6
     settings = ValidationSettings(
-        model=args.model[0], speed_mps=speed, fit_band_hz=band, resolution_hz=args.resolution, seed=args.seed
+        model=args.model[0],
+        speed_mps=speed,
+        fit_band_hz=band,
+        resolution_hz=args.resolution,
+        seed=args.seed,
+        vehicle=args.vehicle,
+        corner=args.corner,
     )
-    result = validate(measurement, args.parameters, settings)
+    result = validate(measurement, _validated_vehicle(args), settings)
     report = write_validation(result, args.out, args.overwrite, args.command_line, args.figures)
     print(f"fitted G_d(n0) = {result.fitted_gd_n0:.4g} m^3 (ISO class {result.equivalent_class}); report: {report}")
 

@@ -189,7 +189,26 @@ def _validate_flags(p) -> None:
         metavar="KM/H",
         help="the measured speed [km/h]; the earlier name, same as --speed with km/h",
     )
-    flags.parameters(p, "test-vehicle-front")
+    p.add_argument(
+        "--parameters",
+        type=flags.parameter_set_or_car,
+        default=None,
+        metavar="NAME|FILE",
+        help="the measured vehicle: a built-in set or a parameter file (default: test-vehicle-front); with "
+        "--vehicle car a car (default: c-class-car)",
+    )
+    p.add_argument(
+        "--vehicle",
+        choices=("corner", "car"),
+        default="corner",
+        help="corner: the quarter car (default); car: the record is one corner of the whole car (--corner)",
+    )
+    p.add_argument(
+        "--corner",
+        choices=("fl", "fr", "rl", "rr"),
+        default="fl",
+        help="with --vehicle car, the corner the record was measured at (default: fl)",
+    )
     flags.out(p)
     flags.model(p, default=["hfm-rb"])
     p.add_argument(

@@ -123,13 +123,14 @@ def test_cli_study_writes_report(tmp_path, study):
         "Full-band design",
         "Semi-active switching and the valve",
         "The tire above 100 Hz",
+        "The whole car",
         "At the ear",
         "Settings and provenance",
     ):
         assert title in page
     assert (
-        page.count("data:image/png;base64,") == 17
-    )  # 9 + control-rate PSDs (2) + metrics + front + switching + cam gain + at the ear + the RNC's latency
+        page.count("data:image/png;base64,") == 18
+    )  # 9 + control-rate PSDs (2) + metrics + front + switching + cam gain + the whole car + at the ear + latency
     assert main(["study", "--out", str(out), "--analytic-only"]) == 0  # a quartercar folder may be rewritten
 
 

@@ -188,6 +188,64 @@ def test_band_rms_measured_against_model_with_the_records_interval():
     exact = analytic_band_statistics(case.system(), case.roughness, {"0-20": ("wheel_acc",)}, {"0-20": (0.0, 20.0)})
     assert wheel["model"] == pytest.approx(exact.value("0-20", "wheel_acc"), rel=1e-9)
     f, spectrum = result.measured.frequency_hz, result.measured
-    short, long = (band_rms(case, case.roughness, f, spectrum, T)["20-50"]["body"] for T in (60.0, 240.0))
+    names = {"wheel": "wheel_acc", "body": "body_acc"}
+    short, long = (band_rms(case, names, f, spectrum, T)["20-50"]["body"] for T in (60.0, 240.0))
     half = [(r["model_high"] - r["model_low"]) / 2 for r in (short, long)]
     assert half[1] / half[0] == pytest.approx(0.5, rel=0.02)  # the second-order term of chi^2's quantiles: < 2 %
+
+
+def test_a_corner_of_the_whole_car_is_validated_against_that_corner_of_the_car(tmp_path, capsys):
+    """A record simulated by the car itself at its front-left corner (class-C-like G_d = 3e-4 m^3 at 30 km/h, 38 s
+    after the start-up): validated against that corner of the car, the fit recovers the road within 8 % (the
+    corner test's statistics: ~90 independent log bins of a 36-degree Welch estimate, 3 sigma), the band errors
+    stay within the corner test's 0.6 dB, and the model's band RMS is the car's own exact value at the fitted road.
+    Through the command line: --vehicle car --corner fl, said in the report's title."""
+    import warnings
+
+    import numpy as np
+
+    from quartercar import Case
+    from quartercar.errors import RoadModelWarning
+    from quartercar.specs import RoadSpec, RunSpec
+
+    speed = 30 / 3.6
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RoadModelWarning)
+        car = Case(
+            "hfm-rb",
+            vehicle="car",
+            road=RoadSpec(road_class=None, gd_n0=3.0e-4, speed_mps=speed),
+            run=RunSpec(40.0, 0.0, 5, ("fl_wheel_acc", "fl_body_acc")),
+        )
+        run = car.simulate()
+        skip = 20_000  # 2 s of start-up
+        record = Measurement(
+            {"wheel": run.signals["fl_wheel_acc"][skip:], "body": run.signals["fl_body_acc"][skip:]},
+            run.sample_rate_hz,
+            "simulated",
+        )
+        settings = ValidationSettings(speed_mps=speed, seed=9, vehicle="car", corner="fl")
+        result = validate(record, "c-class-car", settings)
+        assert result.fitted_gd_n0 == pytest.approx(3.0e-4, rel=0.08)
+        for channel in ("wheel", "body"):
+            for band in ("0-20", "20-50", "50-100"):
+                assert abs(result.band_errors_db[channel][band]) < 0.6, (channel, band)
+        fitted = car.replace(road=car.road.replace(gd_n0=result.fitted_gd_n0))
+        exact = fitted.bands().value("50-500", "fl_body_acc")
+    assert result.to_dict()["band_rms"]["50-500"]["body"]["model"] == pytest.approx(exact, rel=1e-12)
+
+    csv = tmp_path / "corner.csv"
+    t = np.arange(record.channels["wheel"].size) / record.sample_rate_hz
+    columns = np.column_stack([t, record.channels["wheel"], record.channels["body"]])
+    np.savetxt(csv, columns, delimiter=",", header="time,wheel_ms2,body_ms2", comments="")
+    out = tmp_path / "validation"
+    argv = ["validate", "--measured", str(csv), "--wheel-column", "wheel_ms2", "--body-column", "body_ms2"]
+    argv += ["--speed", "30km/h", "--vehicle", "car", "--corner", "fl", "--seed", "9", "--out", str(out)]
+    assert main(argv) == 0
+    data = json.loads((out / "validation.json").read_text())
+    assert data["settings"]["vehicle"] == "car" and data["settings"]["corner"] == "fl"
+    assert data["fitted_gd_n0"] == pytest.approx(result.fitted_gd_n0, rel=1e-9)
+    assert "the fl corner of the whole car" in (out / "report.md").read_text()
+    capsys.readouterr()
+    assert main([*argv[:-2], "--parameters", "c-class", "--out", str(tmp_path / "bad")]) == 2
+    assert "a corner's parameter set; a car needs a car" in capsys.readouterr().err

@@ -26,12 +26,13 @@ def write_validation(
     from ..plotting.figures import thin_spectrum
 
     out_dir = OutputDirectory(out, overwrite=overwrite, command=command)
+    s = result.settings
+    where = f", the {s.corner} corner of the whole car" if s.vehicle == "car" else ""
     doc = Document(
         out_dir,
-        f"Validation: {Path(result.source).name} against {result.settings.model.upper()} ({result.parameters.name})",
+        f"Validation: {Path(result.source).name} against {s.model.upper()}{where} ({result.parameters.name})",
         figures,
     )
-    s = result.settings
     if result.synthetic:
         doc.paragraph(
             "This record is SYNTHETIC (its file says so): a simulation with noise, not a measurement. "

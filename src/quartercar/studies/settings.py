@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..case import Case
-from ..errors import InputError, check_finite_number
+from ..errors import InputError, check_finite_number, unknown_name_error
 from ..model.parameters import ParameterSet
 from ..road.roughness import DEFAULT_N_MIN
 from ..specs.controllers import LqrSpec, LqrWeights, MpcSpec
@@ -252,6 +252,10 @@ class ValidationSettings:
     wheel_noise_rms_g, body_noise_rms_g : float
         RMS noise of the wheel and body accelerometers [g] (the source's test vehicle: 9.8 mg and
         1.47 mg); white over the record's band, they set the floor below which a measured PSD is noise.
+    vehicle : {"corner", "car"}
+        The model compared: the quarter car, or the whole car (its parameters a car).
+    corner : {"fl", "fr", "rl", "rr"}
+        On the car, the corner the record was measured at.
     """
 
     speed_mps: float = field(kw_only=True)
@@ -263,6 +267,12 @@ class ValidationSettings:
     seed: int = 1
     wheel_noise_rms_g: float = 9.8e-3
     body_noise_rms_g: float = 1.47e-3
+    vehicle: str = "corner"
+    corner: str = "fl"
 
     def __post_init__(self) -> None:
         check_finite_number(self.speed_mps, "the measured speed [m/s]", strictly_positive=True)
+        if self.vehicle not in ("corner", "car"):
+            raise unknown_name_error("vehicle of the validation", str(self.vehicle), ("corner", "car"))
+        if self.corner not in ("fl", "fr", "rl", "rr"):
+            raise unknown_name_error("corner of the validation", str(self.corner), ("fl", "fr", "rl", "rr"))
