@@ -342,7 +342,8 @@ def _cmd_sensitivity(args) -> None:
     left_out = result.settings.get("left_out", {})
     if left_out:
         print(f"left out (value 0; give a distribution to vary them): {', '.join(left_out)}")
-    print(f"body_acc 50-500 is driven most by {largest_text(result, 'body_acc 50-500')}; report: {report}")
+    metric = "seat_acc 50-500" if case.is_car else "body_acc 50-500"
+    print(f"{metric} is driven most by {largest_text(result, metric)}; report: {report}")
 
 
 def _cmd_pareto(args) -> None:

@@ -246,7 +246,7 @@ def _sensitivity_flags(p) -> None:
     flags.out(p)
     flags.figures(p)
     flags.model(p)
-    flags.parameters(p)
+    flags.vehicle(p)
     flags.add_controller(p)
     flags.add_spec(p, RoadSpec)
     p.add_argument("--method", choices=("local", "sobol"), default="local", help="local elasticities or Sobol indices")

@@ -64,6 +64,14 @@ def _tornado(result: SensitivityResult, metric: str, ax) -> None:
     ax.tick_params(labelsize=7)
 
 
+def _unit_of(parameter: str) -> str:
+    """A varied value's unit: a corner parameter's, the car's body value's, or an axle's corner value's."""
+    from ..model.car import CAR_KEYS
+
+    name = parameter.split(".", 1)[-1]
+    return SYMBOLS[name][1] if name in SYMBOLS else CAR_KEYS[name][0]
+
+
 def largest_text(result: SensitivityResult, metric: str, count: int = 3) -> str:
     """The parameters that drive ``metric`` most, with their index (a Sobol index without a sign)."""
     if result.method == "sobol":
@@ -112,7 +120,7 @@ def write_sensitivity(
         if absolute:
             import pandas as pd
 
-            units = {p: SYMBOLS[p][1] for p in absolute}
+            units = {p: _unit_of(p) for p in absolute}
             frame = result.frame().reindex(index=absolute)
             frame.columns = [f"{m} [{metric_unit(m)} per parameter unit]" for m in frame.columns]
             frame.insert(0, "parameter unit", pd.Series(units))
@@ -156,9 +164,11 @@ def write_sensitivity(
     _heat_map(result, ax)
     doc.figure(fig, "sensitivity_heat_map", "Parameter x metric")
     fig, axes = plt.subplots(1, 3, figsize=(13, 0.3 * len(result.parameters) + 2.5), constrained_layout=True)
-    for ax, metric in zip(axes, ("body_acc 0-20", "body_acc 20-50", "body_acc 50-500")):
+    output = "seat_acc" if s.get("vehicle") == "car" else "body_acc"
+    for ax, metric in zip(axes, (f"{output} 0-20", f"{output} 20-50", f"{output} 50-500")):
         _tornado(result, metric, ax)
-    doc.figure(fig, "sensitivity_tornado", "Body acceleration per band: the parameters ranked")
+    what = "Seat" if output == "seat_acc" else "Body"
+    doc.figure(fig, "sensitivity_tornado", f"{what} acceleration per band: the parameters ranked")
     doc.section("Largest per metric")
     doc.bullets([f"{m}: {largest_text(result, m)}" for m in result.metrics])
     doc.section("Settings")

@@ -526,6 +526,15 @@ def run_sensitivity(
     simulations, its runs in ``runs``."""
     if method not in ("local", "sobol"):
         raise unknown_name_error("sensitivity method", str(method), ("local", "sobol"))
+    if case.is_car:
+        if method != "local" or time_domain or case.method() == "time":
+            raise InputError(
+                "the car's sensitivity is local, on its exact band values (--method local, a linear loop); Sobol "
+                "indices and the time domain run on a corner"
+            )
+        from .car_sensitivity import car_local_sensitivity
+
+        return car_local_sensitivity(case, varied)
     if time_domain or case.method() == "time":
         if method == "sobol":
             raise InputError("the time-domain sensitivity is local (--method local); Sobol needs exact statistics")

@@ -115,7 +115,7 @@ def run_whole_car(variants: dict[str, Case]) -> WholeCarResult:
             "delay_s": length / speed,
             "nulls_hz": [float(f) for f in wheelbase_nulls(speed, length, 30.0) if f <= 30.0],
         }
-        f = np.logspace(0.0, np.log10(500.0), 400)
+        f = np.logspace(0.0, np.log10(500.0), 3000)  # 0.2 % apart: the wheelbase's comb (v / 2L) resolved to 500 Hz
         spectra = {"frequency_hz": f}
         for label in cars:
             spectra[f"{label}, car: seat"] = cars[label].psd("seat_acc", f)
