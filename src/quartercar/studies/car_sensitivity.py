@@ -2,8 +2,8 @@
 
 ``docs/model.md``, "The whole car". The elasticities ``d ln X / d ln p`` of the car's exact band values (its
 :meth:`Case.bands <quartercar.Case.bands>`: the continuous loop of the passive car, the digital loop of an LQR in
-the car's harmonic form) by central differences (:func:`~quartercar.studies.sensitivity.elasticity`, the step
-:data:`~quartercar.studies.sensitivity.STEP`), for
+the car's harmonic form) by central differences (:func:`~quartercar.studies.sensitivity_result.elasticity`, the step
+:data:`~quartercar.studies.sensitivity_result.STEP`), for
 
 * the body's values (:data:`~quartercar.model.car.CAR_KEYS`: mass, inertias, wheelbase, the axle's place, tracks,
   anti-roll bars, the seat's place), each as the car file names it;
@@ -21,7 +21,7 @@ import dataclasses
 from ..case import Case
 from ..errors import InputError, unknown_name_error
 from ..execution import warnings_noted
-from .sensitivity import STEP, SensitivityResult, _case_settings, _quiet, elasticity, gains_setting
+from .sensitivity_result import STEP, SensitivityResult, case_settings, elasticity, gains_setting, quiet
 
 __all__ = ["CAR_METRICS", "CORNER_VALUES", "car_values", "with_car_value", "car_local_sensitivity"]
 
@@ -62,9 +62,9 @@ def with_car_value(car, name: str, value: float):
     axle, key = name.split(".", 1)
     corner = getattr(car, axle)
     changed = (
-        _quiet(corner.with_total, key, value)
+        quiet(corner.with_total, key, value)
         if key in TOTALS
-        else _quiet(corner.replace, keep_identities=True, **{key: value})
+        else quiet(corner.replace, keep_identities=True, **{key: value})
     )
     return dataclasses.replace(car, **{axle: changed})
 
@@ -108,7 +108,7 @@ def car_local_sensitivity(case: Case, varied: list[str] | None = None, step: flo
             except InputError as exc:  # a value whose change the car refuses (an axle behind the centre of gravity)
                 kind[name], rows[name] = f"not evaluated: {exc}", {m: float("nan") for m in nominal}
     settings = {
-        **_case_settings(case),
+        **case_settings(case),
         "vehicle": "car",
         "step": step,
         "gains": gains_setting(case, False),
