@@ -12,6 +12,7 @@ from quartercar.specs import LqrSpec, RunSpec
 from quartercar.studies.noise import interior_noise
 
 
+@pytest.mark.numerics  # an oracle cross-check or exact identity: rerun under other BLAS kernels (.ci/run)
 def test_a_linear_loop_answers_from_its_exact_methods():
     case = Case("hfm-rb", controller=LqrSpec())
     found = answer(case)

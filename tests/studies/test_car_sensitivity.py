@@ -19,6 +19,7 @@ def car():
     return Case("hfm-rb", vehicle="car")
 
 
+@pytest.mark.numerics  # an oracle cross-check or exact identity: rerun under other BLAS kernels (.ci/run)
 def test_scaling_both_axles_is_the_sum_of_the_two_partial_elasticities(car):
     """d ln X / d ln s for a common scale s of the front and the rear damper is the sum of the two partial
     elasticities (the chain rule). Each elasticity is a difference of logs of band values good to the

@@ -159,6 +159,7 @@ def test_the_dense_default_recommends_ranges_of_rates_per_delay():
     assert study.to_dict()["recommended_ranges_hz"]["none"] == [list(r) for r in ranges]
 
 
+@pytest.mark.numerics  # an oracle cross-check or exact identity: rerun under other BLAS kernels (.ci/run)
 def test_the_car_s_control_rate_study_weighs_the_seat_with_its_own_exact_tables(tmp_path, capsys):
     """``control-rate --vehicle car``: every rate's table is the car's own exact digital loop (the harmonic form),
     the references its continuous loop and the passive car, all at the seat; the report says so."""

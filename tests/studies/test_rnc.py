@@ -141,8 +141,12 @@ def test_a_reference_that_is_an_lqg_sensor_carries_its_noise():
     assert shared.settings["reference_noise_density"] == {"wheel_acc": 0.0}  # its noise is the LQG's
     assert alone.settings["references_sharing_lqg_noise"] == []
     assert shared.bands["0-500"]["rnc_dBA"] > alone.bands["0-500"]["rnc_dBA"] + 10.0
+    from quartercar.report.noise import _shared_note
+
+    assert "LQG (wheel_acc)" in _shared_note({"LQG": shared}) and _shared_note({"LQG": alone}) == ""  # the report
 
 
+@pytest.mark.numerics  # an oracle cross-check or exact identity: rerun under other BLAS kernels (.ci/run)
 def test_the_digital_lqg_s_sensor_shares_its_noise_below_the_control_nyquist_frequency():
     """In the lifted loop the LQG's samples hold the accelerometer's noise below 500 Hz (1 kHz control): the
     8 kHz reference sees it there, and the canceller attains 8 dB(A) more in 50-500 Hz than with independent noise.

@@ -194,6 +194,7 @@ def test_band_rms_measured_against_model_with_the_records_interval():
     assert half[1] / half[0] == pytest.approx(0.5, rel=0.02)  # the second-order term of chi^2's quantiles: < 2 %
 
 
+@pytest.mark.numerics  # an oracle cross-check or exact identity: rerun under other BLAS kernels (.ci/run)
 def test_a_corner_of_the_whole_car_is_validated_against_that_corner_of_the_car(tmp_path, capsys):
     """A record simulated by the car itself at its front-left corner (class-C-like G_d = 3e-4 m^3 at 30 km/h, 38 s
     after the start-up): validated against that corner of the car, the fit recovers the road within 8 % (the

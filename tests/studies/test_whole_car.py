@@ -20,6 +20,7 @@ def result():
     return run_whole_car(variants)
 
 
+@pytest.mark.numerics  # an oracle cross-check or exact identity: rerun under other BLAS kernels (.ci/run)
 def test_the_section_s_car_is_the_built_in_car_with_the_study_s_corners(result):
     """On the C-class set the section's car is c-class-car itself (its corners are the C-class set's values), so
     its numbers are that car's band tables, exactly."""

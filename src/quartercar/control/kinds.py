@@ -98,7 +98,8 @@ def _lqg(spec, case):
 
 
 def _lqg_continuous(spec, case):
-    from .lqg import DEFAULT_NOISE_RMS, continuous_lqg
+    from .lqg import continuous_lqg
+    from .sensors import noise_rms
 
     if spec.hf_weight > 0 or spec.command_lowpass_hz is not None:
         raise InputError(
@@ -107,7 +108,7 @@ def _lqg_continuous(spec, case):
         )
     plant = case.plant()
     gain = case.lqr_design().feedback.aligned(plant.state_names)
-    noise = [spec.noise_scale * DEFAULT_NOISE_RMS[s] for s in spec.sensors] if spec.sensors != ("state",) else []
+    noise = list(noise_rms(spec.sensors, spec.noise_scale)) if spec.sensors != ("state",) else []
     velocity_psd = _filter_road(case).velocity_psd
     return continuous_lqg(plant, gain, list(spec.sensors), velocity_psd, noise, case.loop.control_period_s)
 

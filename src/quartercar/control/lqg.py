@@ -30,6 +30,7 @@ from ..model.statespace import Model
 from ..specs.controllers import HF_BAND_HZ, SENSORS
 from .lqr import van_loan_halvings
 from .sensors import DEFAULT_NOISE_RMS, measured_rows, sensor_rows, with_anti_alias_filters
+from .sensors import noise_rms as scaled_noise_rms
 
 __all__ = [
     "SENSORS",
@@ -144,7 +145,7 @@ def continuous_lqg(plant: Model, gain: np.ndarray, sensors, velocity_psd: float,
     if list(sensors) == ["state"]:
         return closed_loop(plant, StateFeedback(np.asarray(gain, dtype=float), plant.state_names)), []
     C_x, _ = measured_rows(plant, sensors)
-    defaults = np.array([DEFAULT_NOISE_RMS[s] for s in sensors])
+    defaults = scaled_noise_rms(sensors)
     sigma = np.maximum(np.asarray(noise_rms, dtype=float), 1e-3 * defaults)
     L = kalman_bucy_gain(
         plant.A, C_x, np.outer(plant.B_w, plant.B_w) * velocity_psd / 2.0, np.diag(sigma**2 * period_s)
@@ -269,8 +270,8 @@ class LqgController:
             self.sigma = np.zeros(n)
             self.M = np.vstack([np.eye(n), np.zeros((n_e - n, n))])
         else:
-            defaults = np.array([DEFAULT_NOISE_RMS[s] for s in self.sensors])
-            self.sigma = self.noise_scale * defaults
+            defaults = scaled_noise_rms(self.sensors)
+            self.sigma = scaled_noise_rms(self.sensors, self.noise_scale)
             check_observable(self.phi[:n, :n], self.C_x, plant.state_names)
             # The Riccati equation of a (nearly) noiseless sensor is singular: the filter is designed for at
             # least 1e-3 of each sensor's default noise, whatever noise the samples carry.

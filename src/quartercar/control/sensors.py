@@ -9,7 +9,7 @@ from ..errors import InputError, check_finite_number, unknown_name_error
 from ..model.statespace import Model
 from ..specs.controllers import SENSORS
 
-__all__ = ["SENSORS", "DEFAULT_NOISE_RMS", "sensor_rows", "with_anti_alias_filters", "measured_rows"]
+__all__ = ["SENSORS", "DEFAULT_NOISE_RMS", "noise_rms", "sensor_rows", "with_anti_alias_filters", "measured_rows"]
 
 G = 9.80665
 #: Default white measurement noise RMS per sample [SI]: the source's test vehicle's accelerometers
@@ -21,6 +21,11 @@ DEFAULT_NOISE_RMS = {
     "susp_defl_body": 1e-4,
     "body_vel": 1e-3,
 }
+
+
+def noise_rms(sensors, scale: float = 1.0) -> np.ndarray:
+    """Each sensor's noise RMS per sample [SI], ``scale`` times its default (the LQG's ``noise_scale``)."""
+    return scale * np.array([DEFAULT_NOISE_RMS[s] for s in sensors], dtype=float)
 
 
 def sensor_rows(model: Model, sensors) -> tuple[np.ndarray, np.ndarray]:

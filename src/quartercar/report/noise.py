@@ -101,6 +101,19 @@ def _causal_paragraph(result: InteriorNoise) -> str:
     )
 
 
+def _shared_note(results: dict[str, InteriorNoise]) -> str:
+    """Which variants' references are one of their LQG's accelerometers, and so carry its noise."""
+    shared = {label: r.settings.get("references_sharing_lqg_noise", []) for label, r in results.items()}
+    said = [f"{label} ({', '.join(names)})" for label, names in shared.items() if names]
+    if not said:
+        return ""
+    return (
+        f" In {'; '.join(said)} the reference is the LQG's own accelerometer and carries its sensor noise, below "
+        "the control Nyquist frequency the noise the LQG's samples hold ([noise] shared_sensors = false: an "
+        "independent one)."
+    )
+
+
 def add_noise(doc: Document, results: dict[str, InteriorNoise], prefix: str = "noise") -> None:
     """Section "At the ear": the levels and RNC potential per variant (table, CSV), the figure, the 1/3-octaves."""
     import matplotlib.pyplot as plt
@@ -118,7 +131,7 @@ def add_noise(doc: Document, results: dict[str, InteriorNoise], prefix: str = "n
         f"RNC: the multiple coherence of the references ({noise} (m/s^2)/sqrt(Hz) of noise) with the ear gives the "
         "attainable attenuation -10 log10(1 - gamma^2) of an ideal canceller; the quarter car has one road input, "
         "so what limits it is what the references do not see coherently: their noise, the LQG's sensor noise, the "
-        "sampled loop's folded lines and semi-active switching. " + _coverage_note(first)
+        "sampled loop's folded lines and semi-active switching. " + _coverage_note(first) + _shared_note(results)
     )
     doc.table(noise_frame(results), f"{prefix}.csv")
     axes = ear_plot(results)

@@ -228,12 +228,11 @@ def _shared_record(case: Case, result, name: str, rng: np.random.Generator) -> n
     """A shared sensor's noise in a simulation's steady record: the samples the run's LQG drew, band-limited, plus
     the rest of the accelerometer's white noise above the control Nyquist frequency."""
     from ..analysis.shared_sensors import continued_sensor_noise
-    from ..control.sensors import DEFAULT_NOISE_RMS
+    from ..control.sensors import noise_rms
 
     fs, period = result.sample_rate_hz, 1.0 / case.loop.control_rate_hz
-    density = (
-        getattr(case.controller, "noise_scale", 1.0) * DEFAULT_NOISE_RMS[name] * math.sqrt(2.0 * period)
-    )  # as the LQG reads it
+    scale = getattr(case.controller, "noise_scale", 1.0)  # an LQG's: only its sensors are shared
+    density = float(noise_rms([name], scale)[0]) * math.sqrt(2.0 * period)  # as the LQG reads it
     whole = continued_sensor_noise(result.sensor_noise[name], round(fs * period), fs, density, rng, result.n_samples)
     return whole[result.n_samples - result.steady(name).size :]
 

@@ -192,7 +192,7 @@ def run_published_study(
     from .whole_car import run_whole_car
 
     note("the whole car: the seat against the quarter car, the tracks' coherence, the ECS on the car, exact")
-    result.whole_car = run_whole_car(variants)
+    result.whole_car = run_whole_car(variants, result.exact)
     from .noise import run_at_the_ear
 
     note("at the ear: passive, LQR, LQG and skyhook as built through the synthetic NTF, with the RNC's potential")

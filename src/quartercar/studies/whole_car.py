@@ -83,8 +83,9 @@ def _on_the_car(corner_case: Case):
     return corner_case.replace(vehicle="car", parameters=car)
 
 
-def run_whole_car(variants: dict[str, Case]) -> WholeCarResult:
-    """The section's values from the study's variants (see the module docstring)."""
+def run_whole_car(variants: dict[str, Case], exact: dict | None = None) -> WholeCarResult:
+    """The section's values from the study's variants (see the module docstring); ``exact``: their exact band
+    tables where the study has them already (name -> BandStatistics)."""
     from ..analysis.car import wheelbase_nulls
 
     with warnings.catch_warnings():
@@ -92,7 +93,8 @@ def run_whole_car(variants: dict[str, Case]) -> WholeCarResult:
         corners = {label: variants[name] for label, name in VARIANTS.items()}
         cars = {label: _on_the_car(case) for label, case in corners.items()}
         stats = {label: case.bands() for label, case in cars.items()}
-        quarter = {label: case.bands() for label, case in corners.items()}
+        known = exact or {}
+        quarter = {label: known.get(VARIANTS[label]) or case.bands() for label, case in corners.items()}
         seat = {
             label: {
                 "quarter car": {band: quarter[label].value(band, "body_acc") for band in _SEAT},
