@@ -9,6 +9,7 @@ import warnings
 import numpy as np
 import pytest
 
+from batch_power import batch_power
 from quartercar import Case, InputError, ParameterWarning
 from quartercar.analysis.integrate import integrate
 from quartercar.car_case import car_sampled
@@ -101,11 +102,7 @@ def test_the_digital_car_in_time_meets_its_exact_sampled_bands():
         exact_power = integrate(lambda f, name=name: exact.psd([name], f).T, max(f1, 1e-9), f2, exact.lines_hz(f1, f2))[
             0
         ]
-        x = run.signals[name][: 16 * batch].reshape(16, batch)
-        spectrum = np.abs(np.fft.rfft(x - x.mean(axis=1, keepdims=True), axis=1)) ** 2 * 2 * 1e-3 / batch
-        bins = np.fft.rfftfreq(batch, 1e-3)
-        power = spectrum[:, (bins > f1) & (bins <= f2)].sum(axis=1) * (bins[1] - bins[0])
-        mean, error = power.mean(), power.std(ddof=1) / math.sqrt(power.size)
+        mean, error = batch_power(run.signals[name][: 16 * batch], 1e-3, 16, f1, f2)
         assert abs(mean - exact_power) < 3 * error, (name, f1, mean, exact_power, error)
 
 
@@ -144,7 +141,7 @@ def test_the_car_case_s_errors_say_what_to_do():
         Case(parameters="test-vehicle-front", vehicle="car")
     with pytest.raises(InputError, match="did you mean 'hub_vel'"):
         Case(vehicle="car", controller=StateFeedbackSpec(gains={"hub_vell": 1.0}))
-    with pytest.raises(InputError, match="does not run on the car yet; the car runs passive, lqr, state-feedback"):
+    with pytest.raises(InputError, match="does not run on the car yet; the car runs passive, lqr, lqg, state-feedback"):
         Case(vehicle="car", controller=MpcSpec())
     with pytest.raises(InputError, match="did you mean 'isotropic'"):
         RoadSpec(coherence="isotropc")

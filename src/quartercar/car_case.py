@@ -23,9 +23,9 @@ from .model.car import CORNERS
 
 __all__ = ["CAR_KINDS", "CAR_INDICATORS", "CAR_METRIC_NAMES", "CarSimulation", "car_parameters"]
 
-#: The controller kinds the car runs today: the passive car, the LQR of the four corners' unified objectives and a
-#: corner's fixed gains at every corner.
-CAR_KINDS = ("passive", "lqr", "state-feedback")
+#: The controller kinds the car runs today: the passive car, the LQR of the four corners' unified objectives, the LQG
+#: on a sensor set (:mod:`quartercar.control.car_lqg`) and a corner's fixed gains at every corner.
+CAR_KINDS = ("passive", "lqr", "lqg", "state-feedback")
 #: The car's band table (see the module docstring).
 CAR_INDICATORS: dict[str, tuple[str, ...]] = {
     "0-20": (
@@ -84,6 +84,8 @@ def check_car_case(case, where: str) -> None:
         )
     if case.controller.kind == "state-feedback":
         corner_fixed_gains(case, where)  # the gains name the corner's states
+    if case.controller.kind == "lqg":
+        check_car_lqg(case.controller, where)
     if case.road.coherence is not None:
         from .road.tracks import resolve_coherence
 
@@ -99,6 +101,23 @@ def check_car_case(case, where: str) -> None:
             f"{where}: [road] profile = '{road.profile}' is one track; the car needs two: an OpenCRG surface "
             "(.crg, read at +-track/2 about track_v_m), an event (both tracks) or the random road"
         )
+
+
+def check_car_lqg(spec, where: str) -> None:
+    """The car's LQG: its sensors named on the car, without the corner's band weighting, command low-pass and
+    anti-alias filters (not on the car yet)."""
+    from .control.car_lqg import car_sensor_names
+    from .model.car import build_car_model
+
+    for key, default in (("hf_weight", 0.0), ("command_lowpass_hz", None), ("anti_alias_hz", None)):
+        if getattr(spec, key) != default:
+            raise InputError(f"{where}: [controller] {key} does not run on the car's LQG yet (a corner's only)")
+    from .control.car_lqg import car_sensor_rows
+
+    try:
+        car_sensor_rows(build_car_model(), car_sensor_names(spec.sensors))  # the names, before anything is built
+    except InputError as exc:
+        raise InputError(f"{where}: [controller] sensors: {exc}") from None
 
 
 def wheel_roads(case):
@@ -176,6 +195,17 @@ def corner_fixed_gains(case, where: str = "case") -> np.ndarray:
     return gain
 
 
+def car_law(case):
+    """The car's digital law: None (passive), the gain ``K`` (forces x the plant's states) of the LQR or of the
+    fixed gains (:func:`car_gain`), or the LQG's :class:`~quartercar.control.car_law.CarLaw` on its sensors."""
+    if case.controller.kind != "lqg":
+        return car_gain(case)
+    from .control.car_lqg import car_lqg_law
+    from .control.kinds import filter_road
+
+    return car_lqg_law(case.plant(), case.controller, filter_road(case).velocity_psd, case.loop)
+
+
 def car_gain(case) -> np.ndarray | None:
     """``K`` (forces x the plant's states) of the car's LQR, or None (passive): the continuous design (or ``design =
     "discrete"``, dlqr at the control period with the exactly sampled cost) of the sum of the four corners' unified
@@ -205,13 +235,18 @@ def car_loop(case):
     """The continuous loop: the car with ``u = -K x`` (the passive car as it is)."""
     from .control.car import car_closed_loop
 
-    gain = _gain(case)
+    if case.controller.kind == "lqg":
+        raise InputError(
+            "the car's LQG runs in the exact sampled loop and in time; its continuous counterpart is not built "
+            '(method = "sampled" or "time")'
+        )
+    gain = _law(case)
     plant = case.plant()
     return plant if gain is None else car_closed_loop(plant, gain, case.controller.kind)
 
 
-def _gain(case) -> np.ndarray | None:
-    return case.cached("car_gain", lambda: car_gain(case))
+def _law(case):
+    return case.cached("car_law", lambda: car_law(case))
 
 
 def _forces(case) -> list[str]:
@@ -270,7 +305,7 @@ def car_sampled(case, names):
 
     def make():
         return car_sampled_loop(
-            case.plant(), _gain(case), case.loop, wheel_roads(case), positions(case), coherence(case), names
+            case.plant(), _law(case), case.loop, wheel_roads(case), positions(case), coherence(case), names
         )
 
     return case.cached(f"car_sampled:{','.join(names)}", make, road=True)
@@ -409,11 +444,12 @@ def surface_roads(case, n_steps: int) -> np.ndarray:
 def car_simulate(case) -> CarSimulation:
     """The car's digital loop in time (:func:`~quartercar.engine.car.simulate_car`): on the random road ``[run]``
     duration after its transient; on a surface or an event from rest, the transient left to the metrics (as a
-    corner's run); at the plant step, with the LQR sampled at the control rate and delayed."""
+    corner's run); at the plant step, with the law (the LQR, the LQG) sampled at the control rate and delayed."""
     from .engine.car import run_car, simulate_car
 
-    gain = _gain(case)
+    law = _law(case)
     loop, run = case.loop, case.run
+    noise_seed = getattr(case.controller, "noise_seed", 2)
     plant = case.plant()
     _check_outputs(plant, car_outputs(case))
     if not case.road.is_random:
@@ -422,9 +458,10 @@ def car_simulate(case) -> CarSimulation:
             surface_roads(case, case.n_steps),
             loop.plant_step_s,
             car_outputs(case),
-            gain,
+            law,
             loop.steps_per_period,
             loop.delay_steps,
+            noise_seed,
         )
         settings = {**_settings(case, "time"), "duration_s": run.duration_s}
         return CarSimulation(
@@ -440,9 +477,10 @@ def car_simulate(case) -> CarSimulation:
         run.seed,
         car_outputs(case),
         run.transient_s,
-        gain,
+        law,
         loop.steps_per_period,
         loop.delay_steps,
+        noise_seed,
     )
     settings = {**_settings(case, "time"), "seed": run.seed, "duration_s": run.duration_s}
     return CarSimulation(result.signals, result.sample_rate_hz, np.zeros(0), loop.control_rate_hz, 0.0, settings)

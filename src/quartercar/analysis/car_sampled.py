@@ -1,25 +1,29 @@
 """The car's digital loop, exactly: time-averaged spectra of four held forces on four partly coherent roads.
 
-``docs/model.md``, "The whole car". The plant at its step ``h`` (``x_(n+1) = Phi x_n + G_u u~_n + G_w w_n``, the
-four road velocities ``w`` held per step as the engine holds them) is under the law ``c_k = -K x(t_k)`` at the
-control period ``T = N h``; each force holds its command for the ``N`` steps from ``k N + d`` (the loop delay ``d``
-in steps). The harmonic form of the corner's loop (:mod:`quartercar.analysis.harmonic`) carries over with matrices:
-at ``w`` [rad/step] and its images ``w_m = w + 2 pi m / N``,
+``docs/model.md``, "The whole car" and "ECS on the whole car". The plant at its step ``h`` (``x_(n+1) = Phi x_n +
+G_u u~_n + G_w w_n``, the four road velocities ``w`` held per step as the engine holds them) is under a digital law
+at the control period ``T = N h`` (:class:`~quartercar.control.car_law.CarLaw`: ``c_k = K(z) m_k`` on the samples
+``m_k = M_x x(t_k) + M_u u_held + sigma nu_k``; state feedback ``K = -K_x``, ``M_x = I``); each force holds its
+command for the ``N`` steps from ``k N + d`` (the loop delay ``d = q N + r`` in steps). The harmonic form of the
+corner's loop (:mod:`quartercar.analysis.harmonic`) carries over with matrices: at ``w`` [rad/step], its images
+``w_m = w + 2 pi m / N`` and ``z = e^{j N w}``,
 
-.. math:: \\bar G = \\frac{1}{N} \\sum_m G_{xu}(w_m) \\mathrm{Hold}(w_m), \\quad \\Delta = I + K \\bar G, \\quad
-          Q_m = -\\Delta^{-1} K G_{xw}(w_m) / N,
+.. math:: \\bar G = \\frac{1}{N} \\sum_m G_{xu}(w_m) \\mathrm{Hold}(w_m), \\quad
+          \\Delta = I - K M_x \\bar G - K M_u z^{-(q+1)}, \\quad Q_m = \\Delta^{-1} K M_x G_{xw}(w_m) / N,
 
-the command is ``C = sum_m Q_m W(w_m)`` and an output ``Y(w) = G_yw W(w) + P C`` with ``P = G_yu Hold``. The road's
-images are uncorrelated, so the time-averaged spectral matrix (``S = E[Y Y^H]``, per step) is
+the command is ``C = sum_m Q_m W(w_m) + Delta^-1 K sigma nu`` and an output ``Y(w) = G_yw W(w) + P C`` with ``P =
+G_yu Hold``. The road's images and the samples' noise are uncorrelated, so the time-averaged spectral matrix (``S =
+E[Y Y^H]``, per step) is
 
 .. math:: S_y = G_{yw} S_0 G_{yw}^H + G_{yw} S_0 Q_0^H P^H + P Q_0 S_0 G_{yw}^H
-          + P \\Big(\\sum_m Q_m S_m Q_m^H\\Big) P^H,
+          + P \\Big(\\sum_m Q_m S_m Q_m^H + \\Delta^{-1} K \\Sigma K^H \\Delta^{-H} / N\\Big) P^H,
 
-``S_m`` the roads' 4 x 4 spectrum at ``w_m``: one track's (the engine's high-pass, the enveloping) times the
-tracks' coherence and the wheelbase's delay at the image's signed frequency (:func:`~quartercar.road.tracks.
-track_structure`). The delay is exact: it is a phase, not a state. Reported in quartercar's convention ``G = S^T``,
-one-sided per Hz. With one corner, one road and its scalar law it is the corner's harmonic form (tested against the
-corner's lifted loop on the decoupled car).
+``Sigma = diag(sigma^2)`` and ``S_m`` the roads' 4 x 4 spectrum at ``w_m``: one track's (the engine's high-pass, the
+enveloping) times the tracks' coherence and the wheelbase's delay at the image's signed frequency
+(:func:`~quartercar.road.tracks.track_structure`). The delay is exact: it is a phase, not a state. Reported in
+quartercar's convention ``G = S^T``, one-sided per Hz. With one corner, one road and its scalar law it is the
+corner's harmonic form (tested against the corner's lifted loop on the decoupled car, and under the corner's LQG
+against its own harmonic form).
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..control.car_law import CarLaw, as_law
 from ..errors import InputError
 from ..model.statespace import Model
 from ..road.tracks import per_wheel, track_structure
@@ -38,9 +43,11 @@ from .harmonic import hold_transfer
 __all__ = ["CarSampledLoop", "car_sampled_loop", "lifted_feedback_poles"]
 
 
-def lifted_feedback_poles(phi: np.ndarray, g_u: np.ndarray, gain: np.ndarray, steps: int, shift: int) -> np.ndarray:
-    """The eigenvalues of the loop ``c_k = -K x(t_k)`` lifted to the control period: its state ``[x(t_k), c_(k-1),
-    ..., c_(k-q-1)]`` (``d = q N + r``: the commands the delay still holds)."""
+def lifted_feedback_poles(phi: np.ndarray, g_u: np.ndarray, law, steps: int, shift: int) -> np.ndarray:
+    """The eigenvalues of the loop under ``law`` (a :class:`~quartercar.control.car_law.CarLaw`, or a gain ``K`` for
+    ``c_k = -K x(t_k)``) lifted to the control period: its state ``[x(t_k), xi_k, c_(k-1), ..., c_(k-q-1)]`` (the
+    law's own state, then the commands the delay still holds, ``d = q N + r``)."""
+    law = as_law(law)
     n, m = g_u.shape
     q, r = divmod(shift, steps)
     powers = [np.eye(n)]
@@ -48,16 +55,22 @@ def lifted_feedback_poles(phi: np.ndarray, g_u: np.ndarray, gain: np.ndarray, st
         powers.append(powers[-1] @ phi)
     old = sum((powers[steps - 1 - i] @ g_u for i in range(r)), np.zeros((n, m)))
     new = sum((powers[steps - 1 - i] @ g_u for i in range(r, steps)), np.zeros((n, m)))
-    size = n + m * (q + 1)
+    n_c = law.n_states
+    size = n + n_c + m * (q + 1)
     lifted = np.zeros((size, size))
-    slot = [slice(n + m * j, n + m * (j + 1)) for j in range(q + 1)]  # slot j: c_(k-1-j)
+    own = slice(n, n + n_c)
+    slot = [slice(n + n_c + m * j, n + n_c + m * (j + 1)) for j in range(q + 1)]  # slot j: c_(k-1-j)
+    command = np.zeros((m, size))  # c_k on the lifted state
+    command[:, :n] = law.D @ law.measured_states
+    command[:, own] = law.C
+    command[:, slot[q]] = law.D @ law.measured_command
     lifted[:n, :n] = powers[steps]
     lifted[:n, slot[q]] += old
-    if q == 0:
-        lifted[:n, :n] -= new @ gain
-    else:
-        lifted[:n, slot[q - 1]] += new
-    lifted[slot[0], :n] = -gain
+    lifted[:n] += new @ (command if q == 0 else np.eye(size)[slot[q - 1]])
+    lifted[own, :n] = law.B @ law.measured_states
+    lifted[own, own] = law.A
+    lifted[own, slot[q]] += law.B @ law.measured_command
+    lifted[slot[0]] = command
     for j in range(1, q + 1):
         lifted[slot[j], slot[j - 1]] = np.eye(m)
     return np.linalg.eigvals(lifted)
@@ -73,8 +86,9 @@ class CarSampledLoop:
         The plant's exact step and its input columns (four held forces [N], four road velocities [m/s]).
     outputs : dict
         Output name -> ``(c, d_u, d_w)``.
-    gain : ndarray or None
-        ``K`` (forces x states); None: no force (the passive car).
+    law : CarLaw or None
+        The digital law (:class:`~quartercar.control.car_law.CarLaw`: state feedback, the LQG); None: no force
+        (the passive car).
     steps, shift : int
         ``N`` steps per control period; the delay ``d`` in steps.
     step_s : float
@@ -89,7 +103,7 @@ class CarSampledLoop:
     g_u: np.ndarray
     g_w: np.ndarray
     outputs: dict
-    gain: np.ndarray | None
+    law: CarLaw | None
     steps: int
     shift: int
     step_s: float
@@ -103,8 +117,8 @@ class CarSampledLoop:
         inverse = np.linalg.inv(V)
         self._modal = (values, V, inverse @ self.g_u, inverse @ self.g_w)
         self.poles = values
-        if self.gain is not None:
-            self.poles = lifted_feedback_poles(self.phi, self.g_u, self.gain, self.steps, self.shift)
+        if self.law is not None:
+            self.poles = lifted_feedback_poles(self.phi, self.g_u, self.law, self.steps, self.shift)
             radius = float(np.abs(self.poles).max())
             if radius >= 1.0:
                 raise InputError(
@@ -138,17 +152,23 @@ class CarSampledLoop:
         on_rows = rows[None] * pole0[:, None, :]  # (F, K, n)
         g_yw = on_rows @ rw + d_w[None]
         s0 = self._roads(omega)
-        if self.gain is None:
+        law = self.law
+        if law is None:
             return g_yw, s0, None, None, None
         N = self.steps
         images = omega[:, None] + 2 * math.pi * np.arange(N)[None, :] / N  # (F, N)
         pole = 1.0 / (np.exp(1j * images)[:, :, None] - values[None, None, :])  # (F, N, n)
         hold = hold_transfer(images, N, self.shift)  # (F, N)
-        k_v = self.gain @ V  # (m, n)
-        k_gbar = (k_v[None] * np.einsum("fmn,fm->fn", pole, hold)[:, None, :]) @ ru / N  # K Gbar, (F, m, m)
-        delta = np.eye(k_gbar.shape[1])[None] + k_gbar
-        q = -np.linalg.solve(delta[:, None], (k_v[None, None] * pole[:, :, None, :]) @ rw / N)  # (F, N, m, W)
+        gain = law.gain(np.exp(1j * N * omega))  # K(Omega), (F, m, p)
+        on_v = gain @ (law.measured_states @ V)  # K M_x V, (F, m, n)
+        k_gbar = (on_v * np.einsum("fmn,fm->fn", pole, hold)[:, None, :]) @ ru / N  # K M_x Gbar, (F, m, m)
+        again = np.exp(-1j * (self.shift // N + 1) * N * omega)[:, None, None]  # the held command's z^-(q+1)
+        delta = np.eye(k_gbar.shape[1])[None] - k_gbar - again * (gain @ law.measured_command)
+        q = np.linalg.solve(delta[:, None], (on_v[:, None] * pole[:, :, None, :]) @ rw / N)  # (F, N, m, W)
         command = np.sum(q @ self._roads(images) @ np.conj(np.swapaxes(q, 2, 3)), axis=1)  # (F, m, m)
+        if np.any(law.noise_rms):  # the samples' noise: Delta^-1 K diag(sigma^2) K^H Delta^-H / N
+            noise = np.linalg.solve(delta, gain * law.noise_rms[None, None, :])
+            command = command + noise @ np.conj(np.swapaxes(noise, 1, 2)) / N
         p = (on_rows @ ru + d_u[None]) * hold[:, 0, None, None]  # (F, K, m)
         return g_yw, s0, p @ q[:, 0], p, command
 
@@ -178,18 +198,19 @@ class CarSampledLoop:
         from .car import wheelbase_nulls
         from .sampled import pole_lines_hz
 
-        lines = pole_lines_hz(self.poles, self.steps if self.gain is not None else 1, self.step_s, f_low, f_high)
+        lines = pole_lines_hz(self.poles, self.steps if self.law is not None else 1, self.step_s, f_low, f_high)
         span = max(x for x, _ in self.positions) - min(x for x, _ in self.positions)
         nulls = np.array(wheelbase_nulls(self.speed_mps, span, f_high))
         return np.concatenate([lines, nulls[(nulls > f_low) & (nulls < f_high)]])
 
 
 def car_sampled_loop(
-    plant: Model, gain: np.ndarray | None, loop, roughness, positions, coherence, outputs: Sequence[str]
+    plant: Model, law, loop, roughness, positions, coherence, outputs: Sequence[str]
 ) -> CarSampledLoop:
-    """The car ``plant`` (four forces, four roads) under ``u = -K x(t_k)`` at ``loop``'s rates and delay on the random
-    road ``roughness`` (or one per wheel, :func:`~quartercar.road.tracks.per_wheel`) with the tracks' ``coherence``,
-    for ``outputs``; ``gain`` on the plant's states or None."""
+    """The car ``plant`` (four forces, four roads) under the digital ``law`` (a :class:`~quartercar.control.car_law.
+    CarLaw`, a gain ``K`` on the plant's states for ``u = -K x(t_k)``, or None) at ``loop``'s rates and delay on the
+    random road ``roughness`` (or one per wheel, :func:`~quartercar.road.tracks.per_wheel`) with the tracks'
+    ``coherence``, for ``outputs``."""
     from ..engine.lifted import discretize_cached
     from ..road.tracks import resolve_coherence
     from .plant_road import road_gain2
@@ -210,7 +231,7 @@ def car_sampled_loop(
         gamma[:, :m],
         gamma[:, m:],
         rows,
-        gain,
+        as_law(law),
         loop.steps_per_period,
         loop.delay_steps,
         h,

@@ -36,15 +36,22 @@ def car_unified_objective(model: Model, weights: LqrWeights = DEFAULT_WEIGHTS, b
         N += w * np.outer(c, d_u)
         R += w * np.outer(d_u, d_u)
     # The body's three accelerations cannot see a warp of the four forces (+ - - +): the corners' objectives leave it
-    # free (R has an eigenvalue of command_weight alone), and a nearly free warp takes gains that only a continuous
-    # loop survives (a pole at 4 kHz on the C-class car: a digital loop at 1 kHz is unstable). It is weighed as the
-    # forces' heave direction (1, 1, 1, 1) / 2 is, which on the decoupled car is the quarter car's own weight of its
-    # force, (16 w_acc / m^2 + command_weight) per corner; the decoupled car's symmetric response does not see it.
-    values, vectors = np.linalg.eigh(R)
+    # free (its weight is command_weight alone), and a nearly free warp takes gains that only a continuous loop
+    # survives (a pole at 4 kHz on the C-class car: a digital loop at 1 kHz is unstable). It is weighed as the forces'
+    # heave direction (1, 1, 1, 1) / 2 is, which on the decoupled car is the quarter car's own weight of its force,
+    # (16 w_acc / m^2 + command_weight) per corner; the decoupled car's symmetric response does not see it. The forces
+    # are the inputs (their weight is R) or, with actuator dynamics, states (their weight is Q's block on the states
+    # that hold them, T' Q T: the same warp, free but for the regularisation, would take 900 N of 50-500 Hz force).
+    rows = np.array([model.C[model.output_names.index(f"{c}_force")] for c in CORNERS])
+    held = np.any(rows != 0)  # forces held in actuator states: force = rows @ x
+    weight = rows @ Q @ rows.T if held else R
+    values, vectors = np.linalg.eigh(weight)
     heave = np.full(m, 1 / np.sqrt(m))
     free = values < FREE_DIRECTION * values.max()
-    values = np.where(free, float(heave @ R @ heave), values)
-    return Q, vectors @ np.diag(values) @ vectors.T, N
+    extra = vectors @ np.diag(np.where(free, float(heave @ weight @ heave) - values, 0.0)) @ vectors.T
+    if held:
+        return Q + rows.T @ extra @ rows, R, N
+    return Q, R + extra, N
 
 
 def design_car_lqr(model: Model, weights: LqrWeights = DEFAULT_WEIGHTS) -> np.ndarray:

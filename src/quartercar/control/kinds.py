@@ -71,7 +71,7 @@ def _mpc(spec, case):
     return MpcController(spec.lqr_weights(), spec.horizon, spec.force_limit_n, spec.preview_s, spec.fallback)
 
 
-def _filter_road(case):
+def filter_road(case):
     """The road the LQG's filter assumes: the case's random road (an event or profile: ISO 8608 class C)."""
     from ..road.roughness import RoadRoughness
 
@@ -86,7 +86,7 @@ def _lqg(spec, case):
         check_weighting_band(spec.hf_band_hz, case.loop.control_rate_hz)
     return LqgController(
         spec.sensors,
-        _filter_road(case).velocity_psd,
+        filter_road(case).velocity_psd,
         spec.lqr_weights(),
         spec.noise_scale,
         spec.noise_seed,
@@ -109,7 +109,7 @@ def _lqg_continuous(spec, case):
     plant = case.plant()
     gain = case.lqr_design().feedback.aligned(plant.state_names)
     noise = list(noise_rms(spec.sensors, spec.noise_scale)) if spec.sensors != ("state",) else []
-    velocity_psd = _filter_road(case).velocity_psd
+    velocity_psd = filter_road(case).velocity_psd
     return continuous_lqg(plant, gain, list(spec.sensors), velocity_psd, noise, case.loop.control_period_s)
 
 

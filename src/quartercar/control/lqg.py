@@ -49,7 +49,8 @@ __all__ = [
 
 def road_process_noise(model: Model, period_s: float, velocity_psd: float) -> np.ndarray:
     """Covariance [state units^2] over one period of the road velocity as continuous white noise of one-sided
-    PSD ``velocity_psd`` [m^2/s^2/Hz] (intensity ``velocity_psd / 2``), by Van Loan's method."""
+    PSD ``velocity_psd`` [m^2/s^2/Hz] (intensity ``velocity_psd / 2``), by Van Loan's method; on the car each
+    wheel's road independently so."""
     return _process_noise(model.A, model.B_w, period_s, velocity_psd)
 
 
@@ -57,7 +58,8 @@ def _process_noise(A: np.ndarray, B_w: np.ndarray, period_s: float, velocity_psd
     """Van Loan's block exponential holds ``e^{-A T}``, which overflows for a stiff mode: then it is taken over
     ``T / 2^k`` and the period assembled by doubling, ``W(2t) = W(t) + e^{A t} W(t) e^{A' t}``."""
     n = A.shape[0]
-    q = np.outer(B_w, B_w) * velocity_psd / 2.0
+    B = np.reshape(B_w, (n, -1))  # a column per road, each white at the same intensity and independent
+    q = B @ B.T * velocity_psd / 2.0
     block = np.zeros((2 * n, 2 * n))
     block[:n, :n] = -A
     block[:n, n:] = q
@@ -230,6 +232,11 @@ class LqgController:
         self.sensors = list(sensors)
         for name in self.sensors:
             if name not in SENSORS:
+                if name[3:] in SENSORS:
+                    raise InputError(
+                        f"the sensor '{name}' is on a corner of the whole car ([vehicle] kind = \"car\"); a quarter "
+                        f"car's sensors are {', '.join(SENSORS)}"
+                    )
                 raise unknown_name_error("sensor", name, SENSORS)
         check_finite_number(velocity_psd, "road-velocity PSD of the Kalman filter [m^2/s^2/Hz]", strictly_positive=True)
         check_finite_number(noise_scale, "sensor noise scale", minimum=0.0)

@@ -20,6 +20,7 @@ import scipy.fft
 import scipy.linalg
 from numba import njit
 
+from ..control.car_law import as_law
 from ..errors import InputError
 from ..model.car import CORNERS
 from ..model.statespace import Model
@@ -42,21 +43,30 @@ def _affine(a, x, b, u, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _advance(phi, gamma, law, steps, shift, start, w, x, held, states, inputs):  # pragma: no cover - compiled
-    """Plant steps ``start ..`` of the loop: the commands ``law x`` (``-K x``) sampled every ``steps`` into ``held``
-    and applied from ``shift`` steps later (none without forces: ``law`` has no rows); each step's state and
-    inputs ``[u, w]`` recorded (the outputs follow from them in one product), ``x <- Phi x + Gamma [u, w]``."""
-    m = law.shape[0]
+def _advance(phi, gamma, law, steps, shift, start, w, x, xi, last, held, states, inputs):  # pragma: no cover - compiled
+    """Plant steps ``start ..`` of the loop: every ``steps`` the law samples ``m = M_x x + M_u u_held + noise`` (the
+    forces ``last`` in force just before), commands ``C_c xi + D_c m`` into ``held`` and updates ``xi``; each command
+    applies from ``shift`` steps later (none without forces: ``D_c`` has no rows); each step's state and inputs ``[u,
+    w]`` recorded (the outputs follow from them in one product), ``x <- Phi x + Gamma [u, w]``."""
+    a_c, b_c, c_c, d_c, m_x, m_u, noise = law
+    m = d_c.shape[0]
     new = np.empty(phi.shape[0])
+    measured, own = np.empty(m_x.shape[0]), np.empty(xi.shape[0])
     for k in range(w.shape[0]):
         step = start + k
         if m and step % steps == 0:
-            _affine(law, x, law[:, :0], inputs[k, :0], held[step // steps])
+            period = step // steps
+            _affine(m_x, x, m_u, last, measured)
+            measured += noise[period]
+            _affine(c_c, xi, d_c, measured, held[period])
+            _affine(a_c, xi, b_c, measured, own)
+            xi[:] = own
         if m and step >= shift:
             inputs[k, :m] = held[(step - shift) // steps]
         else:
             inputs[k, :m] = 0.0
         inputs[k, m:] = w[k]
+        last[:] = inputs[k, :m]
         states[k] = x
         _affine(phi, x, gamma, inputs[k], new)
         x[:] = new
@@ -99,32 +109,45 @@ def run_car(
     roads: np.ndarray,
     step_s: float,
     outputs,
-    gain: np.ndarray | None = None,
+    law=None,
     steps_per_period: int = 1,
     delay_steps: int = 0,
+    noise_seed: int = 2,
 ) -> dict[str, np.ndarray]:
     """``outputs`` of ``model`` (the car's plant or a continuous loop) per plant step ``step_s`` [s] from rest, under
-    the road velocities ``roads`` ``(steps, 4)`` [m/s] (fl, fr, rl, rr, held per step); with ``gain`` ``K`` the
-    digital law ``c_k = -K x(t_k)`` every ``steps_per_period`` steps, each force holding its command from
-    ``delay_steps`` later (the loop of :mod:`quartercar.analysis.car_sampled`)."""
-    inputs = model.B_w if gain is None else np.column_stack([model.B_u, model.B_w])
+    the road velocities ``roads`` ``(steps, 4)`` [m/s] (fl, fr, rl, rr, held per step); with ``law`` (a
+    :class:`~quartercar.control.car_law.CarLaw`, or a gain ``K`` for ``c_k = -K x(t_k)``) the digital law every
+    ``steps_per_period`` steps, each force holding its command from ``delay_steps`` later (the loop of
+    :mod:`quartercar.analysis.car_sampled`), its samples' noise drawn from ``noise_seed``."""
+    law = as_law(law)
+    inputs = model.B_w if law is None else np.column_stack([model.B_u, model.B_w])
     n, m = model.A.shape[0], inputs.shape[1]
     block = np.zeros((n + m, n + m))
     block[:n, :n], block[:n, n:] = model.A, inputs
     exponential = scipy.linalg.expm(block * step_s)
     index = [model.output_names.index(name) for name in outputs]
     c = model.C[index]
-    d = model.D_w[index] if gain is None else np.column_stack([model.D_u, model.D_w])[index]
+    d = model.D_w[index] if law is None else np.column_stack([model.D_u, model.D_w])[index]
     phi, gamma = np.ascontiguousarray(exponential[:n, :n]), np.ascontiguousarray(exponential[:n, n:])
-    law = np.zeros((0, n)) if gain is None else np.ascontiguousarray(-np.asarray(gain, dtype=float))
     total, x = roads.shape[0], np.zeros(n)
-    held = np.zeros((total // steps_per_period + 1, law.shape[0]))
+    periods = total // steps_per_period + 1
+    if law is None:
+        empty = np.zeros((0, 0))
+        given: tuple = (empty, empty, empty, empty, np.zeros((0, n)), empty, np.zeros((periods, 0)))
+    else:
+        noise = np.random.default_rng(noise_seed).standard_normal((periods, law.noise_rms.size)) * law.noise_rms
+        given = (law.A, law.B, law.C, law.D, law.measured_states, law.measured_command, noise)
+    matrices = tuple(np.ascontiguousarray(a, dtype=float) for a in given)
+    forces = matrices[3].shape[0]
+    xi, last = np.zeros(matrices[0].shape[0]), np.zeros(forces)
+    held = np.zeros((periods, forces))
     states, inputs = np.empty((min(BLOCK, total), n)), np.empty((min(BLOCK, total), m))
     out = np.empty((len(index), total))
     for start in range(0, total, BLOCK):
         w = np.ascontiguousarray(roads[start : start + BLOCK])
         k = w.shape[0]
-        _advance(phi, gamma, law, steps_per_period, delay_steps, start, w, x, held, states[:k], inputs[:k])
+        loop = (steps_per_period, delay_steps, start)
+        _advance(phi, gamma, matrices, *loop, w, x, xi, last, held, states[:k], inputs[:k])
         if not np.all(np.abs(x) < 1e12):  # the corner's engine's bound (engine.loop)
             raise InputError(
                 f"the car's loop diverged: state magnitude above 1e12 by t = {(start + k) * step_s:.6g} s (an unstable "
@@ -164,9 +187,10 @@ def simulate_car(
     seed: int,
     outputs,
     start_up_s: float = 2.0,
-    gain: np.ndarray | None = None,
+    law=None,
     steps_per_period: int = 1,
     delay_steps: int = 0,
+    noise_seed: int = 2,
 ) -> CarRun:
     """:func:`run_car` on two synthesised tracks of the random road ``roughness`` (or one per wheel: each tire's
     enveloping of the same tracks), the rear a wheelbase behind: ``duration_s`` [s] after ``start_up_s`` plus the
@@ -179,6 +203,6 @@ def simulate_car(
     roads = car_tracks(wheels, coherence, car, periodic, step_s, seed)
     roads = {wheel: velocity[:n_steps] for wheel, velocity in roads.items()}
     w = np.column_stack([roads[c] for c in ("fl", "fr", "rl", "rr")])
-    run = run_car(model, w, step_s, outputs, gain, steps_per_period, delay_steps)
+    run = run_car(model, w, step_s, outputs, law, steps_per_period, delay_steps, noise_seed)
     signals = {name: signal[skip:] for name, signal in run.items()}
     return CarRun(signals, {k: v[skip:] for k, v in roads.items()}, step_s)

@@ -344,7 +344,8 @@ def build_car_model(
 
     Outputs: ``heave_acc`` [m/s^2], ``pitch_acc`` and ``roll_acc`` [rad/s^2], ``seat_acc`` [m/s^2] (vertical, at
     the seat point), and per corner (prefixed ``fl_`` .. ``rr_``) ``body_acc`` (the body at the strut top),
-    ``wheel_acc`` [m/s^2], ``susp_defl`` [m] (strut top to hub), ``tire_load`` [N] (compression positive),
+    ``wheel_acc`` [m/s^2], ``susp_defl`` [m] (strut top to hub), ``susp_defl_body`` [m] (the body's point above
+    the corner to the hub: a height sensor), ``tire_load`` [N] (compression positive),
     ``mount_force`` [N] (into the body, up positive) and ``force`` [N] (the corner's actuator); and what the
     corners' unified objective weighs, ``body_vel`` and ``hub_vel`` [m/s] and ``tire_defl`` [m].
     """
@@ -379,6 +380,7 @@ def build_car_model(
                 f"{c}_tire_defl": tire_load * (1.0 / car.corner(c).tire_stiffness),
                 f"{c}_wheel_acc": net.acceleration(f"{c}_hub"),
                 f"{c}_susp_defl": net.deflection(top, f"{c}_hub"),
+                f"{c}_susp_defl_body": net.deflection(f"{c}_body", f"{c}_hub"),
                 f"{c}_tire_load": tire_load,
                 f"{c}_mount_force": mount,
                 f"{c}_force": net.actuator_force(i),

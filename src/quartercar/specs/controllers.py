@@ -181,6 +181,13 @@ SENSORS = {
 }
 
 
+#: The car's corners (``quartercar.model.car.CORNERS``, which imports numpy): a sensor of one corner of the car is
+#: the corner's name and the sensor's, ``rr_wheel_acc`` (``quartercar.control.car_lqg``).
+CAR_CORNERS = ("fl", "fr", "rl", "rr")
+#: Every sensor name an LQG spec takes: a corner's, and each of the car's corners'.
+ALL_SENSORS = (*SENSORS, *(f"{c}_{s}" for c in CAR_CORNERS for s in SENSORS if s != "state"))
+
+
 #: The weighting band of the full-band design [Hz] (``docs/model.md``, "Full-band design").
 HF_BAND_HZ = (50.0, 500.0)
 
@@ -192,7 +199,11 @@ class LqgSpec(WeightedSpec):
 
     kind: str = "lqg"
     sensors: tuple = option(
-        ("body_acc", "wheel_acc", "susp_defl"), "", f"measured signals, of {', '.join(SENSORS)}", flag="--sensors"
+        ("body_acc", "wheel_acc", "susp_defl"),
+        "",
+        f"measured signals, of {', '.join(SENSORS)} (on the car: at every corner, body_acc the three body "
+        "accelerometers; a corner's prefix names one, rr_wheel_acc)",
+        flag="--sensors",
     )
     noise_scale: float = option(1.0, "-", "multiplies every sensor's default noise RMS (0: noiseless samples)")
     noise_seed: int = option(2, "", "seed of the measurement noise (independent of the road's)")
@@ -227,8 +238,8 @@ class LqgSpec(WeightedSpec):
         if not isinstance(sensors, tuple) or not sensors:
             raise InputError(f"[controller] sensors needs a list of sensor names, of {', '.join(SENSORS)}")
         for name in sensors:
-            if name not in SENSORS:
-                raise InputError(f"[controller] sensors: {unknown_name_error('sensor', str(name), SENSORS)}")
+            if name not in ALL_SENSORS:
+                raise InputError(f"[controller] sensors: {unknown_name_error('sensor', str(name), ALL_SENSORS)}")
         if len(set(sensors)) != len(sensors):
             raise InputError(f"[controller] sensors lists a sensor twice: {list(sensors)}")
         if "state" in sensors and len(sensors) > 1:
