@@ -141,7 +141,9 @@ def test_the_car_case_s_errors_say_what_to_do():
         Case(parameters="test-vehicle-front", vehicle="car")
     with pytest.raises(InputError, match="did you mean 'hub_vel'"):
         Case(vehicle="car", controller=StateFeedbackSpec(gains={"hub_vell": 1.0}))
-    with pytest.raises(InputError, match="does not run on the car yet; the car runs passive, lqr, lqg, state-feedback"):
+    with pytest.raises(
+        InputError, match="does not run on the car yet; the car runs passive, lqr, lqr-preview, lqg, state-feedback"
+    ):
         Case(vehicle="car", controller=MpcSpec())
     with pytest.raises(InputError, match="did you mean 'isotropic'"):
         RoadSpec(coherence="isotropc")

@@ -23,9 +23,10 @@ from .model.car import CORNERS
 
 __all__ = ["CAR_KINDS", "CAR_INDICATORS", "CAR_METRIC_NAMES", "CarSimulation", "car_parameters"]
 
-#: The controller kinds the car runs today: the passive car, the LQR of the four corners' unified objectives, the LQG
-#: on a sensor set (:mod:`quartercar.control.car_lqg`) and a corner's fixed gains at every corner.
-CAR_KINDS = ("passive", "lqr", "lqg", "state-feedback")
+#: The controller kinds the car runs today: the passive car, the LQR of the four corners' unified objectives, with the
+#: wheelbase's preview (:mod:`quartercar.control.car_preview`), the LQG on a sensor set
+#: (:mod:`quartercar.control.car_lqg`) and a corner's fixed gains at every corner.
+CAR_KINDS = ("passive", "lqr", "lqr-preview", "lqg", "state-feedback")
 #: The car's band table (see the module docstring).
 CAR_INDICATORS: dict[str, tuple[str, ...]] = {
     "0-20": (
@@ -197,13 +198,32 @@ def corner_fixed_gains(case, where: str = "case") -> np.ndarray:
 
 def car_law(case):
     """The car's digital law: None (passive), the gain ``K`` (forces x the plant's states) of the LQR or of the
-    fixed gains (:func:`car_gain`), or the LQG's :class:`~quartercar.control.car_law.CarLaw` on its sensors."""
-    if case.controller.kind != "lqg":
-        return car_gain(case)
-    from .control.car_lqg import car_lqg_law
+    fixed gains (:func:`car_gain`), or the :class:`~quartercar.control.car_law.CarLaw` of the preview LQR or of the
+    LQG on its sensors."""
     from .control.kinds import filter_road
 
-    return car_lqg_law(case.plant(), case.controller, filter_road(case).velocity_psd, case.loop)
+    kind = case.controller.kind
+    if kind == "lqg":
+        from .control.car_lqg import car_lqg_law
+
+        return car_lqg_law(case.plant(), case.controller, filter_road(case).velocity_psd, case.loop)
+    if kind == "lqr-preview":
+        from .control.car_preview import car_preview_law
+
+        model, objective = _design(case)
+        car, speed, psd = case.parameters, case.road.speed_mps, filter_road(case).velocity_psd
+        return car_preview_law(case.plant(), model, objective, case.loop, car.wheelbase, speed, case.controller, psd)
+    return car_gain(case)
+
+
+def _design(case):
+    """``(model, (Q, R, N))``: what the car's LQR is designed on (the model, or with ``include_actuator`` the plant
+    with its actuators) and the four corners' unified objectives on it (with the body's weights)."""
+    from .control.car import car_unified_objective
+
+    spec = case.controller
+    model = case.plant() if spec.include_actuator else case.build_model()
+    return model, car_unified_objective(model, spec.lqr_weights(), spec.body_weights)
 
 
 def car_gain(case) -> np.ndarray | None:
@@ -214,13 +234,11 @@ def car_gain(case) -> np.ndarray | None:
         return None
     if case.controller.kind == "state-feedback":
         return corner_fixed_gains(case, case.source)
-    from .control.car import car_unified_objective
     from .control.lqr import discretize_cost, dlqr, lqr_gain
 
-    spec, plant = case.controller, case.plant()
-    model = plant if spec.include_actuator else case.build_model()
-    Q, R, N = car_unified_objective(model, spec.lqr_weights(), spec.body_weights)
-    if spec.design == "discrete":
+    plant = case.plant()
+    model, (Q, R, N) = _design(case)
+    if case.controller.design == "discrete":
         phi, gamma, q_d, r_d, n_d = discretize_cost(model.A, model.B_u, Q, R, N, case.loop.control_period_s)
         design, _ = dlqr(phi, gamma, q_d, r_d, n_d)
     else:
@@ -235,10 +253,10 @@ def car_loop(case):
     """The continuous loop: the car with ``u = -K x`` (the passive car as it is)."""
     from .control.car import car_closed_loop
 
-    if case.controller.kind == "lqg":
+    if case.controller.kind in ("lqg", "lqr-preview"):
         raise InputError(
-            "the car's LQG runs in the exact sampled loop and in time; its continuous counterpart is not built "
-            '(method = "sampled" or "time")'
+            f"the car's {case.controller.kind} runs in the exact sampled loop and in time; its continuous counterpart "
+            'is not built (method = "sampled" or "time")'
         )
     gain = _law(case)
     plant = case.plant()

@@ -9,9 +9,11 @@ corner's loop (:mod:`quartercar.analysis.harmonic`) carries over with matrices: 
 ``w_m = w + 2 pi m / N`` and ``z = e^{j N w}``,
 
 .. math:: \\bar G = \\frac{1}{N} \\sum_m G_{xu}(w_m) \\mathrm{Hold}(w_m), \\quad
-          \\Delta = I - K M_x \\bar G - K M_u z^{-(q+1)}, \\quad Q_m = \\Delta^{-1} K M_x G_{xw}(w_m) / N,
+          \\Delta = I - K M_x \\bar G - K M_u z^{-(q+1)}, \\quad
+          Q_m = \\Delta^{-1} K (M_x G_{xw}(w_m) + M_w \\bar A(w_m)) / N,
 
-the command is ``C = sum_m Q_m W(w_m) + Delta^-1 K sigma nu`` and an output ``Y(w) = G_yw W(w) + P C`` with ``P =
+``bar A(w) = (1/N) sum_(i=1..N) e^{-j w i}`` the mean over the period before the sample of the roads the law
+reads; the command is ``C = sum_m Q_m W(w_m) + Delta^-1 K sigma nu`` and an output ``Y(w) = G_yw W(w) + P C`` with ``P =
 G_yu Hold``. The road's images and the samples' noise are uncorrelated, so the time-averaged spectral matrix (``S =
 E[Y Y^H]``, per step) is
 
@@ -45,9 +47,31 @@ __all__ = ["CarSampledLoop", "car_sampled_loop", "lifted_feedback_poles"]
 
 def lifted_feedback_poles(phi: np.ndarray, g_u: np.ndarray, law, steps: int, shift: int) -> np.ndarray:
     """The eigenvalues of the loop under ``law`` (a :class:`~quartercar.control.car_law.CarLaw`, or a gain ``K`` for
-    ``c_k = -K x(t_k)``) lifted to the control period: its state ``[x(t_k), xi_k, c_(k-1), ..., c_(k-q-1)]`` (the
-    law's own state, then the commands the delay still holds, ``d = q N + r``)."""
+    ``c_k = -K x(t_k)``) lifted to the control period: its state ``[x(t_k), xi_k, c_(k-1), ..., c_(k-q-1), p_(k-1),
+    ..., p_(k-L)]`` (the law's own state, the commands the delay still holds, ``d = q N + r``, and the preview's
+    delay line).
+
+    A delay line outside the loop, whose signal the commands never reach (the roads alone, or their estimate from
+    a filter's innovation), adds only its eigenvalues 0, a Jordan block as long as the line; an eigenvalue solver
+    scatters those over a circle of radius ``eps^(1/L)`` (0.77 for 141 lags). So the line is left out when it is
+    outside: its signal's Markov parameters from the line's own output, ``P A^i B``, vanish (to 1e-9)."""
     law = as_law(law)
+    lifted, start = _lifted_loop(phi, g_u, law, steps, shift)
+    if start == lifted.shape[0]:
+        return np.linalg.eigvals(lifted)
+    loop, feed = lifted[:start, :start], lifted[:start, start:]  # the loop, and how the line's taps enter it
+    signal = lifted[start : start + len(law.preview[0]), :start]  # what enters the line
+    response = feed
+    for _ in range(start):  # P A^i B for i < the loop's order (Cayley-Hamilton: then all of them)
+        if np.linalg.norm(signal @ response) > 1e-9 * np.linalg.norm(signal) * np.linalg.norm(response):
+            return np.linalg.eigvals(lifted)  # inside the loop
+        response = loop @ response
+    return np.linalg.eigvals(loop)
+
+
+def _lifted_loop(phi: np.ndarray, g_u: np.ndarray, law: CarLaw, steps: int, shift: int) -> tuple[np.ndarray, int]:
+    """The lifted loop's matrix (:func:`lifted_feedback_poles`) and where its delay line starts (its size without
+    one; a delay line on the roads alone is left out)."""
     n, m = g_u.shape
     q, r = divmod(shift, steps)
     powers = [np.eye(n)]
@@ -56,24 +80,39 @@ def lifted_feedback_poles(phi: np.ndarray, g_u: np.ndarray, law, steps: int, shi
     old = sum((powers[steps - 1 - i] @ g_u for i in range(r)), np.zeros((n, m)))
     new = sum((powers[steps - 1 - i] @ g_u for i in range(r, steps)), np.zeros((n, m)))
     n_c = law.n_states
-    size = n + n_c + m * (q + 1)
+    c_p, d_p, taps = np.zeros((0, n_c)), np.zeros((0, 0)), np.zeros((0,))
+    if law.preview is not None and not law.open_preview:
+        c_p, d_p, taps = law.preview
+    n_p, lags = len(c_p), len(taps)
+    start = n + n_c + m * (q + 1)
+    size = start + n_p * lags
     lifted = np.zeros((size, size))
     own = slice(n, n + n_c)
     slot = [slice(n + n_c + m * j, n + n_c + m * (j + 1)) for j in range(q + 1)]  # slot j: c_(k-1-j)
-    command = np.zeros((m, size))  # c_k on the lifted state
-    command[:, :n] = law.D @ law.measured_states
-    command[:, own] = law.C
-    command[:, slot[q]] = law.D @ law.measured_command
+    line = [slice(start + n_p * i, start + n_p * (i + 1)) for i in range(lags)]  # line i: p_(k-1-i)
+    measured = np.zeros((law.measured_states.shape[0], size))  # m_k on the lifted state
+    measured[:, :n] = law.measured_states
+    measured[:, slot[q]] = law.measured_command
+    command = law.D @ measured  # c_k on the lifted state
+    command[:, own] += law.C
+    for i in range(lags):
+        command[:, line[i]] += taps[i]
     lifted[:n, :n] = powers[steps]
     lifted[:n, slot[q]] += old
     lifted[:n] += new @ (command if q == 0 else np.eye(size)[slot[q - 1]])
-    lifted[own, :n] = law.B @ law.measured_states
-    lifted[own, own] = law.A
-    lifted[own, slot[q]] += law.B @ law.measured_command
+    lifted[own] = law.B @ measured
+    lifted[own, own] += law.A
+    if law.remembered is not None:
+        lifted[own] += law.remembered @ command
     lifted[slot[0]] = command
     for j in range(1, q + 1):
         lifted[slot[j], slot[j - 1]] = np.eye(m)
-    return np.linalg.eigvals(lifted)
+    if lags:
+        lifted[line[0]] = d_p @ measured
+        lifted[line[0], own] += c_p
+        for i in range(1, lags):
+            lifted[line[i], line[i - 1]] = np.eye(n_p)
+    return lifted, start
 
 
 @dataclass
@@ -164,7 +203,11 @@ class CarSampledLoop:
         k_gbar = (on_v * np.einsum("fmn,fm->fn", pole, hold)[:, None, :]) @ ru / N  # K M_x Gbar, (F, m, m)
         again = np.exp(-1j * (self.shift // N + 1) * N * omega)[:, None, None]  # the held command's z^-(q+1)
         delta = np.eye(k_gbar.shape[1])[None] - k_gbar - again * (gain @ law.measured_command)
-        q = np.linalg.solve(delta[:, None], (on_v[:, None] * pole[:, :, None, :]) @ rw / N)  # (F, N, m, W)
+        road = (on_v[:, None] * pole[:, :, None, :]) @ rw  # K M_x G_xw(w_m), (F, N, m, W)
+        if law.measured_roads is not None:  # the roads' means over the period before the sample: K M_w Mean(w_m)
+            mean = hold_transfer(images, N, 1) / N  # (1/N) sum_(i=1..N) e^{-j w i}
+            road = road + (gain @ law.measured_roads)[:, None] * mean[:, :, None, None]
+        q = np.linalg.solve(delta[:, None], road / N)  # (F, N, m, W)
         command = np.sum(q @ self._roads(images) @ np.conj(np.swapaxes(q, 2, 3)), axis=1)  # (F, m, m)
         if np.any(law.noise_rms):  # the samples' noise: Delta^-1 K diag(sigma^2) K^H Delta^-H / N
             noise = np.linalg.solve(delta, gain * law.noise_rms[None, None, :])

@@ -9,6 +9,7 @@ from __future__ import annotations
 from ..errors import InputError
 from ..specs.controllers import (
     LqgSpec,
+    LqrPreviewSpec,
     LqrSpec,
     MpcSpec,
     PassiveSpec,
@@ -62,6 +63,14 @@ def _check_fixed_gains(spec, case) -> None:
             f"{where}: [controller] gains name states the plant does not have: {', '.join(unknown)}; "
             f"its states: {', '.join(states)}"
         )
+
+
+def _car_only(spec, case):
+    where = case.source if case.source != "dict" else "case"
+    raise InputError(
+        f'{where}: [controller] kind = "{spec.kind}" reads the rear wheels\' road at the front: it runs on the whole '
+        'car ([vehicle] kind = "car", --vehicle car)'
+    )
 
 
 # -- MPC and LQG ----------------------------------------------------------------------------------------------
@@ -161,6 +170,13 @@ BUILT_IN: tuple[ControllerKind, ...] = (
         description="LQR of the unified objective",
         design=hooks.lqr_design,
         label="A",
+    ),
+    ControllerKind(
+        "lqr-preview",
+        _car_only,
+        LqrPreviewSpec,
+        description="the whole car's discrete LQR with wheelbase preview for the rear",
+        check=_car_only,
     ),
     ControllerKind("mpc", _mpc, MpcSpec, description="linear MPC with a force bound (OSQP)", design=hooks.lqr_design),
     ControllerKind(

@@ -38,6 +38,7 @@ __all__ = [
     "sensor_rows",
     "road_process_noise",
     "kalman_gain",
+    "kalman_prior",
     "check_observable",
     "with_anti_alias_filters",
     "measured_rows",
@@ -103,14 +104,20 @@ def check_observable(phi: np.ndarray, C: np.ndarray, state_names, tolerance: flo
             )
 
 
-def kalman_gain(phi: np.ndarray, C: np.ndarray, W: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """Steady-state current-estimator gain ``M = P C' (C P C' + V)^-1``, ``P`` the prior covariance (DARE;
-    ``V`` diagonal, the sensors whitened for the solve so that their units do not condition it)."""
+def kalman_prior(phi: np.ndarray, C: np.ndarray, W: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """The steady-state prior covariance ``P`` of the discrete Kalman filter (DARE; ``V`` diagonal, the sensors
+    whitened for the solve so that their units do not condition it)."""
     root = np.sqrt(np.diag(V))
     try:
-        P = scipy.linalg.solve_discrete_are(phi.T, (C / root[:, None]).T, W, np.eye(C.shape[0]))
+        return scipy.linalg.solve_discrete_are(phi.T, (C / root[:, None]).T, W, np.eye(C.shape[0]))
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise InputError(f"the Kalman filter's Riccati equation has no stabilising solution ({exc})") from None
+
+
+def kalman_gain(phi: np.ndarray, C: np.ndarray, W: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """Steady-state current-estimator gain ``M = P C' (C P C' + V)^-1``, ``P`` the prior covariance
+    (:func:`kalman_prior`)."""
+    P = kalman_prior(phi, C, W, V)
     return P @ C.T @ np.linalg.inv(C @ P @ C.T + V)
 
 

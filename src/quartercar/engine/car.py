@@ -43,29 +43,52 @@ def _affine(a, x, b, u, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _advance(phi, gamma, law, steps, shift, start, w, x, xi, last, held, states, inputs):  # pragma: no cover - compiled
-    """Plant steps ``start ..`` of the loop: every ``steps`` the law samples ``m = M_x x + M_u u_held + noise`` (the
-    forces ``last`` in force just before), commands ``C_c xi + D_c m`` into ``held`` and updates ``xi``; each command
-    applies from ``shift`` steps later (none without forces: ``D_c`` has no rows); each step's state and inputs ``[u,
-    w]`` recorded (the outputs follow from them in one product), ``x <- Phi x + Gamma [u, w]``."""
-    a_c, b_c, c_c, d_c, m_x, m_u, noise = law
-    m = d_c.shape[0]
+def _advance(  # pragma: no cover - compiled
+    phi, gamma, law, taps, line, steps, shift, start, w, x, xi, last, mean, held, states, inputs
+):
+    """Plant steps ``start ..`` of the loop: every ``steps`` the law samples ``m = M_x x + M_u u_held + M_w w_mean +
+    noise`` (the forces ``last`` in force just before, the roads' ``mean`` over the period), commands ``C_c xi + D_c
+    m + sum_i F_i p_(k-i)`` into ``held``, puts its preview signal ``p = C_p xi + D_p m`` into the delay line
+    ``line`` (a ring, ``line[k % L] = p_k``) and updates ``xi <- A_c xi + B_c m + E_c c``; each command applies from
+    ``shift`` steps later (none without forces: ``D_c`` has no rows); each step's state and inputs ``[u, w]`` are
+    recorded (the outputs follow from them in one product), ``x <- Phi x + Gamma [u, w]``."""
+    a_c, b_c, c_c, d_c, e_c, m_x, m_u, m_w, c_p, d_p, noise = law
+    m, lags = d_c.shape[0], taps.shape[0]
     new = np.empty(phi.shape[0])
-    measured, own = np.empty(m_x.shape[0]), np.empty(xi.shape[0])
+    measured, own, signal = np.empty(m_x.shape[0]), np.empty(xi.shape[0]), np.empty(d_p.shape[0])
     for k in range(w.shape[0]):
         step = start + k
         if m and step % steps == 0:
             period = step // steps
             _affine(m_x, x, m_u, last, measured)
-            measured += noise[period]
+            for i in range(measured.size):
+                total = noise[period, i]
+                for j in range(m_w.shape[1]):
+                    total += m_w[i, j] * mean[j]
+                measured[i] += total
+            mean[:] = 0.0
             _affine(c_c, xi, d_c, measured, held[period])
+            for lag in range(1, min(lags, period) + 1):
+                past = line[(period - lag) % lags]
+                for i in range(m):
+                    total = 0.0
+                    for j in range(past.size):
+                        total += taps[lag - 1, i, j] * past[j]
+                    held[period, i] += total
+            if lags:
+                _affine(c_p, xi, d_p, measured, signal)
+                line[period % lags] = signal
             _affine(a_c, xi, b_c, measured, own)
+            for i in range(own.size):
+                for j in range(m):
+                    own[i] += e_c[i, j] * held[period, j]
             xi[:] = own
         if m and step >= shift:
             inputs[k, :m] = held[(step - shift) // steps]
         else:
             inputs[k, :m] = 0.0
         inputs[k, m:] = w[k]
+        mean += w[k] / steps  # the roads' mean over the period, read at its end
         last[:] = inputs[k, :m]
         states[k] = x
         _affine(phi, x, gamma, inputs[k], new)
@@ -131,23 +154,33 @@ def run_car(
     phi, gamma = np.ascontiguousarray(exponential[:n, :n]), np.ascontiguousarray(exponential[:n, n:])
     total, x = roads.shape[0], np.zeros(n)
     periods = total // steps_per_period + 1
+    n_roads = roads.shape[1]
     if law is None:
         empty = np.zeros((0, 0))
-        given: tuple = (empty, empty, empty, empty, np.zeros((0, n)), empty, np.zeros((periods, 0)))
+        given: tuple = (empty,) * 5 + (np.zeros((0, n)), empty, np.zeros((0, n_roads)), empty, empty)
+        given += (np.zeros((periods, 0)),)
+        taps = np.zeros((0, 0, 0))
     else:
-        noise = np.random.default_rng(noise_seed).standard_normal((periods, law.noise_rms.size)) * law.noise_rms
-        given = (law.A, law.B, law.C, law.D, law.measured_states, law.measured_command, noise)
+        n_m = law.noise_rms.size
+        noise = np.random.default_rng(noise_seed).standard_normal((periods, n_m)) * law.noise_rms
+        m_w = law.measured_roads if law.measured_roads is not None else np.zeros((n_m, n_roads))
+        no_preview = (np.zeros((0, law.n_states)), np.zeros((0, n_m)), np.zeros((0, law.n_commands, 0)))
+        c_p, d_p, taps = law.preview if law.preview is not None else no_preview
+        e_c = law.remembered if law.remembered is not None else np.zeros((law.n_states, law.n_commands))
+        given = (law.A, law.B, law.C, law.D, e_c, law.measured_states, law.measured_command, m_w, c_p, d_p, noise)
     matrices = tuple(np.ascontiguousarray(a, dtype=float) for a in given)
+    taps = np.ascontiguousarray(taps, dtype=float)
     forces = matrices[3].shape[0]
-    xi, last = np.zeros(matrices[0].shape[0]), np.zeros(forces)
+    xi, last, mean = np.zeros(matrices[0].shape[0]), np.zeros(forces), np.zeros(n_roads)
     held = np.zeros((periods, forces))
+    line = np.zeros((max(taps.shape[0], 1), matrices[9].shape[0]))
     states, inputs = np.empty((min(BLOCK, total), n)), np.empty((min(BLOCK, total), m))
     out = np.empty((len(index), total))
     for start in range(0, total, BLOCK):
         w = np.ascontiguousarray(roads[start : start + BLOCK])
         k = w.shape[0]
         loop = (steps_per_period, delay_steps, start)
-        _advance(phi, gamma, matrices, *loop, w, x, xi, last, held, states[:k], inputs[:k])
+        _advance(phi, gamma, matrices, taps, line, *loop, w, x, xi, last, mean, held, states[:k], inputs[:k])
         if not np.all(np.abs(x) < 1e12):  # the corner's engine's bound (engine.loop)
             raise InputError(
                 f"the car's loop diverged: state magnitude above 1e12 by t = {(start + k) * step_s:.6g} s (an unstable "

@@ -20,6 +20,7 @@ __all__ = [
     "ControllerSpec",
     "WeightedSpec",
     "LqrSpec",
+    "LqrPreviewSpec",
     "MpcSpec",
     "SENSORS",
     "HF_BAND_HZ",
@@ -150,6 +151,42 @@ class LqrSpec(WeightedSpec):
             for value in values:
                 check_finite_number(value, "[controller] body_weights", minimum=0.0)
             object.__setattr__(self, "body_weights", tuple(float(v) for v in values))
+
+
+@dataclass(frozen=True)
+class LqrPreviewSpec(LqrSpec):
+    """The whole car's discrete LQR with wheelbase preview: the rear wheels' road read at the front
+    (``docs/model.md``, "Wheelbase preview")."""
+
+    kind: str = "lqr-preview"
+    design: str = option("discrete", "", "discrete: the preview's gains are the sampled loop's (dlqr at f_c)")
+    include_actuator: bool = option(
+        True, "", "design on the model with its actuator state (the preview's timing needs the actuator's lag)"
+    )
+    preview: str = option(
+        "ideal",
+        "",
+        "ideal (the front road as it is: an upper bound) | estimated (from the front corners' sensors, with their "
+        "noise: what can be built)",
+        flag="--preview",
+    )
+    horizon_s: float | None = option(
+        None, "s", "preview time used (none: all the wheelbase gives, L / v less the loop delay)"
+    )
+    noise_scale: float = option(1.0, "-", "estimated: multiplies every sensor's default noise RMS")
+    noise_seed: int = option(2, "", "estimated: seed of the sensors' noise (independent of the road's)")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.design != "discrete":
+            raise InputError(
+                f"[controller] design = '{self.design}': the preview's gains are the sampled loop's; kind = "
+                '"lqr-preview" takes design = "discrete" only'
+            )
+        self._choice("preview", ("ideal", "estimated"))
+        self._number("horizon_s", positive=False, optional=True)
+        self._number("noise_scale", positive=False)
+        self._whole("noise_seed", minimum=0)
 
 
 @dataclass(frozen=True)
