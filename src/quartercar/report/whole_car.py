@@ -1,11 +1,11 @@
 """The study's section "The whole car": the seat against the quarter car, the coherence models, the wheelbase
-filter and the ECS on the car (:mod:`quartercar.studies.whole_car`)."""
+filter, the ECS on the car, with and without preview (:mod:`quartercar.studies.whole_car`)."""
 
 from __future__ import annotations
 
 from .document import Document
 
-__all__ = ["add_whole_car", "whole_car_sentence"]
+__all__ = ["add_whole_car", "whole_car_sentence", "preview_sentence"]
 
 _BANDS = ("0-20", "20-50", "50-500")
 
@@ -83,6 +83,8 @@ def add_whole_car(doc: Document, result) -> None:
             "force_rms [N]": table["force_rms"],
         }
     doc.table(pd.DataFrame(ecs).T, "whole_car_ecs.csv")
+    if result.preview:
+        _add_preview(doc, result.preview)
 
     f = result.spectra.get("frequency_hz")
     if f is not None:
@@ -99,3 +101,37 @@ def add_whole_car(doc: Document, result) -> None:
         ax.grid(True, which="both", alpha=0.3)
         doc.figure(fig, "whole_car_seat", "The seat's acceleration on the car and the quarter car's body acceleration")
         plt.close(fig)
+
+
+def _add_preview(doc: Document, preview: dict) -> None:
+    """The ECS with and without wheelbase preview, and what preview buys at the rear and at the seat."""
+    import pandas as pd
+
+    doc.heading("The ECS with and without wheelbase preview")
+    rows = {
+        label: {
+            **{f"rl_body_acc {band} [m/s^2]": v["rl_body_acc"][band] for band in _BANDS},
+            **{f"seat_acc {band} [m/s^2]": v["seat_acc"][band] for band in _BANDS},
+            "force_rms [N]": v["force_rms"],
+        }
+        for label, v in preview.items()
+    }
+    doc.table(pd.DataFrame(rows).T, "whole_car_preview.csv")
+    doc.paragraph(preview_sentence(preview))
+
+
+def preview_sentence(preview: dict) -> str:
+    """What preview changes in 20-50 Hz at the rear and at the seat, ideal and estimated."""
+    base = preview["without preview"]
+
+    def change(label: str, where: str) -> float:
+        return 100.0 * (preview[label][where]["20-50"] / base[where]["20-50"] - 1.0)
+
+    return (
+        "The same LQR (its weights, designed discrete at the control rate on the plant with its actuators) feeds the "
+        "front road forward to the rear actuators, the wheelbase's time less the loop's delay ahead. In 20-50 Hz the "
+        f"ideal front road changes the rear-left body's acceleration by {change('ideal preview', 'rl_body_acc'):+.0f} "
+        f"% and the seat's by {change('ideal preview', 'seat_acc'):+.0f} %; estimated from the front corners' "
+        f"sensors with their noise, by {change('estimated preview', 'rl_body_acc'):+.0f} % and "
+        f"{change('estimated preview', 'seat_acc'):+.0f} %."
+    )

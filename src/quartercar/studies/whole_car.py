@@ -8,7 +8,10 @@ passive car's continuous loop; the LQR's digital loop in the car's harmonic form
 * the seat's acceleration per band on the car against the quarter car's body acceleration;
 * the tracks' coherence models side by side (the passive car's seat and front-left tire load);
 * the wheelbase filter: the nulls ``k v / (2 L)`` where the rear input cancels the front's in heave;
-* the ECS on the car against the passive car, per band at the seat and at the front-left tire.
+* the ECS on the car against the passive car, per band at the seat and at the front-left tire;
+* the ECS with and without wheelbase preview (:mod:`quartercar.control.car_preview`): the LQR's weights, designed
+  discrete on the plant with its actuators, with no preview, the ideal front road, and the front road estimated
+  from the front corners' sensors, per band at the seat and the rear-left body.
 
 The car's body (mass, inertias, wheelbase, tracks, anti-roll bars) is the built-in ``c-class-car``'s; its corners
 are the study's parameter set, front and rear (a user's own car: a car file, ``quartercar parameters show
@@ -26,7 +29,7 @@ import numpy as np
 from ..case import Case
 from ..errors import RoadModelWarning
 
-__all__ = ["WholeCarResult", "run_whole_car", "COHERENCES", "VARIANTS"]
+__all__ = ["WholeCarResult", "run_whole_car", "COHERENCES", "VARIANTS", "PREVIEWS"]
 
 #: The study's variants put on the car, by the label the section gives them.
 VARIANTS = {"passive": "P-HFM-RB", "LQR": "A-HFM-RB-AD1"}
@@ -52,6 +55,9 @@ class WholeCarResult:
         ``speed_mps``, ``wheelbase_m``, ``delay_s`` and the first ``nulls_hz``.
     ecs : dict
         Variant label -> the car's band table (``BandStatistics.to_dict()``).
+    preview : dict
+        ``"without preview"``, ``"ideal preview"``, ``"estimated preview"`` -> ``{"seat_acc": {band: value},
+        "rl_body_acc": {band: value}, "force_rms": value}`` [m/s^2, N].
     spectra : dict
         ``frequency_hz`` and, per curve, the seat's or the corner's PSD [(m/s^2)^2/Hz] for the figure.
     """
@@ -61,6 +67,7 @@ class WholeCarResult:
     coherence: dict
     wheelbase: dict
     ecs: dict
+    preview: dict = field(default_factory=dict)
     spectra: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
@@ -70,6 +77,7 @@ class WholeCarResult:
             "coherence": self.coherence,
             "wheelbase": self.wheelbase,
             "ecs": self.ecs,
+            "preview": self.preview,
         }  # the spectra (hundreds of points) stay with the figure
 
 
@@ -117,10 +125,37 @@ def run_whole_car(variants: dict[str, Case], exact: dict | None = None) -> Whole
             "delay_s": length / speed,
             "nulls_hz": [float(f) for f in wheelbase_nulls(speed, length, 30.0) if f <= 30.0],
         }
+        preview = _preview(cars["LQR"])
         f = np.logspace(0.0, np.log10(500.0), 3000)  # 0.2 % apart: the wheelbase's comb (v / 2L) resolved to 500 Hz
         spectra = {"frequency_hz": f}
         for label in cars:
             spectra[f"{label}, car: seat"] = cars[label].psd("seat_acc", f)
             spectra[f"{label}, quarter car: body"] = corners[label].psd("body_acc", f)
     name = cars["passive"].parameters.name
-    return WholeCarResult(name, seat, coherence, wheelbase, {k: v.to_dict() for k, v in stats.items()}, spectra)
+    ecs = {k: v.to_dict() for k, v in stats.items()}
+    return WholeCarResult(name, seat, coherence, wheelbase, ecs, preview, spectra)
+
+
+#: The preview variants the section compares: the options of ``kind = "lqr-preview"`` for each.
+PREVIEWS = {
+    "without preview": {"horizon_s": 0.0},
+    "ideal preview": {},
+    "estimated preview": {"preview": "estimated"},
+}
+
+
+def _preview(car: Case) -> dict:
+    """The car's ECS with the weights of ``car``'s LQR, with and without preview (:data:`PREVIEWS`)."""
+    from ..specs import LqrPreviewSpec
+
+    spec = car.controller
+    out = {}
+    for label, options in PREVIEWS.items():
+        design = LqrPreviewSpec(weights=spec.weights, command_weight=spec.command_weight, **options)
+        table = car.replace(controller=design).bands()
+        out[label] = {
+            "seat_acc": {band: table.value(band, "seat_acc") for band in _SEAT},
+            "rl_body_acc": {band: table.value(band, "rl_body_acc") for band in _SEAT},
+            "force_rms": table.force_rms,
+        }
+    return out
