@@ -47,7 +47,10 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   sampled LQG shares it too (issue 34, item 4: ``at_the_ear.LQG-HFM-RB-AD1`` moved, its 0-500 Hz bound from
   16.9 to 25.1 dB(A); no other number moved); and when it gained the section "The whole car" (issue 36: new
   keys ``whole_car``; every earlier number checked unchanged to 1e-12); and when the control-rate study named
-  its output (``control_rate.output``, ``body_acc``, for the car's ``seat_acc``; the one new key, no number moved).
+  its output (``control_rate.output``, ``body_acc``, for the car's ``seat_acc``; the one new key, no number moved);
+  and when the whole car's section compared the ECS with and without wheelbase preview (issue 36: the new key
+  ``whole_car.preview``; the car's LQR now runs through the general digital law, its band values moved by 3e-11
+  at most, the quadrature's rounding).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the
