@@ -105,12 +105,12 @@ def check_car_case(case, where: str) -> None:
 
 
 def check_car_lqg(spec, where: str) -> None:
-    """The car's LQG: its sensors named on the car, without the corner's band weighting, command low-pass and
-    anti-alias filters (not on the car yet)."""
+    """The car's LQG: its sensors named on the car, without the corner's command low-pass and anti-alias filters (not
+    on the car yet)."""
     from .control.car_lqg import car_sensor_names
     from .model.car import build_car_model
 
-    for key, default in (("hf_weight", 0.0), ("command_lowpass_hz", None), ("anti_alias_hz", None)):
+    for key, default in (("command_lowpass_hz", None), ("anti_alias_hz", None)):
         if getattr(spec, key) != default:
             raise InputError(f"{where}: [controller] {key} does not run on the car's LQG yet (a corner's only)")
     from .control.car_lqg import car_sensor_rows

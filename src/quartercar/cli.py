@@ -352,7 +352,7 @@ def _cmd_pareto(args) -> None:
     from .studies.pareto import ParetoSettings, run_pareto
 
     specs = {spec.TABLE: flags.spec_from(args, spec) for spec in (RoadSpec, ActuatorSpec, LoopSettings, RunSpec)}
-    base = Case(args.model[0], args.parameters, **specs)
+    base = Case(args.model[0], args.parameters, vehicle=args.vehicle, **specs)
     settings = ParetoSettings(tuple(args.controllers), tuple(args.hf_weights), base=base)
     result = run_pareto(settings, log=lambda text: print(f"quartercar pareto: {text}", file=sys.stderr))
     report = write_pareto(result, args.out, args.overwrite, args.command_line, args.figures)

@@ -298,7 +298,7 @@ def _pareto_flags(p) -> None:
     flags.figures(p)
     flags.out(p)
     flags.model(p, default=["hfm-rb"])
-    flags.parameters(p)
+    flags.vehicle(p)
     flags.add_spec(p, ActuatorSpec, ["kind", "bandwidth_rad_s"], kind="first-order")
     p.add_argument(
         "--controllers",
@@ -306,7 +306,7 @@ def _pareto_flags(p) -> None:
         default=list(ParetoSettings.controllers),
         metavar="A,B",
         help=f"controllers of the front, of {', '.join(PARETO_CONTROLLERS)} (lqr: every state, noiseless; lqg: "
-        "the Kalman filter on body_acc, wheel_acc, susp_defl) (default: lqr,lqg)",
+        "the Kalman filter on body_acc, wheel_acc, susp_defl; on the car its 11) (default: lqr,lqg)",
     )
     p.add_argument(
         "--hf-weights",

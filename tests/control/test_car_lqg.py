@@ -47,22 +47,30 @@ def _one_corner_car(plant):
 
 
 @pytest.mark.numerics
-def test_the_car_lqg_with_one_actuator_is_the_corner_s_lqg():
+@pytest.mark.parametrize(
+    "options", [{}, {"hf_weight": 1.0}, {"sensors": ("state",), "hf_weight": 10.0}], ids=["lqg", "weighted", "lqr"]
+)
+def test_the_car_lqg_with_one_actuator_is_the_corner_s_lqg(options):
     """``lqg_law`` on the corner's plant, its unified objective and sensors is the corner's LQG as it runs
-    (``from_lqg`` of ``LqgController``: two independent builds of the filter, predictor and law), matrix for matrix.
-    The same Riccati solutions in another order of operations: 1e-9 of each matrix's largest entry."""
-    case = _corner_case()
+    (``from_lqg`` of ``LqgController``: two independent builds of the filter, predictor and law), matrix for matrix:
+    with the production sensors, with the band weight, and on every state without noise with the band weight (the
+    full-state LQR as a dynamic law). The same Riccati solutions in another order of operations: 1e-9 of each
+    matrix's largest entry."""
+    case = _corner_case().replace(controller=LqgSpec(**options))
     plant, spec = case.plant(), case.controller
     corner = case.kind.sampled(spec, case)
     C_x, D = measured_rows(plant, spec.sensors)
+    full = spec.sensors == ("state",)
+    weighting = (spec.hf_weight, spec.hf_band_hz, ("body_acc",)) if spec.hf_weight else None
     ours = lqg_law(
         plant,
         unified_objective(plant, spec.lqr_weights()),
-        (C_x, D, noise_rms(spec.sensors)),
+        (C_x, D, np.zeros(plant.n_states) if full else noise_rms(spec.sensors)),
         spec.noise_scale,
         filter_road(case).velocity_psd,
         LOOP.control_period_s,
         LOOP.delay_s,
+        weighting=weighting,
     )
     pairs = {
         "A": (ours.A, corner.A),
@@ -185,9 +193,8 @@ def test_the_car_sensor_names_expand_per_corner_and_the_body_s_three():
 @pytest.mark.parametrize(
     ("options", "message"),
     [
-        ({"sensors": ("state",)}, 'kind = "lqr"'),
         ({"sensors": ("fl_whel_acc",)}, "did you mean 'fl_wheel_acc'"),
-        ({"hf_weight": 1.0}, "hf_weight does not run on the car"),
+        ({"command_lowpass_hz": 50.0}, "command_lowpass_hz does not run on the car"),
         ({"anti_alias_hz": 400.0}, "anti_alias_hz does not run on the car"),
     ],
 )
@@ -197,6 +204,24 @@ def test_the_car_lqg_s_errors_say_what_to_do(options, message):
         Case("hfm-rb", vehicle="car", controller=LqgSpec(**options)).bands()
     with pytest.raises(InputError, match="on a corner of the whole car"):
         Case("hfm-rb", controller=LqgSpec(sensors=("rr_wheel_acc",))).bands()
+
+
+@pytest.mark.numerics
+def test_the_car_lqg_on_every_state_is_the_discrete_lqr():
+    """The sensor ``state`` on the car, no delay and no band weight: the law is the discrete LQR on the plant with its
+    actuators (``u = -K x(t_k)``) with the LQG's regularisation of a cost that does not weigh the forces themselves,
+    ``R = 1e-9`` (the corner's; its spectra to 1e-10 of the largest: the same Riccati solution through the estimate's
+    identity gain)."""
+    from quartercar.specs import LqrSpec
+
+    f = np.geomspace(0.5, 500.0, 200)
+    names = ["seat_acc", "fl_body_acc", "rr_force"]
+    specs = {"actuator": ActuatorSpec("first-order"), "loop": LoopSettings(1000.0, 0.0)}
+    ours = car_sampled(Case("hfm-rb", vehicle="car", controller=LqgSpec(sensors=("state",)), **specs), names)
+    lqr = LqrSpec(design="discrete", include_actuator=True, command_weight=1e-9)
+    theirs = car_sampled(Case("hfm-rb", vehicle="car", controller=lqr, **specs), names)
+    for k, (a, b) in enumerate(zip(ours.psd(names, f), theirs.psd(names, f))):
+        assert np.max(np.abs(a - b)) < 1e-10 * b.max(), names[k]
 
 
 def test_the_car_lqg_has_no_continuous_counterpart_yet():

@@ -50,7 +50,13 @@ def weighting_filter(band_hz=HF_BAND_HZ) -> tuple[np.ndarray, np.ndarray, np.nda
 
 
 def band_weighted_objective(
-    plant: Model, Q: np.ndarray, R: np.ndarray, N: np.ndarray, hf_weight: float, band_hz=HF_BAND_HZ
+    plant: Model,
+    Q: np.ndarray,
+    R: np.ndarray,
+    N: np.ndarray,
+    hf_weight: float,
+    band_hz=HF_BAND_HZ,
+    outputs=("body_acc",),
 ) -> tuple[np.ndarray, ...]:
     """The design plant and cost with the weighting filter's state appended (``[x; xi]``).
 
@@ -63,6 +69,9 @@ def band_weighted_objective(
     hf_weight : float
         ``rho_hf`` [-]: the weight of the band-passed body acceleration against the body acceleration's 1.
     band_hz : (float, float)
+    outputs : sequence of str
+        The accelerations weighed, each through its own copy of the filter (the whole car: each corner's
+        ``*_body_acc``, so that the sum is the quarter car's at each corner of the decoupled car).
 
     Returns
     -------
@@ -73,18 +82,28 @@ def band_weighted_objective(
     if hf_weight == 0:
         return plant.A, plant.B_u, plant.B_w, Q, R, N
     A_f, B_f, C_f = weighting_filter(band_hz)
-    c, d_u, d_w = plant.output("body_acc")
-    n, nf = plant.n_states, A_f.shape[0]
-    A = np.zeros((n + nf, n + nf))
-    A[:n, :n], A[n:, :n], A[n:, n:] = plant.A, np.outer(B_f, c), A_f
-    B_u = np.concatenate([plant.B_u, B_f * d_u])
-    B_w = np.concatenate([plant.B_w, B_f * d_w])
-    h = np.concatenate([np.zeros(n), C_f])
-    Q_aug = np.zeros((n + nf, n + nf))
+    n, nf, k = plant.n_states, A_f.shape[0], len(outputs)
+    size = n + k * nf
+    B_u, B_w = plant.B_u.reshape(n, -1), plant.B_w.reshape(n, -1)
+    A = np.zeros((size, size))
+    A[:n, :n] = plant.A
+    B_u_aug = np.vstack([B_u, np.zeros((k * nf, B_u.shape[1]))])
+    B_w_aug = np.vstack([B_w, np.zeros((k * nf, B_w.shape[1]))])
+    Q_aug = np.zeros((size, size))
     Q_aug[:n, :n] = Q
-    Q_aug += hf_weight * np.outer(h, h)
-    N_aug = np.vstack([N, np.zeros((nf, N.shape[1]))])
-    return A, B_u, B_w, Q_aug, R, N_aug
+    for j, name in enumerate(outputs):
+        i = plant.output_names.index(name)
+        rows = slice(n + j * nf, n + (j + 1) * nf)
+        A[rows, :n], A[rows, rows] = np.outer(B_f, plant.C[i]), A_f
+        B_u_aug[rows] = np.outer(B_f, np.atleast_1d(plant.D_u[i]))
+        B_w_aug[rows] = np.outer(B_f, np.atleast_1d(plant.D_w[i]))
+        h = np.zeros(size)
+        h[rows] = C_f
+        Q_aug += hf_weight * np.outer(h, h)
+    N_aug = np.vstack([N, np.zeros((k * nf, N.shape[1]))])
+    if np.ndim(plant.B_u) == 1:  # the corner's one force and one road
+        B_u_aug, B_w_aug = B_u_aug[:, 0], B_w_aug[:, 0]
+    return A, B_u_aug, B_w_aug, Q_aug, R, N_aug
 
 
 def check_weighting_band(band_hz, control_rate_hz: float) -> None:

@@ -300,19 +300,19 @@ def metrics_vs_rate_plot(frame, indicators=("body_acc 20-50", "body_acc 50-500")
 def pareto_plot(frame, axes=None, title: str | None = None):
     """The full-band front: 0-20 Hz comfort, road holding, travel and force against the 50-500 Hz body
     acceleration, one line per controller, each point labelled with its band weight (``frame``: the front's
-    table, columns as ``quartercar.studies.pareto.POINT_METRICS`` and ``force_rms``)."""
+    table, columns as ``quartercar.studies.pareto.POINT_METRICS`` or ``CAR_POINT_METRICS`` and ``force_rms``)."""
     import matplotlib.pyplot as plt
 
+    comfort, weighted, travel, tire, _, x = list(frame.columns)[:6]  # the roles of POINT_METRICS (or the car's)
     panels = (
-        (("body_acc 0-20", "body_acc_wk_rms"), "0-20 Hz comfort [m/s^2]"),
-        (("tire_load 0-20",), "RMS tire load 0-20 Hz [N]"),
-        (("susp_defl 0-20",), "RMS suspension deflection 0-20 Hz [m]"),
+        ((comfort, weighted), "0-20 Hz comfort [m/s^2]"),
+        ((tire,), f"RMS {tire.split()[0]} 0-20 Hz [N]"),
+        ((travel,), f"RMS {travel.split()[0]} 0-20 Hz [m]"),
         (("force_rms",), "RMS actuator force [N]"),
     )
     if axes is None:
         fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), constrained_layout=True)
         axes = list(axes.ravel())
-    x = "body_acc 50-500"
     for ax, (columns, ylabel) in zip(axes, panels):
         for i, (controller, group) in enumerate(frame.groupby(level="controller", sort=False)):
             for column, style in zip(columns, ("o-", "s--")):
@@ -322,7 +322,7 @@ def pareto_plot(frame, axes=None, title: str | None = None):
                 ax.annotate(
                     f"{weight:g}", (row[x], row[columns[0]]), fontsize=7, xytext=(3, 3), textcoords="offset points"
                 )
-        ax.set_xlabel("RMS body acceleration 50-500 Hz [m/s^2]")
+        ax.set_xlabel(f"RMS {x.split()[0]} 50-500 Hz [m/s^2]")
         ax.set_ylabel(ylabel)
         _light_grid(ax)
         ax.legend(fontsize=8)

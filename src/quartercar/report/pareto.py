@@ -14,6 +14,7 @@ __all__ = ["add_pareto", "write_pareto", "front_sentence"]
 def front_sentence(result: ParetoResult) -> str:
     """What the largest band weight buys and costs against the unweighted design, per controller."""
     frame = result.frame()
+    comfort, _, travel, tire, _, high = list(frame.columns)[:6]  # the roles of the points' metrics
     parts = []
     for controller, group in frame.groupby(level="controller", sort=False):
         first, last = group.iloc[0], group.iloc[-1]
@@ -23,9 +24,8 @@ def front_sentence(result: ParetoResult) -> str:
             return f"{100 * (last[column] / first[column] - 1):+.0f} %"
 
         parts.append(
-            f"{controller} at rho_hf = {weight:g} against {group.index[0][1]:g}: body_acc 50-500 "
-            f"{change('body_acc 50-500')}, body_acc 0-20 {change('body_acc 0-20')}, tire load 0-20 "
-            f"{change('tire_load 0-20')}, suspension deflection {change('susp_defl 0-20')}, force {change('force_rms')}"
+            f"{controller} at rho_hf = {weight:g} against {group.index[0][1]:g}: {high} {change(high)}, {comfort} "
+            f"{change(comfort)}, {tire} {change(tire)}, {travel} {change(travel)}, force {change('force_rms')}"
         )
     return "; ".join(parts) + "."
 
@@ -39,10 +39,14 @@ def add_pareto(doc: Document, result: ParetoResult, prefix: str = "pareto") -> N
     s = result.settings
     case = s.base
     doc.section("Full-band design: the front of comfort against structure-borne vibration")
+    vehicle = (
+        f"the whole car ({case.parameters.name}) of {case.model.upper()} corners" if case.is_car else case.model.upper()
+    )
+    weighed = "each corner's body acceleration" if case.is_car else "the body acceleration"
     doc.paragraph(
-        f"{case.model.upper()} with the {case.actuator.kind} actuator at {case.loop.control_rate_hz:g} Hz on "
+        f"{vehicle} with the {case.actuator.kind} actuator at {case.loop.control_rate_hz:g} Hz on "
         f"{case.roughness.label if case.roughness else case.road.method}. "
-        f"Each controller minimises the unified objective plus rho_hf times the body acceleration through a "
+        f"Each controller minimises the unified objective plus rho_hf times {weighed} through a "
         f"{s.hf_band_hz[0]:g}-{s.hf_band_hz[1]:g} Hz Butterworth band-pass (a shaping-filter state appended to the "
         "design plant; discrete design at the control rate). lqr: every state, noiseless; lqg: the Kalman filter on "
         f"{', '.join(PARETO_CONTROLLERS['lqg'])} with the source's sensor noise. rho_hf = 0 is the unweighted design. "

@@ -1,10 +1,11 @@
 """The full-band front: 0-20 Hz comfort against 50-500 Hz body acceleration as the band weight grows.
 
-For each controller (``lqr``: the full-state discrete LQR; ``lqg``: the Kalman filter on the production
-sensors) and each band weight ``rho_hf`` (:mod:`quartercar.control.bandweight`), the exact statistics of the
-sampled-data loop as it runs (:meth:`~quartercar.case.Case.bands`; the time domain when actuator limits make it
-nonlinear) give the band metrics, the ISO 2631-1 W_k-weighted body acceleration and the RMS force
-(``docs/model.md``, "Full-band design"). ``rho_hf = 0`` is the unweighted design.
+For each controller (``lqr``: the full-state discrete LQR; ``lqg``: the Kalman filter on the production sensors, on
+the whole car its 11) and each band weight ``rho_hf`` (:mod:`quartercar.control.bandweight`; on the car each
+corner's body acceleration weighed), the exact statistics of the sampled-data loop as it runs
+(:meth:`~quartercar.case.Case.bands`; the time domain when actuator limits make it nonlinear) give the band metrics,
+the ISO 2631-1 W_k-weighted body acceleration and the RMS force (``docs/model.md``, "Full-band design"). ``rho_hf =
+0`` is the unweighted design.
 """
 
 from __future__ import annotations
@@ -17,11 +18,21 @@ from ..errors import InputError, unknown_name_error
 from ..specs.controllers import HF_BAND_HZ, LqgSpec
 from ..specs.run import ActuatorSpec, RunSpec
 
-__all__ = ["PARETO_CONTROLLERS", "ParetoSettings", "ParetoResult", "run_pareto"]
+__all__ = [
+    "PARETO_CONTROLLERS",
+    "POINT_METRICS",
+    "CAR_POINT_METRICS",
+    "point_metrics",
+    "ParetoSettings",
+    "ParetoResult",
+    "run_pareto",
+]
 
 #: The controllers of the front, as LQG sensor sets: the LQR sees every state without noise.
 PARETO_CONTROLLERS = {"lqr": ("state",), "lqg": LqgSpec().sensors}
-#: Figures of every point, as ``BandStatistics`` gives them: (band, output) or an ``extra`` key.
+#: Figures of every point, as ``BandStatistics`` gives them: (band, output) or an ``extra`` key. Their roles, in
+#: order: comfort 0-20 Hz, its W_k-weighted RMS, travel, tire load, 20-50 Hz, and the 50-500 Hz figure the front is
+#: drawn against.
 POINT_METRICS = {
     "body_acc 0-20": ("0-20", "body_acc"),
     "body_acc_wk_rms": "body_acc_wk_rms",
@@ -30,6 +41,20 @@ POINT_METRICS = {
     "body_acc 20-50": ("20-50", "body_acc"),
     "body_acc 50-500": ("50-500", "body_acc"),
 }
+#: The same roles on the whole car: the seat, and the front-left corner's travel and tire load.
+CAR_POINT_METRICS = {
+    "seat_acc 0-20": ("0-20", "seat_acc"),
+    "seat_acc_wk_rms": "seat_acc_wk_rms",
+    "fl_susp_defl 0-20": ("0-20", "fl_susp_defl"),
+    "fl_tire_load 0-20": ("0-20", "fl_tire_load"),
+    "seat_acc 20-50": ("20-50", "seat_acc"),
+    "seat_acc 50-500": ("50-500", "seat_acc"),
+}
+
+
+def point_metrics(case: Case) -> dict:
+    """The figures of a point of the front on ``case``'s vehicle (:data:`POINT_METRICS`, :data:`CAR_POINT_METRICS`)."""
+    return CAR_POINT_METRICS if case.is_car else POINT_METRICS
 
 
 @dataclass(frozen=True)
@@ -91,15 +116,17 @@ def run_pareto(settings: ParetoSettings, log=None) -> ParetoResult:
     """Every (controller, band weight) point, exact (a few ms each; simulated only for a nonlinear loop)."""
     started = time.perf_counter()
     points = []
+    metrics = point_metrics(settings.base)
+    high = list(metrics)[-1]
     for controller in settings.controllers:
         for weight in settings.hf_weights:
             case = settings.case(controller, weight)
             stats = case.bands(case.method())
             point = {"controller": controller, "hf_weight": float(weight)}
-            for name, where in POINT_METRICS.items():
+            for name, where in metrics.items():
                 point[name] = float(stats.bands[where[0]][where[1]] if isinstance(where, tuple) else stats.extra[where])
             point["force_rms"] = float(stats.force_rms)
             points.append(point)
             if log:
-                log(f"{controller} rho_hf = {weight:g}: body_acc 50-500 {point['body_acc 50-500']:.4g} m/s^2")
+                log(f"{controller} rho_hf = {weight:g}: {high} {point[high]:.4g} m/s^2")
     return ParetoResult(settings, points, time.perf_counter() - started)

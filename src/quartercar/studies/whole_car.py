@@ -137,7 +137,7 @@ def run_whole_car(variants: dict[str, Case], exact: dict | None = None) -> Whole
 
 
 #: The preview variants the section compares: the options of ``kind = "lqr-preview"`` for each.
-PREVIEWS = {
+PREVIEWS: dict[str, dict] = {
     "without preview": {"horizon_s": 0.0},
     "ideal preview": {},
     "estimated preview": {"preview": "estimated"},
@@ -148,10 +148,12 @@ def _preview(car: Case) -> dict:
     """The car's ECS with the weights of ``car``'s LQR, with and without preview (:data:`PREVIEWS`)."""
     from ..specs import LqrPreviewSpec
 
-    spec = car.controller
+    weights = getattr(car.controller, "weights", LqrPreviewSpec.weights)
     out = {}
     for label, options in PREVIEWS.items():
-        design = LqrPreviewSpec(weights=spec.weights, command_weight=spec.command_weight, **options)
+        design = LqrPreviewSpec(
+            weights=weights, command_weight=getattr(car.controller, "command_weight", 0.0), **options
+        )
         table = car.replace(controller=design).bands()
         out[label] = {
             "seat_acc": {band: table.value(band, "seat_acc") for band in _SEAT},
