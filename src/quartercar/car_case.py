@@ -25,8 +25,21 @@ __all__ = ["CAR_KINDS", "CAR_INDICATORS", "CAR_METRIC_NAMES", "CarSimulation", "
 
 #: The controller kinds the car runs today: the passive car, the LQR of the four corners' unified objectives, with the
 #: wheelbase's preview (:mod:`quartercar.control.car_preview`), the LQG on a sensor set
-#: (:mod:`quartercar.control.car_lqg`) and a corner's fixed gains at every corner.
-CAR_KINDS = ("passive", "lqr", "lqr-preview", "lqg", "state-feedback")
+#: (:mod:`quartercar.control.car_lqg`), a corner's fixed gains at every corner, and four controllable dampers: a
+#: corner's semi-active law at every corner, or the car's modal skyhook.
+CAR_KINDS = (
+    "passive",
+    "lqr",
+    "lqr-preview",
+    "lqg",
+    "state-feedback",
+    "skyhook",
+    "groundhook",
+    "hybrid",
+    "modal-skyhook",
+)
+#: The kinds of four controllable dampers (:mod:`quartercar.engine.car_dampers`), which run in time only.
+CAR_DAMPER_KINDS = ("skyhook", "groundhook", "hybrid", "modal-skyhook")
 #: The car's band table (see the module docstring).
 CAR_INDICATORS: dict[str, tuple[str, ...]] = {
     "0-20": (
@@ -87,6 +100,12 @@ def check_car_case(case, where: str) -> None:
         corner_fixed_gains(case, where)  # the gains name the corner's states
     if case.controller.kind == "lqg":
         check_car_lqg(case.controller, where)
+    if case.controller.kind in CAR_DAMPER_KINDS:
+        spec = case.controller
+        if spec.force_table is not None or spec.bump_clearance_m is not None or spec.rebound_clearance_m is not None:
+            raise InputError(
+                f"{where}: the car's dampers are linear at each coefficient: no force_table or end stops yet"
+            )
     if case.road.coherence is not None:
         from .road.tracks import resolve_coherence
 
@@ -157,11 +176,16 @@ def car_model(case):
 
 
 def car_plant(case):
-    """The car with its four actuators."""
+    """The car with its four actuators (with four controllable dampers: the car with each at ``c_min``)."""
     from .model.actuators import with_actuator
 
     if case.controller.kind == "passive":
         return case.build_model()
+    if case.controller.kind in CAR_DAMPER_KINDS:
+        from .model.car import build_car_model
+
+        c_min = case.controller.c_min
+        return build_car_model(case.parameters, case.model, case.tire, case.rolling_speed, c_min)
     return with_actuator(case.build_model(), case.actuator.kind, case.actuator.bandwidth_rad_s)
 
 
@@ -268,8 +292,8 @@ def _law(case):
 
 
 def _forces(case) -> list[str]:
-    """The four forces' outputs (none on the passive car)."""
-    return [] if case.controller.kind == "passive" else [f"{c}_force" for c in CORNERS]
+    """The four forces' outputs (none on the passive car and with controllable dampers: its dampers' forces)."""
+    return [] if case.controller.kind in ("passive", *CAR_DAMPER_KINDS) else [f"{c}_force" for c in CORNERS]
 
 
 def band_outputs(case) -> list[str]:
@@ -283,6 +307,13 @@ def car_method(case, method: str) -> str:
     if not case.road.is_random:
         if method not in ("auto", "time"):
             case._random_road(f"the {method} method")  # says what a deterministic road needs
+        return "time"
+    if case.controller.kind in CAR_DAMPER_KINDS:
+        if method not in ("auto", "time"):
+            raise InputError(
+                f"the car's controllable dampers ({case.controller.kind}) are a nonlinear loop: they run in time only "
+                f'(method = "time"), not by the {method} method'
+            )
         return "time"
     if method == "auto":
         return "continuous" if case.controller.kind == "passive" else "sampled"
@@ -465,6 +496,8 @@ def car_simulate(case) -> CarSimulation:
     corner's run); at the plant step, with the law (the LQR, the LQG) sampled at the control rate and delayed."""
     from .engine.car import run_car, simulate_car
 
+    if case.controller.kind in CAR_DAMPER_KINDS:
+        return _simulate_dampers(case)
     law = _law(case)
     loop, run = case.loop, case.run
     noise_seed = getattr(case.controller, "noise_seed", 2)
@@ -502,3 +535,54 @@ def car_simulate(case) -> CarSimulation:
     )
     settings = {**_settings(case, "time"), "seed": run.seed, "duration_s": run.duration_s}
     return CarSimulation(result.signals, result.sample_rate_hz, np.zeros(0), loop.control_rate_hz, 0.0, settings)
+
+
+def damper_law(case):
+    """The :class:`~quartercar.engine.car_dampers.CarDamperLaw` of a car case's controllable dampers."""
+    from .control.car_lqg import BODY_ACCELEROMETERS
+    from .control.semiactive import SEMI_ACTIVE_KINDS
+    from .control.sensors import DEFAULT_NOISE_RMS
+    from .engine.car_dampers import CarDamperLaw
+
+    spec = case.controller
+    if spec.kind != "modal-skyhook":
+        share = SEMI_ACTIVE_KINDS[spec.kind]
+        return CarDamperLaw("corner", spec.alpha if share is None else share, spec.c_sky, spec.c_ground)
+    places = None
+    if spec.velocities == "accelerometers":
+        places = [case.parameters.position(c) for c in BODY_ACCELEROMETERS]
+    noise = spec.noise_scale * DEFAULT_NOISE_RMS["body_acc"]
+    gains = (spec.c_heave, spec.c_pitch, spec.c_roll)
+    return CarDamperLaw("modal", modal_gains=gains, accelerometers=places, leak_hz=spec.leak_hz, noise_rms=noise)
+
+
+def _simulate_dampers(case) -> CarSimulation:
+    """The car with its four controllable dampers in time (:mod:`quartercar.engine.car_dampers`): the random road's
+    tracks after the start-up, or a surface or an event from rest."""
+    from .engine.car import car_tracks
+    from .engine.car_dampers import run_car_dampers
+    from .road.tracks import per_wheel
+
+    loop, run, plant = case.loop, case.run, case.plant()
+    outputs, step = car_outputs(case), loop.plant_step_s
+    _check_outputs(plant, outputs)
+    seed = getattr(case.controller, "noise_seed", 2)
+    law, places = damper_law(case), positions(case)
+    if not case.road.is_random:
+        roads = surface_roads(case, case.n_steps)
+        signals = run_car_dampers(plant, roads, step, outputs, law, case.controller, loop, places, seed)
+        settings = {**_settings(case, "time"), "duration_s": run.duration_s}
+        return CarSimulation(signals, 1 / step, np.zeros(0), loop.control_rate_hz, run.transient_s, settings)
+    import scipy.fft
+
+    wheels = per_wheel(wheel_roads(case), 4)
+    skip = int(math.ceil((run.transient_s + case.parameters.wheelbase / wheels[0].speed_mps) / step))
+    n_steps = int(round(run.duration_s / step)) + skip
+    tracks = car_tracks(
+        wheels, coherence(case), case.parameters, scipy.fft.next_fast_len(n_steps, real=True), step, run.seed
+    )
+    roads = np.column_stack([tracks[c][:n_steps] for c in CORNERS])
+    signals = run_car_dampers(plant, roads, step, outputs, law, case.controller, loop, places, seed)
+    settings = {**_settings(case, "time"), "seed": run.seed, "duration_s": run.duration_s}
+    kept = {name: signal[skip:] for name, signal in signals.items()}
+    return CarSimulation(kept, 1 / step, np.zeros(0), loop.control_rate_hz, 0.0, settings)

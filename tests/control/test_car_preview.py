@@ -167,7 +167,7 @@ def test_preview_periods_count_the_wheelbase_less_the_delay():
 @pytest.mark.parametrize(
     ("make", "message"),
     [
-        (lambda: Case("hfm-rb", controller=LqrPreviewSpec()), "runs on the whole car"),
+        (lambda: Case("hfm-rb", controller=LqrPreviewSpec()), "runs on the car"),
         (lambda: LqrPreviewSpec(design="continuous"), 'takes design = "discrete" only'),
         (lambda: LqrPreviewSpec(preview="estimate"), "estimated"),
         (lambda: _case(LqrPreviewSpec(horizon_s=-1.0)), "horizon_s"),

@@ -11,6 +11,7 @@ from ..specs.controllers import (
     LqgSpec,
     LqrPreviewSpec,
     LqrSpec,
+    ModalSkyhookSpec,
     MpcSpec,
     PassiveSpec,
     PythonSpec,
@@ -68,8 +69,8 @@ def _check_fixed_gains(spec, case) -> None:
 def _car_only(spec, case):
     where = case.source if case.source != "dict" else "case"
     raise InputError(
-        f'{where}: [controller] kind = "{spec.kind}" reads the rear wheels\' road at the front: it runs on the whole '
-        'car ([vehicle] kind = "car", --vehicle car)'
+        f'{where}: [controller] kind = "{spec.kind}" is the whole car\'s: it runs on the car ([vehicle] kind = "car", '
+        "--vehicle car)"
     )
 
 
@@ -192,6 +193,14 @@ BUILT_IN: tuple[ControllerKind, ...] = (
     *(
         ControllerKind(law, _damper_law, SemiActiveSpec, semi_active=True, description=f"semi-active: {text}")
         for law, text in _SEMI_ACTIVE
+    ),
+    ControllerKind(
+        "modal-skyhook",
+        _car_only,
+        ModalSkyhookSpec,
+        description="the whole car's dampers: heave, pitch and roll skyhook from the body accelerometers",
+        check=_car_only,
+        semi_active=True,
     ),
     ControllerKind(
         "state-feedback",

@@ -285,7 +285,11 @@ def _prefixed(corner: str, end: str, roads: dict[str, str]) -> str:
 
 
 def car_network(
-    car: CarParameters, model: str = "hfm-rb", tire: TireSpec | None = None, speed: float = 0.0
+    car: CarParameters,
+    model: str = "hfm-rb",
+    tire: TireSpec | None = None,
+    speed: float = 0.0,
+    damper_damping: float | None = None,
 ) -> tuple[Network, dict[str, str]]:
     """The car's :class:`~quartercar.model.network.Network` with each corner ``model``, and each corner's damper
     link (prefixed). Roads ``road_fl`` .. ``road_rr``, actuators in :data:`CORNERS` order, the point ``seat``."""
@@ -303,7 +307,7 @@ def car_network(
     for c in CORNERS:
         x, y = car.position(c)
         points.append(Point(f"{c}_body", (("body", 1.0), ("pitch", x), ("roll", y))))
-        corner = network_for(model, car.loaded_corner(c), tire=tire, speed=speed)  # its load: the car's
+        corner = network_for(model, car.loaded_corner(c), damper_damping, tire, speed)  # its load: the car's
         nodes += [
             Node(_prefixed(c, n.name, roads), n.mass, f"{c} {n.mode_label}", n.translates)
             for n in corner.nodes
@@ -337,21 +341,28 @@ def car_network(
 
 
 def build_car_model(
-    car: CarParameters | str = "c-class-car", model: str = "hfm-rb", tire: TireSpec | None = None, speed: float = 0.0
+    car: CarParameters | str = "c-class-car",
+    model: str = "hfm-rb",
+    tire: TireSpec | None = None,
+    speed: float = 0.0,
+    damper_damping: float | None = None,
 ) -> Model:
-    """The car as a :class:`~quartercar.model.statespace.Model` with four actuators (``B_u``: a column per corner)
-    and four roads (``B_w``: a column per wheel's road velocity).
+    """The car as a :class:`~quartercar.model.statespace.Model` with four actuators (``B_u``: a column per corner) and
+    four roads (``B_w``: a column per wheel's road velocity).
 
-    Outputs: ``heave_acc`` [m/s^2], ``pitch_acc`` and ``roll_acc`` [rad/s^2], ``seat_acc`` [m/s^2] (vertical, at
-    the seat point), and per corner (prefixed ``fl_`` .. ``rr_``) ``body_acc`` (the body at the strut top),
+    Outputs: ``heave_acc`` [m/s^2], ``pitch_acc`` and ``roll_acc`` [rad/s^2], ``seat_acc`` [m/s^2] (vertical, at the
+    seat point), and per corner (prefixed ``fl_`` .. ``rr_``) ``body_acc`` (the body at the strut top),
     ``wheel_acc`` [m/s^2], ``susp_defl`` [m] (strut top to hub), ``susp_defl_body`` [m] (the body's point above
-    the corner to the hub: a height sensor), ``tire_load`` [N] (compression positive),
-    ``mount_force`` [N] (into the body, up positive) and ``force`` [N] (the corner's actuator); and what the
-    corners' unified objective weighs, ``body_vel`` and ``hub_vel`` [m/s] and ``tire_defl`` [m].
+    the corner to the hub: a height sensor), ``damper_vel`` [m/s] (its damper's extension rate), ``tire_load``
+    [N] (compression positive), ``mount_force`` [N] (into the body, up positive) and ``force`` [N] (the corner's
+    actuator); and what the corners' unified objective weighs, ``body_vel`` and ``hub_vel`` [m/s] and
+    ``tire_defl`` [m]. ``damper_damping`` [N s/m] replaces every corner's damper coefficient (one level of four
+    controllable dampers).
     """
     car = load_car(car)
-    net, _ = car_network(car, model, tire, speed)
+    net, dampers = car_network(car, model, tire, speed, damper_damping)
     names = {n.name for n in net.nodes}
+    links = {k.name: k for k in net.links}
     outputs: dict[str, OutputRow] = {
         "heave_acc": net.acceleration("body"),
         "pitch_acc": net.acceleration("pitch"),
@@ -381,6 +392,7 @@ def build_car_model(
                 f"{c}_wheel_acc": net.acceleration(f"{c}_hub"),
                 f"{c}_susp_defl": net.deflection(top, f"{c}_hub"),
                 f"{c}_susp_defl_body": net.deflection(f"{c}_body", f"{c}_hub"),
+                f"{c}_damper_vel": net.velocity(links[dampers[c]].upper) - net.velocity(links[dampers[c]].lower),
                 f"{c}_tire_load": tire_load,
                 f"{c}_mount_force": mount,
                 f"{c}_force": net.actuator_force(i),

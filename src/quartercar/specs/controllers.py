@@ -29,6 +29,7 @@ __all__ = [
     "PassiveSpec",
     "DamperSpec",
     "SemiActiveSpec",
+    "ModalSkyhookSpec",
     "PythonSpec",
     "StateFeedbackSpec",
 ]
@@ -373,6 +374,34 @@ class SemiActiveSpec(DamperSpec):
         self._number("alpha", positive=False)
         if self.alpha > 1.0:
             raise InputError(f"[controller] alpha must lie in [0, 1], got {self.alpha!r}")
+
+
+@dataclass(frozen=True)
+class ModalSkyhookSpec(DamperSpec):
+    """The whole car's modal skyhook: the four dampers give the body's heave, pitch and roll damping to the sky, as
+    production CDC systems run it (``docs/model.md``, "Semi-active dampers on the car")."""
+
+    kind: str = "modal-skyhook"
+    c_heave: float = option(12000.0, "N s/m", "heave damping to the sky (4 corners' c_sky)")
+    c_pitch: float = option(24000.0, "N m s/rad", "pitch damping to the sky (c_sky times sum x^2 on c-class-car)")
+    c_roll: float = option(7500.0, "N m s/rad", "roll damping to the sky (c_sky times sum y^2 on c-class-car)")
+    velocities: str = option(
+        "accelerometers",
+        "",
+        "accelerometers (leaky integrals of the ECS's three body accelerometers, with their noise) | ideal (the "
+        "body's velocities as they are)",
+    )
+    leak_hz: float = option(0.1, "Hz", "corner of the accelerometers' leaky integrators")
+    noise_scale: float = option(1.0, "-", "multiplies the body accelerometers' default noise RMS")
+    noise_seed: int = option(2, "", "seed of the accelerometers' noise (independent of the road's)")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        for name in ("c_heave", "c_pitch", "c_roll", "noise_scale"):
+            self._number(name, positive=False)
+        self._number("leak_hz")
+        self._choice("velocities", ("accelerometers", "ideal"))
+        self._whole("noise_seed", minimum=0)
 
 
 @dataclass(frozen=True)
