@@ -555,7 +555,8 @@ class Case:
         return output_psd(self, output, frequencies_hz, method)
 
     def _random_road(self, what: str):
-        if not self.is_linear or (self.kind.continuous is None and self.kind.sampled is None):
+        exact = self.kind.continuous is not None or self.kind.sampled is not None or self.is_car  # the car: its own
+        if not self.is_linear or not exact:
             self._require_lti(what)
         if self.roughness is None:
             raise InputError(

@@ -178,6 +178,7 @@ BUILT_IN: tuple[ControllerKind, ...] = (
         LqrPreviewSpec,
         description="the whole car's discrete LQR with wheelbase preview for the rear",
         check=_car_only,
+        linear=hooks.always(True),
     ),
     ControllerKind("mpc", _mpc, MpcSpec, description="linear MPC with a force bound (OSQP)", design=hooks.lqr_design),
     ControllerKind(
