@@ -73,7 +73,8 @@ def main() -> None:
     ours = best_of(run.simulate, repeat=3)
     print(f"100 s at 10 kHz in time (tracks, wheelbase delay, digital LQR, actuators): {ours:.2f} s (target < 2 s)")
 
-    from quartercar.car_case import car_gain, car_outputs
+    from quartercar.car_case import car_gain
+    from quartercar.car_run import car_outputs
     from quartercar.engine.car import run_car
 
     plant, names = run.plant(), car_outputs(run)

@@ -251,7 +251,7 @@ def test_each_tire_envelops_its_own_road_and_the_rear_reads_it_later(surfaces):
     each wheel's road is the corner's enveloped road of its own tire at its static load (the car's share) on its own
     track (the rear's read L / v later): the car's road per wheel against the corner's record (the same function on
     one track) to rounding."""
-    from quartercar.car_case import surface_roads
+    from quartercar.car_run import surface_roads
     from quartercar.engine.car import read_later
     from quartercar.road.drive import resolve_enveloping, road_record
 

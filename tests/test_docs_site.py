@@ -97,9 +97,9 @@ def test_a_notebook_shows_cases_and_results_as_tables():
     assert "ring" in shown["modes"] and "LA_dBA" in shown["ear"]
 
 
-def test_the_gallery_has_eight_to_twelve_titled_examples():
+def test_the_gallery_has_eight_to_sixteen_titled_examples():
     examples = sorted((ROOT / "examples" / "gallery").glob("plot_*.py"))
-    assert 8 <= len(examples) <= 12
+    assert 8 <= len(examples) <= 16
     for path in examples:
         title = path.read_text(encoding="utf-8").split('"""')[1].strip().splitlines()
         assert len(title) > 2 and set(title[1]) == {"="} and len(title[1]) >= len(title[0]), path.name

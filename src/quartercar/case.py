@@ -324,7 +324,7 @@ class Case:
         if self.run.outputs is not None:
             return tuple(self.run.outputs)
         if self.is_car:
-            from .car_case import car_outputs
+            from .car_run import car_outputs
 
             return tuple(car_outputs(self))
         return tuple(self.kind.outputs(self.controller))
@@ -574,7 +574,7 @@ class Case:
         from .metrics.validity import check_record
 
         if self.is_car:
-            from .car_case import car_simulate
+            from .car_run import car_simulate
 
             self.warn_road_model()
             return car_simulate(self)

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from quartercar import Case, InputError
-from quartercar.car_case import damper_law, positions
+from quartercar.car_case import positions
+from quartercar.car_run import damper_law
 from quartercar.engine.car import run_car
 from quartercar.engine.car_dampers import run_car_dampers
 from quartercar.errors import RoadModelWarning
