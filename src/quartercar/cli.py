@@ -365,7 +365,7 @@ def _cmd_semiactive_study(args) -> None:
     from .studies.switching import SwitchingSettings, run_switching_study
 
     specs = {spec.TABLE: flags.spec_from(args, spec) for spec in (RoadSpec, LoopSettings, RunSpec)}
-    base = Case(args.model[0], args.parameters, **specs)
+    base = Case(args.model[0], args.parameters, vehicle=args.vehicle, **specs)
     settings = SwitchingSettings(tuple(args.laws), tuple(args.commands), tuple(args.valve_ms), base=base)
     result = run_switching_study(
         settings, log=lambda text: print(f"quartercar semiactive-study: {text}", file=sys.stderr)

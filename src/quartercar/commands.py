@@ -328,7 +328,7 @@ def _semiactive_study_flags(p) -> None:
     flags.figures(p)
     flags.out(p)
     flags.model(p, default=["hfm-rb"])
-    flags.parameters(p)
+    flags.vehicle(p)
     s = SwitchingSettings
     p.add_argument("--laws", type=flags.names, default=list(s.laws), metavar="A,B", help="skyhook, groundhook, hybrid")
     p.add_argument(

@@ -110,3 +110,36 @@ def test_a_heave_only_modal_skyhook_leaves_roll_to_the_passive_damper():
 def test_the_car_dampers_errors_say_what_runs(make, message):
     with pytest.raises(InputError, match=message):
         make()
+
+
+def test_the_damper_force_is_its_coefficient_times_its_rate():
+    """The recorded ``*_damper_force`` is the plant's damping at c_min plus the residual: with on-off commands it is
+    c_min or c_max times the damper's rate at every step (rounding: 1e-9 of c_max), never a force the damper cannot
+    give (dissipative: force times rate >= 0)."""
+    spec = SemiActiveSpec(c_min=300.0, c_max=2500.0, valve_time_constant_s=0.0, command="on-off")
+    run = RunSpec(4.0, outputs=("fl_damper_force", "fl_damper_vel", "rr_damper_force", "rr_damper_vel"))
+    signals = Case("hfm-rb", vehicle="car", controller=spec, run=run).simulate().signals
+    for corner in ("fl", "rr"):
+        force, rate = signals[f"{corner}_damper_force"], signals[f"{corner}_damper_vel"]
+        moving = np.abs(rate) > 1e-6
+        ratio = force[moving] / rate[moving]
+        at_a_level = np.minimum(np.abs(ratio - 300.0), np.abs(ratio - 2500.0))
+        assert np.max(at_a_level) < 1e-9 * 2500.0 and np.min(force * rate) >= 0.0
+        assert np.mean(np.abs(ratio - 2500.0) < 1.0) > 0.1  # the law does switch
+
+
+def test_the_semiactive_study_on_the_car_reads_its_front_left_corner(tmp_path, capsys):
+    """``quartercar semiactive-study --vehicle car``: every corner's damper switches; abrupt on-off switching adds
+    50-500 Hz damper force at the front-left corner against the passive damper, a 10 ms valve takes most of it out."""
+    import json
+
+    from quartercar.cli import main
+
+    out = tmp_path / "switching"
+    argv = ["semiactive-study", "--vehicle", "car", "--laws", "skyhook", "--commands", "on-off", "--valve-ms", "0,10"]
+    assert main([*argv, "--duration", "12", "--figures", "none", "--out", str(out)]) == 0
+    assert "Damper force 50-500 Hz" in capsys.readouterr().out
+    runs = json.loads((out / "switching.json").read_text())["runs"]
+    force = {k: v["damper_force 50-500"] for k, v in runs.items()}
+    assert force["skyhook on-off 0 ms"] > 1.5 * force["passive"]
+    assert force["skyhook on-off 10 ms"] < 0.7 * force["skyhook on-off 0 ms"]

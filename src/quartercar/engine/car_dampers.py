@@ -187,6 +187,9 @@ def run_car_dampers(
     carry = (np.zeros(n), np.zeros(4), np.full(4, float(damper.c_min)), np.full(4, float(damper.c_min)), np.zeros(3))
     index = [model.output_names.index(name) for name in outputs]
     c, d = model.C[index], np.column_stack([model.D_u, model.D_w])[index]
+    for row, name in enumerate(outputs):  # a damper's force: the plant's at the reference and the rest, -u
+        if name.endswith("_damper_force"):
+            d[row, CORNERS.index(name[:2])] -= 1.0
     states, inputs = np.empty((min(BLOCK, total), n)), np.empty((min(BLOCK, total), m))
     out = np.empty((len(index), total))
     fixed = (phi, gamma, rows, feed, law_row, modal, N, loop.delay_steps)

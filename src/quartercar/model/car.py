@@ -353,11 +353,11 @@ def build_car_model(
     Outputs: ``heave_acc`` [m/s^2], ``pitch_acc`` and ``roll_acc`` [rad/s^2], ``seat_acc`` [m/s^2] (vertical, at the
     seat point), and per corner (prefixed ``fl_`` .. ``rr_``) ``body_acc`` (the body at the strut top),
     ``wheel_acc`` [m/s^2], ``susp_defl`` [m] (strut top to hub), ``susp_defl_body`` [m] (the body's point above
-    the corner to the hub: a height sensor), ``damper_vel`` [m/s] (its damper's extension rate), ``tire_load``
-    [N] (compression positive), ``mount_force`` [N] (into the body, up positive) and ``force`` [N] (the corner's
-    actuator); and what the corners' unified objective weighs, ``body_vel`` and ``hub_vel`` [m/s] and
-    ``tire_defl`` [m]. ``damper_damping`` [N s/m] replaces every corner's damper coefficient (one level of four
-    controllable dampers).
+    the corner to the hub: a height sensor), ``damper_vel`` [m/s] and ``damper_force`` [N] (its damper's
+    extension rate and force, tension positive), ``tire_load`` [N] (compression positive), ``mount_force`` [N]
+    (into the body, up positive) and ``force`` [N] (the corner's actuator); and what the corners' unified
+    objective weighs, ``body_vel`` and ``hub_vel`` [m/s] and ``tire_defl`` [m]. ``damper_damping`` [N s/m]
+    replaces every corner's damper coefficient (one level of four controllable dampers).
     """
     car = load_car(car)
     net, dampers = car_network(car, model, tire, speed, damper_damping)
@@ -372,6 +372,7 @@ def build_car_model(
     zero = OutputRow(np.zeros(len(net.state_names)), np.zeros(4), np.zeros(4))
     for i, c in enumerate(CORNERS):
         top = f"{c}_top_mount" if f"{c}_top_mount" in names else f"{c}_body"
+        rate = net.velocity(links[dampers[c]].upper) - net.velocity(links[dampers[c]].lower)
         tire_load = zero
         for name in net.road_links(f"road_{c}"):
             tire_load = tire_load - net.link_force(name)
@@ -392,7 +393,8 @@ def build_car_model(
                 f"{c}_wheel_acc": net.acceleration(f"{c}_hub"),
                 f"{c}_susp_defl": net.deflection(top, f"{c}_hub"),
                 f"{c}_susp_defl_body": net.deflection(f"{c}_body", f"{c}_hub"),
-                f"{c}_damper_vel": net.velocity(links[dampers[c]].upper) - net.velocity(links[dampers[c]].lower),
+                f"{c}_damper_vel": rate,
+                f"{c}_damper_force": rate * links[dampers[c]].damping,
                 f"{c}_tire_load": tire_load,
                 f"{c}_mount_force": mount,
                 f"{c}_force": net.actuator_force(i),

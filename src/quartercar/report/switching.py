@@ -50,8 +50,12 @@ def add_switching(doc: Document, result: SwitchingResult, prefix: str = "switchi
     case = s.base
     doc.section("Semi-active switching and the valve")
     road = case.roughness.label if case.roughness else case.road.method
+    vehicle = case.model.upper()
+    if case.is_car:
+        name = case.parameters.name
+        vehicle = f"The whole car ({name}, {vehicle} corners, a damper at every corner), read at its front-left corner"
     doc.paragraph(
-        f"{case.model.upper()}, {case.run.duration_s:g} s on {road} at {case.road.speed_mps:g} m/s, control at "
+        f"{vehicle}, {case.run.duration_s:g} s on {road} at {case.road.speed_mps:g} m/s, control at "
         f"{case.loop.control_rate_hz:g} Hz. Laws: {', '.join(s.laws)}; "
         f"commands: {', '.join(s.commands)} (on-off: c_min or c_max; stepped: the nearest of 16 levels; continuous: "
         f"any value); valve time constants {', '.join(f'{t:g}' for t in s.valve_ms)} ms (first-order lag; 0: at "

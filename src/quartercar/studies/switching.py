@@ -6,7 +6,9 @@ Skyhook, groundhook and hybrid laws with on-off, 16-level and continuous command
 constants of 0, 5, 10 and 20 ms, each a run of the damper loop as built (:mod:`quartercar.engine.damper`) on
 the same road, beside the passive damper and the LQR: band metrics, the wheel-to-body coherence per band
 (what road-noise cancellation relies on), and the spectra of the body acceleration and of the damper
-force (``docs/model.md``, "Semi-active dampers as built").
+force (``docs/model.md``, "Semi-active dampers as built"). On the whole car (a car base case) the dampers of all
+four corners switch, each with its own law (``quartercar.engine.car_dampers``), and the study reads the front-left
+corner: its body, wheel, travel, tire load and damper, as the corner's study reads the quarter car's.
 """
 
 from __future__ import annotations
@@ -23,6 +25,8 @@ from ..specs.run import RunSpec
 __all__ = ["SwitchingSettings", "SwitchingResult", "run_switching_study"]
 
 LAWS = ("skyhook", "groundhook", "hybrid")
+#: The corner of the whole car the study reads.
+CORNER = "fl_"
 COMMANDS = ("on-off", "stepped", "continuous")
 
 
@@ -50,9 +54,10 @@ class SwitchingSettings:
 
     def cases(self) -> dict[str, Case]:
         """Label -> Case: ``passive``, ``lqr``, then ``<law> <command> <tau> ms``."""
-        outputs = ("body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel", "wheel_acc")
-        run = replace(self.base.run, outputs=outputs)
-        active = replace(run, outputs=("body_acc", "susp_defl", "tire_load", "force", "wheel_acc", "damper_force"))
+        prefix = CORNER if self.base.is_car else ""
+        outputs = tuple(prefix + n for n in ("body_acc", "susp_defl", "tire_load", "damper_force", "damper_vel"))
+        run = replace(self.base.run, outputs=(*outputs, prefix + "wheel_acc"))
+        active = replace(run, outputs=(*outputs[:3], prefix + "force", prefix + "wheel_acc", prefix + "damper_force"))
         cases = {"passive": replace(self.base, run=active), "lqr": replace(self.base, controller=LqrSpec(), run=active)}
         for law in self.laws:
             for command in self.commands:
@@ -96,6 +101,16 @@ def _damper_force_band(f1: float, f2: float, spectrum) -> float:
     return math.sqrt(band_power(spectrum.frequency_hz, spectrum.psd["damper_force"], f1, f2))
 
 
+def _corner_view(result):
+    """The car's run as the study's corner sees it: :data:`CORNER`'s signals under the corner's names."""
+    from ..engine.result import SimulationResult
+
+    signals = {name.removeprefix(CORNER): value for name, value in result.signals.items() if name.startswith(CORNER)}
+    return SimulationResult(
+        signals, result.sample_rate_hz, result.commands, result.control_rate_hz, result.transient_s, result.settings
+    )
+
+
 def run_switching_study(settings: SwitchingSettings, log=None) -> SwitchingResult:
     """Every run of the grid (about 0.3 s per 60 s run, compiled), with its metrics and spectra."""
     from ..metrics.spectra import welch_psd
@@ -103,7 +118,7 @@ def run_switching_study(settings: SwitchingSettings, log=None) -> SwitchingResul
     started = time.perf_counter()
     rows, spectra = {}, {}
     for label, case in settings.cases().items():
-        result = case.simulate()
+        result = _corner_view(case.simulate()) if case.is_car else case.simulate()
         stats = result.metrics()
         row = {**stats.indicators(), **{k: v for k, v in stats.extra.items() if k.startswith("coherence ")}}
         names = ["body_acc"] + (["damper_force"] if "damper_force" in result.signals else [])
