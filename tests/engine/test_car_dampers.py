@@ -83,7 +83,7 @@ def test_the_modal_skyhook_with_the_corners_gains_is_the_corners_skyhook():
         assert np.max(np.abs(ours[name] - theirs[name])) < 1e-9 * scale, name
 
 
-def test_a_heave_only_modal_skyhook_leaves_roll_to_the_passive_damper():
+def test_a_heave_only_modal_skyhook_damps_roll_less_than_the_whole_law():
     """Only the heave channel: heave falls against the softest damper (c_min everywhere) as with the whole modal law,
     and roll falls less than with the roll channel (the dampers a heave request stiffens damp the roll they see
     too: between the softest and the full modal law)."""
