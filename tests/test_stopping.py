@@ -47,6 +47,18 @@ def _session(sid: int) -> list[int]:
     return found
 
 
+def _catches_sigterm(pid: int) -> bool:
+    """Whether the process has its own SIGTERM handler yet (``SigCgt`` of ``/proc/<pid>/status``): the command's
+    handlers are installed once its imports are done. Before that a signal would meet the interpreter's defaults
+    (or, under a shell that ignores SIGINT in background jobs, nothing at all)."""
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return False
+    caught = int(next(line.split()[1] for line in status.splitlines() if line.startswith("SigCgt:")), 16)
+    return bool(caught >> (signal.SIGTERM - 1) & 1)
+
+
 def start(name, tmp_path, workers=None):
     """Start a command in its own session; return it once its ``workers`` (default: 2, none when serial) run."""
     sweep = tmp_path / "sweep.toml"
@@ -63,8 +75,8 @@ def start(name, tmp_path, workers=None):
     )
     deadline = time.monotonic() + 120
     workers = (0 if name == "serial" else 2) if workers is None else workers
-    while len(_session(process.pid)) < 1 + workers + (1 if workers else 0):  # + the resource tracker
-        assert process.poll() is None, process.communicate()
+    while len(_session(process.pid)) < 1 + workers + (1 if workers else 0) or not _catches_sigterm(process.pid):
+        assert process.poll() is None, process.communicate()  # + the resource tracker; the handlers installed
         assert time.monotonic() < deadline, "the command's workers did not start"
         time.sleep(0.1)
     time.sleep(3.0 if COMMANDS[name][0] == "sweep" else 1.0)  # into the cases
