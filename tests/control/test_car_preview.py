@@ -155,6 +155,15 @@ def test_the_preview_lowers_the_rear_and_leaves_the_front():
     assert rear < 2 / 3 and abs(1 - front) < abs(1 - rear)
 
 
+def test_a_delay_longer_than_the_wheelbase_s_time_says_there_is_no_preview():
+    """At 100 Hz with a 200 ms delay (the wheelbase takes 142 ms at 20 m/s) the law is the LQR without preview, and
+    the case says so instead of answering silently."""
+    from quartercar.errors import ParameterWarning
+
+    with pytest.warns(ParameterWarning, match="leaves no control period"):
+        _case(LqrPreviewSpec(), loop=LoopSettings(100.0, 0.2)).bands()
+
+
 def test_preview_periods_count_the_wheelbase_less_the_delay():
     """``round((L / v - d) / T) - 1`` periods from the front road's mean to the rear command, all previewed by
     default; none when the delay is longer than the wheelbase's time."""

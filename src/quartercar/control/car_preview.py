@@ -32,9 +32,11 @@ late, as the ideal signal is.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
+from ..errors import ParameterWarning
 from ..model.statespace import Model
 from .car_law import CarLaw
 from .lqr import discretize_cost, dlqr
@@ -93,6 +95,13 @@ def car_preview_law(
     gain, riccati = dlqr(phi, gamma, q_d, r_d, n_d)
     E = discretize(model.A, model.B_w, T)[1][:, list(REAR)]
     ell, count = preview_periods(wheelbase_m, speed_mps, T, loop.delay_s, spec.horizon_s)
+    if count == 0 and spec.horizon_s != 0.0:  # asked for preview, and the delay leaves none
+        warnings.warn(
+            f"lqr-preview: the loop's delay {loop.delay_s * 1e3:g} ms leaves no control period of the wheelbase's "
+            f"{wheelbase_m / speed_mps * 1e3:.4g} ms at {speed_mps:g} m/s: the law is the discrete LQR without preview",
+            ParameterWarning,
+            stacklevel=2,
+        )
     ahead = preview_gains(phi, gamma, gain, riccati, r_d, E, count)  # K_j on r_(k+j): the front road ell - j ago
     n, m = plant.n_states, gamma.shape[1]
     on_plant = np.zeros((m, n))
