@@ -19,6 +19,7 @@ from quartercar.model.car import CORNERS, load_car
 from quartercar.road.tracks import AMMON, track_coherence
 from quartercar.specs import ActuatorSpec, LqrSpec, MpcSpec
 from quartercar.specs.controllers import StateFeedbackSpec
+from quartercar.specs.noise import NoiseSpec
 from quartercar.specs.run import LoopSettings, RoadSpec, RunSpec
 
 CAR = load_car("c-class-car")
@@ -385,16 +386,17 @@ def test_the_car_s_lqr_weighs_the_body_when_asked():
 
 @pytest.mark.parametrize("controller", [None, LqrSpec()], ids=["passive-continuous", "lqr-sampled"])
 def test_the_ear_of_the_car_is_its_front_left_mount_s(controller):
-    """``interior_noise`` on the car takes the front-left mount and the front-left wheel's accelerometer: on the
-    decoupled car with coherent tracks it is the quarter car's sound at the ear, levels and RNC bounds (the causal
+    """``interior_noise`` on the car with one NTF file takes it as the front-left mount's path to one seat: with the
+    front-left wheel's accelerometer as the reference, on the decoupled car with coherent tracks it is the quarter car's sound at the ear, levels and RNC bounds (the causal
     one too), to 1e-6 of their values (both exact, integrated to 1e-7)."""
     from quartercar.acoustics.ntf import EXAMPLE_NTF
     from quartercar.studies.noise import interior_noise
 
     kinds = {} if controller is None else {"controller": controller}
     quarter = interior_noise(Case("hfm-rb", CAR.front, **kinds), ntf=EXAMPLE_NTF)
-    car = interior_noise(Case("hfm-rb", DECOUPLED, vehicle="car", road=COHERENT, **kinds), ntf=EXAMPLE_NTF)
-    assert car.settings["references"] == ["fl_wheel_acc"]
+    one = NoiseSpec(references=("fl_wheel_acc",), select_references=0)
+    car = interior_noise(Case("hfm-rb", DECOUPLED, vehicle="car", road=COHERENT, noise=one, **kinds), ntf=EXAMPLE_NTF)
+    assert car.seats["ear"]["references"] == ["fl_wheel_acc"]
     theirs, ours = quarter.metrics(), car.metrics()
     for key in ("LA 0-500", "LA 50-500", "RNC 0-500", "RNC causal 0-500", "pA_rms 0-500"):
         assert ours[key] == pytest.approx(theirs[key], rel=1e-6), key
@@ -408,9 +410,10 @@ def test_on_the_car_the_other_wheels_limit_the_canceller():
     from quartercar.acoustics.ntf import EXAMPLE_NTF
     from quartercar.studies.noise import interior_noise
 
-    case = Case("lfm", vehicle="car", run=RunSpec(duration_s=30.0))
+    one = NoiseSpec(references=("fl_wheel_acc",), select_references=0)
+    case = Case("lfm", vehicle="car", run=RunSpec(duration_s=30.0), noise=one)
     exact = interior_noise(case, ntf=EXAMPLE_NTF).metrics()
-    alone = interior_noise(Case("lfm", DECOUPLED, vehicle="car", road=COHERENT), ntf=EXAMPLE_NTF).metrics()
+    alone = interior_noise(Case("lfm", DECOUPLED, vehicle="car", road=COHERENT, noise=one), ntf=EXAMPLE_NTF).metrics()
     assert exact["RNC 0-500"] < alone["RNC 0-500"] - 20.0
     timed = interior_noise(case, "time", ntf=EXAMPLE_NTF).metrics()
     assert timed["LA 0-500"] == pytest.approx(exact["LA 0-500"], abs=0.5)

@@ -139,16 +139,25 @@ def _cmd_bands(args) -> None:
 
 def _cmd_noise(args) -> None:
     from .acoustics.ntf import EXAMPLE_NTF
-    from .report.noise import noise_sentence, write_noise
+    from .acoustics.ntf_matrix import EXAMPLE_CAR_NTF
     from .studies.noise import interior_noise
 
     if args.noise_ntf is None:
-        raise InputError(f"needs --ntf FILE, a noise transfer function [Pa/N] (a synthetic example: {EXAMPLE_NTF})")
+        example = EXAMPLE_CAR_NTF if args.vehicle == "car" else EXAMPLE_NTF
+        raise InputError(f"needs --ntf FILE, a noise transfer function [Pa/N] (a synthetic example: {example})")
     tables = (RoadSpec, LoopSettings, RunSpec, NoiseSpec)
     results = {
         case.label: flags.as_flags(lambda case=case: interior_noise(case, args.method), NoiseSpec)
         for case in _side_by_side(args, **{spec.TABLE: flags.spec_from(args, spec) for spec in tables})
     }
+    if args.vehicle == "car":
+        from .report.car_noise import car_noise_sentence, write_car_noise
+
+        report = write_car_noise(results, args.out, args.overwrite, args.command_line, args.figures)
+        print(f"quartercar noise: {car_noise_sentence(results)} Report: {report}")
+        return
+    from .report.noise import noise_sentence, write_noise
+
     report = write_noise(results, args.out, args.overwrite, args.command_line, args.figures)
     ntf = next(iter(results.values())).settings["ntf"]
     if ntf["phase"].startswith("missing"):

@@ -52,6 +52,8 @@ __all__ = [
 #: at (the grid's limit, see :func:`wilson_factor`) before it is an error.
 FACTOR_RTOL, FACTOR_MAX_ERROR = 1e-10, 1e-2
 _MAX_ITERATIONS, _STALLED = 100, 15
+#: The relative change of the error below which the iteration has settled on the grid's limit (a fixed point).
+_SETTLED = 1e-6
 
 
 class SpectralFactorError(InputError):
@@ -125,17 +127,19 @@ def wilson_factor(s: np.ndarray, n: int, rtol: float = FACTOR_RTOL) -> SpectralF
     except np.linalg.LinAlgError:
         raise SpectralFactorError("the references' covariance is singular: give each reference its noise") from None
     eye = np.eye(k)
-    best, best_error, iterations, stalled = psi, math.inf, 0, 0
+    best, best_error, iterations, stalled, previous = psi, math.inf, 0, 0, math.inf
     for iteration in range(1, _MAX_ITERATIONS + 1):
         inverse = np.linalg.inv(psi)
         g = inverse @ s @ np.conj(np.swapaxes(inverse, 1, 2)) + eye
         psi = psi @ _causal_part(g, n)
         error = _error(psi, s)
         stalled = 0 if error < 0.9 * best_error else stalled + 1
+        settled = abs(error - previous) <= _SETTLED * error  # a fixed point of the iteration on this grid
         if error < best_error:
             best, best_error, iterations = psi, error, iteration
-        if best_error <= rtol or stalled >= _STALLED:
-            break  # met, or the grid's limit: 15 Newton steps without a tenth's gain (it may wander first)
+        if best_error <= rtol or stalled >= _STALLED or settled:
+            break  # met, or the grid's limit: settled, or 15 Newton steps without a tenth's gain (it may wander)
+        previous = error
     if not best_error <= FACTOR_MAX_ERROR:
         raise SpectralFactorError(
             f"the references' spectral factor reproduces their spectra only to {best_error:.2g} (after {iterations} "

@@ -30,7 +30,15 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["NoiseTransfer", "load_ntf", "EXAMPLE_NTF", "NTF_FORMS"]
+__all__ = [
+    "NoiseTransfer",
+    "load_ntf",
+    "EXAMPLE_NTF",
+    "NTF_FORMS",
+    "read_header",
+    "comments_of",
+    "transfer_from_columns",
+]
 
 #: The headers an NTF file may have (matched without regard to case, spaces, brackets and ``/`` for ``per``:
 #: ``Frequency [Hz]``, ``magnitude_Pa/N``); the last, magnitude only, gives levels but no phase.
@@ -201,6 +209,74 @@ def _transport_delay_s(ntf: NoiseTransfer) -> float:
     return float(max(-slope, 0.0))
 
 
+def read_header(path: Path, forms=NTF_FORMS) -> tuple[str, dict[str, str], tuple]:
+    """``(text, cells, form)``: the file's text, its header cells by :func:`header_key` and the first of ``forms``
+    the header holds (its roles without the leading ones of ``forms``'s entries the caller adds, e.g. ``seat``).
+
+    Raises
+    ------
+    InputError
+        Naming the file: it is missing or a folder, not UTF-8 text, or its header holds none of ``forms``.
+    """
+    from ..metrics.measurements import header_key
+
+    if not path.is_file():
+        raise InputError(f"NTF file '{path}' does not exist" + (" (it is a folder)" if path.is_dir() else ""))
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text (UTF-8) CSV file") from None
+    header = next((line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")), "")
+    cells = {header_key(h): h.strip() for h in header.replace(";", ",").replace("\t", ",").split(",")}
+    form = next((f for f in forms if set(f) <= set(cells)), None)
+    if form is None:
+        allowed = " or ".join(",".join(f) for f in forms)
+        raise InputError(
+            f"{path}: the header must be {allowed} (any case, units as Hz, Pa/N, deg); got {header.strip()[:80]!r}"
+        )
+    return text, cells, form
+
+
+def comments_of(text: str) -> tuple[str, ...]:
+    """A file's comment lines (``#`` removed)."""
+    return tuple(line.strip().lstrip("#").strip() for line in text.splitlines() if line.lstrip().startswith("#"))
+
+
+def transfer_from_columns(
+    where: str, columns: dict, lines, form: tuple, header: tuple = (), comments: tuple = ()
+) -> NoiseTransfer:
+    """A :class:`NoiseTransfer` from its columns by role (``columns["frequency_hz"]``, ...; the roles of ``form``),
+    each row's line number in ``lines`` for the errors, which name ``where``.
+
+    Raises
+    ------
+    InputError
+        Naming ``where`` and the line: too few points, a negative or non-increasing frequency, a negative magnitude.
+    """
+    f = np.asarray(columns["frequency_hz"], dtype=float)
+    if f.size < 2:
+        raise InputError(f"{where}: fewer than 2 frequencies")
+    for i, value in enumerate(f):
+        if value < 0:
+            raise InputError(f"{where}, line {lines[i]}: frequency {value:g} Hz is negative")
+        if i and value <= f[i - 1]:
+            raise InputError(
+                f"{where}, line {lines[i]}: frequency {value:g} Hz does not increase "
+                f"(the line before has {f[i - 1]:g} Hz)"
+            )
+    if "magnitude_pa_per_n" in form:
+        magnitude = np.asarray(columns["magnitude_pa_per_n"], dtype=float)
+        phase = np.unwrap(np.radians(columns["phase_deg"])) if "phase_deg" in form else np.zeros_like(magnitude)
+        bad = np.flatnonzero(magnitude < 0)
+        if bad.size:
+            raise InputError(f"{where}, line {lines[bad[0]]}: magnitude {magnitude[bad[0]]:g} Pa/N is negative")
+    else:
+        value = np.asarray(columns["real_pa_per_n"], dtype=float) + 1j * np.asarray(columns["imag_pa_per_n"], float)
+        magnitude, phase = np.abs(value), np.unwrap(np.angle(value))
+    has_phase = "phase_deg" in form or "real_pa_per_n" in form
+    return NoiseTransfer(f, magnitude, phase, where, comments, has_phase=has_phase, columns=header)
+
+
 def load_ntf(path: str | Path) -> NoiseTransfer:
     """Read an NTF file (see the module docstring).
 
@@ -210,44 +286,11 @@ def load_ntf(path: str | Path) -> NoiseTransfer:
         Naming the file and line: a missing header, a text cell, too few points, a negative or non-increasing
         frequency, a negative magnitude.
     """
-    from ..metrics.measurements import header_key, read_csv_columns
+    from ..metrics.measurements import read_csv_columns
 
     path = Path(path)
-    if not path.is_file():
-        raise InputError(f"NTF file '{path}' does not exist" + (" (it is a folder)" if path.is_dir() else ""))
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError:
-        raise InputError(f"{path}: not a text (UTF-8) CSV file") from None
-    header = next((line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")), "")
-    cells = {header_key(h): h.strip() for h in header.replace(";", ",").replace("\t", ",").split(",")}
-    form = next((f for f in NTF_FORMS if set(f) <= set(cells)), None)
-    if form is None:
-        allowed = " or ".join(",".join(f) for f in NTF_FORMS)
-        raise InputError(
-            f"{path}: the header must be {allowed} (any case, units as Hz, Pa/N, deg); got {header.strip()[:80]!r}"
-        )
+    text, cells, form = read_header(path)
     read, lines = read_csv_columns(path, [cells[role] for role in form])
     columns = {role: read[cells[role]] for role in form}
-    f = columns["frequency_hz"]
-    for i, value in enumerate(f):
-        if value < 0:
-            raise InputError(f"{path}, line {lines[i]}: frequency {value:g} Hz is negative")
-        if i and value <= f[i - 1]:
-            raise InputError(
-                f"{path}, line {lines[i]}: frequency {value:g} Hz does not increase "
-                f"(the line before has {f[i - 1]:g} Hz)"
-            )
-    if form[1] == "magnitude_pa_per_n":
-        magnitude = columns["magnitude_pa_per_n"]
-        phase = np.unwrap(np.radians(columns["phase_deg"])) if "phase_deg" in form else np.zeros_like(magnitude)
-        bad = np.flatnonzero(magnitude < 0)
-        if bad.size:
-            raise InputError(f"{path}, line {lines[bad[0]]}: magnitude {magnitude[bad[0]]:g} Pa/N is negative")
-    else:
-        value = columns["real_pa_per_n"] + 1j * columns["imag_pa_per_n"]
-        magnitude, phase = np.abs(value), np.unwrap(np.angle(value))
-    comments = tuple(line.strip().lstrip("#").strip() for line in text.splitlines() if line.lstrip().startswith("#"))
-    return NoiseTransfer(
-        f, magnitude, phase, str(path), comments, has_phase=len(form) == 3, columns=tuple(cells[r] for r in form)
-    )
+    header = tuple(cells[r] for r in form)
+    return transfer_from_columns(str(path), columns, lines, form, header, comments_of(text))

@@ -107,7 +107,7 @@ def _simulation(case, ntf):
     """The one simulation of a nonlinear loop, recording what the ear needs too."""
     outputs = {*case.outputs, case.default_output}
     if ntf is not None and not case.is_car:
-        outputs |= {*case.noise.references, "mount_force"}
+        outputs |= {*case.noise.reference_names(car=False), "mount_force"}
     return case.with_value("run.outputs", sorted(outputs)).simulate()
 
 

@@ -186,9 +186,10 @@ def header_key(name: str) -> str:
     return re.sub(r"_+", "_", re.sub(r"[\s\[\]()]+", "_", text)).strip("_")
 
 
-def read_csv_columns(path: Path, wanted: list[str]) -> tuple[dict[str, np.ndarray], list[int]]:
+def read_csv_columns(path: Path, wanted: list[str], text_columns=()) -> tuple[dict[str, np.ndarray], list[int]]:
     """Columns by header name (``,``, ``;`` or tab); lines starting with '#' are comments. Also returns each row's
-    line number. Every error names the file, line and column."""
+    line number. Every error names the file, line and column. The columns named in ``text_columns`` are read as they are
+    (stripped strings, none empty), the others as finite numbers."""
     try:
         text = path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError:
@@ -208,6 +209,7 @@ def read_csv_columns(path: Path, wanted: list[str]) -> tuple[dict[str, np.ndarra
     header = [h.strip() for h in next(csv.reader([header_text], dialect))]
     keys = [header_key(h) for h in header]
     index = {}
+    wanted = [*wanted, *text_columns]
     for w in wanted:  # the exact name, else the same name in another case, spacing or unit spelling
         if w in header:
             index[w] = header.index(w)
@@ -215,12 +217,17 @@ def read_csv_columns(path: Path, wanted: list[str]) -> tuple[dict[str, np.ndarra
             index[w] = keys.index(header_key(w))
         else:
             raise unknown_name_error("column", w, header, f"{path} (header line {header_line})")
-    values = {w: np.empty(len(lines) - 1) for w in wanted}
+    values = {w: np.empty(len(lines) - 1, dtype=object if w in text_columns else float) for w in wanted}
     numbers = []
     for row_index, (line, row_text) in enumerate(lines[1:]):
         row = next(csv.reader([row_text], dialect))
         for name, i in index.items():
             cell = row[i].strip() if i < len(row) else ""
+            if name in text_columns:
+                if not cell:
+                    raise InputError(f"{path}, line {line}, column '{name}': empty")
+                values[name][row_index] = cell
+                continue
             try:
                 value = float(cell)
             except ValueError:

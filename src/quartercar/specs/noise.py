@@ -12,11 +12,15 @@ from typing import ClassVar
 from ..errors import InputError, check_finite_number, unknown_name_error
 from .base import Spec, option
 
-__all__ = ["NoiseSpec", "REFERENCES", "NTF_PHASES"]
+__all__ = ["NoiseSpec", "REFERENCES", "NTF_PHASES", "CORNER_PREFIXES", "CAR_CANDIDATES"]
 
 #: The signals an RNC reference accelerometer can measure (the body is rigid in a quarter car: ``body_acc`` is the
 #: body side of the mount).
 REFERENCES = ("wheel_acc", "body_acc", "ring_acc")
+#: A car's signal names start with its corner.
+CORNER_PREFIXES = ("fl_", "fr_", "rl_", "rr_")
+#: The car's default candidate references, at every corner: the wheel's accelerometer and the body's at the strut top.
+CAR_CANDIDATES = ("wheel_acc", "body_acc")
 #: The NTF's phase: the file's (with its transport delay), or the minimum phase of its magnitude (no delay).
 NTF_PHASES = ("given", "minimum")
 
@@ -35,7 +39,22 @@ class NoiseSpec(Spec):
         flag="--ntf",
     )
     references: tuple = option(
-        ("wheel_acc",), "", f"the RNC's reference accelerometers: {', '.join(REFERENCES)}", flag="--references"
+        (),
+        "",
+        f"the RNC's reference accelerometers: {', '.join(REFERENCES)}; on the car a name stands for every corner's, "
+        "a corner's prefix names one (fl_wheel_acc) and any car sensor output may be one (rl_susp_defl_body); the "
+        "candidates of the selection; empty: wheel_acc (the car: wheel_acc and body_acc at every corner, eight)",
+        flag="--references",
+    )
+    seats: tuple = option(
+        (), "", "the car's seats to hear, as the NTF names them (empty: every seat of the NTF)", flag="--seats"
+    )
+    select_references: int = option(
+        4,
+        "",
+        "the car: choose the best 1 .. this many references of the candidates per seat (exhaustive up to 8 "
+        "candidates, greedy beyond) and report the bands with the best set of this many; 0: every candidate",
+        flag="--select-references",
     )
     reference_noise: tuple = option(
         (),
@@ -71,17 +90,16 @@ class NoiseSpec(Spec):
     def __post_init__(self) -> None:
         if self.ntf is not None and not isinstance(self.ntf, str):
             raise InputError(f"[noise] ntf must be a file name, got {self.ntf!r}")
-        if not self.references:
-            raise InputError(f"[noise] references needs one or more of {', '.join(REFERENCES)}")
         for name in self.references:
-            if name not in REFERENCES:
+            if name not in REFERENCES and not str(name).startswith(CORNER_PREFIXES):
                 raise unknown_name_error("reference in [noise] references", str(name), REFERENCES)
         if len(set(self.references)) != len(self.references):
             raise InputError(f"[noise] references lists a reference twice: {list(self.references)}")
-        if self.reference_noise and len(self.reference_noise) != len(self.references):
+        if self.reference_noise and len(self.reference_noise) != len(self.reference_names(car=False)):
             raise InputError(
-                f"[noise] reference_noise has {len(self.reference_noise)} values for {len(self.references)} references "
-                f"({', '.join(self.references)})"
+                f"[noise] reference_noise has {len(self.reference_noise)} values for "
+                f"{len(self.reference_names(car=False))} references "
+                f"({', '.join(self.reference_names(car=False))})"
             )
         for value in self.reference_noise:
             check_finite_number(value, "[noise] reference_noise [(m/s^2)/sqrt(Hz)]", minimum=0.0)
@@ -94,5 +112,13 @@ class NoiseSpec(Spec):
                 "(8 kHz is usual)"
             )
         self._choice("ntf_phase", NTF_PHASES)
+        self._whole("select_references", 0)
+        if len(set(self.seats)) != len(self.seats):
+            raise InputError(f"[noise] seats lists a seat twice: {list(self.seats)}")
         if not isinstance(self.shared_sensors, bool):
             raise InputError(f"[noise] shared_sensors must be true or false, got {self.shared_sensors!r}")
+
+    def reference_names(self, car: bool) -> tuple:
+        """The references as given, or the vehicle's default (the quarter car: ``wheel_acc``; the car:
+        :data:`CAR_CANDIDATES`)."""
+        return self.references or (CAR_CANDIDATES if car else ("wheel_acc",))

@@ -30,43 +30,43 @@ import numpy as np
 
 from ..acoustics.causal import SpectralFactorError
 from ..acoustics.coherence import attainable_attenuation_db, multiple_coherence
-from ..acoustics.levels import P_REF, a_weighting_gain2, level_db, third_octave_bands
+from ..acoustics.levels import a_weighting_gain2, third_octave_bands
 from ..acoustics.ntf import NoiseTransfer, load_ntf
 from ..errors import InputError
 from ..metrics.bands import BANDS, NOISE_METRICS
+from .noise_levels import OVERALL_HZ, band_levels, band_metrics, default_reference_noise
 from .rnc import LATENCIES_MS, causal_excess_of, exact_causal_excess, welch_grid
 
 if TYPE_CHECKING:
     from ..case import Case
+    from .car_noise_result import CarInteriorNoise
 
 __all__ = [
     "InteriorNoise",
     "interior_noise",
     "run_at_the_ear",
     "default_reference_noise",
+    "noise_outputs",
+    "band_metrics",
     "OVERALL_HZ",
     "NOISE_METRICS",
     "TARGET",
 ]
 
-#: The span of the overall levels [Hz]: the quartercar bands'.
-OVERALL_HZ = (0.0, 500.0)
 #: The signal the NTF carries to the ear.
 TARGET = "mount_force"
-#: The sample rate [Hz] at which the LQG sensors' default noise RMS per sample is read as a density.
-_DEFAULT_NOISE_RATE_HZ = 1000.0
 _RTOL = 1e-7
 _COLUMNS = ("pressure", "pressure_a", "residual", "residual_a", "force")
 
 
-def default_reference_noise(name: str) -> float:
-    """A reference accelerometer's default noise density [(m/s^2)/sqrt(Hz)]: the LQG sensor's default RMS per
-    sample (``body_acc`` 1.47 mg, ``wheel_acc`` 9.8 mg; ``ring_acc`` as the wheel's) read at 1 kHz,
-    ``sigma sqrt(2 / 1 kHz)`` (about 66 and 430 ug/sqrt(Hz))."""
-    from ..control.sensors import DEFAULT_NOISE_RMS
+def noise_outputs(case: Case) -> list[str]:
+    """The outputs the sound at the ear of ``case`` reads: its references and the mount force (the car's: every
+    candidate, the ECS's sensors and the NTF's mounts' forces)."""
+    if case.is_car:
+        from .car_noise import car_signals
 
-    sigma = DEFAULT_NOISE_RMS["body_acc" if name == "body_acc" else "wheel_acc"]
-    return sigma * math.sqrt(2.0 / _DEFAULT_NOISE_RATE_HZ)
+        return car_signals(case)
+    return [*case.noise.reference_names(car=False), TARGET]
 
 
 @dataclass
@@ -112,15 +112,7 @@ class InteriorNoise:
         """``{"LA 0-500": dB(A), "LA 50-500": ..., "LZ 0-20": dB, "RNC 0-500": dB(A) (the A-weighted reduction), "RNC
         causal 0-500": dB(A) (the causal bound at the case's latency), ...}``
         (:data:`~quartercar.metrics.NOISE_METRICS`)."""
-        out: dict[str, float] = {}
-        for band, row in self.bands.items():
-            out[f"LA {band}"], out[f"LZ {band}"], out[f"RNC {band}"] = row["LA_dBA"], row["LZ_dB"], row["rnc_dBA"]
-            out[f"RNC causal {band}"] = row.get("rnc_causal_dBA", math.nan)  # none without the NTF's phase
-            causal = row.get("residual_causal_LA_dBA", math.nan)
-            out[f"pA_causal_residual_rms {band}"] = P_REF * 10.0 ** (causal / 20.0)
-            out[f"pA_rms {band}"] = P_REF * 10.0 ** (row["LA_dBA"] / 20.0)
-            out[f"pA_residual_rms {band}"] = P_REF * 10.0 ** (row["residual_LA_dBA"] / 20.0)
-        return {k: out[k] for k in NOISE_METRICS}
+        return band_metrics(self.bands)
 
     def to_dict(self) -> dict:
         units = {
@@ -202,7 +194,7 @@ def _at_mount(case: Case, name: str) -> str:
 def _references(case: Case, shared: dict[str, int] | None = None) -> tuple[list[str], np.ndarray]:
     """The references and their own noise densities (0 for those that share an LQG sensor's noise)."""
     spec = case.noise
-    names = [_at_mount(case, name) for name in spec.references]
+    names = [_at_mount(case, name) for name in spec.reference_names(car=False)]
     outputs = case.build_model().output_names
     for name in names:
         if name not in outputs:
@@ -300,31 +292,11 @@ def _with_noise(matrix: np.ndarray, noise: np.ndarray) -> np.ndarray:
     return out
 
 
-def _levels(power: np.ndarray, coverage: float, excess: np.ndarray | None = None) -> dict:
-    """A band's levels from its integrals; with ``excess`` (the causal cancellers' A-weighted and unweighted power
-    above the non-causal residuals: each its own optimal filter), the causal bound beside the non-causal one."""
-    p, pa, r, ra, force = (float(v) for v in power)
-    out = {
-        "LZ_dB": level_db(p),
-        "LA_dBA": level_db(pa),
-        "residual_LA_dBA": level_db(ra),
-        "rnc_dBA": level_db(pa) - level_db(ra) if pa > 0 else math.nan,  # nothing at the ear: nothing to cancel
-        "rnc_dB": level_db(p) - level_db(r) if p > 0 else math.nan,
-        "mount_force_rms_N": math.sqrt(max(force, 0.0)),
-        "ntf_coverage": coverage,
-    }
-    if excess is not None:
-        causal_a, causal_z = ra + float(excess[0]), r + float(excess[1])
-        out["residual_causal_LA_dBA"] = level_db(causal_a)
-        out["rnc_causal_dBA"] = level_db(pa) - level_db(causal_a) if pa > 0 else math.nan
-        out["rnc_causal_dB"] = level_db(p) - level_db(causal_z) if p > 0 else math.nan
-    return out
-
-
 def interior_noise(
     case: Case, method: str = "auto", ntf=None, segment_s: float = 1.0, frequency_hz=None, result=None
-) -> InteriorNoise:
-    """The sound at the ear of ``case`` and the RNC's attainable attenuation (see the module docstring).
+) -> InteriorNoise | CarInteriorNoise:
+    """The sound at the ear of ``case`` and the RNC's attainable attenuation (see the module docstring); on the car
+    at every seat (:func:`~quartercar.studies.car_noise.car_interior_noise`).
 
     Parameters
     ----------
@@ -333,8 +305,9 @@ def interior_noise(
     method : {"auto", "sampled", "continuous", "time"}
         As :meth:`~quartercar.Case.bands`; ``auto`` is the exact form of the loop that runs, the simulation for a
         nonlinear one.
-    ntf : NoiseTransfer or path, optional
-        Instead of ``[noise] ntf``.
+    ntf : NoiseTransfer, NtfMatrix or path, optional
+        Instead of ``[noise] ntf``; on the car an NTF matrix (a long CSV, a folder, or one path from the front-left
+        mount).
     segment_s : float
         Welch segment of the time method [s] (1 s: 1 Hz bins).
     frequency_hz : array_like, optional
@@ -348,10 +321,21 @@ def interior_noise(
     InputError
         Without an NTF, for a bad NTF file (naming the line), a reference the model lacks.
     """
+    if case.is_car:
+        from .car_noise import car_interior_noise
+
+        return car_interior_noise(case, method, ntf, segment_s, frequency_hz, result)
+    return corner_noise(case, method, ntf, segment_s, frequency_hz, result)
+
+
+def corner_noise(
+    case: Case, method: str = "auto", ntf=None, segment_s: float = 1.0, frequency_hz=None, result=None
+) -> InteriorNoise:
+    """:func:`interior_noise` of a quarter car (one mount, one ear)."""
     from ..analysis.integrate import integrate
 
     method = case.method(method)
-    shared = _shared(case, list(case.noise.references))
+    shared = _shared(case, list(case.noise.reference_names(car=False)))
     names, noise = _references(case, shared)
     transfer = _ntf_of(case, ntf)
     if case.noise.ntf_phase == "minimum" and transfer.has_phase:
@@ -460,7 +444,7 @@ def interior_noise(
 
     def levels(f1: float, f2: float, row: int = 0) -> dict:
         causal = None if excess_pieces is None else over(excess_pieces[row], f1, f2)
-        return _levels(over(power, f1, f2), transfer.coverage(f1, f2), causal)
+        return band_levels(over(power, f1, f2), transfer.coverage(f1, f2), causal)
 
     rows = {name: levels(f1, f2) for name, (f1, f2) in edges.items()}
     third_rows = [
@@ -517,4 +501,4 @@ def run_at_the_ear(variants: dict, time_domain: bool = True, duration_s: float =
     ntf = load_ntf(EXAMPLE_NTF)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RoadModelWarning)  # said once, in the road's section
-        return {label: interior_noise(case, ntf=ntf) for label, case in cases.items()}
+        return {label: corner_noise(case, ntf=ntf) for label, case in cases.items()}

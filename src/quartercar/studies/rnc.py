@@ -34,6 +34,8 @@ __all__ = [
     "exact_causal_excess",
     "welch_grid",
     "causal_excess_of",
+    "floored_references",
+    "references_factor",
 ]
 
 #: The latencies of the latency table [ms].
@@ -139,26 +141,47 @@ def welch_grid(f: np.ndarray, rate_hz: float) -> tuple[np.ndarray, int, float] |
 
 
 def causal_excess_of(
-    matrix: np.ndarray, references: int, ntf: NoiseTransfer, f: np.ndarray, n: int, rate_hz: float, latencies_s
+    matrix: np.ndarray,
+    references: int,
+    ntf: NoiseTransfer | None,
+    f: np.ndarray,
+    n: int,
+    rate_hz: float,
+    latencies_s,
+    factor: SpectralFactor | None = None,
 ) -> CausalExcess:
     """The causal excess of the references (``matrix[:, :references, :references]``, their noise in it) against the
-    target, the last signal of ``matrix`` (the mount force) through ``ntf`` and the A-weighting, on the grid ``f``
-    of an ``n``-point circle at ``rate_hz``, for each of ``latencies_s``."""
-    refs = matrix[:, :references, :references].copy()
-    peak = float(np.max(np.einsum("fii->f", refs).real))
-    refs[:, np.arange(references), np.arange(references)] += SPECTRUM_FLOOR * peak
-    factor = spectral_factor(refs, n)
+    target, the last signal of ``matrix`` (the mount force) through ``ntf`` (None: the last signal is the pressure
+    itself) and the A-weighting, on the grid ``f`` of an ``n``-point circle at ``rate_hz``, for each of
+    ``latencies_s``. ``factor``: the references' spectral factor (:func:`references_factor`), when known."""
+    refs = floored_references(matrix, references)
+    factor = spectral_factor(refs, n) if factor is None else factor
     lags = [latency_samples(latency, rate_hz) for latency in latencies_s]
-    path = ntf(f)[:, None] * matrix[:, :references, -1]  # E[conj(r_i) p], p = NTF F: the unweighted target
+    transfer = ntf(f) if ntf is not None else np.ones(f.size)
+    path = transfer[:, None] * matrix[:, :references, -1]  # E[conj(r_i) p], p = NTF F: the unweighted target
     weight = a_weighting_response(f)
     cross_a = weight[:, None] * path  # d = A p
     excess_a = causal_excess(factor, cross_a, n, lags)
     excess_z = causal_excess(factor, path, n, lags)
-    target_a = np.abs(weight * ntf(f)) ** 2 * matrix[:, -1, -1].real
+    target_a = np.abs(weight * transfer) ** 2 * matrix[:, -1, -1].real
     captured = np.einsum("fi,fi->f", np.conj(cross_a), np.linalg.solve(refs, cross_a[:, :, None])[:, :, 0]).real
     total = _on_circle(target_a)
     whole = np.array([10 * np.log10(total / _on_circle(target_a - captured + row)) for row in excess_a])
     return CausalExcess(f, excess_a, excess_z, tuple(latencies_s), rate_hz, factor, whole)
+
+
+def floored_references(matrix: np.ndarray, references: int) -> np.ndarray:
+    """The references' block of ``matrix`` with :data:`SPECTRUM_FLOOR` under its peak on the diagonal."""
+    refs = matrix[:, :references, :references].copy()
+    peak = float(np.max(np.einsum("fii->f", refs).real))
+    refs[:, np.arange(references), np.arange(references)] += SPECTRUM_FLOOR * peak
+    return refs
+
+
+def references_factor(matrix: np.ndarray, references: int, n: int) -> SpectralFactor:
+    """The spectral factor of the (floored) references of ``matrix`` on an ``n``-point circle, to share between
+    targets."""
+    return spectral_factor(floored_references(matrix, references), n)
 
 
 def _on_circle(half: np.ndarray) -> float:

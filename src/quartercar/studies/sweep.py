@@ -55,7 +55,7 @@ from ..case import Case
 from ..errors import InputError, ParameterWarning, unknown_name_error
 from ..execution import imap_cases
 from ..tomlfile import read_toml
-from .noise import interior_noise
+from .noise import interior_noise, noise_outputs
 
 __all__ = ["Sweep", "load_sweep", "run_sweep", "run_case", "merge_records", "SAMPLING_METHODS"]
 
@@ -261,9 +261,7 @@ def run_case(job: tuple) -> dict:
             result, noisy = None, case.noise.ntf is not None
             if method == "time":
                 if noisy:
-                    case = case.with_value(
-                        "run.outputs", sorted({*case.outputs, *case.noise.references, "mount_force"})
-                    )
+                    case = case.with_value("run.outputs", sorted({*case.outputs, *noise_outputs(case)}))
                 result = case.simulate()
             stats = result.metrics() if result is not None else case.bands(method)
             record["method"] = stats.settings.get("method", method)

@@ -1,0 +1,356 @@
+"""The ear in the car: four mounts to each seat, which corner makes which band, and what a canceller with a real
+reference set attains (``docs/model.md``, "The ear in the car").
+
+Each seat's pressure is the four mounts' forces through their paths, ``p_s = sum_m h_sm F_m``
+(:mod:`quartercar.acoustics.paths`, convention ``G_ij = E[conj(X_i) X_j]``). The candidates' and the forces' exact
+cross-spectral matrix (the car's continuous or exact sampled loop) or its Welch estimate from a run gives, per seat:
+
+* the levels per band, 1/3-octave and overall in dB(A);
+* the paths' partial contributions, their incoherent sum beside the coherent one, and their ranking;
+* the reference sets: the best ``1 .. [noise] select_references`` of the candidates per seat, chosen on the
+  non-causal A-weighted 0-500 Hz reduction summed over the canceller's grid (:mod:`quartercar.acoustics.selection`);
+  for each chosen set and for the ECS's own production sensors, the non-causal bound (the residual integrated
+  exactly) and the causal one with the RNC's latency (its excess on the grid, Wilson's multichannel factor,
+  :mod:`quartercar.studies.rnc`). The bands are those of the largest chosen set.
+
+The causal grid is :data:`~quartercar.studies.rnc.MEMORY_S` long at the canceller's rate; unlike the corner's, it is
+not lengthened for several references' factor (each doubling doubles a set's time, and a car has many sets): the
+factor's error is reported with each set.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..acoustics.causal import SpectralFactorError
+from ..acoustics.levels import a_weighting_gain2, third_octave_bands
+from ..acoustics.ntf import NoiseTransfer
+from ..acoustics.ntf_matrix import EXAMPLE_CAR_NTF, NtfMatrix, load_ntf_matrix
+from ..acoustics.paths import path_psd, residual_psd, seat_cross, seat_matrix, seat_psd
+from ..acoustics.selection import best_subsets
+from ..errors import InputError, unknown_name_error
+from ..metrics.bands import BANDS
+from ..specs.noise import CORNER_PREFIXES
+from .car_noise_result import CarInteriorNoise
+from .noise_levels import OVERALL_HZ, default_reference_noise
+from .rnc import MEMORY_S, causal_excess_of, exact_grid, references_factor, welch_grid
+
+if TYPE_CHECKING:
+    from ..case import Case
+
+__all__ = ["CAR_LATENCIES_MS", "ECS_SENSORS", "car_interior_noise", "car_signals", "car_references", "car_ntf"]
+
+#: The latencies of each seat's latency table and of the selection's [ms].
+CAR_LATENCIES_MS = (0.0, 2.0, 5.0)
+#: The ECS's production sensors: the three body accelerometers on the strut domes, four wheel accelerometers and
+#: four height sensors (``quartercar.control.car_lqg``'s default set).
+ECS_SENSORS = (
+    "fl_body_acc",
+    "fr_body_acc",
+    "rl_body_acc",
+    *(f"{c}_wheel_acc" for c in ("fl", "fr", "rl", "rr")),
+    *(f"{c}_susp_defl_body" for c in ("fl", "fr", "rl", "rr")),
+)
+_CORNERS = tuple(p[:2] for p in CORNER_PREFIXES)
+_RTOL = 1e-7
+
+
+def car_ntf(case: Case, ntf=None) -> NtfMatrix:
+    """The NTF matrix of ``ntf`` (an :class:`NtfMatrix`, a :class:`NoiseTransfer`, a file or folder) or of
+    ``[noise] ntf``, to the seats of ``[noise] seats``, with the phase of ``[noise] ntf_phase``."""
+    if isinstance(ntf, NoiseTransfer):
+        matrix = NtfMatrix.single(ntf)
+    elif isinstance(ntf, NtfMatrix):
+        matrix = ntf
+    else:
+        path = ntf if ntf is not None else case.noise.ntf
+        if path is None:
+            raise InputError(
+                "the sound in the car needs its noise transfer functions: [noise] ntf = 'file.csv' or a folder "
+                f"(or --ntf FILE); a synthetic example for c-class-car: {EXAMPLE_CAR_NTF}"
+            )
+        path = Path(path)
+        if not path.is_absolute() and case.base_dir is not None:
+            path = Path(case.base_dir) / path
+        matrix = _read(str(path), path.stat().st_mtime_ns) if path.exists() else load_ntf_matrix(path)
+    if len(matrix.mounts) > 1 and not matrix.has_phase:
+        raise InputError(f"{matrix.source}: the NTF matrix has no phase; the seat's pressure needs the paths' phases")
+    matrix = matrix.select(case.noise.seats)
+    return matrix.minimum_phase() if case.noise.ntf_phase == "minimum" else matrix
+
+
+@functools.lru_cache(maxsize=16)
+def _read(path: str, modified_ns: int) -> NtfMatrix:
+    return load_ntf_matrix(path)
+
+
+def car_references(case: Case) -> tuple[list[str], np.ndarray]:
+    """The candidates (``[noise] references``: a name at every corner, a corner's name as it is) and their noise
+    densities [unit/sqrt(Hz)] (``[noise] reference_noise`` per name as given, or the sensors' defaults, times
+    ``reference_noise_scale``).
+
+    Raises
+    ------
+    InputError
+        A name the car has no output for, or a reference without noise (the rigid body's four strut tops and three
+        accelerometers see three degrees of freedom: without noise their matrix is singular).
+    """
+    spec = case.noise
+    given = spec.reference_names(car=True)
+    if spec.reference_noise and len(spec.reference_noise) != len(given):
+        raise InputError(f"[noise] reference_noise has {len(spec.reference_noise)} values for references {given}")
+    outputs = case.plant().output_names
+    names: list[str] = []
+    given_densities: list[float] = []
+    for k, name in enumerate(given):
+        for full in [name] if name.startswith(CORNER_PREFIXES) else [f"{c}_{name}" for c in _CORNERS]:
+            if full not in outputs:
+                raise unknown_name_error("reference in [noise] references", full, outputs, "the car's outputs")
+            if full not in names:
+                names.append(full)
+                given_densities.append(spec.reference_noise[k] if spec.reference_noise else _default_density(full))
+    densities = np.asarray(given_densities) * spec.reference_noise_scale
+    if np.any(densities <= 0):
+        raise InputError(
+            "the car's references need their noise ([noise] reference_noise and reference_noise_scale > 0): "
+            "noiseless rigid-body accelerations (four strut tops on heave, pitch and roll) are linearly dependent, "
+            "and the canceller's reference matrix would be singular"
+        )
+    return names, densities
+
+
+def _default_density(name: str) -> float:
+    return default_reference_noise(name[3:])
+
+
+def car_signals(case: Case) -> list[str]:
+    """The signals the car's ear reads: the candidates, the ECS's sensors and the four mounts' forces."""
+    names = car_references(case)[0]
+    return [*names, *(s for s in ECS_SENSORS if s not in names), *(f"{c}_mount_force" for c in _CORNERS)]
+
+
+def car_interior_noise(
+    case: Case, method: str = "auto", ntf=None, segment_s: float = 1.0, frequency_hz=None, result=None
+) -> CarInteriorNoise:
+    """The sound at every seat of the car and what RNC attains there (see the module docstring); the parameters as
+    :func:`quartercar.studies.noise.interior_noise`'s."""
+    method = case.method(method)
+    transfer = car_ntf(case, ntf)
+    candidates, densities = car_references(case)
+    ecs = list(ECS_SENSORS)
+    references = [*candidates, *(s for s in ecs if s not in candidates)]
+    own = [_default_density(s) * case.noise.reference_noise_scale for s in references[len(candidates) :]]
+    noise = np.concatenate([densities, own])
+    forces = [f"{m}_mount_force" for m in transfer.mounts]
+    signals = [*references, *forces]
+    rate = case.noise.rnc_rate_hz
+    latencies = (case.noise.latency_s, *(ms / 1e3 for ms in CAR_LATENCIES_MS))
+    thirds = third_octave_bands(10.0, 500.0)
+    edges = {**BANDS, "0-500": OVERALL_HZ}
+    cuts = np.unique(np.round([e for b in (*edges.values(), *((t.lower, t.upper) for t in thirds)) for e in b], 6))
+    settings: dict[str, Any] = {
+        "case": case.label,
+        "vehicle": "car",
+        "method": method,
+        "candidates": candidates,
+        "reference_noise_density": dict(zip(references, noise.tolist())),
+        "reference_noise": "independent of the ECS's own sensor noise (the car does not share it)",
+        "ecs_sensors": ecs,
+        "ntf": transfer.to_dict(),
+        "overall_hz": list(OVERALL_HZ),
+    }
+    causal_note = ""
+    if method == "time":
+        from ..metrics.spectra import welch_matrix
+
+        if result is None or not set(signals) <= set(result.signals):
+            result = case.with_value("run.outputs", sorted({*case.outputs, *signals})).simulate()
+        rng = np.random.default_rng([case.run.seed, 37])
+        fs = result.sample_rate_hz
+        record = {n: result.steady(n) for n in signals}
+        for name, density in zip(references, noise):
+            record[name] = record[name] + rng.normal(0.0, density * math.sqrt(fs / 2.0), record[name].size)
+        f, matrix, segments = welch_matrix(record, fs, segment_s)
+        settings.update({"segment_s": segment_s, "segments": segments})
+        canceller = welch_grid(f, rate)
+        if canceller is None:
+            causal_note = f"the run's Welch bins reach {f[-1]:g} Hz, under half the canceller's {rate:g} Hz"
+            grid_f, grid, n = f, matrix, 0
+        else:
+            grid_f, n, rate = canceller
+            grid = matrix[: grid_f.size]
+        spectra, points = None, None
+    else:
+        from ..car_case import car_spectral_function
+
+        case.warn_road_model()
+        exact, lines = car_spectral_function(case, method, signals)
+
+        def spectra(f: np.ndarray) -> np.ndarray:
+            out = exact(f)
+            out[:, np.arange(noise.size), np.arange(noise.size)] += noise**2
+            return out
+
+        def points(f1: float, f2: float) -> np.ndarray:
+            return np.concatenate([lines(f1, f2), transfer.knots(f1, f2)])
+
+        grid_f, n = exact_grid(rate, MEMORY_S)
+        grid = spectra(grid_f)
+    count, ref_index = len(references), {name: i for i, name in enumerate(references)}
+    h_grid = transfer(grid_f)
+    parts = _Parts(grid, count, h_grid)
+    band = grid_f <= OVERALL_HZ[1]  # the selection's score: the A-weighted 0-500 Hz residual on the grid's bins
+    weight, scored = a_weighting_gain2(grid_f[band]), _Parts(grid[band], count, h_grid[band])
+    # the sets: per seat the best of each size on the grid, the bands' the largest; the ECS's beside them
+    chosen: dict[str, list[tuple]] = {}
+    largest = case.noise.select_references or len(candidates)
+    method_of_selection = "every candidate"
+    for s, seat in enumerate(transfer.seats):
+
+        def score(subsets: np.ndarray, s=s) -> np.ndarray:
+            residual = residual_psd(scored.g_rr, scored.cross[:, :, s], scored.p[:, s], subsets)
+            return -np.log(weight @ residual)
+
+        if case.noise.select_references:
+            sets, method_of_selection = best_subsets(score, len(candidates), largest)
+        else:
+            sets = [tuple(range(len(candidates)))]
+        chosen[seat] = sets
+    ecs_set = tuple(ref_index[s] for s in ecs)
+    # the causal excess of every set at every seat, each set's factor found once
+    factors: dict[tuple, Any] = {}
+    excess: dict[tuple, Any] = {}
+    if n:
+        for s, seat in enumerate(transfer.seats):
+            for chosen_set in {*chosen[seat], ecs_set}:
+                try:
+                    if chosen_set not in factors:
+                        block = grid[:, list(chosen_set)][:, :, list(chosen_set)]
+                        factors[chosen_set] = references_factor(block, len(chosen_set), n)
+                    target = seat_matrix(*parts.of(chosen_set, s))
+                    excess[chosen_set, s] = causal_excess_of(
+                        target, len(chosen_set), None, grid_f, n, rate, latencies, factors[chosen_set]
+                    )
+                except SpectralFactorError as exc:
+                    causal_note = f"no causal bound for {[references[i] for i in chosen_set]}: {exc}"
+    # the band integrals: every seat's pressure, paths and its sets' residuals, exactly or over the Welch bins
+    sets_of = {seat: list(dict.fromkeys([*chosen[seat], ecs_set])) for seat in transfer.seats}
+    layout = _Layout(transfer.seats, len(transfer.mounts), sets_of)
+
+    def columns(matrix: np.ndarray, f: np.ndarray) -> np.ndarray:
+        return layout.columns(_Parts(matrix, count, transfer(f)), a_weighting_gain2(f))
+
+    if method == "time":
+        from ..metrics.spectra import band_power
+
+        values = columns(matrix, f)
+        power = np.array([[band_power(f, v, a, b) for v in values.T] for a, b in zip(cuts[:-1], cuts[1:])])
+    else:
+        power = _exact_pieces(lambda f: columns(spectra(f), f), cuts, points)
+    return CarInteriorNoise.from_power(
+        power=power,
+        cuts=cuts,
+        layout=layout,
+        transfer=transfer,
+        references=references,
+        chosen=chosen,
+        ecs_set=ecs_set,
+        excess=excess,
+        factors=factors,
+        latencies_ms=CAR_LATENCIES_MS,
+        latency_ms=1e3 * case.noise.latency_s,
+        edges=edges,
+        thirds=thirds,
+        settings={**settings, "selection": method_of_selection, "causal_note": causal_note, "rate_hz": rate},
+        spectra=_log_spectra(spectra, count, transfer, chosen, frequency_hz) if spectra is not None else None,
+    )
+
+
+class _Parts:
+    """The blocks of a matrix of references then forces, with the seats' pressure and cross-spectra."""
+
+    def __init__(self, matrix: np.ndarray, count: int, h: np.ndarray):
+        self.g_rr = matrix[:, :count, :count]
+        g_ff = matrix[:, count:, count:]
+        self.p = seat_psd(g_ff, h)
+        self.paths = path_psd(g_ff, h)
+        self.cross = seat_cross(matrix[:, :count, count:], h)
+
+    def of(self, chosen: tuple, seat: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(g_rr, g_rp, g_pp)`` of a set and a seat."""
+        index = list(chosen)
+        return self.g_rr[:, index][:, :, index], self.cross[:, index, seat], self.p[:, seat]
+
+
+class _Layout:
+    """The integrand's columns per seat: pressure, A-weighted pressure, the incoherent sum (both), each path's
+    partial contribution (both), then each of the seat's sets' residual (both)."""
+
+    def __init__(self, seats, mounts: int, sets_of: dict):
+        self.seats, self.mounts, self.sets_of = tuple(seats), mounts, sets_of
+        self.start, width = {}, 0
+        for seat in self.seats:
+            self.start[seat] = width
+            width += 4 + 2 * mounts + 2 * len(sets_of[seat])
+        self.width = width
+
+    def columns(self, parts: _Parts, weight: np.ndarray) -> np.ndarray:
+        out = np.empty((weight.size, self.width))
+        for s, seat in enumerate(self.seats):
+            p, paths = parts.p[:, s], parts.paths[:, s]
+            incoherent = paths.sum(axis=1)
+            residuals = [_residual(parts, chosen, s) for chosen in self.sets_of[seat]]
+            block = [p, p * weight, incoherent, incoherent * weight]
+            block += [*paths.T, *(paths * weight[:, None]).T]
+            for r in residuals:
+                block += [r, r * weight]
+            out[:, self.start[seat] : self.start[seat] + len(block)] = np.column_stack(block)
+        return out
+
+    def index(self, seat: str, what: str, k: int = 0) -> int:
+        """The column of ``what`` (``p``, ``pa``, ``inc``, ``inca``, ``path``, ``patha``, ``res``, ``resa``)."""
+        base, m = self.start[seat], self.mounts
+        offsets = {"p": 0, "pa": 1, "inc": 2, "inca": 3, "path": 4 + k, "patha": 4 + m + k}
+        if what in offsets:
+            return base + offsets[what]
+        return base + 4 + 2 * m + 2 * k + (what == "resa")
+
+
+def _residual(parts: _Parts, chosen: tuple, seat: int) -> np.ndarray:
+    """``(F,)``: what the set ``chosen`` leaves at the seat."""
+    return residual_psd(*parts.of(chosen, seat), np.arange(len(chosen))[None, :])[:, 0]
+
+
+def _exact_pieces(integrand, cuts: np.ndarray, points) -> np.ndarray:
+    """Every column's integral over every piece ``[cuts_i, cuts_(i+1)]`` in one adaptive pass (each panel lies in
+    one piece, so it fills that piece's block of columns)."""
+    from ..analysis.integrate import integrate
+
+    count = cuts.size - 1
+
+    def blocks(f: np.ndarray) -> np.ndarray:
+        values = integrand(f)
+        out = np.zeros((f.size, count, values.shape[1]))
+        out[np.arange(f.size), np.clip(np.searchsorted(cuts, f) - 1, 0, count - 1)] = values
+        return out.reshape(f.size, -1)
+
+    lo, hi = cuts[0], cuts[-1]
+    return integrate(blocks, lo, hi, np.concatenate([cuts, points(lo, hi)]), _RTOL).reshape(count, -1)
+
+
+def _log_spectra(spectra, count: int, transfer: NtfMatrix, chosen: dict, frequency_hz) -> dict:
+    """The spectra to draw, on 1-500 Hz at 400 points per decade (or ``frequency_hz``): per seat the pressure, the
+    residual of its bands' set and its multiple coherence, and the paths' contributions."""
+    from ..analysis.frequency import log_frequency_grid
+
+    f = log_frequency_grid(1.0, 500.0, 400) if frequency_hz is None else np.asarray(frequency_hz, dtype=float)
+    parts = _Parts(spectra(f), count, transfer(f))
+    residual = np.column_stack([_residual(parts, chosen[seat][-1], s) for s, seat in enumerate(transfer.seats)])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        coherence = np.where(parts.p > 0, 1.0 - residual / np.where(parts.p > 0, parts.p, 1.0), 0.0)
+    return {"frequency_hz": f, "pressure": parts.p, "residual": residual, "coherence": coherence, "paths": parts.paths}

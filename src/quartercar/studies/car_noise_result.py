@@ -1,0 +1,216 @@
+"""What the ear in the car found, per seat: levels, paths, reference sets and their bounds (``docs/model.md``, "The
+ear in the car"). :func:`quartercar.studies.car_noise.car_interior_noise` makes it."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..acoustics.levels import level_db
+from .noise_levels import OVERALL_HZ, band_levels, band_metrics
+
+__all__ = ["CarInteriorNoise"]
+
+#: The keys of a seat's band row that the car's JSON keeps for each band (beside the rest of the row).
+_SEAT_KEYS = ("LA_dBA", "rnc_dBA", "rnc_causal_dBA")
+
+
+@dataclass
+class CarInteriorNoise:
+    """The sound at the car's seats, and what RNC attains there.
+
+    Attributes
+    ----------
+    seats : dict
+        Per seat: ``bands`` (per band and ``"0-500"``: ``LZ_dB``, ``LA_dBA``, ``residual_LA_dBA``, ``rnc_dBA``,
+        ``rnc_causal_dBA`` at the case's latency, ...), ``third_octaves``, ``latency_table`` (overall, per latency
+        of :data:`~quartercar.studies.car_noise.CAR_LATENCIES_MS`), ``contributions`` (mount -> band -> the path's
+        partial contribution [dB(A)]), ``paths`` (per band the coherent and incoherent sums [dB(A)], their
+        difference and the mounts' ranking), ``contributions_third_octaves``, ``references`` (the bands' set) and
+        ``ecs`` (the ECS's sensors as the set: per band ``rnc_dBA`` and ``rnc_causal_dBA``).
+    selection : dict
+        Per seat, the best set of each size: ``[{n, references, rnc_dBA, rnc_causal_dBA, rnc_causal_by_latency}]``.
+    causal : dict
+        The canceller's rate, the latencies, the grid, each set's spectral factor and its error, and ``note``.
+    settings : dict
+        Case, method, candidates and their noise, the ECS's sensors, the NTF, how the sets were chosen.
+    spectra : dict or None
+        The exact methods' spectra on 1-500 Hz: ``frequency_hz``, per seat ``pressure`` and ``residual``
+        [Pa^2/Hz], ``coherence``, and ``paths`` ``(F, seats, mounts)``.
+    """
+
+    seats: dict
+    selection: dict
+    causal: dict
+    settings: dict = field(default_factory=dict)
+    spectra: dict | None = None
+
+    @property
+    def first_seat(self) -> str:
+        return next(iter(self.seats))
+
+    @property
+    def bands(self) -> dict:
+        """The first seat's band table (the corner's :attr:`InteriorNoise.bands` form)."""
+        return self.seats[self.first_seat]["bands"]
+
+    @property
+    def third_octaves(self) -> list:
+        """The first seat's 1/3-octave levels."""
+        return self.seats[self.first_seat]["third_octaves"]
+
+    def metrics(self) -> dict[str, float]:
+        """The first seat's :data:`~quartercar.metrics.NOISE_METRICS` (a sweep's columns)."""
+        return band_metrics(self.bands)
+
+    def to_dict(self) -> dict:
+        """Plain JSON: ``seats -> <seat> -> {bands, third_octaves, latency_table, contributions, paths, ecs, ...}``,
+        ``selection -> <seat> -> [...]``, ``causal``, ``settings`` and the units."""
+        return {
+            "units": {"LA_dBA": "dB(A)", "LZ_dB": "dB re 20 uPa", "rnc_dBA": "dB", "contributions": "dB(A)"},
+            "seats": self.seats,
+            "selection": self.selection,
+            "causal": self.causal,
+            "settings": self.settings,
+        }
+
+    def _repr_html_(self) -> str:
+        import pandas as pd
+
+        from .._html import frame_html
+
+        rows = {seat: {k: v["bands"]["0-500"][k] for k in _SEAT_KEYS} for seat, v in self.seats.items()}
+        frame = pd.DataFrame(rows).T
+        frame.index.name = "seat (0-500 Hz)"
+        return frame_html(frame, f"in the car: {self.settings['case']} ({self.settings['method']})")
+
+    @classmethod
+    def from_power(
+        cls,
+        power,
+        cuts,
+        layout,
+        transfer,
+        references,
+        chosen,
+        ecs_set,
+        excess,
+        factors,
+        latencies_ms,
+        latency_ms,
+        edges,
+        thirds,
+        settings,
+        spectra,
+    ) -> CarInteriorNoise:
+        """Gather the band integrals ``power`` (pieces between ``cuts``, the columns of ``layout``) and the causal
+        excess per ``(set, seat)`` into the tables."""
+        excess_pieces = {key: value.pieces(cuts) for key, value in excess.items()}
+
+        def over(values: np.ndarray, f1: float, f2: float) -> np.ndarray:
+            return values[np.searchsorted(cuts, round(f1, 6)) : np.searchsorted(cuts, round(f2, 6))].sum(axis=0)
+
+        def levels(seat: str, s: int, k: int, f1: float, f2: float, row: int = 0) -> dict:
+            """The band's levels with the seat's ``k``-th set (its causal bound at latency ``row``)."""
+            column = [layout.index(seat, w, k) for w in ("p", "pa", "res", "resa")]
+            p, pa, r, ra = (float(v) for v in over(power[:, column], f1, f2))
+            key = (layout.sets_of[seat][k], s)
+            causal = None if key not in excess_pieces else over(excess_pieces[key][row], f1, f2)
+            out = band_levels(np.array([p, pa, r, ra, 0.0]), transfer.coverage(f1, f2), causal)
+            out.pop("mount_force_rms_N")
+            return out
+
+        def names(chosen_set: tuple) -> list[str]:
+            return [references[i] for i in chosen_set]
+
+        seats: dict = {}
+        selection: dict = {}
+        for s, seat in enumerate(transfer.seats):
+            sets = layout.sets_of[seat]
+            band_set, ecs_k = sets.index(chosen[seat][-1]), sets.index(ecs_set)
+            bands = {name: levels(seat, s, band_set, *edge) for name, edge in edges.items()}
+            third_rows = [
+                {
+                    "nominal_hz": t.nominal,
+                    "lower_hz": t.lower,
+                    "upper_hz": t.upper,
+                    **levels(seat, s, band_set, t.lower, t.upper),
+                }
+                for t in thirds
+            ]
+
+            def path_level(m: int, f1: float, f2: float, seat=seat) -> float:
+                return level_db(float(over(power[:, layout.index(seat, "patha", m)], f1, f2)))
+
+            contributions = {
+                mount: {name: path_level(m, *edge) for name, edge in edges.items()}
+                for m, mount in enumerate(transfer.mounts)
+            }
+            paths = {}
+            for name, edge in edges.items():
+                coherent = level_db(float(over(power[:, layout.index(seat, "pa")], *edge)))
+                incoherent = level_db(float(over(power[:, layout.index(seat, "inca")], *edge)))
+                ranking = sorted(transfer.mounts, key=lambda mount: -contributions[mount][name])
+                paths[name] = {
+                    "coherent_LA_dBA": coherent,
+                    "incoherent_LA_dBA": incoherent,
+                    "cross_terms_dB": coherent - incoherent,
+                    "ranking": ranking,
+                }
+            rows = [levels(seat, s, band_set, *OVERALL_HZ, row) for row in range(1, len(latencies_ms) + 1)]
+            seats[seat] = {
+                "references": names(chosen[seat][-1]),
+                "bands": bands,
+                "third_octaves": third_rows,
+                "latency_table": [
+                    {"latency_ms": ms, "rnc_dBA": row["rnc_dBA"], "rnc_causal_dBA": row.get("rnc_causal_dBA", math.nan)}
+                    for ms, row in zip(latencies_ms, rows)
+                ],
+                "contributions": contributions,
+                "contributions_third_octaves": [
+                    {
+                        "nominal_hz": t.nominal,
+                        **{mount: path_level(m, t.lower, t.upper) for m, mount in enumerate(transfer.mounts)},
+                    }
+                    for t in thirds
+                ],
+                "paths": paths,
+                "ecs": {
+                    "references": names(ecs_set),
+                    **{name: _bounds(levels(seat, s, ecs_k, *edge)) for name, edge in edges.items()},
+                },
+            }
+            selection[seat] = []
+            for chosen_set in chosen[seat]:
+                k = sets.index(chosen_set)
+                overall = levels(seat, s, k, *OVERALL_HZ)
+                selection[seat].append(
+                    {
+                        "n": len(chosen_set),
+                        "references": names(chosen_set),
+                        **_bounds(overall),
+                        "rnc_causal_by_latency": {
+                            f"{ms:g} ms": levels(seat, s, k, *OVERALL_HZ, row).get("rnc_causal_dBA", math.nan)
+                            for row, ms in enumerate(latencies_ms, start=1)
+                        },
+                    }
+                )
+        causal = {
+            "rate_hz": settings.pop("rate_hz"),
+            "latency_ms": latency_ms,
+            "latencies_ms": list(latencies_ms),
+            "note": settings.pop("causal_note"),
+            "factors": {
+                ",".join(names(chosen_set)): {"method": f.method, "error": f.error, "iterations": f.iterations}
+                for chosen_set, f in factors.items()
+            },
+        }
+        if excess:
+            causal.update({k: v for k, v in next(iter(excess.values())).to_dict().items() if k.startswith("grid")})
+        return cls(seats, selection, causal, settings, spectra)
+
+
+def _bounds(row: dict) -> dict:
+    return {"rnc_dBA": row["rnc_dBA"], "rnc_causal_dBA": row.get("rnc_causal_dBA", math.nan)}
