@@ -67,8 +67,9 @@ def selection_plot(result, axes=None, title: str | None = None):
         n = [row["n"] for row in rows]
         by_n.plot(n, [row["rnc_causal_dBA"] for row in rows], "o-", color=colour, ms=4, lw=1.2, label=seat)
         by_n.plot(n, [row["rnc_dBA"] for row in rows], ":", color=colour, lw=1.0)
-        ecs = result.seats[seat]["ecs"]
-        by_n.plot([len(ecs["references"])], [ecs["0-500"]["rnc_causal_dBA"]], "x", color=colour, ms=7)
+        ecs = result.seats[seat].get("ecs")
+        if ecs:
+            by_n.plot([len(ecs["references"])], [ecs["0-500"]["rnc_causal_dBA"]], "x", color=colour, ms=7)
         table = result.seats[seat]["latency_table"]
         by_latency.plot(
             [row["latency_ms"] for row in table], [row["rnc_causal_dBA"] for row in table], "o-", color=colour, ms=4

@@ -59,7 +59,9 @@ def selection_frame(results: dict[str, CarInteriorNoise]):
                         **{f"rnc_causal_dBA at {k}": v for k, v in row["rnc_causal_by_latency"].items()},
                     }
                 )
-            ecs = result.seats[seat]["ecs"]
+            ecs = result.seats[seat].get("ecs")
+            if not ecs:
+                continue
             rows.append(
                 {
                     "variant": label,

@@ -56,6 +56,12 @@ class NoiseSpec(Spec):
         "candidates, greedy beyond) and report the bands with the best set of this many; 0: every candidate",
         flag="--select-references",
     )
+    ecs_references: bool = option(
+        True,
+        "",
+        "the car: also the bounds with the ECS's own production sensors as the reference set (three body and four "
+        "wheel accelerometers, four height sensors: free, they are in the car already)",
+    )
     reference_noise: tuple = option(
         (),
         "(m/s^2)/sqrt(Hz)",
@@ -115,6 +121,8 @@ class NoiseSpec(Spec):
         self._whole("select_references", 0)
         if len(set(self.seats)) != len(self.seats):
             raise InputError(f"[noise] seats lists a seat twice: {list(self.seats)}")
+        if not isinstance(self.ecs_references, bool):
+            raise InputError(f"[noise] ecs_references must be true or false, got {self.ecs_references!r}")
         if not isinstance(self.shared_sensors, bool):
             raise InputError(f"[noise] shared_sensors must be true or false, got {self.shared_sensors!r}")
 

@@ -32,7 +32,7 @@ from ..acoustics.levels import a_weighting_gain2, third_octave_bands
 from ..acoustics.ntf import NoiseTransfer
 from ..acoustics.ntf_matrix import EXAMPLE_CAR_NTF, NtfMatrix, load_ntf_matrix
 from ..acoustics.paths import path_psd, residual_psd, seat_cross, seat_matrix, seat_psd
-from ..acoustics.selection import best_subsets
+from ..acoustics.selection import EXHAUSTIVE_MAX, best_subsets
 from ..errors import InputError, unknown_name_error
 from ..metrics.bands import BANDS
 from ..specs.noise import CORNER_PREFIXES
@@ -131,7 +131,8 @@ def _default_density(name: str) -> float:
 def car_signals(case: Case) -> list[str]:
     """The signals the car's ear reads: the candidates, the ECS's sensors and the four mounts' forces."""
     names = car_references(case)[0]
-    return [*names, *(s for s in ECS_SENSORS if s not in names), *(f"{c}_mount_force" for c in _CORNERS)]
+    ecs = ECS_SENSORS if case.noise.ecs_references else ()
+    return [*names, *(s for s in ecs if s not in names), *(f"{c}_mount_force" for c in _CORNERS)]
 
 
 def car_interior_noise(
@@ -142,7 +143,7 @@ def car_interior_noise(
     method = case.method(method)
     transfer = car_ntf(case, ntf)
     candidates, densities = car_references(case)
-    ecs = list(ECS_SENSORS)
+    ecs = list(ECS_SENSORS) if case.noise.ecs_references else []
     references = [*candidates, *(s for s in ecs if s not in candidates)]
     own = [_default_density(s) * case.noise.reference_noise_scale for s in references[len(candidates) :]]
     noise = np.concatenate([densities, own])
@@ -210,24 +211,28 @@ def car_interior_noise(
     chosen: dict[str, list[tuple]] = {}
     largest = case.noise.select_references or len(candidates)
     method_of_selection = "every candidate"
+    grid_scores: dict[str, list[float]] = {}
     for s, seat in enumerate(transfer.seats):
+        total = float(weight @ scored.p[:, s])
 
-        def score(subsets: np.ndarray, s=s) -> np.ndarray:
+        def score(subsets: np.ndarray, s=s, total=total) -> np.ndarray:
+            """The A-weighted 0-500 Hz reduction [dB] of each subset, summed over the grid's bins."""
             residual = residual_psd(scored.g_rr, scored.cross[:, :, s], scored.p[:, s], subsets)
-            return -np.log(weight @ residual)
+            return 10.0 * np.log10(total / (weight @ residual))
 
         if case.noise.select_references:
-            sets, method_of_selection = best_subsets(score, len(candidates), largest)
+            sets, method_of_selection = best_subsets(score, len(candidates), largest, EXHAUSTIVE_MAX)
         else:
             sets = [tuple(range(len(candidates)))]
         chosen[seat] = sets
-    ecs_set = tuple(ref_index[s] for s in ecs)
+        grid_scores[seat] = [float(score(np.array([chosen_set]))[0]) for chosen_set in sets]
+    ecs_set = tuple(ref_index[s] for s in ecs)  # empty without [noise] ecs_references
     # the causal excess of every set at every seat, each set's factor found once
     factors: dict[tuple, Any] = {}
     excess: dict[tuple, Any] = {}
     if n:
         for s, seat in enumerate(transfer.seats):
-            for chosen_set in {*chosen[seat], ecs_set}:
+            for chosen_set in {*chosen[seat], *([ecs_set] if ecs_set else [])}:
                 try:
                     if chosen_set not in factors:
                         block = grid[:, list(chosen_set)][:, :, list(chosen_set)]
@@ -239,7 +244,7 @@ def car_interior_noise(
                 except SpectralFactorError as exc:
                     causal_note = f"no causal bound for {[references[i] for i in chosen_set]}: {exc}"
     # the band integrals: every seat's pressure, paths and its sets' residuals, exactly or over the Welch bins
-    sets_of = {seat: list(dict.fromkeys([*chosen[seat], ecs_set])) for seat in transfer.seats}
+    sets_of = {seat: list(dict.fromkeys([*chosen[seat], *([ecs_set] if ecs_set else [])])) for seat in transfer.seats}
     layout = _Layout(transfer.seats, len(transfer.mounts), sets_of)
 
     def columns(matrix: np.ndarray, f: np.ndarray) -> np.ndarray:
@@ -259,6 +264,7 @@ def car_interior_noise(
         transfer=transfer,
         references=references,
         chosen=chosen,
+        grid_scores=grid_scores,
         ecs_set=ecs_set,
         excess=excess,
         factors=factors,

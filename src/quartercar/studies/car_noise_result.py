@@ -31,7 +31,9 @@ class CarInteriorNoise:
         difference and the mounts' ranking), ``contributions_third_octaves``, ``references`` (the bands' set) and
         ``ecs`` (the ECS's sensors as the set: per band ``rnc_dBA`` and ``rnc_causal_dBA``).
     selection : dict
-        Per seat, the best set of each size: ``[{n, references, rnc_dBA, rnc_causal_dBA, rnc_causal_by_latency}]``.
+        Per seat, the best set of each size: ``[{n, references, rnc_dBA, rnc_causal_dBA, rnc_causal_by_latency,
+        selection_score_dBA}]`` (the last: the non-causal reduction the choice was made on, summed over the causal
+        grid's bins up to 500 Hz).
     causal : dict
         The canceller's rate, the latencies, the grid, each set's spectral factor and its error, and ``note``.
     settings : dict
@@ -95,6 +97,7 @@ class CarInteriorNoise:
         transfer,
         references,
         chosen,
+        grid_scores,
         ecs_set,
         excess,
         factors,
@@ -129,7 +132,7 @@ class CarInteriorNoise:
         selection: dict = {}
         for s, seat in enumerate(transfer.seats):
             sets = layout.sets_of[seat]
-            band_set, ecs_k = sets.index(chosen[seat][-1]), sets.index(ecs_set)
+            band_set = sets.index(chosen[seat][-1])
             bands = {name: levels(seat, s, band_set, *edge) for name, edge in edges.items()}
             third_rows = [
                 {
@@ -177,13 +180,15 @@ class CarInteriorNoise:
                     for t in thirds
                 ],
                 "paths": paths,
-                "ecs": {
-                    "references": names(ecs_set),
-                    **{name: _bounds(levels(seat, s, ecs_k, *edge)) for name, edge in edges.items()},
-                },
             }
+            if ecs_set:
+                k = sets.index(ecs_set)
+                seats[seat]["ecs"] = {
+                    "references": names(ecs_set),
+                    **{name: _bounds(levels(seat, s, k, *edge)) for name, edge in edges.items()},
+                }
             selection[seat] = []
-            for chosen_set in chosen[seat]:
+            for chosen_set, grid_score in zip(chosen[seat], grid_scores[seat]):
                 k = sets.index(chosen_set)
                 overall = levels(seat, s, k, *OVERALL_HZ)
                 selection[seat].append(
@@ -191,6 +196,7 @@ class CarInteriorNoise:
                         "n": len(chosen_set),
                         "references": names(chosen_set),
                         **_bounds(overall),
+                        "selection_score_dBA": grid_score,
                         "rnc_causal_by_latency": {
                             f"{ms:g} ms": levels(seat, s, k, *OVERALL_HZ, row).get("rnc_causal_dBA", math.nan)
                             for row, ms in enumerate(latencies_ms, start=1)
