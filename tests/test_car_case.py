@@ -387,8 +387,9 @@ def test_the_car_s_lqr_weighs_the_body_when_asked():
 @pytest.mark.parametrize("controller", [None, LqrSpec()], ids=["passive-continuous", "lqr-sampled"])
 def test_the_ear_of_the_car_is_its_front_left_mount_s(controller):
     """``interior_noise`` on the car with one NTF file takes it as the front-left mount's path to one seat: with the
-    front-left wheel's accelerometer as the reference, on the decoupled car with coherent tracks it is the quarter car's sound at the ear, levels and RNC bounds (the causal
-    one too), to 1e-6 of their values (both exact, integrated to 1e-7)."""
+    front-left wheel's accelerometer as the reference, on the decoupled car with coherent tracks it is the quarter
+    car's sound at the ear, levels and RNC bounds (the causal one too), to 1e-6 of their values (both exact,
+    integrated to 1e-7)."""
     from quartercar.acoustics.ntf import EXAMPLE_NTF
     from quartercar.studies.noise import interior_noise
 

@@ -68,7 +68,9 @@ def test_long_real_imag_and_folder_forms_read_alike(tmp_path):
     folder.mkdir()
     for (seat, mount), path in long.paths.items():
         values = path(path.frequency_hz)
-        complex_rows += [f"{seat},{mount},{fk:g},{float(v.real)!r},{float(v.imag)!r}" for fk, v in zip(path.frequency_hz, values)]
+        complex_rows += [
+            f"{seat},{mount},{fk:g},{float(v.real)!r},{float(v.imag)!r}" for fk, v in zip(path.frequency_hz, values)
+        ]
         lines = [f"{fk:g},{float(v.real)!r},{float(v.imag)!r}" for fk, v in zip(path.frequency_hz, values)]
         (folder / f"{mount}-{seat}.csv").write_text("frequency_hz,real_pa_per_n,imag_pa_per_n\n" + "\n".join(lines))
     other = tmp_path / "other"

@@ -1,5 +1,6 @@
 """Acoustics for the sound at the ear (``docs/model.md``, "At the ear"): A-weighting and 1/3-octave bands
-(``levels``), noise transfer functions as data (``ntf``), what road-noise cancellation can cancel
+(``levels``), noise transfer functions as data (``ntf``; the car's matrix of them, ``ntf_matrix``), a seat's
+pressure from its paths (``paths``), choosing references (``selection``), what road-noise cancellation can cancel
 (``coherence``) and what a canceller that must act in time can (``causal``: spectral factors, the Wiener-Hopf
 excess). numpy only; the case-level composition is :func:`quartercar.interior_noise`."""
 
@@ -15,9 +16,14 @@ from .levels import (
     third_octave_bands,
 )
 from .ntf import EXAMPLE_NTF, NoiseTransfer, load_ntf
+from .ntf_matrix import EXAMPLE_CAR_NTF, NtfMatrix, load_ntf_matrix
+from .paths import path_psd, residual_psd, seat_cross, seat_psd
+from .selection import best_subsets
 
 __all__ = [
+    "EXAMPLE_CAR_NTF",
     "EXAMPLE_NTF",
+    "NtfMatrix",
     "NoiseTransfer",
     "P_REF",
     "SpectralFactor",
@@ -28,10 +34,16 @@ __all__ = [
     "a_weighting_response",
     "causal_excess",
     "attainable_attenuation_db",
+    "best_subsets",
     "level_db",
     "load_ntf",
+    "load_ntf_matrix",
     "minimum_phase",
     "multiple_coherence",
+    "path_psd",
+    "residual_psd",
+    "seat_cross",
+    "seat_psd",
     "spectral_factor",
     "third_octave_bands",
 ]

@@ -28,6 +28,7 @@ usual ``E[x x^H]``.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -70,6 +71,11 @@ class SpectralFactor:
     method: str
     error: float
     iterations: int = 0
+
+    @functools.cached_property
+    def inverse(self) -> np.ndarray:
+        """``Psi^-1`` (``(F, K, K)``), found once: every target of these references whitens through it."""
+        return np.linalg.inv(self.psi)
 
 
 def _causal_part(half: np.ndarray, n: int) -> np.ndarray:
@@ -176,7 +182,7 @@ def causal_excess(factor: SpectralFactor, cross: np.ndarray, n: int, lags: list[
 
     ``cross`` (``(F, K)``) is ``E[conj(r_i) d]``, the references' cross-spectra with the target."""
     # the innovations' cross-spectra with the target, E[conj(e) d] = conj(Psi^-1) E[conj(r) d]
-    innovations = np.einsum("fij,fj->fi", np.conj(np.linalg.inv(factor.psi)), cross)
+    innovations = np.einsum("fij,fj->fi", np.conj(factor.inverse), cross)
     correlation = np.fft.irfft(innovations, n=n, axis=0)  # lag k: the target k samples after the innovations
     out = np.empty((len(lags), innovations.shape[0]))
     for row, lag in enumerate(lags):

@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import functools
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -58,6 +60,10 @@ ECS_SENSORS = (
 )
 _CORNERS = tuple(p[:2] for p in CORNER_PREFIXES)
 _RTOL = 1e-7
+#: The finest bins the selection sums its score over [Hz].
+SCORE_STEP_HZ = 0.5
+#: Threads for the spectral factors and the causal excess.
+_WORKERS = max(1, min(2, os.cpu_count() or 1))
 
 
 def car_ntf(case: Case, ntf=None) -> NtfMatrix:
@@ -205,7 +211,10 @@ def car_interior_noise(
     count, ref_index = len(references), {name: i for i, name in enumerate(references)}
     h_grid = transfer(grid_f)
     parts = _Parts(grid, count, h_grid)
-    band = grid_f <= OVERALL_HZ[1]  # the selection's score: the A-weighted 0-500 Hz residual on the grid's bins
+    # the selection's score: the A-weighted 0-500 Hz residual summed over the grid's bins, thinned to
+    # :data:`SCORE_STEP_HZ` (the spectra's narrowest features, damped resonances, are a few hertz wide)
+    stride = max(1, int(SCORE_STEP_HZ / (grid_f[1] - grid_f[0])))
+    band = np.flatnonzero(grid_f <= OVERALL_HZ[1])[::stride]
     weight, scored = a_weighting_gain2(grid_f[band]), _Parts(grid[band], count, h_grid[band])
     # the sets: per seat the best of each size on the grid, the bands' the largest; the ECS's beside them
     chosen: dict[str, list[tuple]] = {}
@@ -227,24 +236,34 @@ def car_interior_noise(
         chosen[seat] = sets
         grid_scores[seat] = [float(score(np.array([chosen_set]))[0]) for chosen_set in sets]
     ecs_set = tuple(ref_index[s] for s in ecs)  # empty without [noise] ecs_references
-    # the causal excess of every set at every seat, each set's factor found once
+    sets_of = {seat: list(dict.fromkeys([*chosen[seat], *([ecs_set] if ecs_set else [])])) for seat in transfer.seats}
+    # the causal excess of every set at every seat, each set's factor found once (two at a time: numpy's FFTs and
+    # LAPACK release the GIL), the largest first
     factors: dict[tuple, Any] = {}
     excess: dict[tuple, Any] = {}
     if n:
-        for s, seat in enumerate(transfer.seats):
-            for chosen_set in {*chosen[seat], *([ecs_set] if ecs_set else [])}:
-                try:
-                    if chosen_set not in factors:
-                        block = grid[:, list(chosen_set)][:, :, list(chosen_set)]
-                        factors[chosen_set] = references_factor(block, len(chosen_set), n)
-                    target = seat_matrix(*parts.of(chosen_set, s))
-                    excess[chosen_set, s] = causal_excess_of(
-                        target, len(chosen_set), None, grid_f, n, rate, latencies, factors[chosen_set]
-                    )
-                except SpectralFactorError as exc:
-                    causal_note = f"no causal bound for {[references[i] for i in chosen_set]}: {exc}"
+        every = sorted({c for sets in sets_of.values() for c in sets}, key=len, reverse=True)
+
+        def factor_of(chosen_set: tuple):
+            try:
+                return references_factor(grid[:, list(chosen_set)][:, :, list(chosen_set)], len(chosen_set), n)
+            except SpectralFactorError as exc:
+                return exc
+
+        def excess_of(key: tuple):
+            chosen_set, s = key
+            target = seat_matrix(*parts.of(chosen_set, s))
+            return causal_excess_of(target, len(chosen_set), None, grid_f, n, rate, latencies, factors[chosen_set])
+
+        with ThreadPoolExecutor(max_workers=_WORKERS) as pool:
+            for chosen_set, factor in zip(every, pool.map(factor_of, every)):
+                if isinstance(factor, SpectralFactorError):
+                    causal_note = f"no causal bound for {[references[i] for i in chosen_set]}: {factor}"
+                else:
+                    factors[chosen_set] = factor
+            keys = [(c, s) for s, seat in enumerate(transfer.seats) for c in sets_of[seat] if c in factors]
+            excess = dict(zip(keys, pool.map(excess_of, keys)))
     # the band integrals: every seat's pressure, paths and its sets' residuals, exactly or over the Welch bins
-    sets_of = {seat: list(dict.fromkeys([*chosen[seat], *([ecs_set] if ecs_set else [])])) for seat in transfer.seats}
     layout = _Layout(transfer.seats, len(transfer.mounts), sets_of)
 
     def columns(matrix: np.ndarray, f: np.ndarray) -> np.ndarray:
