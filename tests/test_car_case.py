@@ -395,7 +395,7 @@ def test_the_ear_of_the_car_is_its_front_left_mount_s(controller):
 
     kinds = {} if controller is None else {"controller": controller}
     quarter = interior_noise(Case("hfm-rb", CAR.front, **kinds), ntf=EXAMPLE_NTF)
-    one = NoiseSpec(references=("fl_wheel_acc",), select_references=0)
+    one = NoiseSpec(references=("fl_wheel_acc",), select_references=0, rnc_rate_hz=8000.0)  # the corner's rate
     car = interior_noise(Case("hfm-rb", DECOUPLED, vehicle="car", road=COHERENT, noise=one, **kinds), ntf=EXAMPLE_NTF)
     assert car.seats["ear"]["references"] == ["fl_wheel_acc"]
     theirs, ours = quarter.metrics(), car.metrics()

@@ -157,6 +157,14 @@ def _names_of(flag: str):
     return typed(names)
 
 
+def _boolean(text: str) -> bool:
+    """A flag's true or false (``true``, ``false``, ``yes``, ``no``, ``1``, ``0``; any case)."""
+    value = {"true": True, "yes": True, "1": True, "false": False, "no": False, "0": False}.get(text.strip().lower())
+    if value is None:
+        raise argparse.ArgumentTypeError(f"'{text}' is neither true nor false (true, false, yes, no, 1, 0)")
+    return value
+
+
 def _flag_type(spec: type[Spec], f: dataclasses.Field):
     default = spec.default_of(f.name)
     if isinstance(default, tuple):
@@ -164,7 +172,7 @@ def _flag_type(spec: type[Spec], f: dataclasses.Field):
             return _names_of(f.metadata["flag"])
         return numbers(f.metadata["flag"], len(default), unit=f.metadata["unit"])
     if isinstance(default, bool):
-        return None
+        return _boolean
     if isinstance(default, int):
         return int
     if isinstance(default, str) or f.name == "road_class" or str(f.type).startswith("str"):
@@ -180,6 +188,8 @@ def _metavar(f: dataclasses.Field, default: Any) -> str:
         if all(isinstance(v, str) for v in default):
             return "NAME,NAME,..."
         return ",".join(f"R{i + 1}" for i in range(len(default)))
+    if isinstance(default, bool):
+        return "true|false"
     if f.name == "road_class":
         return "A-H"
     if default is None and str(f.type).startswith("str"):

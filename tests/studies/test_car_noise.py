@@ -37,11 +37,13 @@ def _noise(**given) -> NoiseSpec:
     return NoiseSpec(**{"seats": ("driver",), "ecs_references": False, "rnc_rate_hz": 2000.0, **given})
 
 
-def test_the_car_s_json_holds_every_seat_band_latency_contribution_and_selection():
+def test_the_car_s_json_holds_every_seat_band_latency_contribution_and_selection(monkeypatch):
     """``to_dict()`` is plain JSON with the keys the users' scripts read: per seat and band the level and both
     bounds, the latency table (0, 2 and 5 ms), each mount's contribution per band, the selection for n = 1 .. 4
-    (exhaustive over the eight default candidates), the ECS's sensors beside them."""
-    case = Case("hfm-rb", vehicle="car", noise=_noise(seats=(), ecs_references=True))
+    (exhaustive over the eight default candidates), the ECS's sensors beside them. (The circles are not doubled
+    here: the keys, not the converged values, are the test's.)"""
+    monkeypatch.setattr(car_noise, "MAX_MEMORY_S", car_noise.MEMORY_S)
+    case = Case("hfm-rb", vehicle="car", noise=_noise(seats=(), ecs_references=True, rnc_rate_hz=None))
     found = interior_noise(case, ntf=EXAMPLE_CAR_NTF)
     data = json.loads(json.dumps(found.to_dict()))
     assert list(data["seats"]) == ["driver", "front-passenger", "rear-left", "rear-right"]
@@ -53,12 +55,14 @@ def test_the_car_s_json_holds_every_seat_band_latency_contribution_and_selection
             assert set(row["contributions"]) == {"fl", "fr", "rl", "rr"}
             assert all(isinstance(row["contributions"][m][band], float) for m in "fl fr rl rr".split())
         assert [r["latency_ms"] for r in row["latency_table"]] == [0.0, 2.0, 5.0]
+        assert all(f["circle_s"] == car_noise.MEMORY_S for f in data["causal"]["factors"].values())
         assert len(row["ecs"]["references"]) == 11
         chosen = data["selection"][seat]
         assert [r["n"] for r in chosen] == [1, 2, 3, 4]
         assert all(len(r["references"]) == r["n"] and isinstance(r["rnc_causal_dBA"], float) for r in chosen)
         assert row["references"] == chosen[-1]["references"]  # the bands' set is the largest chosen
     assert found.metrics()["LA 0-500"] == data["seats"]["driver"]["bands"]["0-500"]["LA_dBA"]
+    assert data["causal"]["rate_hz"] == 2000.0  # the car's default canceller
 
 
 def test_the_bounds_obey_their_laws_at_every_seat():

@@ -57,10 +57,12 @@ class NoiseSpec(Spec):
         flag="--select-references",
     )
     ecs_references: bool = option(
-        True,
+        False,
         "",
         "the car: also the bounds with the ECS's own production sensors as the reference set (three body and four "
-        "wheel accelerometers, four height sensors: free, they are in the car already)",
+        "wheel accelerometers, four height sensors: free, they are in the car already); their causal bound takes "
+        "about a minute (their factor needs a 64 s circle)",
+        flag="--ecs-references",
     )
     reference_noise: tuple = option(
         (),
@@ -84,7 +86,13 @@ class NoiseSpec(Spec):
         "(in the digital loop below the control Nyquist frequency, which its samples hold), not a second, "
         "independent one; false: independent",
     )
-    rnc_rate_hz: float = option(8000.0, "Hz", "the canceller's sample rate (the causal bound's)", flag="--rnc-rate")
+    rnc_rate_hz: float | None = option(
+        None,
+        "Hz",
+        "the canceller's sample rate (the causal bound's); none: 8 kHz on the corner, 2 kHz on the car (whose "
+        "several references' factors need circles of 16-64 s; the bound's the same to 0.001 dB on the example)",
+        flag="--rnc-rate",
+    )
     ntf_phase: str = option(
         "given",
         "",
@@ -111,8 +119,8 @@ class NoiseSpec(Spec):
             check_finite_number(value, "[noise] reference_noise [(m/s^2)/sqrt(Hz)]", minimum=0.0)
         self._number("reference_noise_scale", positive=False)
         self._number("latency_s", positive=False)
-        self._number("rnc_rate_hz")
-        if self.rnc_rate_hz < 1000.0:
+        self._number("rnc_rate_hz", optional=True)
+        if self.rnc_rate_hz is not None and self.rnc_rate_hz < 1000.0:
             raise InputError(
                 f"[noise] rnc_rate_hz = {self.rnc_rate_hz:g} Hz: the canceller must sample 0-500 Hz, so at least 1 kHz "
                 "(8 kHz is usual)"
@@ -130,3 +138,9 @@ class NoiseSpec(Spec):
         """The references as given, or the vehicle's default (the quarter car: ``wheel_acc``; the car:
         :data:`CAR_CANDIDATES`)."""
         return self.references or (CAR_CANDIDATES if car else ("wheel_acc",))
+
+    def canceller_rate(self, car: bool) -> float:
+        """The canceller's rate [Hz]: as given, or the vehicle's default (8 kHz; the car 2 kHz)."""
+        if self.rnc_rate_hz is not None:
+            return float(self.rnc_rate_hz)
+        return 2000.0 if car else 8000.0

@@ -23,6 +23,7 @@ from __future__ import annotations
 import functools
 import math
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -40,7 +41,14 @@ from ..metrics.bands import BANDS
 from ..specs.noise import CORNER_PREFIXES
 from .car_noise_result import CarInteriorNoise
 from .noise_levels import OVERALL_HZ, default_reference_noise
-from .rnc import MEMORY_S, causal_excess_of, exact_grid, references_factor, welch_grid
+from .rnc import (
+    MAX_MEMORY_S,
+    MEMORY_S,
+    causal_excess_of,
+    exact_grid,
+    references_factor,
+    welch_grid,
+)
 
 if TYPE_CHECKING:
     from ..case import Case
@@ -60,6 +68,9 @@ ECS_SENSORS = (
 )
 _CORNERS = tuple(p[:2] for p in CORNER_PREFIXES)
 _RTOL = 1e-7
+#: How little [dB] a set's causal whole-band reduction may move when its circle doubles, for the circle to be long
+#: enough (a report prints tenths).
+CONVERGED_DB = 0.05
 #: The finest bins the selection sums its score over [Hz].
 SCORE_STEP_HZ = 0.5
 #: Threads for the spectral factors and the causal excess.
@@ -155,7 +166,7 @@ def car_interior_noise(
     noise = np.concatenate([densities, own])
     forces = [f"{m}_mount_force" for m in transfer.mounts]
     signals = [*references, *forces]
-    rate = case.noise.rnc_rate_hz
+    rate = case.noise.canceller_rate(car=True)
     latencies = (case.noise.latency_s, *(ms / 1e3 for ms in CAR_LATENCIES_MS))
     thirds = third_octave_bands(10.0, 500.0)
     edges = {**BANDS, "0-500": OVERALL_HZ}
@@ -241,26 +252,56 @@ def car_interior_noise(
     # LAPACK release the GIL), the largest first
     factors: dict[tuple, Any] = {}
     excess: dict[tuple, Any] = {}
+    grids = {MEMORY_S: (grid_f, n, grid, parts)}  # per circle length [s]: its grid, matrix and blocks
+    lock = threading.Lock()
+
+    def grid_at(memory: float) -> tuple:
+        with lock:
+            if memory not in grids:
+                f, size = exact_grid(rate, memory)
+                matrix = spectra(f)
+                grids[memory] = (f, size, matrix, _Parts(matrix, count, transfer(f)))
+            return grids[memory]
+
     if n:
         every = sorted({c for sets in sets_of.values() for c in sets}, key=len, reverse=True)
 
+        first_seat = {c: next(s for s, seat in enumerate(transfer.seats) if c in sets_of[seat]) for c in every}
+
         def factor_of(chosen_set: tuple):
-            try:
-                return references_factor(grid[:, list(chosen_set)][:, :, list(chosen_set)], len(chosen_set), n)
-            except SpectralFactorError as exc:
-                return exc
+            """The set's factor, on circles doubled from :data:`MEMORY_S` until the causal whole-band reduction at
+            the first seat that hears the set, at every latency, moves by less than :data:`CONVERGED_DB` (or
+            :data:`MAX_MEMORY_S`; the Welch grid is as it is). A car's references are nearly coherent in narrow
+            bands (a height sensor and the accelerometers at its corner near 10 Hz), and their factor's memory can
+            be far longer than the corner's."""
+            memory, index, last = MEMORY_S, list(chosen_set), None
+            while True:
+                f, size, matrix, blocks = grid_at(memory)
+                try:
+                    factor = references_factor(matrix[:, index][:, :, index], len(index), size)
+                except SpectralFactorError as exc:
+                    return exc
+                if len(index) == 1 or spectra is None:
+                    return memory, factor
+                target = seat_matrix(*blocks.of(chosen_set, first_seat[chosen_set]))
+                whole = causal_excess_of(target, len(index), None, f, size, rate, latencies, factor).whole_band_dba
+                if (last is not None and np.max(np.abs(whole - last)) < CONVERGED_DB) or memory >= MAX_MEMORY_S:
+                    return memory, factor
+                memory, last = 2 * memory, whole
 
         def excess_of(key: tuple):
             chosen_set, s = key
-            target = seat_matrix(*parts.of(chosen_set, s))
-            return causal_excess_of(target, len(chosen_set), None, grid_f, n, rate, latencies, factors[chosen_set])
+            memory, factor = factors[chosen_set]
+            f, size, _, blocks = grid_at(memory)
+            target = seat_matrix(*blocks.of(chosen_set, s))
+            return causal_excess_of(target, len(chosen_set), None, f, size, rate, latencies, factor)
 
         with ThreadPoolExecutor(max_workers=_WORKERS) as pool:
-            for chosen_set, factor in zip(every, pool.map(factor_of, every)):
-                if isinstance(factor, SpectralFactorError):
-                    causal_note = f"no causal bound for {[references[i] for i in chosen_set]}: {factor}"
+            for chosen_set, found in zip(every, pool.map(factor_of, every)):
+                if isinstance(found, SpectralFactorError):
+                    causal_note = f"no causal bound for {[references[i] for i in chosen_set]}: {found}"
                 else:
-                    factors[chosen_set] = factor
+                    factors[chosen_set] = found
             keys = [(c, s) for s, seat in enumerate(transfer.seats) for c in sets_of[seat] if c in factors]
             excess = dict(zip(keys, pool.map(excess_of, keys)))
     # the band integrals: every seat's pressure, paths and its sets' residuals, exactly or over the Welch bins

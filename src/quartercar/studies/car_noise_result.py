@@ -209,12 +209,15 @@ class CarInteriorNoise:
             "latencies_ms": list(latencies_ms),
             "note": settings.pop("causal_note"),
             "factors": {
-                ",".join(names(chosen_set)): {"method": f.method, "error": f.error, "iterations": f.iterations}
-                for chosen_set, f in factors.items()
+                ",".join(names(chosen_set)): {
+                    "method": f.method,
+                    "error": f.error,
+                    "iterations": f.iterations,
+                    "circle_s": memory,
+                }
+                for chosen_set, (memory, f) in factors.items()
             },
         }
-        if excess:
-            causal.update({k: v for k, v in next(iter(excess.values())).to_dict().items() if k.startswith("grid")})
         return cls(seats, selection, causal, settings, spectra)
 
 

@@ -343,7 +343,7 @@ def corner_noise(
     signals = [*names, _at_mount(case, TARGET)]
     edges = {**BANDS, "0-500": OVERALL_HZ}
     thirds = third_octave_bands(10.0, 500.0)
-    rate = case.noise.rnc_rate_hz
+    rate = case.noise.canceller_rate(car=False)
     latencies = (case.noise.latency_s, *(ms / 1e3 for ms in LATENCIES_MS))
     causal_note = "" if transfer.has_phase else "the NTF has no phase (magnitude only): no causal bound"
     settings: dict[str, Any] = {
