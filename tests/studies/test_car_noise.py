@@ -66,11 +66,11 @@ def test_the_car_s_json_holds_every_seat_band_latency_contribution_and_selection
 
 
 def test_the_bounds_obey_their_laws_at_every_seat():
-    """At the defaults' 8 kHz: the causal bound never exceeds the non-causal one (per band, per set: the excess is
+    """The causal bound never exceeds the non-causal one (per band, per set: the excess is
     a sum of squares), the overall causal bound falls with the latency, a larger chosen set never does worse on
     the score it was chosen by, and the coherent sum of the paths differs from the incoherent one by their cross
     terms (the difference is recorded, and equals coherent less incoherent)."""
-    case = Case("hfm-rb", vehicle="car", noise=_noise(rnc_rate_hz=8000.0, seats=("driver", "rear-left")))
+    case = Case("hfm-rb", vehicle="car", noise=_noise(rnc_rate_hz=None, seats=("driver", "rear-left")))
     found = interior_noise(case, ntf=EXAMPLE_CAR_NTF)
     for seat, row in found.seats.items():
         for band in BANDS:
@@ -86,11 +86,15 @@ def test_the_bounds_obey_their_laws_at_every_seat():
         assert scores == sorted(scores)
 
 
-def test_the_continuous_loop_s_coherence_tends_to_one_as_the_noise_falls_and_the_digital_loop_s_does_not():
+def test_the_continuous_loop_s_coherence_tends_to_one_as_the_noise_falls_and_the_digital_loop_s_does_not(
+    monkeypatch,
+):
     """Four wheel accelerometers observe the passive car's four road inputs: in the continuous loop what they
     leave at the seat is their noise, so the bound grows by 20 dB per decade of it (the residual is proportional to
     the noise's variance: to 1 %). The digital ECS's folded lines are power no reference is coherent with: its
-    bound stops growing (less than 1 dB from the second decade on)."""
+    bound stops growing (less than 1 dB from the second decade on). (The non-causal bound is the test's: the causal
+    one's circles are not doubled.)"""
+    monkeypatch.setattr(car_noise, "MAX_MEMORY_S", car_noise.MEMORY_S)
     bound = {}
     for controller in (None, LqrSpec()):
         for scale in (1e-1, 1e-2, 1e-3):
@@ -213,3 +217,24 @@ def test_noise_vehicle_car_writes_its_report(tmp_path, capsys):
     (label,) = data
     assert [r["n"] for r in data[label]["selection"]["rear-left"]] == [1, 2]
     assert math.isfinite(data[label]["seats"]["driver"]["bands"]["0-500"]["rnc_causal_dBA"])
+
+
+def test_a_set_s_circle_is_long_enough_that_doubling_it_again_moves_its_bound_by_less_than_the_criterion(
+    monkeypatch,
+):
+    """The four wheel accelerometers' circle doubles from 8 s until their causal reduction settles; on a circle
+    twice the one it chose, their bound at the driver, per band and at every latency, moves by less than
+    :data:`~quartercar.studies.car_noise.CONVERGED_DB` (the criterion is on the whole band; a band's share moves
+    less)."""
+    spec = _noise(references=("wheel_acc",), select_references=0, rnc_rate_hz=None)
+    found = interior_noise(Case("hfm-rb", vehicle="car", noise=spec), ntf=EXAMPLE_CAR_NTF)
+    (circle,) = [f["circle_s"] for f in found.causal["factors"].values()]
+    assert circle > car_noise.MEMORY_S
+    monkeypatch.setattr(car_noise, "MEMORY_S", 2 * circle)
+    monkeypatch.setattr(car_noise, "MAX_MEMORY_S", 2 * circle)
+    longer = interior_noise(Case("hfm-rb", vehicle="car", noise=spec), ntf=EXAMPLE_CAR_NTF)
+    for band in BANDS:
+        a, b = found.bands[band]["rnc_causal_dBA"], longer.bands[band]["rnc_causal_dBA"]
+        assert abs(a - b) < car_noise.CONVERGED_DB, band
+    for a, b in zip(found.seats["driver"]["latency_table"], longer.seats["driver"]["latency_table"]):
+        assert abs(a["rnc_causal_dBA"] - b["rnc_causal_dBA"]) < car_noise.CONVERGED_DB
