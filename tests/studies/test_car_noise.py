@@ -211,7 +211,18 @@ def test_noise_vehicle_car_writes_its_report(tmp_path, capsys):
     )
     printed = capsys.readouterr().out
     assert "driver:" in printed and "rear-left:" in printed and "causal at 2 ms" in printed
-    for name in ("report.html", "noise.json", "seats.csv", "contributions.csv", "selection.csv"):
+    (label,) = json.loads((out / "noise.json").read_text())
+    for name in (
+        "report.html",
+        "noise.json",
+        "seats.csv",
+        "contributions.csv",
+        "selection.csv",
+        f"third_octaves_{label}.csv",
+        f"spectrum_{label}.csv",
+        f"contributions_{label}.png",
+        f"selection_{label}.png",
+    ):
         assert (out / name).is_file(), name
     data = json.loads((out / "noise.json").read_text())
     (label,) = data

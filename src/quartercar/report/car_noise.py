@@ -131,7 +131,15 @@ def add_car_noise(doc: Document, results: dict[str, CarInteriorNoise]) -> None:
         f"{first.causal['latency_ms']:g} ms early (Wilson's multichannel spectral factor)."
     )
     doc.table(seat_frame(results), "seats.csv")
-    doc.paragraph(car_noise_sentence(results))
+    for label, result in results.items():
+        doc.out.write_csv(f"third_octaves_{label}.csv", result.third_octave_frame())
+        spectra = result.spectrum_frame()
+        if spectra is not None:
+            doc.out.write_csv(f"spectrum_{label}.csv", spectra)
+    doc.paragraph(
+        car_noise_sentence(results) + " Per seat and 1/3-octave: third_octaves_<variant>.csv; the spectra: "
+        "spectrum_<variant>.csv."
+    )
     doc.heading("Which corner makes which band")
     doc.table(contribution_frame(results), "contributions.csv")
     for label, result in results.items():

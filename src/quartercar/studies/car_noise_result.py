@@ -88,6 +88,30 @@ class CarInteriorNoise:
         frame.index.name = "seat (0-500 Hz)"
         return frame_html(frame, f"in the car: {self.settings['case']} ({self.settings['method']})")
 
+    def spectrum_frame(self):
+        """The exact methods' spectra as a :class:`pandas.DataFrame` indexed by ``frequency_hz``: per seat the
+        pressure and the residual of its bands' set [Pa^2/Hz] and their multiple coherence (None in time)."""
+        import pandas as pd
+
+        if self.spectra is None:
+            return None
+        columns = {}
+        for s, seat in enumerate(self.seats):
+            columns[f"{seat} pressure_psd_pa2_per_hz"] = self.spectra["pressure"][:, s]
+            columns[f"{seat} residual_psd_pa2_per_hz"] = self.spectra["residual"][:, s]
+            columns[f"{seat} coherence"] = self.spectra["coherence"][:, s]
+        return pd.DataFrame(columns, index=pd.Index(self.spectra["frequency_hz"], name="frequency_hz"))
+
+    def third_octave_frame(self):
+        """Per seat and 1/3-octave: the levels, both bounds and each mount's contribution [dB(A)]."""
+        import pandas as pd
+
+        rows = []
+        for seat, data in self.seats.items():
+            for row, paths in zip(data["third_octaves"], data["contributions_third_octaves"]):
+                rows.append({"seat": seat, **row, **{f"{m} [dB(A)]": v for m, v in paths.items() if m != "nominal_hz"}})
+        return pd.DataFrame(rows).set_index(["seat", "nominal_hz"])
+
     @classmethod
     def from_power(
         cls,
