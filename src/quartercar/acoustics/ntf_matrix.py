@@ -7,7 +7,7 @@ comment containing "synthetic" marks data that was not measured)::
     seat,mount,frequency_hz,magnitude_pa_per_n,phase_deg       seat,mount,frequency_hz,real_pa_per_n,imag_pa_per_n
     driver,fl,20,0.0012,-35                                    driver,fl,20,0.00098,-0.00069
 
-or a folder of single-path files (:func:`~quartercar.acoustics.ntf.load_ntf`'s form) named ``<mount>-<seat>.csv``
+or a folder of single-path files (:func:`~quartercar.acoustics.load_ntf`'s form) named ``<mount>-<seat>.csv``
 (``fl-driver.csv``). Mounts are ``fl``, ``fr``, ``rl`` and ``rr``; seats are named as the user names them. Each
 path is read, interpolated and continued outside its range as a single NTF is. Every seat needs the same mounts,
 and with more than one mount every path needs its phase: the seat's pressure ``p = sum_i h_i F_i`` adds the
@@ -46,7 +46,7 @@ class NtfMatrix:
     seats : tuple of str
         The seats, in the file's order.
     mounts : tuple of str
-        The mounts every seat has, in the order of :data:`MOUNTS`.
+        The mounts every seat has, in the order of ``MOUNTS`` (fl, fr, rl, rr).
     paths : dict
         ``(seat, mount) -> NoiseTransfer`` [Pa/N].
     source : str
@@ -133,7 +133,7 @@ def load_ntf_matrix(path: str | Path) -> NtfMatrix:
     Raises
     ------
     InputError
-        Naming the file, line or path: a bad header or cell (as :func:`~quartercar.acoustics.ntf.load_ntf`), an
+        Naming the file, line or path: a bad header or cell (as :func:`~quartercar.acoustics.load_ntf`), an
         unknown mount, a file in the folder not named ``<mount>-<seat>.csv``, a seat missing a mount the others
         have, paths without phase on more than one mount.
     """

@@ -16,7 +16,7 @@ _MOUNT_STYLE = {"fl": ("C0", "-"), "fr": ("C1", "-"), "rl": ("C0", "--"), "rr": 
 
 
 def contribution_plot(result, axes=None, title: str | None = None):
-    """One panel per seat of a :class:`~quartercar.studies.car_noise_result.CarInteriorNoise`: each mount's partial
+    """One panel per seat of a :class:`~quartercar.studies.CarInteriorNoise`: each mount's partial
     contribution per 1/3-octave [dB(A)] (front solid, rear dashed; left C0, right C1) under the seat's total
     (black), the coherent sum of the four."""
     import matplotlib.pyplot as plt

@@ -136,7 +136,7 @@ class NoiseSpec(Spec):
 
     def reference_names(self, car: bool) -> tuple:
         """The references as given, or the vehicle's default (the quarter car: ``wheel_acc``; the car:
-        :data:`CAR_CANDIDATES`)."""
+        ``CAR_CANDIDATES``)."""
         return self.references or (CAR_CANDIDATES if car else ("wheel_acc",))
 
     def canceller_rate(self, car: bool) -> float:

@@ -8,6 +8,8 @@ _LAZY = {
     "StudyResult": "published",
     "run_published_study": "published",
     "InteriorNoise": "noise",
+    "CarInteriorNoise": "car_noise_result",
+    "car_interior_noise": "car_noise",
     "interior_noise": "noise",
     "run_sensitivity": "sensitivity",
     "local_sensitivity": "sensitivity",

@@ -21,7 +21,6 @@ factor's error is reported with each set.
 from __future__ import annotations
 
 import functools
-import math
 import os
 import threading
 from concurrent.futures import ThreadPoolExecutor
@@ -40,7 +39,7 @@ from ..errors import InputError, unknown_name_error
 from ..metrics.bands import BANDS
 from ..specs.noise import CORNER_PREFIXES
 from .car_noise_result import CarInteriorNoise
-from .noise_levels import OVERALL_HZ, default_reference_noise
+from .noise_levels import OVERALL_HZ, default_reference_noise, noisy_record
 from .rnc import (
     MAX_MEMORY_S,
     MEMORY_S,
@@ -156,7 +155,7 @@ def car_interior_noise(
     case: Case, method: str = "auto", ntf=None, segment_s: float = 1.0, frequency_hz=None, result=None
 ) -> CarInteriorNoise:
     """The sound at every seat of the car and what RNC attains there (see the module docstring); the parameters as
-    :func:`quartercar.studies.noise.interior_noise`'s."""
+    :func:`quartercar.interior_noise`'s."""
     method = case.method(method)
     transfer = car_ntf(case, ntf)
     candidates, densities = car_references(case)
@@ -188,12 +187,8 @@ def car_interior_noise(
 
         if result is None or not set(signals) <= set(result.signals):
             result = case.with_value("run.outputs", sorted({*case.outputs, *signals})).simulate()
-        rng = np.random.default_rng([case.run.seed, 37])
-        fs = result.sample_rate_hz
-        record = {n: result.steady(n) for n in signals}
-        for name, density in zip(references, noise):
-            record[name] = record[name] + rng.normal(0.0, density * math.sqrt(fs / 2.0), record[name].size)
-        f, matrix, segments = welch_matrix(record, fs, segment_s)
+        record = noisy_record(result, signals, references, noise, np.random.default_rng([case.run.seed, 37]))
+        f, matrix, segments = welch_matrix(record, result.sample_rate_hz, segment_s)
         settings.update({"segment_s": segment_s, "segments": segments})
         canceller = welch_grid(f, rate)
         if canceller is None:
@@ -220,90 +215,15 @@ def car_interior_noise(
         grid_f, n = exact_grid(rate, MEMORY_S)
         grid = spectra(grid_f)
     count, ref_index = len(references), {name: i for i, name in enumerate(references)}
-    h_grid = transfer(grid_f)
-    parts = _Parts(grid, count, h_grid)
-    # the selection's score: the A-weighted 0-500 Hz residual summed over the grid's bins, thinned to
-    # :data:`SCORE_STEP_HZ` (the spectra's narrowest features, damped resonances, are a few hertz wide)
-    stride = max(1, int(SCORE_STEP_HZ / (grid_f[1] - grid_f[0])))
-    band = np.flatnonzero(grid_f <= OVERALL_HZ[1])[::stride]
-    weight, scored = a_weighting_gain2(grid_f[band]), _Parts(grid[band], count, h_grid[band])
-    # the sets: per seat the best of each size on the grid, the bands' the largest; the ECS's beside them
-    chosen: dict[str, list[tuple]] = {}
-    largest = case.noise.select_references or len(candidates)
-    method_of_selection = "every candidate"
-    grid_scores: dict[str, list[float]] = {}
-    for s, seat in enumerate(transfer.seats):
-        total = float(weight @ scored.p[:, s])
-
-        def score(subsets: np.ndarray, s=s, total=total) -> np.ndarray:
-            """The A-weighted 0-500 Hz reduction [dB] of each subset, summed over the grid's bins."""
-            residual = residual_psd(scored.g_rr, scored.cross[:, :, s], scored.p[:, s], subsets)
-            return 10.0 * np.log10(total / (weight @ residual))
-
-        if case.noise.select_references:
-            sets, method_of_selection = best_subsets(score, len(candidates), largest, EXHAUSTIVE_MAX)
-        else:
-            sets = [tuple(range(len(candidates)))]
-        chosen[seat] = sets
-        grid_scores[seat] = [float(score(np.array([chosen_set]))[0]) for chosen_set in sets]
+    parts = _Parts(grid, count, transfer(grid_f))
+    chosen, grid_scores, method_of_selection = _choose(case, transfer.seats, len(candidates), grid_f, parts)
     ecs_set = tuple(ref_index[s] for s in ecs)  # empty without [noise] ecs_references
     sets_of = {seat: list(dict.fromkeys([*chosen[seat], *([ecs_set] if ecs_set else [])])) for seat in transfer.seats}
-    # the causal excess of every set at every seat, each set's factor found once (two at a time: numpy's FFTs and
-    # LAPACK release the GIL), the largest first
     factors: dict[tuple, Any] = {}
     excess: dict[tuple, Any] = {}
-    grids = {MEMORY_S: (grid_f, n, grid, parts)}  # per circle length [s]: its grid, matrix and blocks
-    lock = threading.Lock()
-
-    def grid_at(memory: float) -> tuple:
-        with lock:
-            if memory not in grids:
-                f, size = exact_grid(rate, memory)
-                matrix = spectra(f)
-                grids[memory] = (f, size, matrix, _Parts(matrix, count, transfer(f)))
-            return grids[memory]
-
     if n:
-        every = sorted({c for sets in sets_of.values() for c in sets}, key=len, reverse=True)
-
-        first_seat = {c: next(s for s, seat in enumerate(transfer.seats) if c in sets_of[seat]) for c in every}
-
-        def factor_of(chosen_set: tuple):
-            """The set's factor, on circles doubled from :data:`MEMORY_S` until the causal whole-band reduction at
-            the first seat that hears the set, at every latency, moves by less than :data:`CONVERGED_DB` (or
-            :data:`MAX_MEMORY_S`; the Welch grid is as it is). A car's references are nearly coherent in narrow
-            bands (a height sensor and the accelerometers at its corner near 10 Hz), and their factor's memory can
-            be far longer than the corner's."""
-            memory, index, last = MEMORY_S, list(chosen_set), None
-            while True:
-                f, size, matrix, blocks = grid_at(memory)
-                try:
-                    factor = references_factor(matrix[:, index][:, :, index], len(index), size)
-                except SpectralFactorError as exc:
-                    return exc
-                if len(index) == 1 or spectra is None:
-                    return memory, factor
-                target = seat_matrix(*blocks.of(chosen_set, first_seat[chosen_set]))
-                whole = causal_excess_of(target, len(index), None, f, size, rate, latencies, factor).whole_band_dba
-                if (last is not None and np.max(np.abs(whole - last)) < CONVERGED_DB) or memory >= MAX_MEMORY_S:
-                    return memory, factor
-                memory, last = 2 * memory, whole
-
-        def excess_of(key: tuple):
-            chosen_set, s = key
-            memory, factor = factors[chosen_set]
-            f, size, _, blocks = grid_at(memory)
-            target = seat_matrix(*blocks.of(chosen_set, s))
-            return causal_excess_of(target, len(chosen_set), None, f, size, rate, latencies, factor)
-
-        with ThreadPoolExecutor(max_workers=_WORKERS) as pool:
-            for chosen_set, found in zip(every, pool.map(factor_of, every)):
-                if isinstance(found, SpectralFactorError):
-                    causal_note = f"no causal bound for {[references[i] for i in chosen_set]}: {found}"
-                else:
-                    factors[chosen_set] = found
-            keys = [(c, s) for s, seat in enumerate(transfer.seats) for c in sets_of[seat] if c in factors]
-            excess = dict(zip(keys, pool.map(excess_of, keys)))
+        grids = _Grids(rate, count, transfer, spectra, (grid_f, n, grid, parts))
+        factors, excess, causal_note = _causal(grids, sets_of, transfer.seats, latencies, references)
     # the band integrals: every seat's pressure, paths and its sets' residuals, exactly or over the Welch bins
     layout = _Layout(transfer.seats, len(transfer.mounts), sets_of)
 
@@ -335,6 +255,97 @@ def car_interior_noise(
         settings={**settings, "selection": method_of_selection, "causal_note": causal_note, "rate_hz": rate},
         spectra=_log_spectra(spectra, count, transfer, chosen, frequency_hz) if spectra is not None else None,
     )
+
+
+def _choose(case: Case, seats, candidates: int, f: np.ndarray, parts: _Parts) -> tuple[dict, dict, str]:
+    """Per seat the best set of each size 1 .. ``[noise] select_references`` of the first ``candidates``
+    references, their scores and how they were found. The score: the A-weighted 0-500 Hz non-causal reduction
+    [dB] summed over the grid's bins, thinned to :data:`SCORE_STEP_HZ` (the spectra's narrowest features, damped
+    resonances, are a few hertz wide)."""
+    stride = max(1, int(SCORE_STEP_HZ / (f[1] - f[0])))
+    band = np.flatnonzero(f <= OVERALL_HZ[1])[::stride]
+    weight = a_weighting_gain2(f[band])
+    g_rr, cross, p = parts.g_rr[band], parts.cross[band], parts.p[band]
+    largest = case.noise.select_references or candidates
+    chosen, scores, method = {}, {}, "every candidate"
+    for s, seat in enumerate(seats):
+        total = float(weight @ p[:, s])
+
+        def score(subsets: np.ndarray, s=s, total=total) -> np.ndarray:
+            return 10.0 * np.log10(total / (weight @ residual_psd(g_rr, cross[:, :, s], p[:, s], subsets)))
+
+        if case.noise.select_references:
+            chosen[seat], method = best_subsets(score, candidates, largest, EXHAUSTIVE_MAX)
+        else:
+            chosen[seat] = [tuple(range(candidates))]
+        scores[seat] = [float(score(np.array([c]))[0]) for c in chosen[seat]]
+    return chosen, scores, method
+
+
+class _Grids:
+    """The canceller's circles: per length [s] its grid, the spectral matrix on it and its blocks, made once (under
+    a lock: the factors' threads share them). ``spectra`` is None for a Welch estimate, whose grid is as it is."""
+
+    def __init__(self, rate: float, count: int, transfer: NtfMatrix, spectra, first: tuple):
+        self.rate, self.count, self.transfer, self.spectra = rate, count, transfer, spectra
+        self._grids = {MEMORY_S: first}
+        self._lock = threading.Lock()
+
+    def at(self, memory: float) -> tuple:
+        with self._lock:
+            if memory not in self._grids:
+                f, size = exact_grid(self.rate, memory)
+                matrix = self.spectra(f)
+                self._grids[memory] = (f, size, matrix, _Parts(matrix, self.count, self.transfer(f)))
+            return self._grids[memory]
+
+
+def _causal(grids: _Grids, sets_of: dict, seats, latencies, references) -> tuple[dict, dict, str]:
+    """``(factors, excess, note)``: every set's factor ``(circle [s], SpectralFactor)``, found once (two at a time:
+    numpy's FFTs and LAPACK release the GIL; the largest first), and its causal excess at every seat that hears it;
+    a note for a set without a factor."""
+    every = sorted({c for sets in sets_of.values() for c in sets}, key=len, reverse=True)
+    first_seat = {c: next(s for s, seat in enumerate(seats) if c in sets_of[seat]) for c in every}
+    rate = grids.rate
+
+    def factor_of(chosen_set: tuple):
+        """The set's factor, on circles doubled from :data:`MEMORY_S` until the causal whole-band reduction at the
+        first seat that hears the set, at every latency, moves by less than :data:`CONVERGED_DB` (or
+        :data:`MAX_MEMORY_S`). A car's references are nearly coherent in narrow bands (a height sensor and the
+        accelerometers at its corner near 10 Hz), and their factor's memory can be far longer than the corner's."""
+        memory, index, last = MEMORY_S, list(chosen_set), None
+        while True:
+            f, size, matrix, blocks = grids.at(memory)
+            try:
+                factor = references_factor(matrix[:, index][:, :, index], len(index), size)
+            except SpectralFactorError as exc:
+                return exc
+            if len(index) == 1 or grids.spectra is None:
+                return memory, factor
+            target = seat_matrix(*blocks.of(chosen_set, first_seat[chosen_set]))
+            whole = causal_excess_of(target, len(index), None, f, size, rate, latencies, factor).whole_band_dba
+            if (last is not None and np.max(np.abs(whole - last)) < CONVERGED_DB) or memory >= MAX_MEMORY_S:
+                return memory, factor
+            memory, last = 2 * memory, whole
+
+    def excess_of(key: tuple):
+        chosen_set, s = key
+        memory, factor = factors[chosen_set]
+        f, size, _, blocks = grids.at(memory)
+        target = seat_matrix(*blocks.of(chosen_set, s))
+        return causal_excess_of(target, len(chosen_set), None, f, size, rate, latencies, factor)
+
+    factors: dict[tuple, Any] = {}
+    note = ""
+    with ThreadPoolExecutor(max_workers=_WORKERS) as pool:
+        for chosen_set, found in zip(every, pool.map(factor_of, every)):
+            if isinstance(found, SpectralFactorError):
+                note = f"no causal bound for {[references[i] for i in chosen_set]}: {found}"
+            else:
+                factors[chosen_set] = found
+        keys = [(c, s) for s, seat in enumerate(seats) for c in sets_of[seat] if c in factors]
+        excess = dict(zip(keys, pool.map(excess_of, keys)))
+    return factors, excess, note
 
 
 class _Parts:

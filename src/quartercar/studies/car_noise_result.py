@@ -1,5 +1,5 @@
 """What the ear in the car found, per seat: levels, paths, reference sets and their bounds (``docs/model.md``, "The
-ear in the car"). :func:`quartercar.studies.car_noise.car_interior_noise` makes it."""
+ear in the car"). :func:`quartercar.studies.car_interior_noise` makes it."""
 
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ class CarInteriorNoise:
     seats : dict
         Per seat: ``bands`` (per band and ``"0-500"``: ``LZ_dB``, ``LA_dBA``, ``residual_LA_dBA``, ``rnc_dBA``,
         ``rnc_causal_dBA`` at the case's latency, ...), ``third_octaves``, ``latency_table`` (overall, per latency
-        of :data:`~quartercar.studies.car_noise.CAR_LATENCIES_MS`), ``contributions`` (mount -> band -> the path's
+        of ``CAR_LATENCIES_MS``, 0, 2 and 5 ms), ``contributions`` (mount -> band -> the path's
         partial contribution [dB(A)]), ``paths`` (per band the coherent and incoherent sums [dB(A)], their
         difference and the mounts' ranking), ``contributions_third_octaves``, ``references`` (the bands' set) and
         ``ecs`` (the ECS's sensors as the set: per band ``rnc_dBA`` and ``rnc_causal_dBA``).
@@ -55,7 +55,7 @@ class CarInteriorNoise:
 
     @property
     def bands(self) -> dict:
-        """The first seat's band table (the corner's :attr:`InteriorNoise.bands` form)."""
+        """The first seat's band table (the corner's ``InteriorNoise.bands`` form)."""
         return self.seats[self.first_seat]["bands"]
 
     @property

@@ -34,7 +34,7 @@ from ..acoustics.levels import a_weighting_gain2, third_octave_bands
 from ..acoustics.ntf import NoiseTransfer, load_ntf
 from ..errors import InputError
 from ..metrics.bands import BANDS, NOISE_METRICS
-from .noise_levels import OVERALL_HZ, band_levels, band_metrics, default_reference_noise
+from .noise_levels import OVERALL_HZ, band_levels, band_metrics, default_reference_noise, noisy_record
 from .rnc import LATENCIES_MS, causal_excess_of, exact_causal_excess, welch_grid
 
 if TYPE_CHECKING:
@@ -296,7 +296,7 @@ def interior_noise(
     case: Case, method: str = "auto", ntf=None, segment_s: float = 1.0, frequency_hz=None, result=None
 ) -> InteriorNoise | CarInteriorNoise:
     """The sound at the ear of ``case`` and the RNC's attainable attenuation (see the module docstring); on the car
-    at every seat (:func:`~quartercar.studies.car_noise.car_interior_noise`).
+    at every seat (:func:`~quartercar.studies.car_interior_noise`).
 
     Parameters
     ----------
@@ -366,9 +366,7 @@ def corner_noise(
             result = case.with_value("run.outputs", sorted({*case.outputs, *signals})).simulate()
         rng = np.random.default_rng([case.run.seed, 25])
         fs = result.sample_rate_hz
-        record = {n: result.steady(n) for n in signals}
-        for name, density in zip(names, noise):
-            record[name] = record[name] + rng.normal(0.0, density * math.sqrt(fs / 2.0), record[name].size)
+        record = noisy_record(result, signals, names, noise, rng)
         for name in shared:  # the LQG's own noise samples, continued as the one accelerometer's
             record[name] = record[name] + _shared_record(case, result, name, rng)
         f, matrix, segments = welch_matrix(record, fs, segment_s)

@@ -10,7 +10,7 @@ import numpy as np
 from ..acoustics.levels import P_REF, level_db
 from ..metrics.bands import NOISE_METRICS
 
-__all__ = ["OVERALL_HZ", "band_levels", "band_metrics", "default_reference_noise"]
+__all__ = ["OVERALL_HZ", "band_levels", "band_metrics", "default_reference_noise", "noisy_record"]
 
 #: The span of the overall levels [Hz]: the quartercar bands'.
 OVERALL_HZ = (0.0, 500.0)
@@ -61,3 +61,13 @@ def band_levels(power: np.ndarray, coverage: float, excess: np.ndarray | None = 
         out["rnc_causal_dBA"] = level_db(pa) - level_db(causal_a) if pa > 0 else math.nan
         out["rnc_causal_dB"] = level_db(p) - level_db(causal_z) if p > 0 else math.nan
     return out
+
+
+def noisy_record(result, signals, names, densities, rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """A simulation's steady record of ``signals``, the references ``names`` with their own white noise of one-sided
+    density ``densities`` [unit/sqrt(Hz)] added (variance ``density^2 fs / 2`` per sample)."""
+    fs = result.sample_rate_hz
+    record = {n: result.steady(n) for n in signals}
+    for name, density in zip(names, densities):
+        record[name] = record[name] + rng.normal(0.0, density * math.sqrt(fs / 2.0), record[name].size)
+    return record
