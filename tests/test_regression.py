@@ -50,7 +50,9 @@ Origin of the fixtures in ``data/`` (each written by :func:`regenerate` below fr
   its output (``control_rate.output``, ``body_acc``, for the car's ``seat_acc``; the one new key, no number moved);
   and when the whole car's section compared the ECS with and without wheelbase preview (issue 36: the new key
   ``whole_car.preview``; the car's LQR now runs through the general digital law, its band values moved by 3e-11
-  at most, the quadrature's rounding).
+  at most, the quadrature's rounding); and when ``[noise]`` gained the car's ear (issue 37: the settings' new keys
+  ``seats``, ``select_references``, ``ecs_references``; ``references`` and ``rnc_rate_hz`` now default to the
+  vehicle's, so the settings record them empty and absent; no number moved by more than 1e-9).
 * ``reproduction_quick_reference.json``: ``quartercar reproduce --quick`` (``reproduction.json`` without its
   run time), frozen at the same commit, before the kinds took over their assembly (compared in
   ``tests/report/test_reproduction_report.py``, which runs that command once for its tests). Regenerated when the
