@@ -66,7 +66,7 @@ def main() -> None:
     f = np.arange(20.0, 501.0, 2.0)
     lines = [
         "# SYNTHETIC noise transfer functions of c-class-car: NOT measurements. For examples and tests only.",
-        "# From each strut top mount (vertical force) to four seats, a modal sum of ten resonances: six box modes of",
+        "# From each strut top mount (vertical force) to four seats, a modal sum of ten resonances: eight box modes of",
         "# the cabin and two body-panel modes seen alike everywhere (made by tools/make_example_car_ntf.py, which says",
         "# how), each path delayed by 3 ms of structure plus the air's way at 343 m/s.",
         "# Typical in level, not in detail: replace them with your vehicle's measured NTFs.",
