@@ -22,6 +22,7 @@ from quartercar.specs.noise import NoiseSpec
 from quartercar.specs.run import RunSpec
 from quartercar.studies import car_noise
 from quartercar.studies.noise import interior_noise
+from quartercar.studies.rnc import exact_grid
 
 BANDS = ("0-20", "20-50", "50-500", "0-500")
 
@@ -55,7 +56,8 @@ def test_the_car_s_json_holds_every_seat_band_latency_contribution_and_selection
             assert set(row["contributions"]) == {"fl", "fr", "rl", "rr"}
             assert all(isinstance(row["contributions"][m][band], float) for m in "fl fr rl rr".split())
         assert [r["latency_ms"] for r in row["latency_table"]] == [0.0, 2.0, 5.0]
-        assert all(f["circle_s"] == car_noise.MEMORY_S for f in data["causal"]["factors"].values())
+        one_circle = exact_grid(2000.0, car_noise.MEMORY_S)[1] / 2000.0  # 16384 points at 2 kHz
+        assert all(f["circle_s"] == one_circle for f in data["causal"]["factors"].values())
         assert len(row["ecs"]["references"]) == 11
         chosen = data["selection"][seat]
         assert [r["n"] for r in chosen] == [1, 2, 3, 4]
@@ -133,8 +135,12 @@ def test_noiseless_rigid_body_references_are_singular_and_refused():
         ),
         (dict(seats=("drivr",)), "unknown seat 'drivr'.*did you mean 'driver'"),
         (dict(references=("wheel_acc",), reference_noise=(1e-4, 2e-4)), "reference_noise has 2 values"),
+        (dict(reference_noise=(1e-4,)), r"reference_noise has 1 values for references \('wheel_acc', 'body_acc'\)"),
+        (dict(references=("wheel_acc", "fl_wheel_acc")), "references name fl_wheel_acc twice"),
+        (dict(references=("fl_mount_force",)), "fl_mount_force is what the seat hears, not a reference"),
+        (dict(references=("fl_tire_defl",)), "fl_tire_defl has no default noise.*reference_noise"),
     ],
-    ids=["reference", "seat", "noise-count"],
+    ids=["reference", "seat", "noise-count", "noise-default-count", "twice", "mount-force", "no-default-noise"],
 )
 def test_bad_car_noise_input_says_what_is_wrong(noise, message):
     with pytest.raises(InputError, match=message):
@@ -249,3 +255,20 @@ def test_a_set_s_circle_is_long_enough_that_doubling_it_again_moves_its_bound_by
         assert abs(a - b) < car_noise.CONVERGED_DB, band
     for a, b in zip(found.seats["driver"]["latency_table"], longer.seats["driver"]["latency_table"]):
         assert abs(a["rnc_causal_dBA"] - b["rnc_causal_dBA"]) < car_noise.CONVERGED_DB
+
+
+def test_a_path_that_carries_nothing_and_a_run_too_short_for_its_references_say_so(tmp_path):
+    """A path that is zero everywhere carries nothing (and would leave a seat nothing to choose by, 0/0): refused,
+    naming it. A run of
+    fewer Welch segments than references has a singular estimated matrix: refused, saying what to lengthen. A
+    list given as a string is refused, not split into letters."""
+    rows = ["seat,mount,frequency_hz,real_pa_per_n,imag_pa_per_n"]
+    rows += [f"quiet,{m},{f},0,0" for m in ("fl", "fr", "rl", "rr") for f in (10, 1000)]
+    (tmp_path / "quiet.csv").write_text("\n".join(rows) + "\n")
+    with pytest.raises(InputError, match=r"quiet.csv \(seat quiet, mount fl\): the NTF is zero at every frequency"):
+        interior_noise(Case("hfm-rb", vehicle="car", noise=_noise(seats=())), ntf=tmp_path / "quiet.csv")
+    short = Case("hfm-rb", vehicle="car", noise=_noise(), run=RunSpec(duration_s=8.0))
+    with pytest.raises(InputError, match="Welch segments of 4 s for 8 references.*longer .run. duration_s"):
+        interior_noise(short, "time", ntf=EXAMPLE_CAR_NTF, segment_s=4.0)
+    with pytest.raises(InputError, match=r"seats must be a list of names \(seats = \[\"driver\"\]\)"):
+        NoiseSpec(seats="driver")

@@ -195,7 +195,9 @@ def test_bad_references_and_a_missing_ntf_are_one_line_errors():
     with pytest.raises(InputError, match="needs a noise transfer function"):
         interior_noise(Case("hfm-rb"))
     with pytest.raises(InputError, match="2 values for 1 references"):
-        NoiseSpec(reference_noise=(1e-3, 2e-3))
+        NoiseSpec(references=("wheel_acc",), reference_noise=(1e-3, 2e-3))
+    with pytest.raises(InputError, match="reference_noise has 2 values for the references wheel_acc"):
+        interior_noise(Case("hfm-rb", noise=NoiseSpec(reference_noise=(1e-3, 2e-3))), ntf=FLAT)  # the default's one
     with pytest.raises(InputError, match="does not exist"):
         interior_noise(Case("hfm-rb", noise=NoiseSpec(ntf="missing.csv")))
 

@@ -140,7 +140,8 @@ def wilson_factor(s: np.ndarray, n: int, rtol: float = FACTOR_RTOL) -> SpectralF
         psi = psi @ _causal_part(g, n)
         error = _error(psi, s)
         stalled = 0 if error < 0.9 * best_error else stalled + 1
-        settled = abs(error - previous) <= _SETTLED * error  # a fixed point of the iteration on this grid
+        # a fixed point of the iteration on this grid (not a pause of its first wander, which is above its best)
+        settled = abs(error - previous) <= _SETTLED * error and error <= best_error * (1 + _SETTLED)
         if error < best_error:
             best, best_error, iterations = psi, error, iteration
         if best_error <= rtol or stalled >= _STALLED or settled:

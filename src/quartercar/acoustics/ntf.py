@@ -273,6 +273,8 @@ def transfer_from_columns(
     else:
         value = np.asarray(columns["real_pa_per_n"], dtype=float) + 1j * np.asarray(columns["imag_pa_per_n"], float)
         magnitude, phase = np.abs(value), np.unwrap(np.angle(value))
+    if not np.any(magnitude > 0):
+        raise InputError(f"{where}: the NTF is zero at every frequency (a path that carries nothing: leave it out)")
     has_phase = "phase_deg" in form or "real_pa_per_n" in form
     return NoiseTransfer(f, magnitude, phase, where, comments, has_phase=has_phase, columns=header)
 

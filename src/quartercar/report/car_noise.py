@@ -151,8 +151,9 @@ def add_car_noise(doc: Document, results: dict[str, CarInteriorNoise]) -> None:
         axes = selection_plot(result)
         doc.figure(axes[0].figure, f"selection_{label}", f"{label}: the attainable reduction against n and latency")
     doc.paragraph(INCOHERENCE)
-    if first.causal.get("note"):
-        doc.paragraph(f"Note: {first.causal['note']}.")
+    for label, result in results.items():
+        if result.causal.get("note"):
+            doc.paragraph(f"Note ({label}): {result.causal['note']}.")
     plt.close("all")
 
 

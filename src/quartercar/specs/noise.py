@@ -42,7 +42,7 @@ class NoiseSpec(Spec):
         (),
         "",
         f"the RNC's reference accelerometers: {', '.join(REFERENCES)}; on the car a name stands for every corner's, "
-        "a corner's prefix names one (fl_wheel_acc) and any car sensor output may be one (rl_susp_defl_body); the "
+        "a corner's prefix names one (fl_wheel_acc), and so any corner's output may be one (rl_susp_defl_body); the "
         "candidates of the selection; empty: wheel_acc (the car: wheel_acc and body_acc at every corner, eight)",
         flag="--references",
     )
@@ -104,17 +104,21 @@ class NoiseSpec(Spec):
     def __post_init__(self) -> None:
         if self.ntf is not None and not isinstance(self.ntf, str):
             raise InputError(f"[noise] ntf must be a file name, got {self.ntf!r}")
+        for key in ("references", "seats"):
+            if isinstance(getattr(self, key), str):
+                raise InputError(
+                    f'[noise] {key} must be a list of names ({key} = ["{getattr(self, key)}"]), got a string'
+                )
         for name in self.references:
             if name not in REFERENCES and not str(name).startswith(CORNER_PREFIXES):
                 raise unknown_name_error("reference in [noise] references", str(name), REFERENCES)
         if len(set(self.references)) != len(self.references):
             raise InputError(f"[noise] references lists a reference twice: {list(self.references)}")
-        if self.reference_noise and len(self.reference_noise) != len(self.reference_names(car=False)):
+        if self.references and self.reference_noise and len(self.reference_noise) != len(self.references):
             raise InputError(
-                f"[noise] reference_noise has {len(self.reference_noise)} values for "
-                f"{len(self.reference_names(car=False))} references "
-                f"({', '.join(self.reference_names(car=False))})"
-            )
+                f"[noise] reference_noise has {len(self.reference_noise)} values for {len(self.references)} "
+                f"references ({', '.join(self.references)})"
+            )  # without references, the vehicle's default decides (checked where it is read)
         for value in self.reference_noise:
             check_finite_number(value, "[noise] reference_noise [(m/s^2)/sqrt(Hz)]", minimum=0.0)
         self._number("reference_noise_scale", positive=False)

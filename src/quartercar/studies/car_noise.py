@@ -13,9 +13,9 @@ cross-spectral matrix (the car's continuous or exact sampled loop) or its Welch 
   exactly) and the causal one with the RNC's latency (its excess on the grid, Wilson's multichannel factor,
   :mod:`quartercar.studies.rnc`). The bands are those of the largest chosen set.
 
-The causal grid is :data:`~quartercar.studies.rnc.MEMORY_S` long at the canceller's rate; unlike the corner's, it is
-not lengthened for several references' factor (each doubling doubles a set's time, and a car has many sets): the
-factor's error is reported with each set.
+Each set's causal circle starts at :data:`~quartercar.studies.rnc.MEMORY_S` at the canceller's rate and doubles until
+its bound settles (:data:`CONVERGED_DB`; the Welch grid of a run is as it is); its length and its factor's error are
+reported with each set.
 """
 
 from __future__ import annotations
@@ -35,6 +35,7 @@ from ..acoustics.ntf import NoiseTransfer
 from ..acoustics.ntf_matrix import EXAMPLE_CAR_NTF, NtfMatrix, load_ntf_matrix
 from ..acoustics.paths import path_psd, residual_psd, seat_cross, seat_matrix, seat_psd
 from ..acoustics.selection import EXHAUSTIVE_MAX, best_subsets
+from ..control.sensors import DEFAULT_NOISE_RMS
 from ..errors import InputError, unknown_name_error
 from ..metrics.bands import BANDS
 from ..specs.noise import CORNER_PREFIXES
@@ -93,11 +94,17 @@ def car_ntf(case: Case, ntf=None) -> NtfMatrix:
         path = Path(path)
         if not path.is_absolute() and case.base_dir is not None:
             path = Path(case.base_dir) / path
-        matrix = _read(str(path), path.stat().st_mtime_ns) if path.exists() else load_ntf_matrix(path)
+        matrix = _read(str(path), _modified(path)) if path.exists() else load_ntf_matrix(path)
     if len(matrix.mounts) > 1 and not matrix.has_phase:
         raise InputError(f"{matrix.source}: the NTF matrix has no phase; the seat's pressure needs the paths' phases")
     matrix = matrix.select(case.noise.seats)
     return matrix.minimum_phase() if case.noise.ntf_phase == "minimum" else matrix
+
+
+def _modified(path: Path) -> int:
+    """The latest change [ns] to a file, or to a folder and its CSV files (the cache's key)."""
+    files = [path, *path.glob("*.csv")] if path.is_dir() else [path]
+    return max(f.stat().st_mtime_ns for f in files)
 
 
 @functools.lru_cache(maxsize=16)
@@ -127,9 +134,18 @@ def car_references(case: Case) -> tuple[list[str], np.ndarray]:
         for full in [name] if name.startswith(CORNER_PREFIXES) else [f"{c}_{name}" for c in _CORNERS]:
             if full not in outputs:
                 raise unknown_name_error("reference in [noise] references", full, outputs, "the car's outputs")
-            if full not in names:
-                names.append(full)
-                given_densities.append(spec.reference_noise[k] if spec.reference_noise else _default_density(full))
+            if full in names:
+                raise InputError(f"[noise] references name {full} twice ({', '.join(given)}): name it once")
+            if full.endswith("_mount_force"):
+                raise InputError(f"[noise] references: {full} is what the seat hears, not a reference")
+            if not spec.reference_noise and full[3:] not in DEFAULT_NOISE_RMS and full[3:] != "ring_acc":
+                raise InputError(
+                    f"[noise] references: {full} has no default noise (the defaults are the sensors': "
+                    f"{', '.join(sorted({*DEFAULT_NOISE_RMS, 'ring_acc'}))}); give every reference's noise density "
+                    "in [noise] reference_noise, in its unit per sqrt(Hz)"
+                )
+            names.append(full)
+            given_densities.append(spec.reference_noise[k] if spec.reference_noise else _default_density(full))
     densities = np.asarray(given_densities) * spec.reference_noise_scale
     if np.any(densities <= 0):
         raise InputError(
@@ -189,7 +205,14 @@ def car_interior_noise(
             result = case.with_value("run.outputs", sorted({*case.outputs, *signals})).simulate()
         record = noisy_record(result, signals, references, noise, np.random.default_rng([case.run.seed, 37]))
         f, matrix, segments = welch_matrix(record, result.sample_rate_hz, segment_s)
-        settings.update({"segment_s": segment_s, "segments": segments})
+        if segments <= len(references):
+            raise InputError(
+                f"the run gives {segments} Welch segments of {segment_s:g} s for {len(references)} references: their "
+                "estimated matrix is singular; a longer [run] duration_s (many more segments than references)"
+            )
+        settings.update(
+            {"segment_s": segment_s, "segments": segments, "coherence_bias_floor": len(references) / segments}
+        )
         canceller = welch_grid(f, rate)
         if canceller is None:
             causal_note = f"the run's Welch bins reach {f[-1]:g} Hz, under half the canceller's {rate:g} Hz"
@@ -270,6 +293,8 @@ def _choose(case: Case, seats, candidates: int, f: np.ndarray, parts: _Parts) ->
     chosen, scores, method = {}, {}, "every candidate"
     for s, seat in enumerate(seats):
         total = float(weight @ p[:, s])
+        if not total > 0:
+            raise InputError(f"seat '{seat}' hears nothing over 0-500 Hz (its NTFs or the mounts' forces are zero)")
 
         def score(subsets: np.ndarray, s=s, total=total) -> np.ndarray:
             return 10.0 * np.log10(total / (weight @ residual_psd(g_rr, cross[:, :, s], p[:, s], subsets)))
@@ -309,10 +334,12 @@ def _causal(grids: _Grids, sets_of: dict, seats, latencies, references) -> tuple
     rate = grids.rate
 
     def factor_of(chosen_set: tuple):
-        """The set's factor, on circles doubled from :data:`MEMORY_S` until the causal whole-band reduction at the
-        first seat that hears the set, at every latency, moves by less than :data:`CONVERGED_DB` (or
-        :data:`MAX_MEMORY_S`). A car's references are nearly coherent in narrow bands (a height sensor and the
-        accelerometers at its corner near 10 Hz), and their factor's memory can be far longer than the corner's."""
+        """``(circle, factor, settled)``: the set's factor, on circles doubled from :data:`MEMORY_S` until the
+        causal A-weighted reduction over the canceller's whole band at the first seat that hears the set, at every
+        latency, moves by less than :data:`CONVERGED_DB` (or :data:`MAX_MEMORY_S`: ``settled`` False, said in the
+        note). The other seats and the bands share that circle. A car's references are nearly coherent in narrow
+        bands (a height sensor and the accelerometers at its corner near 10 Hz), and their factor's memory can be
+        far longer than the corner's."""
         memory, index, last = MEMORY_S, list(chosen_set), None
         while True:
             f, size, matrix, blocks = grids.at(memory)
@@ -321,31 +348,35 @@ def _causal(grids: _Grids, sets_of: dict, seats, latencies, references) -> tuple
             except SpectralFactorError as exc:
                 return exc
             if len(index) == 1 or grids.spectra is None:
-                return memory, factor
+                return memory, factor, True
             target = seat_matrix(*blocks.of(chosen_set, first_seat[chosen_set]))
             whole = causal_excess_of(target, len(index), None, f, size, rate, latencies, factor).whole_band_dba
-            if (last is not None and np.max(np.abs(whole - last)) < CONVERGED_DB) or memory >= MAX_MEMORY_S:
-                return memory, factor
+            settled = last is not None and np.max(np.abs(whole - last)) < CONVERGED_DB
+            if settled or memory >= MAX_MEMORY_S:
+                return memory, factor, settled
             memory, last = 2 * memory, whole
 
     def excess_of(key: tuple):
         chosen_set, s = key
-        memory, factor = factors[chosen_set]
+        memory, factor, _ = factors[chosen_set]
         f, size, _, blocks = grids.at(memory)
         target = seat_matrix(*blocks.of(chosen_set, s))
         return causal_excess_of(target, len(chosen_set), None, f, size, rate, latencies, factor)
 
     factors: dict[tuple, Any] = {}
-    note = ""
+    notes = []
     with ThreadPoolExecutor(max_workers=_WORKERS) as pool:
         for chosen_set, found in zip(every, pool.map(factor_of, every)):
+            names = ", ".join(references[i] for i in chosen_set)
             if isinstance(found, SpectralFactorError):
-                note = f"no causal bound for {[references[i] for i in chosen_set]}: {found}"
-            else:
-                factors[chosen_set] = found
+                notes.append(f"no causal bound for {names}: {found}")
+                continue
+            factors[chosen_set] = found
+            if not found[2]:
+                notes.append(f"the causal bound of {names} had not settled to {CONVERGED_DB} dB on {MAX_MEMORY_S:g} s")
         keys = [(c, s) for s, seat in enumerate(seats) for c in sets_of[seat] if c in factors]
         excess = dict(zip(keys, pool.map(excess_of, keys)))
-    return factors, excess, note
+    return factors, excess, "; ".join(notes)
 
 
 class _Parts:

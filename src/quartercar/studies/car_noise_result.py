@@ -227,8 +227,9 @@ class CarInteriorNoise:
                         },
                     }
                 )
+        rate = settings.pop("rate_hz")
         causal = {
-            "rate_hz": settings.pop("rate_hz"),
+            "rate_hz": rate,
             "latency_ms": latency_ms,
             "latencies_ms": list(latencies_ms),
             "note": settings.pop("causal_note"),
@@ -237,9 +238,10 @@ class CarInteriorNoise:
                     "method": f.method,
                     "error": f.error,
                     "iterations": f.iterations,
-                    "circle_s": memory,
+                    "circle_s": 2 * (f.psi.shape[0] - 1) / rate,  # the grid's points at the canceller's rate
+                    "settled": settled,
                 }
-                for chosen_set, (memory, f) in factors.items()
+                for chosen_set, (_, f, settled) in factors.items()
             },
         }
         return cls(seats, selection, causal, settings, spectra)

@@ -199,6 +199,10 @@ def _references(case: Case, shared: dict[str, int] | None = None) -> tuple[list[
     for name in names:
         if name not in outputs:
             raise InputError(f"reference '{name}' is not an output of model '{case.model}' (it has no rigid ring)")
+    if spec.reference_noise and len(spec.reference_noise) != len(names):
+        raise InputError(
+            f"[noise] reference_noise has {len(spec.reference_noise)} values for the references {', '.join(names)}"
+        )
     given = spec.reference_noise or tuple(default_reference_noise(n[3:] if case.is_car else n) for n in names)
     own = np.asarray(given, dtype=float) * spec.reference_noise_scale
     return names, np.where([name in (shared or {}) for name in names], 0.0, own)
