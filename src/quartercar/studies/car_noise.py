@@ -40,7 +40,7 @@ from ..errors import InputError, unknown_name_error
 from ..metrics.bands import BANDS
 from ..specs.noise import CORNER_PREFIXES
 from .car_noise_result import CarInteriorNoise
-from .noise_levels import OVERALL_HZ, default_reference_noise, noisy_record
+from .noise_levels import OVERALL_HZ, bin_pieces, default_reference_noise, exact_pieces, noisy_record
 from .rnc import (
     MAX_MEMORY_S,
     MEMORY_S,
@@ -254,12 +254,9 @@ def car_interior_noise(
         return layout.columns(_Parts(matrix, count, transfer(f)), a_weighting_gain2(f))
 
     if method == "time":
-        from ..metrics.spectra import band_power
-
-        values = columns(matrix, f)
-        power = np.array([[band_power(f, v, a, b) for v in values.T] for a, b in zip(cuts[:-1], cuts[1:])])
+        power = bin_pieces(f, columns(matrix, f), cuts)
     else:
-        power = _exact_pieces(lambda f: columns(spectra(f), f), cuts, points)
+        power = exact_pieces(lambda f: columns(spectra(f), f), cuts, points(cuts[0], cuts[-1]), _RTOL)
     return CarInteriorNoise.from_power(
         power=power,
         cuts=cuts,
@@ -432,23 +429,6 @@ class _Layout:
 def _residual(parts: _Parts, chosen: tuple, seat: int) -> np.ndarray:
     """``(F,)``: what the set ``chosen`` leaves at the seat."""
     return residual_psd(*parts.of(chosen, seat), np.arange(len(chosen))[None, :])[:, 0]
-
-
-def _exact_pieces(integrand, cuts: np.ndarray, points) -> np.ndarray:
-    """Every column's integral over every piece ``[cuts_i, cuts_(i+1)]`` in one adaptive pass (each panel lies in
-    one piece, so it fills that piece's block of columns)."""
-    from ..analysis.integrate import integrate
-
-    count = cuts.size - 1
-
-    def blocks(f: np.ndarray) -> np.ndarray:
-        values = integrand(f)
-        out = np.zeros((f.size, count, values.shape[1]))
-        out[np.arange(f.size), np.clip(np.searchsorted(cuts, f) - 1, 0, count - 1)] = values
-        return out.reshape(f.size, -1)
-
-    lo, hi = cuts[0], cuts[-1]
-    return integrate(blocks, lo, hi, np.concatenate([cuts, points(lo, hi)]), _RTOL).reshape(count, -1)
 
 
 def _log_spectra(spectra, count: int, transfer: NtfMatrix, chosen: dict, frequency_hz) -> dict:

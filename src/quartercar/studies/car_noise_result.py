@@ -145,9 +145,7 @@ class CarInteriorNoise:
             p, pa, r, ra = (float(v) for v in over(power[:, column], f1, f2))
             key = (layout.sets_of[seat][k], s)
             causal = None if key not in excess_pieces else over(excess_pieces[key][row], f1, f2)
-            out = band_levels(np.array([p, pa, r, ra, 0.0]), transfer.coverage(f1, f2), causal)
-            out.pop("mount_force_rms_N")
-            return out
+            return band_levels(np.array([p, pa, r, ra]), transfer.coverage(f1, f2), causal)
 
         def names(chosen_set: tuple) -> list[str]:
             return [references[i] for i in chosen_set]

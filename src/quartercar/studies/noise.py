@@ -34,7 +34,15 @@ from ..acoustics.levels import a_weighting_gain2, third_octave_bands
 from ..acoustics.ntf import NoiseTransfer, load_ntf
 from ..errors import InputError
 from ..metrics.bands import BANDS, NOISE_METRICS
-from .noise_levels import OVERALL_HZ, band_levels, band_metrics, default_reference_noise, noisy_record
+from .noise_levels import (
+    OVERALL_HZ,
+    band_levels,
+    band_metrics,
+    bin_pieces,
+    default_reference_noise,
+    exact_pieces,
+    noisy_record,
+)
 from .rnc import LATENCIES_MS, causal_excess_of, exact_causal_excess, welch_grid
 
 if TYPE_CHECKING:
@@ -336,7 +344,6 @@ def corner_noise(
     case: Case, method: str = "auto", ntf=None, segment_s: float = 1.0, frequency_hz=None, result=None
 ) -> InteriorNoise:
     """:func:`interior_noise` of a quarter car (one mount, one ear)."""
-    from ..analysis.integrate import integrate
 
     method = case.method(method)
     shared = _shared(case, list(case.noise.reference_names(car=False)))
@@ -364,7 +371,7 @@ def corner_noise(
     if method != "time":  # a simulation says it itself
         case.warn_road_model()
     if method == "time":
-        from ..metrics.spectra import band_power, welch_matrix
+        from ..metrics.spectra import welch_matrix
 
         if result is None or not set(signals) <= set(result.signals) or not set(shared) <= set(result.sensor_noise):
             result = case.with_value("run.outputs", sorted({*case.outputs, *signals})).simulate()
@@ -377,7 +384,7 @@ def corner_noise(
         values, gamma2 = _columns(matrix, len(names), transfer, f)
 
         def pieces(cuts: np.ndarray) -> np.ndarray:
-            return np.array([[band_power(f, v, a, b) for v in values.T] for a, b in zip(cuts[:-1], cuts[1:])])
+            return bin_pieces(f, values, cuts)
 
         grid = f <= 500.0
         grid_f, grid_matrix, grid_values, grid_gamma2 = f[grid], matrix[grid], values[grid], gamma2[grid]
@@ -400,19 +407,11 @@ def corner_noise(
         spectra, lines = _exact_spectra(case, method, signals, shared)
 
         def pieces(cuts: np.ndarray) -> np.ndarray:
-            """Every column's integral over every piece ``[cuts_i, cuts_(i+1)]``, in one adaptive pass (the cuts are
-            breakpoints, so each panel lies in one piece and fills that piece's block of columns)."""
-            count = cuts.size - 1
-
             def integrand(f: np.ndarray) -> np.ndarray:
-                values = _columns(_with_noise(spectra(f), noise), len(names), transfer, f)[0]
-                out = np.zeros((f.size, count, values.shape[1]))
-                out[np.arange(f.size), np.clip(np.searchsorted(cuts, f) - 1, 0, count - 1)] = values
-                return out.reshape(f.size, -1)
+                return _columns(_with_noise(spectra(f), noise), len(names), transfer, f)[0]
 
             lo, hi = cuts[0], cuts[-1]
-            points = np.concatenate([cuts, lines(lo, hi), transfer.knots(lo, hi)])
-            return integrate(integrand, lo, hi, points, _RTOL).reshape(count, -1)
+            return exact_pieces(integrand, cuts, np.concatenate([lines(lo, hi), transfer.knots(lo, hi)]), _RTOL)
 
         from ..analysis.frequency import log_frequency_grid
 

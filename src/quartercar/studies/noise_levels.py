@@ -10,7 +10,15 @@ import numpy as np
 from ..acoustics.levels import P_REF, level_db
 from ..metrics.bands import NOISE_METRICS
 
-__all__ = ["OVERALL_HZ", "band_levels", "band_metrics", "default_reference_noise", "noisy_record"]
+__all__ = [
+    "OVERALL_HZ",
+    "band_levels",
+    "band_metrics",
+    "bin_pieces",
+    "default_reference_noise",
+    "exact_pieces",
+    "noisy_record",
+]
 
 #: The span of the overall levels [Hz]: the quartercar bands'.
 OVERALL_HZ = (0.0, 500.0)
@@ -43,16 +51,17 @@ def band_metrics(bands: dict) -> dict[str, float]:
 
 
 def band_levels(power: np.ndarray, coverage: float, excess: np.ndarray | None = None) -> dict:
-    """A band's levels from its integrals; with ``excess`` (the causal cancellers' A-weighted and unweighted power
+    """A band's levels from its integrals (pressure, A-weighted pressure, residual, A-weighted residual and, on the
+    corner, the mount force's power); with ``excess`` (the causal cancellers' A-weighted and unweighted power
     above the non-causal residuals: each its own optimal filter), the causal bound beside the non-causal one."""
-    p, pa, r, ra, force = (float(v) for v in power)
+    p, pa, r, ra, *force = (float(v) for v in power)  # a fifth: the force's power (the corner's mount)
     out = {
         "LZ_dB": level_db(p),
         "LA_dBA": level_db(pa),
         "residual_LA_dBA": level_db(ra),
         "rnc_dBA": level_db(pa) - level_db(ra) if pa > 0 else math.nan,  # nothing at the ear: nothing to cancel
         "rnc_dB": level_db(p) - level_db(r) if p > 0 else math.nan,
-        "mount_force_rms_N": math.sqrt(max(force, 0.0)),
+        **({"mount_force_rms_N": math.sqrt(max(force[0], 0.0))} if force else {}),
         "ntf_coverage": coverage,
     }
     if excess is not None:
@@ -71,3 +80,28 @@ def noisy_record(result, signals, names, densities, rng: np.random.Generator) ->
     for name, density in zip(names, densities):
         record[name] = record[name] + rng.normal(0.0, density * math.sqrt(fs / 2.0), record[name].size)
     return record
+
+
+def exact_pieces(integrand, cuts: np.ndarray, points: np.ndarray, rtol: float) -> np.ndarray:
+    """``(pieces, columns)``: every column of ``integrand(f) -> (F, columns)`` integrated over every piece
+    ``[cuts_i, cuts_(i+1)]`` in one adaptive pass (the cuts are breakpoints, so each panel lies in one piece and
+    fills that piece's block of columns); ``points``: further breakpoints (lines, modes, an NTF's knots)."""
+    from ..analysis.integrate import integrate
+
+    count = cuts.size - 1
+
+    def blocks(f: np.ndarray) -> np.ndarray:
+        values = integrand(f)
+        out = np.zeros((f.size, count, values.shape[1]))
+        out[np.arange(f.size), np.clip(np.searchsorted(cuts, f) - 1, 0, count - 1)] = values
+        return out.reshape(f.size, -1)
+
+    return integrate(blocks, cuts[0], cuts[-1], np.concatenate([cuts, points]), rtol).reshape(count, -1)
+
+
+def bin_pieces(f: np.ndarray, values: np.ndarray, cuts: np.ndarray) -> np.ndarray:
+    """``(pieces, columns)``: every column of ``values`` (``(F, columns)`` on Welch bins ``f``) summed over every
+    piece ``[cuts_i, cuts_(i+1)]`` (:func:`~quartercar.metrics.spectra.band_power`)."""
+    from ..metrics.spectra import band_power
+
+    return np.array([[band_power(f, v, a, b) for v in values.T] for a, b in zip(cuts[:-1], cuts[1:])])
