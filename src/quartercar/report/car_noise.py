@@ -29,7 +29,7 @@ def seat_frame(results: dict[str, CarInteriorNoise]):
     rows = {}
     for label, result in results.items():
         for seat, data in result.seats.items():
-            row: dict = {"references": "+".join(data["references"])}
+            row: dict = {"method": result.settings["method"], "references": "+".join(data["references"])}
             for band, values in data["bands"].items():
                 row[f"LA {band} [dB(A)]"] = values["LA_dBA"]
                 row[f"RNC {band} [dB(A)]"] = values["rnc_dBA"]
@@ -123,7 +123,9 @@ def add_car_noise(doc: Document, results: dict[str, CarInteriorNoise]) -> None:
     s = first.settings
     doc.section("In the car")
     doc.paragraph(
-        "Each seat's pressure is the four strut-top forces through their noise transfer functions, p = sum h_i F_i, "
+        f"{s['car']} with {s['corner_model'].upper()} corners, road {s['road']}, tire contact: {s['tire_contact']}; "
+        "method per variant in the table. Each seat's pressure is the four strut-top forces through their noise "
+        "transfer functions, p = sum h_i F_i, "
         "its spectrum h^H G h from the forces' exact cross-spectral matrix (G_ij = E[conj(F_i) F_j]). Levels in dB "
         "re 20 uPa, A-weighted per IEC 61672-1. The RNC's reference sets are chosen per seat from "
         f"{len(s['candidates'])} candidates ({s['selection']}) on the non-causal bound; each chosen set's causal "

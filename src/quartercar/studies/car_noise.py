@@ -190,6 +190,14 @@ def car_interior_noise(
         "case": case.label,
         "vehicle": "car",
         "method": method,
+        "corner_model": case.model,
+        "car": case.parameters.name,
+        "road": (
+            f"{case.roughness.label} at {case.roughness.speed_mps:g} m/s"
+            if case.roughness is not None
+            else f"{case.road.method} at {case.road.speed_mps:g} m/s"
+        ),
+        "tire_contact": case.enveloping.describe(),
         "candidates": candidates,
         "reference_noise_density": dict(zip(references, noise.tolist())),
         "reference_noise": "independent of the ECS's own sensor noise (the car does not share it)",
