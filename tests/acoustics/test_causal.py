@@ -70,6 +70,74 @@ def test_wilsons_factor_reproduces_the_spectrum_and_is_minimum_phase():
     assert _is_causal(np.linalg.inv(factor.psi), 1e-9 * scale)  # ... with a causal inverse: minimum phase
 
 
+@settings(max_examples=30, deadline=None)
+@given(k=st.integers(1, 6), seed=st.integers(0, 2**32 - 1))
+def test_the_compiled_newton_steps_are_the_stacked_products(k, seed):
+    """The kernels against numpy's stacked linear algebra on random Hermitian ``s`` and a well-conditioned ``psi``
+    (``3 I`` plus a unit-variance matrix: condition number under ~10): ``psi^-1 s psi^-H + I``, ``psi [g]_+`` and
+    the error ``max_f ||. .^H - s|| / ||s||``. Two routes of rounding through an inverse of condition < 10 and
+    norms near 10^2: bound 1e-12 relative."""
+    from quartercar.acoustics.factor_kernels import advanced, whitened
+
+    rng = np.random.default_rng(seed)
+    shape = (33, k, k)
+    a = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    s = a @ np.conj(np.swapaxes(a, 1, 2)) + np.eye(k)
+    psi = 3 * np.eye(k) + rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    plus = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    inverse = np.linalg.inv(psi)
+    g = np.empty_like(s)
+    whitened(psi, s, g)
+    expected = inverse @ s @ np.conj(np.swapaxes(inverse, 1, 2)) + np.eye(k)
+    assert np.max(np.abs(g - expected)) <= 1e-12 * np.max(np.abs(expected))
+    step = np.empty_like(s)
+    error = advanced(psi, plus, s, step)
+    assert np.max(np.abs(step - psi @ plus)) <= 1e-12 * np.max(np.abs(psi @ plus))
+    product = step @ np.conj(np.swapaxes(step, 1, 2))
+    assert error == pytest.approx(np.max(np.linalg.norm(product - s, axis=(1, 2)) / np.linalg.norm(s, axis=(1, 2))))
+
+
+def test_a_singular_newton_step_is_an_infinite_error_not_a_nan():
+    """A ``psi`` with a zero pivot has no inverse: the step's error is infinite, which Wilson's iteration reports as
+    no factor (never a NaN that compares false and slips through)."""
+    from quartercar.acoustics.factor_kernels import advanced, whitened
+
+    s = np.broadcast_to(np.eye(2, dtype=complex), (5, 2, 2)).copy()
+    g = np.empty_like(s)
+    whitened(np.zeros_like(s), s, g)
+    assert not np.all(np.isfinite(g))
+    assert advanced(g, np.ones_like(s), s, np.empty_like(s)) == math.inf
+
+
+def test_wilson_stops_two_steps_after_its_fixed_point(monkeypatch):
+    """A factor whose memory is longer than its circle (a pole at 0.9 on 256 points: ``0.9^128 ~ 1e-6`` wraps
+    around) cannot reach ``rtol``: the iteration settles on the grid's fixed point and stops when two steps in a row
+    change its error by less than ``_SETTLED`` (not after fifteen idle steps); the best iterate is returned."""
+    import quartercar.acoustics.factor_kernels as kernels
+
+    n = 256
+    z = np.exp(-2j * math.pi * np.arange(n // 2 + 1) / n)
+    p = np.zeros((z.size, 2, 2), complex)
+    p[:, 0, 0] = 1 / (1 - 0.9 * z)
+    p[:, 1, 0] = 0.5
+    p[:, 1, 1] = 1 + 0.3 * z
+    s = p @ np.conj(np.swapaxes(p, 1, 2))
+    errors = []
+    step = kernels.advanced
+
+    def counted(*args):
+        errors.append(step(*args))
+        return errors[-1]
+
+    monkeypatch.setattr(kernels, "advanced", counted)
+    factor = wilson_factor(s, n)
+    assert factor.error > 1e-7  # the grid's limit, far above rtol
+    assert factor.error == min(errors) and len(errors) < 30
+    last = np.array(errors[-3:])
+    assert np.all(np.abs(np.diff(last)) <= 1e-6 * last[1:])  # settled: two small changes in a row ...
+    assert abs(errors[-3] - errors[-4]) > 1e-6 * errors[-3]  # ... and the step before them was not one
+
+
 def test_wilson_and_cepstrum_agree_on_one_reference():
     s = 1.0 / np.abs(1 - 0.8 * Z) ** 2 + 0.1
     wilson = wilson_factor(s[:, None, None].astype(complex), N).psi[:, 0, 0]

@@ -17,8 +17,9 @@ Spectral factorisation:
 * several: Wilson's Newton iteration (Wilson, SIAM J. Appl. Math. 23, 1972), quadratically convergent, on the
   references whitened one by one by their own cepstral factors ``D`` (``S = D S' D^H``, ``Psi = D Psi'``), run
   until ``Psi' Psi'^H`` reproduces ``S'`` to :data:`FACTOR_RTOL` at every frequency or the circle's length limits
-  it (references nearly coherent in a narrow band have a factor of long memory); the error it reaches on ``S``
-  itself is reported.
+  it (references nearly coherent in a narrow band have a factor of long memory: the iteration then settles on the
+  grid's fixed point); the error it reaches on ``S`` itself is reported. Each step's per-frequency products and
+  inverse are compiled (:mod:`quartercar.acoustics.factor_kernels`).
 
 Conventions: spectra as the rest of quartercar has them, one-sided, ``G_ij = E[conj(X_i) X_j]``, on the grid
 ``f_k = k fs / N``, ``k = 0 .. N/2``; a real process's spectrum at ``-f`` is the conjugate, and real at 0 and at
@@ -116,7 +117,8 @@ def _error(psi: np.ndarray, s: np.ndarray) -> float:
 def wilson_factor(s: np.ndarray, n: int, rtol: float = FACTOR_RTOL) -> SpectralFactor:
     """Wilson's factor of ``s = E[x x^H]`` (``(F, K, K)``, Hermitian positive definite at every frequency of the
     one-sided grid of an ``n``-point circle): ``psi <- psi [psi^-1 s psi^-H + I]_+``, from the zero lag's Cholesky
-    factor, until ``psi psi^H`` meets ``s`` to ``rtol`` or stops improving. It stops short of ``rtol`` when the
+    factor, until ``psi psi^H`` meets ``s`` to ``rtol`` or settles (two steps in a row change its error by less
+    than ``_SETTLED`` of itself), returning the best step. It stops short of ``rtol`` when the
     factor's memory is longer than the circle (references nearly coherent in a narrow band: the factor's tail wraps
     around); the error it reaches is reported, and falls with each doubling of the circle.
 
@@ -126,22 +128,26 @@ def wilson_factor(s: np.ndarray, n: int, rtol: float = FACTOR_RTOL) -> SpectralF
         For a singular covariance, or an error above :data:`FACTOR_MAX_ERROR` (a reference without noise that
         another one determines).
     """
-    k = s.shape[-1]
     zero_lag = np.fft.irfft(s, n=n, axis=0)[0]
     try:
         psi = np.broadcast_to(np.linalg.cholesky(zero_lag).astype(complex), s.shape).copy()
     except np.linalg.LinAlgError:
         raise SpectralFactorError("the references' covariance is singular: give each reference its noise") from None
-    eye = np.eye(k)
-    best, best_error, iterations, stalled, previous = psi, math.inf, 0, 0, math.inf
+    from .factor_kernels import advanced, whitened
+
+    s = np.ascontiguousarray(s, dtype=complex)
+    g = np.empty_like(s)
+    best, best_error, iterations, stalled, previous, steady = psi, math.inf, 0, 0, math.inf, 0
     for iteration in range(1, _MAX_ITERATIONS + 1):
-        inverse = np.linalg.inv(psi)
-        g = inverse @ s @ np.conj(np.swapaxes(inverse, 1, 2)) + eye
-        psi = psi @ _causal_part(g, n)
-        error = _error(psi, s)
+        whitened(psi, s, g)  # psi^-1 s psi^-H + I
+        step = np.empty_like(s)
+        error = advanced(psi, _causal_part(g, n), s, step)  # step = psi [g]_+, and max_f ||step step^H - s|| / ||s||
+        psi = step
         stalled = 0 if error < 0.9 * best_error else stalled + 1
-        # a fixed point of the iteration on this grid (not a pause of its first wander, which is above its best)
-        settled = abs(error - previous) <= _SETTLED * error and error <= best_error * (1 + _SETTLED)
+        # a fixed point of the iteration on this grid: two steps in a row that change the error by less than
+        # _SETTLED (its first wander changes it by a percent or more a step; its best may be a transient before)
+        steady = steady + 1 if abs(error - previous) <= _SETTLED * error else 0
+        settled = steady >= 2
         if error < best_error:
             best, best_error, iterations = psi, error, iteration
         if best_error <= rtol or stalled >= _STALLED or settled:
@@ -185,10 +191,11 @@ def causal_excess(factor: SpectralFactor, cross: np.ndarray, n: int, lags: list[
     # the innovations' cross-spectra with the target, E[conj(e) d] = conj(Psi^-1) E[conj(r) d]
     innovations = np.einsum("fij,fj->fi", np.conj(factor.inverse), cross)
     correlation = np.fft.irfft(innovations, n=n, axis=0)  # lag k: the target k samples after the innovations
-    out = np.empty((len(lags), innovations.shape[0]))
-    for row, lag in enumerate(lags):
+    unique = sorted(set(lags))
+    found = np.empty((len(unique), innovations.shape[0]))
+    for row, lag in enumerate(unique):
         kept = correlation.copy()
         kept[: min(lag, n)] = 0.0
         kept[n // 2 :] = 0.0  # negative lags: the future
-        out[row] = np.sum(np.abs(np.fft.rfft(kept, axis=0) - innovations) ** 2, axis=1)
-    return out
+        found[row] = np.sum(np.abs(np.fft.rfft(kept, axis=0) - innovations) ** 2, axis=1)
+    return found[[unique.index(lag) for lag in lags]]
