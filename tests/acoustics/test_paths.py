@@ -92,6 +92,23 @@ def test_the_residual_is_the_multiple_coherence_s_and_a_reference_never_raises_i
                 assert np.all(larger <= smaller + 1e-12 * g_pp)
 
 
+@settings(max_examples=20, deadline=None)
+@given(seeds, st.integers(2, 5), st.integers(1, 4))
+def test_several_targets_at_once_are_each_target_alone(seed, k, targets):
+    """``residual_psd`` of ``T`` targets (one solve per subset for all) is the one-target call per target, for every
+    subset of every size (the same solves in another order: 1e-12 of ``G_pp``, rounding)."""
+    rng = np.random.default_rng(seed)
+    whole = _hermitian(rng, 5, k + targets)
+    g_rr, g_rp, g_pp = whole[:, :k, :k], whole[:, :k, k:], np.einsum("ftt->ft", whole[:, k:, k:]).real
+    for n in range(1, k + 1):
+        subsets = np.array(list(combinations(range(k), n)))
+        together = residual_psd(g_rr, g_rp, g_pp, subsets)
+        assert together.shape == (5, len(subsets), targets)
+        for t in range(targets):
+            alone = residual_psd(g_rr, g_rp[:, :, t], g_pp[:, t], subsets)
+            assert np.all(np.abs(together[:, :, t] - alone) <= 1e-12 * g_pp[:, t, None])
+
+
 def test_seat_cross_sums_the_mounts_through_their_paths():
     """``E[conj(r) p]`` with ``p = sum h_m F_m`` is ``sum_m G_rm h_m``: against the whole matrix's quadratic form
     (the pressure's PSD from ``[r, F]``'s matrix as a reference-free seat)."""

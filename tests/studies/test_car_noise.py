@@ -272,3 +272,36 @@ def test_a_path_that_carries_nothing_and_a_run_too_short_for_its_references_say_
         interior_noise(short, "time", ntf=EXAMPLE_CAR_NTF, segment_s=4.0)
     with pytest.raises(InputError, match=r"seats must be a list of names \(seats = \[\"driver\"\]\)"):
         NoiseSpec(seats="driver")
+
+
+def test_a_set_shares_its_mirror_image_s_factor_only_when_their_spectra_are_the_same(monkeypatch):
+    """On the symmetric car the driver's and the front passenger's best sets are mirror images, and each pair is
+    factored once. The shared factor's bounds are the ones each set's own factor gives: both are Wilson's fixed
+    point on the same grid (the bound does not see the factor's constant unitary freedom), stopped at a relative
+    change of 1e-6 of its error: 1e-4 dB. A spectrum that differs by 1e-6 (an asymmetric car) shares nothing."""
+    case = Case("hfm-rb", vehicle="car", noise=_noise(seats=()))
+    shared = interior_noise(case, ntf=EXAMPLE_CAR_NTF)
+    assert any("mirrored from" in f["method"] for f in shared.causal["factors"].values())
+    monkeypatch.setattr(car_noise, "_mirror_twins", lambda *args: {})
+    alone = interior_noise(case, ntf=EXAMPLE_CAR_NTF)
+    assert not any("mirrored" in f["method"] for f in alone.causal["factors"].values())
+    for seat, rows in shared.selection.items():
+        for a, b in zip(rows, alone.selection[seat]):
+            assert a["references"] == b["references"]
+            assert a["rnc_causal_dBA"] == pytest.approx(b["rnc_causal_dBA"], abs=1e-4), (seat, a["references"])
+    monkeypatch.undo()
+
+    names = ["fl_wheel_acc", "fr_wheel_acc", "rl_body_acc", "rr_body_acc"]
+    mirror = [1, 0, 3, 2]
+    rng = np.random.default_rng(5)
+    a = rng.normal(size=(7, 4, 4)) + 1j * rng.normal(size=(7, 4, 4))
+    g = a @ np.conj(np.swapaxes(a, 1, 2))
+    g = g + g[:, mirror][:, :, mirror]  # the same under left and right swapped
+    sets = [(0, 1, 2), (0, 1, 3), (0, 2), (1, 3)]
+    twins = car_noise._mirror_twins(sets, names, g)
+    # (0, 1, 2) is fl, fr, rl: mirrored fr, fl, rr, which is (0, 1, 3) in the order 1, 0, 2
+    assert twins == {(0, 1, 2): ((0, 1, 3), [1, 0, 2]), (0, 2): ((1, 3), [0, 1])}
+    b, (source, order) = (0, 1, 2), twins[(0, 1, 2)]
+    assert np.allclose(g[:, list(source)][:, :, list(source)][:, order][:, :, order], g[:, list(b)][:, :, list(b)])
+    g[3, 2, 2] *= 1 + 1e-6
+    assert car_noise._mirror_twins(sets, names, g) == {}

@@ -39,16 +39,20 @@ def seat_cross(g_rf: np.ndarray, h: np.ndarray) -> np.ndarray:
 
 
 def residual_psd(g_rr: np.ndarray, g_rp: np.ndarray, g_pp: np.ndarray, subsets: np.ndarray) -> np.ndarray:
-    """``(F, C)``: what the optimal (non-causal) filter from each subset of the references leaves of one target.
+    """``(F, C)``: what the optimal (non-causal) filter from each subset of the references leaves of one target;
+    ``(F, C, T)`` of ``T`` targets at once (each subset's block solved once for all).
 
     ``g_rr`` (``(F, R, R)``, the references' noise in it, so that every subset's block is regular), ``g_rp``
-    (``(F, R)``, ``E[conj(r) p]``), ``g_pp`` (``(F,)``) and ``subsets`` (``(C, n)`` reference indices). Floored at
-    zero (rounding)."""
+    (``(F, R)`` or ``(F, R, T)``, ``E[conj(r) p]``), ``g_pp`` (``(F,)`` or ``(F, T)``) and ``subsets`` (``(C, n)``
+    reference indices). Floored at zero (rounding)."""
     subsets = np.asarray(subsets, dtype=int)
+    one = g_rp.ndim == 2
+    targets = g_rp[:, :, None] if one else g_rp
     block = g_rr[:, subsets[:, :, None], subsets[:, None, :]]  # (F, C, n, n)
-    cross = g_rp[:, subsets]  # (F, C, n)
-    explained = np.einsum("fcn,fcn->fc", np.conj(cross), np.linalg.solve(block, cross[..., None])[..., 0]).real
-    return np.maximum(g_pp[:, None] - explained, 0.0)
+    cross = targets[:, subsets]  # (F, C, n, T)
+    explained = np.einsum("fcnt,fcnt->fct", np.conj(cross), np.linalg.solve(block, cross)).real
+    left = np.maximum(np.reshape(g_pp, (g_pp.shape[0], 1, -1)) - explained, 0.0)
+    return left[..., 0] if one else left
 
 
 def seat_matrix(g_rr: np.ndarray, g_rp: np.ndarray, g_pp: np.ndarray) -> np.ndarray:

@@ -15,11 +15,13 @@ cross-spectral matrix (the car's continuous or exact sampled loop) or its Welch 
 
 Each set's causal circle starts at :data:`~quartercar.studies.rnc.MEMORY_S` at the canceller's rate and doubles until
 its bound settles (:data:`CONVERGED_DB`; the Welch grid of a run is as it is); its length and its factor's error are
-reported with each set.
+reported with each set. A set whose spectra are its mirror image's in another order (a left-right symmetric car)
+takes that set's factor (``_mirror_twins``, checked on the spectra).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import os
 import threading
@@ -75,6 +77,9 @@ CONVERGED_DB = 0.05
 SCORE_STEP_HZ = 0.5
 #: Threads for the spectral factors and the causal excess.
 _WORKERS = max(1, min(2, os.cpu_count() or 1))
+#: How nearly [relative, per frequency] a set's spectra must equal its mirror image's for the two to share one
+#: factor (rounding; the factor itself reproduces the spectra to 1e-4 or so).
+_TWIN_RTOL = 1e-9
 
 
 def car_ntf(case: Case, ntf=None) -> NtfMatrix:
@@ -296,13 +301,23 @@ def _choose(case: Case, seats, candidates: int, f: np.ndarray, parts: _Parts) ->
     g_rr, cross, p = parts.g_rr[band], parts.cross[band], parts.p[band]
     largest = case.noise.select_references or candidates
     chosen, scores, method = {}, {}, "every candidate"
+    left: dict[tuple, np.ndarray] = {}
+
+    def residuals(subsets: np.ndarray) -> np.ndarray:
+        """``(C, seats)``: each subset's A-weighted residual at every seat (the exhaustive search asks each seat
+        for the same subsets: each is solved once)."""
+        key = (subsets.shape, subsets.tobytes())
+        if key not in left:
+            left[key] = np.einsum("f,fcs->cs", weight, residual_psd(g_rr, cross, p, subsets))
+        return left[key]
+
     for s, seat in enumerate(seats):
         total = float(weight @ p[:, s])
         if not total > 0:
             raise InputError(f"seat '{seat}' hears nothing over 0-500 Hz (its NTFs or the mounts' forces are zero)")
 
         def score(subsets: np.ndarray, s=s, total=total) -> np.ndarray:
-            return 10.0 * np.log10(total / (weight @ residual_psd(g_rr, cross[:, :, s], p[:, s], subsets)))
+            return 10.0 * np.log10(total / residuals(subsets)[:, s])
 
         if case.noise.select_references:
             chosen[seat], method = best_subsets(score, candidates, largest, EXHAUSTIVE_MAX)
@@ -332,19 +347,22 @@ class _Grids:
 
 def _causal(grids: _Grids, sets_of: dict, seats, latencies, references) -> tuple[dict, dict, str]:
     """``(factors, excess, note)``: every set's factor ``(circle [s], SpectralFactor)``, found once (two at a time:
-    numpy's FFTs and LAPACK release the GIL; the largest first), and its causal excess at every seat that hears it;
-    a note for a set without a factor."""
+    the compiled Newton steps and numpy's FFTs release the GIL; the largest first; a mirror image's shared), and
+    its causal excess at every seat that hears it; a note for a set without a factor."""
     every = sorted({c for sets in sets_of.values() for c in sets}, key=len, reverse=True)
     first_seat = {c: next(s for s, seat in enumerate(seats) if c in sets_of[seat]) for c in every}
     rate = grids.rate
 
+    def names_of(chosen_set: tuple) -> str:
+        return ", ".join(references[i] for i in chosen_set)
+
     def factor_of(chosen_set: tuple):
-        """``(circle, factor, settled)``: the set's factor, on circles doubled from :data:`MEMORY_S` until the
-        causal A-weighted reduction over the canceller's whole band at the first seat that hears the set, at every
+        """``(circle, factor, settled, excess)``: the set's factor, on circles doubled from :data:`MEMORY_S` until
+        the causal A-weighted reduction over the canceller's whole band at the first seat that hears the set, at every
         latency, moves by less than :data:`CONVERGED_DB` (or :data:`MAX_MEMORY_S`: ``settled`` False, said in the
         note). The other seats and the bands share that circle. A car's references are nearly coherent in narrow
         bands (a height sensor and the accelerometers at its corner near 10 Hz), and their factor's memory can be
-        far longer than the corner's."""
+        far longer than the corner's. ``excess``: the last check's, at that seat (None for one reference)."""
         memory, index, last = MEMORY_S, list(chosen_set), None
         while True:
             f, size, matrix, blocks = grids.at(memory)
@@ -353,35 +371,76 @@ def _causal(grids: _Grids, sets_of: dict, seats, latencies, references) -> tuple
             except SpectralFactorError as exc:
                 return exc
             if len(index) == 1 or grids.spectra is None:
-                return memory, factor, True
+                return memory, factor, True, None
             target = seat_matrix(*blocks.of(chosen_set, first_seat[chosen_set]))
-            whole = causal_excess_of(target, len(index), None, f, size, rate, latencies, factor).whole_band_dba
-            settled = last is not None and np.max(np.abs(whole - last)) < CONVERGED_DB
+            excess = causal_excess_of(target, len(index), None, f, size, rate, latencies, factor)
+            settled = last is not None and np.max(np.abs(excess.whole_band_dba - last)) < CONVERGED_DB
             if settled or memory >= MAX_MEMORY_S:
-                return memory, factor, settled
-            memory, last = 2 * memory, whole
+                return memory, factor, settled, excess
+            memory, last = 2 * memory, excess.whole_band_dba
 
     def excess_of(key: tuple):
         chosen_set, s = key
-        memory, factor, _ = factors[chosen_set]
+        memory, factor, _, checked = found_of[chosen_set]
+        if checked is not None and s == first_seat[chosen_set]:
+            return checked  # the circle's check was this seat's
         f, size, _, blocks = grids.at(memory)
         target = seat_matrix(*blocks.of(chosen_set, s))
         return causal_excess_of(target, len(chosen_set), None, f, size, rate, latencies, factor)
 
     factors: dict[tuple, Any] = {}
     notes = []
+    twins = _mirror_twins(every, references, grids.at(MEMORY_S)[2][:, : grids.count, : grids.count])
     with ThreadPoolExecutor(max_workers=_WORKERS) as pool:
-        for chosen_set, found in zip(every, pool.map(factor_of, every)):
-            names = ", ".join(references[i] for i in chosen_set)
+        own = [c for c in every if c not in twins]
+        found_of = dict(zip(own, pool.map(factor_of, own)))
+        found_of.update({c: _reordered(found_of[a], order, names_of(a)) for c, (a, order) in twins.items()})
+        for chosen_set in every:
+            found = found_of[chosen_set]
+            names = names_of(chosen_set)
             if isinstance(found, SpectralFactorError):
                 notes.append(f"no causal bound for {names}: {found}")
                 continue
-            factors[chosen_set] = found
+            factors[chosen_set] = found[:3]
             if not found[2]:
                 notes.append(f"the causal bound of {names} had not settled to {CONVERGED_DB} dB on {MAX_MEMORY_S:g} s")
         keys = [(c, s) for s, seat in enumerate(seats) for c in sets_of[seat] if c in factors]
         excess = dict(zip(keys, pool.map(excess_of, keys)))
     return factors, excess, "; ".join(notes)
+
+
+def _mirror_twins(sets: list, references: list[str], g_rr: np.ndarray) -> dict[tuple, tuple[tuple, list[int]]]:
+    """The sets whose references are another set's mirror image (left and right corners swapped) with the same
+    spectra to ``_TWIN_RTOL`` at every frequency of ``g_rr`` (a left-right symmetric car on isotropic tracks),
+    each ``-> (that set, order)``: its factor is the other's with its rows in ``order`` (``S_B = P S_A P^T``, so
+    ``Psi_B = P Psi_A``). Checked on the spectra of the first circle, never assumed: an asymmetric car (whose
+    smooth spectra differ on any grid) or a Welch estimate has none."""
+    index = {name: i for i, name in enumerate(references)}
+    swap = {"fl": "fr", "fr": "fl", "rl": "rr", "rr": "rl"}
+    twins: dict[tuple, tuple[tuple, list[int]]] = {}
+    for b in sets:
+        mirrored = [index.get(f"{swap[references[i][:2]]}{references[i][2:]}", -1) for i in b]
+        a = tuple(sorted(mirrored))
+        if -1 in mirrored or a == b or a not in sets or a in twins:
+            continue
+        order = [a.index(m) for m in mirrored]  # B's reference k is A's reference order[k], mirrored
+        block_a = g_rr[:, list(a)][:, :, list(a)][:, order][:, :, order]
+        block_b = g_rr[:, list(b)][:, :, list(b)]
+        if np.all(np.linalg.norm(block_a - block_b, axis=(1, 2)) <= _TWIN_RTOL * np.linalg.norm(block_b, axis=(1, 2))):
+            twins[b] = (a, order)
+    return twins
+
+
+def _reordered(found, order: list[int], source: str):
+    """A twin's ``(circle, factor, settled, None)`` from its mirror image's (``source``), the factor's rows in
+    ``order``."""
+    if isinstance(found, SpectralFactorError):
+        return found
+    memory, factor, settled, _ = found
+    mirrored = dataclasses.replace(
+        factor, psi=factor.psi[:, order, :], method=f"{factor.method}, mirrored from {source}"
+    )
+    return memory, mirrored, settled, None
 
 
 class _Parts:
