@@ -38,7 +38,9 @@ def car_transfer(model: Model, outputs: Sequence[str], frequency_hz) -> np.ndarr
     left = C @ vectors
     right = np.linalg.solve(vectors, model.B_w.reshape(model.A.shape[0], -1))
     s = 2j * math.pi * f
-    return np.einsum("pk,fk,kw->fpw", left, 1.0 / (s[:, None] - eigenvalues[None, :]), right) + D[None]
+    residues = np.einsum("pk,kw->kpw", left, right).reshape(eigenvalues.size, -1)  # each mode's outputs x wheels
+    h = (1.0 / (s[:, None] - eigenvalues[None, :])) @ residues  # one product, no (F, outputs, modes) temporary
+    return h.reshape(f.size, len(index), -1) + D[None]
 
 
 def car_spectral_matrix(
@@ -49,7 +51,7 @@ def car_spectral_matrix(
     f = np.asarray(frequency_hz, dtype=float)
     h = car_transfer(model, outputs, f)
     g_w = road_velocity_matrix(roughness, f, positions, coherence)
-    return np.einsum("fpw,fwv,fqv->fpq", np.conj(h), g_w, h)
+    return (np.conj(h) @ g_w) @ np.swapaxes(h, 1, 2)
 
 
 def car_psd(model: Model, roughness, positions, output: str, frequency_hz, coherence="isotropic"):

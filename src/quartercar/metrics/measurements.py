@@ -16,8 +16,6 @@ from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
-from scipy import signal as sps
-from scipy import stats
 
 from ..errors import InputError, ParameterWarning, check_finite_number, unknown_name_error
 from .spectra import Spectrum, welch_psd
@@ -274,6 +272,8 @@ def _read_mat(path: Path, wanted: list[str]) -> dict[str, np.ndarray]:
 def resample(measurement: Measurement, rate_hz: float = 1024.0) -> Measurement:
     """Anti-aliased resampling to ``rate_hz`` (polyphase FIR, :func:`scipy.signal.resample_poly`) after
     removing each channel's linear trend."""
+    from scipy import signal as sps  # here, not at import: scipy.signal takes a second to import
+
     ratio = Fraction(rate_hz / measurement.sample_rate_hz).limit_denominator(10_000)
     channels = {}
     for name, x in measurement.channels.items():
@@ -311,6 +311,8 @@ def psd_with_confidence(
             "resolution"
         )
     spectrum = welch_psd(channels, sample_rate_hz, segment_s=nperseg / sample_rate_hz)
+    from scipy import stats
+
     dof = 2 * segments / (1 + 2 * 0.167**2)
     alpha = 1 - confidence
     low = dof / stats.chi2.ppf(1 - alpha / 2, dof)
