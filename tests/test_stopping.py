@@ -12,13 +12,15 @@ from pathlib import Path
 
 import pytest
 
+# 16 cases long enough (2 minutes of simulation each) that no command ends on its own before it is stopped: at 30 s
+# the whole dask sweep took 6 s, as long as its start and the wait into the cases, and once ended first (exit 0)
 SWEEP = """
 [base.model]
 name = "hfm-rb"
 [base.controller]
 kind = "lqr"
 [base.run]
-duration_s = 30
+duration_s = 120
 [axes]
 "loop.control_rate_hz" = [200, 250, 500, 1000]
 "model.parameters.sprung_mass" = [280.0, 290.0, 300.0, 310.0]
