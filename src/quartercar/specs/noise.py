@@ -61,7 +61,7 @@ class NoiseSpec(Spec):
         "",
         "the car: also the bounds with the ECS's own production sensors as the reference set (three body and four "
         "wheel accelerometers, four height sensors: free, they are in the car already); their causal bound takes "
-        "about a minute (their factor needs a 64 s circle)",
+        "about 40 s (their factor needs a 64 s circle)",
         flag="--ecs-references",
     )
     reference_noise: tuple = option(
